@@ -1,0 +1,121 @@
+//! Raw command-line arguments (clap derive). Nothing here is validated beyond syntax.
+
+use std::path::PathBuf;
+
+use clap::{Args, Parser, Subcommand, ValueEnum};
+
+/// From quadcopter flight data to neuro-fuzzy (ANFIS) controllers and firmware sources.
+#[derive(Debug, Parser)]
+#[command(name = "anfis", version, about, long_about = None)]
+pub struct Cli {
+    /// The command to run.
+    #[command(subcommand)]
+    pub command: Command,
+}
+
+/// Commands.
+#[derive(Debug, Subcommand)]
+pub enum Command {
+    /// Hover linearization, PD loop analysis and PD design by pole placement.
+    Design(DesignArgs),
+    /// Simulate the quadcopter open-loop or under PD control.
+    Simulate(SimulateArgs),
+    /// Sweep PD-controlled flights and write (e, de, u) training datasets.
+    Collect(CollectArgs),
+}
+
+/// `anfis design`.
+#[derive(Debug, Args)]
+pub struct DesignArgs {
+    /// Plant file (JSON or TOML); default: the thesis quadcopter.
+    #[arg(long)]
+    pub plant: Option<PathBuf>,
+    /// Gain file (JSON: {"z": {"kp", "kd", "n"}, "phi": …, "theta": …, "psi": …}); default: the thesis gains.
+    #[arg(long)]
+    pub gains: Option<PathBuf>,
+    /// Design a loop from specs instead: AXIS:wn=W,zeta=Z or AXIS:ts=T,os=P (optional ,n=N);
+    /// AXIS is z, phi, theta, psi or attitude. Repeatable.
+    #[arg(long = "spec", value_name = "AXIS:SPEC")]
+    pub specs: Vec<String>,
+    /// Print one JSON object instead of the human report.
+    #[arg(long)]
+    pub json: bool,
+}
+
+/// Which controller flies.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum ControllerKind {
+    /// The thesis's PD loops (or --gains).
+    Pd,
+}
+
+/// Derivative-filter initial state.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum FilterInitArg {
+    /// x_f(0) = e(0): no derivative kick.
+    Error,
+    /// x_f(0) = 0: Simulink's default.
+    Zero,
+}
+
+/// `anfis simulate`.
+#[derive(Debug, Args)]
+pub struct SimulateArgs {
+    /// Run the thesis's open-loop signal generator (8 s) instead of a controller.
+    #[arg(long, conflicts_with = "controller")]
+    pub open_loop: bool,
+    /// Controller in the loop.
+    #[arg(long, value_enum)]
+    pub controller: Option<ControllerKind>,
+    /// Initial condition: comma-separated KEY=VALUE with keys x,y,z [m], vx,vy,vz [m/s],
+    /// phi,theta,psi [deg], p,q,r [deg/s]; unnamed components are 0.
+    #[arg(long, default_value = "")]
+    pub init: String,
+    /// Setpoint (z, φ, θ, ψ) as KEY=VALUE (z [m], angles [deg]); default all 0.
+    #[arg(long, default_value = "")]
+    pub setpoint: String,
+    /// Flight duration [s] (default 20; 8 for --open-loop).
+    #[arg(long)]
+    pub duration: Option<f64>,
+    /// Control period [s].
+    #[arg(long, default_value_t = 0.01)]
+    pub sample_time: f64,
+    /// RK4 sub-steps per control period.
+    #[arg(long, default_value_t = anfis::quad::sim::DEFAULT_SUBSTEPS)]
+    pub substeps: usize,
+    /// Plant file (JSON or TOML).
+    #[arg(long)]
+    pub plant: Option<PathBuf>,
+    /// PD gain file (JSON).
+    #[arg(long)]
+    pub gains: Option<PathBuf>,
+    /// Derivative-filter initial state.
+    #[arg(long, value_enum, default_value = "error")]
+    pub filter_init: FilterInitArg,
+    /// Write the flight log as CSV.
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+    /// Print the flight's metrics as one JSON object.
+    #[arg(long)]
+    pub json: bool,
+}
+
+/// `anfis collect`.
+#[derive(Debug, Args)]
+pub struct CollectArgs {
+    /// Sweep configuration (JSON).
+    #[arg(long)]
+    pub config: PathBuf,
+    /// Output directory for altitude.csv, attitude.csv and manifest.json.
+    #[arg(long)]
+    pub out_dir: PathBuf,
+    /// Worker threads (default: available cores); results do not depend on it.
+    #[arg(long)]
+    pub threads: Option<usize>,
+    /// No progress bar.
+    #[arg(long)]
+    pub quiet: bool,
+    /// Print the summary as one JSON object.
+    #[arg(long)]
+    pub json: bool,
+}

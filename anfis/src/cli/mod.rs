@@ -1,0 +1,23 @@
+//! The command-line layer: clap structs are only the raw input; each command converts
+//! them into checked library types before any work starts.
+
+mod args;
+mod parse;
+mod collect;
+mod design;
+mod progress;
+mod simulate;
+
+use clap::Parser;
+
+pub use args::{Cli, Command};
+
+/// Parses the command line and runs the command.
+pub fn run() -> anyhow::Result<()> {
+    let cli = Cli::parse();
+    match cli.command {
+        Command::Design(a) => design::run(a),
+        Command::Simulate(a) => simulate::run(a),
+        Command::Collect(a) => collect::run(a),
+    }
+}

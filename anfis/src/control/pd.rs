@@ -1,0 +1,136 @@
+//! The thesis's four PD loops (section "Control system design"): parallel form with a
+//! derivative filter, u = Kp·e + Kd·ė, ė = N·s/(s+N)·e; U₁ adds the mg feed-forward.
+
+use serde::{Deserialize, Serialize};
+
+use super::filter::{ErrorSignals, FilterInit, THESIS_N};
+use crate::error::{Error, Result};
+use crate::quad::{Actuation, Command, Controller, Measurement, Plant};
+
+/// Gains of one loop.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PdGains {
+    /// Proportional gain K_p.
+    pub kp: f64,
+    /// Derivative gain K_d.
+    pub kd: f64,
+    /// Filter coefficient N [1/s].
+    #[serde(default = "thesis_n")]
+    pub n: f64,
+}
+
+fn thesis_n() -> f64 {
+    THESIS_N
+}
+
+impl PdGains {
+    /// Thesis altitude gains (Table "Coefficient values"): Kp 1.89e-1, Kd 8.78e-1, N 114.286.
+    pub const THESIS_Z: PdGains = PdGains {
+        kp: 0.189,
+        kd: 0.878,
+        n: THESIS_N,
+    };
+    /// Thesis attitude gains (φ, θ, ψ share them): Kp 3.08e-3, Kd 1.43e-2, N 114.286.
+    pub const THESIS_ATTITUDE: PdGains = PdGains {
+        kp: 3.08e-3,
+        kd: 1.43e-2,
+        n: THESIS_N,
+    };
+
+    /// Checks the gains: finite, Kp, Kd ≥ 0, N > 0.
+    pub fn check(&self, what: &str) -> Result<()> {
+        for (name, v, strict) in [("kp", self.kp, false), ("kd", self.kd, false), ("n", self.n, true)] {
+            let ok = v.is_finite() && if strict { v > 0.0 } else { v >= 0.0 };
+            if !ok {
+                let bound = if strict { "> 0" } else { ">= 0" };
+                return Err(Error::flag(
+                    format!("{what}.{name}"),
+                    format!("must be a finite number {bound}, got {v}"),
+                ));
+            }
+        }
+        Ok(())
+    }
+}
+
+/// Gains of all four loops, (z, φ, θ, ψ).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PdSet {
+    /// Altitude loop.
+    pub z: PdGains,
+    /// Roll loop.
+    pub phi: PdGains,
+    /// Pitch loop.
+    pub theta: PdGains,
+    /// Yaw loop.
+    pub psi: PdGains,
+}
+
+impl Default for PdSet {
+    fn default() -> Self {
+        PdSet::THESIS
+    }
+}
+
+impl PdSet {
+    /// The thesis's gain table.
+    pub const THESIS: PdSet = PdSet {
+        z: PdGains::THESIS_Z,
+        phi: PdGains::THESIS_ATTITUDE,
+        theta: PdGains::THESIS_ATTITUDE,
+        psi: PdGains::THESIS_ATTITUDE,
+    };
+
+    /// The loops in axis order (z, φ, θ, ψ).
+    pub fn loops(&self) -> [PdGains; 4] {
+        [self.z, self.phi, self.theta, self.psi]
+    }
+
+    /// Checks every loop.
+    pub fn check(&self) -> Result<()> {
+        for (name, g) in crate::AXES.iter().zip(self.loops()) {
+            g.check(name)?;
+        }
+        Ok(())
+    }
+}
+
+/// The thesis's PD controller in the loop.
+#[derive(Debug, Clone)]
+pub struct PdController {
+    gains: [PdGains; 4],
+    signals: ErrorSignals,
+    weight: f64,
+}
+
+impl PdController {
+    /// A PD controller holding `setpoint` (z, φ, θ, ψ), sampled every `ts` seconds.
+    pub fn new(plant: &Plant, gains: &PdSet, ts: f64, init: FilterInit, setpoint: [f64; 4]) -> Self {
+        let loops = gains.loops();
+        PdController {
+            gains: loops,
+            signals: ErrorSignals::new(loops.map(|g| g.n), ts, init, setpoint),
+            weight: plant.weight(),
+        }
+    }
+}
+
+impl Controller for PdController {
+    fn reset(&mut self, m: &Measurement) {
+        self.signals.reset(m.controlled());
+    }
+
+    #[inline]
+    fn step(&mut self, m: &Measurement) -> Command {
+        let (e, de) = self.signals.step(m.controlled());
+        let mut u: [f64; 4] = std::array::from_fn(|k| self.gains[k].kp * e[k] + self.gains[k].kd * de[k]);
+        u[0] += self.weight;
+        Command {
+            actuation: Actuation::Forces(u),
+            e,
+            de,
+        }
+    }
+}

@@ -1,0 +1,130 @@
+//! The library's error type.
+//!
+//! Every error that a user's input can cause is an [`Error::Input`]: it names
+//! the file (or flag) and the place in it, and the binary maps it to exit
+//! code 2. Nothing in the library panics on user input.
+
+use std::fmt;
+use std::path::{Path, PathBuf};
+
+/// Where in the user's input a problem was found.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub enum Origin {
+    /// A file, optionally with a line (1-based) or a field path.
+    File {
+        /// The file's path as the user gave it.
+        path: PathBuf,
+        /// Line number (1-based), when known.
+        line: Option<usize>,
+        /// Field path such as `loops.z.kp`, when known.
+        field: Option<String>,
+    },
+    /// A command-line flag such as `--init`.
+    Flag(String),
+}
+
+impl fmt::Display for Origin {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Origin::File { path, line, field } => {
+                write!(f, "{}", path.display())?;
+                if let Some(l) = line {
+                    write!(f, ":{l}")?;
+                }
+                if let Some(k) = field {
+                    write!(f, ": field `{k}`")?;
+                }
+                Ok(())
+            }
+            Origin::Flag(flag) => write!(f, "{flag}"),
+        }
+    }
+}
+
+/// Errors of the anfis library.
+#[derive(Debug, thiserror::Error)]
+pub enum Error {
+    /// The user's input is malformed or out of range.
+    #[error("{origin}: {message}")]
+    Input {
+        /// Where the problem is.
+        origin: Origin,
+        /// What is wrong, in one sentence.
+        message: String,
+    },
+    /// Reading or writing a file failed.
+    #[error("{}: {source}", path.display())]
+    Io {
+        /// The file involved.
+        path: PathBuf,
+        /// The operating-system error.
+        source: std::io::Error,
+    },
+    /// A simulated flight left the model's domain (non-finite state or runaway angle).
+    #[error("flight diverged at t = {t:.2} s: {reason}")]
+    Diverged {
+        /// Simulation time of detection.
+        t: f64,
+        /// What was detected.
+        reason: String,
+    },
+    /// A numerical routine failed where it should not (a bug or a degenerate problem).
+    #[error("numerical failure: {0}")]
+    Numeric(String),
+}
+
+/// Shorthand result type.
+pub type Result<T, E = Error> = std::result::Result<T, E>;
+
+impl Error {
+    /// An input error in a file, with an optional line.
+    pub fn file(path: &Path, line: Option<usize>, message: impl Into<String>) -> Self {
+        Error::Input {
+            origin: Origin::File {
+                path: path.to_path_buf(),
+                line,
+                field: None,
+            },
+            message: message.into(),
+        }
+    }
+
+    /// An input error in a named field of a file.
+    pub fn field(path: &Path, field: impl Into<String>, message: impl Into<String>) -> Self {
+        Error::Input {
+            origin: Origin::File {
+                path: path.to_path_buf(),
+                line: None,
+                field: Some(field.into()),
+            },
+            message: message.into(),
+        }
+    }
+
+    /// An input error in a command-line flag.
+    pub fn flag(flag: impl Into<String>, message: impl Into<String>) -> Self {
+        Error::Input {
+            origin: Origin::Flag(flag.into()),
+            message: message.into(),
+        }
+    }
+
+    /// An I/O error on a path.
+    pub fn io(path: &Path, source: std::io::Error) -> Self {
+        Error::Io {
+            path: path.to_path_buf(),
+            source,
+        }
+    }
+
+    /// Re-anchors an input error found in a value to the file it came from.
+    pub fn in_file(self, path: &Path) -> Self {
+        match self {
+            Error::Input {
+                origin: Origin::Flag(field),
+                message,
+            } => Error::field(path, field, message),
+            other => other,
+        }
+    }
+}

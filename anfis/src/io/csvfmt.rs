@@ -1,0 +1,100 @@
+//! Numeric CSV with a header row: reading with line-numbered errors, and writing floats
+//! in Rust's shortest round-trip form.
+
+use std::path::Path;
+
+use crate::error::{Error, Result};
+
+/// A numeric table read from CSV.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Table {
+    /// Column names from the header.
+    pub header: Vec<String>,
+    /// Row-major values, `rows × header.len()`.
+    pub values: Vec<f64>,
+}
+
+impl Table {
+    /// Number of data rows.
+    pub fn rows(&self) -> usize {
+        self.values.len() / self.header.len().max(1)
+    }
+
+    /// Number of columns.
+    pub fn cols(&self) -> usize {
+        self.header.len()
+    }
+
+    /// One row.
+    pub fn row(&self, i: usize) -> &[f64] {
+        let c = self.cols();
+        &self.values[i * c..(i + 1) * c]
+    }
+
+    /// One column, copied.
+    pub fn column(&self, j: usize) -> Vec<f64> {
+        (0..self.rows()).map(|i| self.values[i * self.cols() + j]).collect()
+    }
+}
+
+/// Reads a CSV file whose first row is a header and every other row holds finite numbers.
+/// Errors name the file and the 1-based line.
+pub fn read_table(path: &Path) -> Result<Table> {
+    let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, e))?;
+    parse_table(path, &text)
+}
+
+/// Parses CSV text (see [`read_table`]); `path` is only used in messages.
+pub fn parse_table(path: &Path, text: &str) -> Result<Table> {
+    let mut rdr = csv::ReaderBuilder::new()
+        .has_headers(true)
+        .flexible(true)
+        .trim(csv::Trim::All)
+        .from_reader(text.as_bytes());
+    let header: Vec<String> = rdr
+        .headers()
+        .map_err(|e| Error::file(path, Some(1), format!("unreadable header: {e}")))?
+        .iter()
+        .map(str::to_string)
+        .collect();
+    if header.is_empty() || header.iter().all(|h| h.is_empty()) {
+        return Err(Error::file(path, Some(1), "empty header row"));
+    }
+    let mut values = Vec::new();
+    for rec in rdr.records() {
+        let rec = rec.map_err(|e| {
+            let line = e.position().map(|p| p.line() as usize);
+            Error::file(path, line, format!("unreadable row: {e}"))
+        })?;
+        let line = rec.position().map(|p| p.line() as usize);
+        if rec.len() == 1 && rec.get(0) == Some("") {
+            continue; // blank line
+        }
+        if rec.len() != header.len() {
+            return Err(Error::file(
+                path,
+                line,
+                format!("expected {} fields as in the header, found {}", header.len(), rec.len()),
+            ));
+        }
+        for (j, field) in rec.iter().enumerate() {
+            let v: f64 = field.parse().map_err(|_| {
+                Error::file(path, line, format!("column `{}`: `{field}` is not a number", header[j]))
+            })?;
+            if !v.is_finite() {
+                return Err(Error::file(
+                    path,
+                    line,
+                    format!("column `{}`: value {field} is not finite", header[j]),
+                ));
+            }
+            values.push(v);
+        }
+    }
+    Ok(Table { header, values })
+}
+
+/// Formats a float so that parsing it gives back the same f64 (Rust's shortest form).
+pub fn fmt_f64(v: f64) -> String {
+    format!("{v:?}")
+}

@@ -1,0 +1,28 @@
+//! # anfis
+//!
+//! From flight data to neuro-fuzzy controllers: the thesis's quadcopter and PD loops
+//! ([`quad`], [`control`], [`design`]), the flight sweep that makes training data
+//! ([`sweep`]), Sugeno fuzzy inference and MATLAB-compatible ANFIS training ([`fis`],
+//! [`train`]) and the file formats ([`io`]).
+//!
+//! Every input a user can give is checked once, at the boundary, into a type whose
+//! invariants the rest of the code relies on; failures are [`Error::Input`] values that
+//! name the file and the place.
+
+#![warn(missing_docs)]
+
+pub mod control;
+pub mod design;
+pub mod error;
+pub mod io;
+pub mod metrics;
+pub mod quad;
+pub mod sweep;
+
+pub use error::{Error, Result};
+
+/// Names of the four controlled axes, in the order used everywhere (z, φ, θ, ψ).
+pub const AXES: [&str; 4] = ["z", "phi", "theta", "psi"];
+
+/// The tool's version, recorded in every file it writes.
+pub const VERSION: &str = env!("CARGO_PKG_VERSION");

@@ -1,0 +1,13 @@
+//! The thesis's nonlinear quadcopter: parameters, rigid-body dynamics, mixer, actuators
+//! and the fixed-step simulator. It knows nothing about fuzzy logic or training.
+
+pub mod dynamics;
+pub mod openloop;
+pub mod params;
+pub mod sim;
+
+pub use dynamics::{idx, NX};
+pub use params::{NoiseParams, Plant, PlantParams};
+pub use sim::{
+    initial_state, simulate, Actuation, Command, Controller, Flight, Measurement, Row, SimConfig,
+};

@@ -1,0 +1,374 @@
+//! Fixed-step closed-loop simulation: a controller sampled every `sample_time`, its
+//! outputs held over the period (zero-order hold), the plant integrated with classic RK4
+//! in `substeps` equal sub-steps per period.
+
+use rand::SeedableRng;
+use rand_chacha::ChaCha8Rng;
+use rand_distr::{Distribution, Normal};
+
+use super::dynamics::{clip_squared, derivative, idx, mix, thrust_torques, NX};
+use super::params::Plant;
+use crate::error::{Error, Result};
+
+/// The thesis's controller sample time [s] ("a sample time of 0.01 seconds").
+pub const THESIS_SAMPLE_TIME: f64 = 0.01;
+
+/// Default RK4 sub-steps per control period (h = 5 ms). The inputs are held over each
+/// period, so RK4 is already converged: the test `substep_convergence` (tests/plant.rs)
+/// shows halving h changes z and the Euler angles of the 20 s thesis flights by < 1e-6
+/// (measured: ~1e-13). Two sub-steps rather than one keep RK4 well inside its stability
+/// region when the optional motor lag (time constants down to ~5 ms) is switched on.
+pub const DEFAULT_SUBSTEPS: usize = 2;
+
+/// |θ| beyond this is a runaway: η(Θ) is singular at θ = ±90°.
+pub const RUNAWAY_PITCH: f64 = 89.0 * std::f64::consts::PI / 180.0;
+/// |φ| or |ψ| beyond this [rad] (ten turns) is a runaway spin.
+pub const RUNAWAY_ANGLE: f64 = 20.0 * std::f64::consts::PI;
+/// |position| beyond this [m] is a runaway.
+pub const RUNAWAY_POSITION: f64 = 1.0e5;
+
+/// What the controller sees each tick.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Measurement {
+    /// Time [s].
+    pub t: f64,
+    /// Altitude z [m] (with sensor noise when enabled).
+    pub z: f64,
+    /// Euler angles (φ, θ, ψ) [rad] (with sensor noise when enabled).
+    pub euler: [f64; 3],
+}
+
+impl Measurement {
+    /// The four controlled quantities (z, φ, θ, ψ).
+    pub fn controlled(&self) -> [f64; 4] {
+        [self.z, self.euler[0], self.euler[1], self.euler[2]]
+    }
+}
+
+/// What a controller asks of the actuators for one period.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Actuation {
+    /// U = (F, τφ, τθ, τψ), converted by the mixer.
+    Forces([f64; 4]),
+    /// Motor speeds [rpm] directly (open-loop signal generator).
+    Rpm([f64; 4]),
+}
+
+/// One controller output: the actuation and the per-axis (e, ė) it was computed from.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Command {
+    /// What to apply over the next period.
+    pub actuation: Actuation,
+    /// Errors e = desired − actual for (z, φ, θ, ψ); zero for open-loop.
+    pub e: [f64; 4],
+    /// Filtered error derivatives ė for (z, φ, θ, ψ).
+    pub de: [f64; 4],
+}
+
+/// A discrete-time controller in the loop.
+pub trait Controller {
+    /// Called once before the first tick with the initial measurement.
+    fn reset(&mut self, m: &Measurement);
+    /// One control tick.
+    fn step(&mut self, m: &Measurement) -> Command;
+}
+
+/// Simulation settings.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SimConfig {
+    /// Control period [s].
+    pub sample_time: f64,
+    /// RK4 sub-steps per period.
+    pub substeps: usize,
+    /// Flight duration [s].
+    pub duration: f64,
+}
+
+impl Default for SimConfig {
+    fn default() -> Self {
+        SimConfig {
+            sample_time: THESIS_SAMPLE_TIME,
+            substeps: DEFAULT_SUBSTEPS,
+            duration: 20.0,
+        }
+    }
+}
+
+impl SimConfig {
+    /// Checks that the settings describe a runnable flight.
+    pub fn check(&self) -> Result<()> {
+        if !(self.sample_time.is_finite() && self.sample_time > 0.0) {
+            return Err(Error::flag("sample_time", "must be a finite number > 0"));
+        }
+        if !(self.duration.is_finite() && self.duration > 0.0) {
+            return Err(Error::flag("duration", "must be a finite number > 0"));
+        }
+        if self.substeps == 0 || self.substeps > 10_000 {
+            return Err(Error::flag("substeps", "must be between 1 and 10000"));
+        }
+        if self.duration / self.sample_time > 1.0e8 {
+            return Err(Error::flag("duration", "more than 1e8 control periods"));
+        }
+        Ok(())
+    }
+
+    /// Number of control periods (rows are one more: t = 0 … duration).
+    pub fn periods(&self) -> usize {
+        (self.duration / self.sample_time - 1e-9).ceil() as usize
+    }
+}
+
+/// One row of a flight log, taken at the start of a control period.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Row {
+    /// Time [s].
+    pub t: f64,
+    /// Rigid-body state at t.
+    pub state: [f64; NX],
+    /// Motor speeds [rpm] at t (equal to the command when there is no motor lag).
+    pub omega: [f64; 4],
+    /// PWM commands [µs] held over [t, t + Ts), clamped to the limits.
+    pub pwm: [f64; 4],
+    /// The controller's U (for open-loop: thrust and torques of the commanded speeds).
+    pub u: [f64; 4],
+    /// e per axis (z, φ, θ, ψ).
+    pub e: [f64; 4],
+    /// ė per axis.
+    pub de: [f64; 4],
+}
+
+/// A simulated flight.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Flight {
+    /// Rows at t = 0, Ts, 2Ts, …; never contains a non-finite value.
+    pub rows: Vec<Row>,
+    /// Time spent with any motor at a PWM limit [s].
+    pub saturated_s: f64,
+    /// Set when the flight left the model's domain; rows stop before that point.
+    pub diverged: Option<(f64, String)>,
+}
+
+impl Flight {
+    /// Turns a diverged flight into an error.
+    pub fn into_result(self) -> Result<Flight> {
+        match &self.diverged {
+            Some((t, reason)) => Err(Error::Diverged {
+                t: *t,
+                reason: reason.clone(),
+            }),
+            None => Ok(self),
+        }
+    }
+}
+
+/// Applies the actuator model: demanded actuation → clamped PWM → motor speed command.
+fn actuate(plant: &Plant, a: &Actuation) -> ([f64; 4], [f64; 4], bool) {
+    let w = match a {
+        Actuation::Forces(u) => clip_squared(&mix(plant, u)),
+        Actuation::Rpm(w) => w.map(|v| if v.is_finite() { v.max(0.0) } else { 0.0 }),
+    };
+    let mut pwm = [0.0; 4];
+    let mut cmd = [0.0; 4];
+    let mut sat = false;
+    for k in 0..4 {
+        let raw = plant.pwm_for_rpm(w[k]);
+        let p = if raw.is_nan() {
+            plant.pwm_min
+        } else {
+            raw.clamp(plant.pwm_min, plant.pwm_max)
+        };
+        sat |= p <= plant.pwm_min || p >= plant.pwm_max;
+        pwm[k] = p;
+        cmd[k] = plant.rpm_for_pwm(p);
+    }
+    (pwm, cmd, sat)
+}
+
+#[inline]
+fn axpy<const N: usize>(x: &[f64; N], h: f64, k: &[f64; N]) -> [f64; N] {
+    let mut out = *x;
+    for i in 0..N {
+        out[i] += h * k[i];
+    }
+    out
+}
+
+/// One RK4 step of length h with constant thrust and torques.
+#[inline]
+fn rk4_const(plant: &Plant, s: &[f64; NX], ft: &[f64; 4], h: f64) -> [f64; NX] {
+    let k1 = derivative(plant, s, ft);
+    let k2 = derivative(plant, &axpy(s, 0.5 * h, &k1), ft);
+    let k3 = derivative(plant, &axpy(s, 0.5 * h, &k2), ft);
+    let k4 = derivative(plant, &axpy(s, h, &k3), ft);
+    let mut out = *s;
+    for i in 0..NX {
+        out[i] += h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
+    }
+    out
+}
+
+/// Rigid body plus first-order motor lag ω̇ = (ω_cmd − ω)/τ, integrated together.
+fn rk4_lag(
+    plant: &Plant,
+    s: &[f64; NX],
+    w: &[f64; 4],
+    w_cmd: &[f64; 4],
+    h: f64,
+) -> ([f64; NX], [f64; 4]) {
+    let tau = plant.motor_time_constant;
+    let f = |s: &[f64; NX], w: &[f64; 4]| {
+        let ft = thrust_torques(plant, &w.map(|v| v * v));
+        let dw: [f64; 4] = std::array::from_fn(|k| (w_cmd[k] - w[k]) / tau);
+        (derivative(plant, s, &ft), dw)
+    };
+    let (k1, l1) = f(s, w);
+    let (k2, l2) = f(&axpy(s, 0.5 * h, &k1), &axpy(w, 0.5 * h, &l1));
+    let (k3, l3) = f(&axpy(s, 0.5 * h, &k2), &axpy(w, 0.5 * h, &l2));
+    let (k4, l4) = f(&axpy(s, h, &k3), &axpy(w, h, &l3));
+    let mut so = *s;
+    for i in 0..NX {
+        so[i] += h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
+    }
+    let mut wo = *w;
+    for i in 0..4 {
+        wo[i] += h / 6.0 * (l1[i] + 2.0 * l2[i] + 2.0 * l3[i] + l4[i]);
+    }
+    (so, wo)
+}
+
+/// Why a state is outside the model's domain, if it is.
+pub fn runaway(s: &[f64; NX]) -> Option<String> {
+    if let Some(i) = s.iter().position(|v| !v.is_finite()) {
+        return Some(format!("state component {i} is not finite"));
+    }
+    if s[idx::THETA].abs() >= RUNAWAY_PITCH {
+        return Some(format!(
+            "pitch reached {:.1}° (the Euler kinematics are singular at ±90°)",
+            s[idx::THETA].to_degrees()
+        ));
+    }
+    if s[idx::PHI].abs() >= RUNAWAY_ANGLE || s[idx::PSI].abs() >= RUNAWAY_ANGLE {
+        return Some("roll or yaw exceeded ten turns".into());
+    }
+    if s[..3].iter().any(|v| v.abs() >= RUNAWAY_POSITION) {
+        return Some("position exceeded 1e5 m".into());
+    }
+    None
+}
+
+struct Sensor {
+    rng: Option<(ChaCha8Rng, Normal<f64>, Normal<f64>)>,
+}
+
+impl Sensor {
+    fn new(plant: &Plant) -> Sensor {
+        let n = &plant.noise;
+        let rng = (n.z > 0.0 || n.angle > 0.0).then(|| {
+            (
+                ChaCha8Rng::seed_from_u64(n.seed),
+                Normal::new(0.0, n.z).expect("checked sigma"),
+                Normal::new(0.0, n.angle).expect("checked sigma"),
+            )
+        });
+        Sensor { rng }
+    }
+
+    fn measure(&mut self, t: f64, s: &[f64; NX]) -> Measurement {
+        let mut m = Measurement {
+            t,
+            z: s[idx::Z],
+            euler: [s[idx::PHI], s[idx::THETA], s[idx::PSI]],
+        };
+        if let Some((rng, nz, na)) = &mut self.rng {
+            m.z += nz.sample(rng);
+            for a in &mut m.euler {
+                *a += na.sample(rng);
+            }
+        }
+        m
+    }
+}
+
+/// Flies `controller` from `init` for `cfg.duration` seconds.
+pub fn simulate(
+    plant: &Plant,
+    cfg: &SimConfig,
+    init: &[f64; NX],
+    controller: &mut dyn Controller,
+) -> Result<Flight> {
+    cfg.check()?;
+    let periods = cfg.periods();
+    let h = cfg.sample_time / cfg.substeps as f64;
+    let lag = plant.motor_time_constant > 0.0;
+    let mut sensor = Sensor::new(plant);
+    let mut s = *init;
+    let mut rows = Vec::with_capacity(periods + 1);
+    let mut saturated = 0usize;
+    if let Some(reason) = runaway(&s) {
+        return Err(Error::flag("init", format!("initial state invalid: {reason}")));
+    }
+    let m0 = sensor.measure(0.0, &s);
+    controller.reset(&m0);
+    let mut omega: Option<[f64; 4]> = None;
+    let mut diverged = None;
+    for k in 0..=periods {
+        let t = k as f64 * cfg.sample_time;
+        let m = if k == 0 { m0 } else { sensor.measure(t, &s) };
+        let cmd = controller.step(&m);
+        let (pwm, w_cmd, sat) = actuate(plant, &cmd.actuation);
+        // Without lag the motors follow the command at once; with lag they start at it.
+        let w_now = if lag { *omega.get_or_insert(w_cmd) } else { w_cmd };
+        let u = match cmd.actuation {
+            Actuation::Forces(u) => u,
+            Actuation::Rpm(_) => thrust_torques(plant, &w_cmd.map(|v| v * v)),
+        };
+        if !(u.iter().chain(&cmd.e).chain(&cmd.de).all(|v| v.is_finite())) {
+            diverged = Some((t, "controller output is not finite".to_string()));
+            break;
+        }
+        rows.push(Row {
+            t,
+            state: s,
+            omega: w_now,
+            pwm,
+            u,
+            e: cmd.e,
+            de: cmd.de,
+        });
+        if k == periods {
+            break;
+        }
+        saturated += sat as usize;
+        if lag {
+            let mut w = w_now;
+            for _ in 0..cfg.substeps {
+                (s, w) = rk4_lag(plant, &s, &w, &w_cmd, h);
+            }
+            omega = Some(w);
+        } else {
+            let ft = thrust_torques(plant, &w_cmd.map(|v| v * v));
+            for _ in 0..cfg.substeps {
+                s = rk4_const(plant, &s, &ft, h);
+            }
+        }
+        if let Some(reason) = runaway(&s) {
+            diverged = Some((t + cfg.sample_time, reason));
+            break;
+        }
+    }
+    Ok(Flight {
+        rows,
+        saturated_s: saturated as f64 * cfg.sample_time,
+        diverged,
+    })
+}
+
+/// Builds a state vector from the controlled quantities (z, φ, θ, ψ) [m, rad], rest zero.
+pub fn initial_state(z: f64, phi: f64, theta: f64, psi: f64) -> [f64; NX] {
+    let mut s = [0.0; NX];
+    s[idx::Z] = z;
+    s[idx::PHI] = phi;
+    s[idx::THETA] = theta;
+    s[idx::PSI] = psi;
+    s
+}

@@ -1,0 +1,358 @@
+//! The sweep configuration file (`datasets/sweep.json`) and its checked form.
+
+use std::path::{Path, PathBuf};
+
+use serde::{Deserialize, Serialize};
+
+use crate::control::{FilterInit, PdGains, PdSet};
+use crate::design::{linearize_hover, place_poles, LoopSpec};
+use crate::error::{Error, Result};
+use crate::quad::{Plant, PlantParams, SimConfig};
+
+/// How one initial-condition component is chosen.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(untagged)]
+pub enum Dist {
+    /// Always this value.
+    Fixed(f64),
+    /// Uniform in [lo, hi].
+    Range {
+        /// [lo, hi].
+        range: [f64; 2],
+    },
+    /// Cycles through these values (grids of several components form their product).
+    Grid {
+        /// The values.
+        grid: Vec<f64>,
+    },
+}
+
+impl Default for Dist {
+    fn default() -> Self {
+        Dist::Fixed(0.0)
+    }
+}
+
+/// Initial-condition distribution; angles in degrees, rates in degrees per second.
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct InitSpec {
+    /// Altitude z₀ [m].
+    pub z: Dist,
+    /// Roll φ₀ [deg].
+    pub phi_deg: Dist,
+    /// Pitch θ₀ [deg].
+    pub theta_deg: Dist,
+    /// Yaw ψ₀ [deg].
+    pub psi_deg: Dist,
+    /// Vertical speed ż₀ [m/s].
+    pub vz: Dist,
+    /// Body rate p₀ [deg/s].
+    pub p_deg_s: Dist,
+    /// Body rate q₀ [deg/s].
+    pub q_deg_s: Dist,
+    /// Body rate r₀ [deg/s].
+    pub r_deg_s: Dist,
+}
+
+/// Gains given per loop; `attitude` sets φ, θ and ψ together; missing loops keep the
+/// thesis gains.
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PartialGains {
+    /// Altitude loop.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub z: Option<PdGains>,
+    /// φ, θ, ψ together.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub attitude: Option<PdGains>,
+    /// Roll loop.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub phi: Option<PdGains>,
+    /// Pitch loop.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub theta: Option<PdGains>,
+    /// Yaw loop.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub psi: Option<PdGains>,
+}
+
+/// Design specs per loop, like [`PartialGains`].
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PartialSpecs {
+    /// Altitude loop.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub z: Option<LoopSpec>,
+    /// φ, θ, ψ together.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub attitude: Option<LoopSpec>,
+    /// Roll loop.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub phi: Option<LoopSpec>,
+    /// Pitch loop.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub theta: Option<LoopSpec>,
+    /// Yaw loop.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub psi: Option<LoopSpec>,
+}
+
+/// One PD gain variant: thesis gains, given gains, or gains designed from specs.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct VariantSpec {
+    /// Name recorded in the manifest.
+    pub name: String,
+    /// Gains per loop.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub gains: Option<PartialGains>,
+    /// Design specs per loop (pole placement on the linearized plant).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub design: Option<PartialSpecs>,
+}
+
+/// Keep, per initial condition, only the variant of lowest cost.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Selection {
+    /// Weights of each axis's ITAE (z, φ, θ, ψ); errors in m and rad.
+    #[serde(default = "unit_weights")]
+    pub itae_weights: [f64; 4],
+    /// Weight of the control effort ∫Σ((pwm − pwm_hover)/span)² dt.
+    #[serde(default)]
+    pub effort_weight: f64,
+    /// Flights with a motor at a PWM limit for longer than this [s] are rejected
+    /// (absent: no limit).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub max_saturated_s: Option<f64>,
+}
+
+fn unit_weights() -> [f64; 4] {
+    [1.0; 4]
+}
+
+fn default_sample_time() -> f64 {
+    crate::quad::sim::THESIS_SAMPLE_TIME
+}
+
+fn default_substeps() -> usize {
+    crate::quad::sim::DEFAULT_SUBSTEPS
+}
+
+fn one() -> usize {
+    1
+}
+
+/// The raw sweep configuration as in the JSON file.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SweepConfig {
+    /// Seed of the initial-condition generator.
+    pub seed: u64,
+    /// Number of initial conditions (default: the size of the grid product).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub flights: Option<usize>,
+    /// Flight duration [s].
+    pub duration: f64,
+    /// Control period [s] (default 0.01, the thesis's).
+    #[serde(default = "default_sample_time")]
+    pub sample_time: f64,
+    /// RK4 sub-steps per period.
+    #[serde(default = "default_substeps")]
+    pub substeps: usize,
+    /// Keep every n-th control tick as a dataset row (default 1: all).
+    #[serde(default = "one")]
+    pub record_every: usize,
+    /// Derivative-filter initial state.
+    #[serde(default)]
+    pub filter_init: FilterInit,
+    /// Initial-condition distribution.
+    pub init: InitSpec,
+    /// Gain variants (default: the thesis gains only).
+    #[serde(default)]
+    pub variants: Vec<VariantSpec>,
+    /// Optional best-variant selection.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub selection: Option<Selection>,
+    /// Plant file, relative to the config file (default: the thesis plant).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub plant: Option<PathBuf>,
+}
+
+/// A variant with its resolved gains.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Variant {
+    /// Name.
+    pub name: String,
+    /// Gains of the four loops.
+    pub gains: PdSet,
+}
+
+/// A checked sweep: every value in range, variants resolved to gains.
+#[derive(Debug, Clone)]
+pub struct Sweep {
+    /// The configuration as read (echoed into the manifest).
+    pub raw: SweepConfig,
+    /// The plant.
+    pub plant: Plant,
+    /// Simulation settings.
+    pub sim: SimConfig,
+    /// Number of initial conditions.
+    pub flights: usize,
+    /// Resolved variants.
+    pub variants: Vec<Variant>,
+}
+
+fn check_dist(d: &Dist, name: &str) -> Result<usize> {
+    let field = format!("init.{name}");
+    match d {
+        Dist::Fixed(v) if !v.is_finite() => Err(Error::flag(field, "must be finite")),
+        Dist::Range { range: [lo, hi] } if !(lo.is_finite() && hi.is_finite() && lo <= hi) => {
+            Err(Error::flag(field, "range must be finite with lo <= hi"))
+        }
+        Dist::Grid { grid } if grid.is_empty() || grid.iter().any(|v| !v.is_finite()) => {
+            Err(Error::flag(field, "grid must be a non-empty list of finite numbers"))
+        }
+        Dist::Grid { grid } => Ok(grid.len()),
+        _ => Ok(1),
+    }
+}
+
+impl InitSpec {
+    /// The components with their names, in draw order.
+    pub fn components(&self) -> [(&'static str, &Dist); 8] {
+        [
+            ("z", &self.z),
+            ("phi_deg", &self.phi_deg),
+            ("theta_deg", &self.theta_deg),
+            ("psi_deg", &self.psi_deg),
+            ("vz", &self.vz),
+            ("p_deg_s", &self.p_deg_s),
+            ("q_deg_s", &self.q_deg_s),
+            ("r_deg_s", &self.r_deg_s),
+        ]
+    }
+}
+
+fn merge<T: Copy>(z: Option<T>, att: Option<T>, each: [Option<T>; 3]) -> [Option<T>; 4] {
+    [z, each[0].or(att), each[1].or(att), each[2].or(att)]
+}
+
+impl VariantSpec {
+    fn resolve(&self, plant: &Plant, index: usize) -> Result<Variant> {
+        let field = |s: &str| format!("variants[{index}].{s}");
+        if self.gains.is_some() && self.design.is_some() {
+            return Err(Error::flag(field("design"), "give either `gains` or `design`, not both"));
+        }
+        let mut loops = PdSet::THESIS.loops();
+        if let Some(g) = &self.gains {
+            let set = merge(g.z, g.attitude, [g.phi, g.theta, g.psi]);
+            for k in 0..4 {
+                if let Some(v) = set[k] {
+                    loops[k] = v;
+                }
+            }
+        }
+        if let Some(d) = &self.design {
+            let b = linearize_hover(plant).axis_gains();
+            let set = merge(d.z, d.attitude, [d.phi, d.theta, d.psi]);
+            for k in 0..4 {
+                if let Some(spec) = set[k] {
+                    loops[k] = place_poles(b[k], &spec).map_err(|e| match e {
+                        Error::Input { origin: crate::error::Origin::Flag(f), message } => {
+                            Error::flag(field(&format!("design.{}.{f}", crate::AXES[k])), message)
+                        }
+                        other => other,
+                    })?;
+                }
+            }
+        }
+        let gains = PdSet {
+            z: loops[0],
+            phi: loops[1],
+            theta: loops[2],
+            psi: loops[3],
+        };
+        gains.check().map_err(|e| match e {
+            Error::Input { origin: crate::error::Origin::Flag(f), message } => {
+                Error::flag(field(&format!("gains.{f}")), message)
+            }
+            other => other,
+        })?;
+        Ok(Variant {
+            name: self.name.clone(),
+            gains,
+        })
+    }
+}
+
+impl SweepConfig {
+    /// Reads and checks a sweep file; errors name the file and the field.
+    pub fn load(path: &Path) -> Result<Sweep> {
+        let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, e))?;
+        let raw: SweepConfig = serde_json::from_str(&text)
+            .map_err(|e| Error::file(path, Some(e.line()), e.to_string()))?;
+        let base = path.parent().unwrap_or(Path::new("."));
+        raw.check(base).map_err(|e| e.in_file(path))
+    }
+
+    /// Checks the configuration; `base` resolves a relative plant path.
+    pub fn check(self, base: &Path) -> Result<Sweep> {
+        let plant = match &self.plant {
+            Some(p) => PlantParams::from_file(&base.join(p))?,
+            None => Plant::default(),
+        };
+        let sim = SimConfig {
+            sample_time: self.sample_time,
+            substeps: self.substeps,
+            duration: self.duration,
+        };
+        sim.check()?;
+        if self.record_every == 0 {
+            return Err(Error::flag("record_every", "must be at least 1"));
+        }
+        let mut grid = 1usize;
+        for (name, d) in self.init.components() {
+            grid = grid.saturating_mul(check_dist(d, name)?);
+        }
+        let flights = self.flights.unwrap_or(grid);
+        if flights == 0 || flights > 1_000_000 {
+            return Err(Error::flag("flights", "must be between 1 and 1000000"));
+        }
+        let specs = if self.variants.is_empty() {
+            vec![VariantSpec {
+                name: "thesis".into(),
+                gains: None,
+                design: None,
+            }]
+        } else {
+            self.variants.clone()
+        };
+        let mut variants = Vec::with_capacity(specs.len());
+        for (i, v) in specs.iter().enumerate() {
+            if variants.iter().any(|w: &Variant| w.name == v.name) {
+                return Err(Error::flag(format!("variants[{i}].name"), format!("duplicate name `{}`", v.name)));
+            }
+            variants.push(v.resolve(&plant, i)?);
+        }
+        if let Some(s) = &self.selection {
+            if s.itae_weights.iter().any(|w| !(w.is_finite() && *w >= 0.0)) {
+                return Err(Error::flag("selection.itae_weights", "must be finite numbers >= 0"));
+            }
+            if !(s.effort_weight.is_finite() && s.effort_weight >= 0.0) {
+                return Err(Error::flag("selection.effort_weight", "must be a finite number >= 0"));
+            }
+            if s.max_saturated_s.is_some_and(|m| !(m.is_finite() && m >= 0.0)) {
+                return Err(Error::flag("selection.max_saturated_s", "must be >= 0"));
+            }
+        }
+        Ok(Sweep {
+            raw: self,
+            plant,
+            sim,
+            flights,
+            variants,
+        })
+    }
+}

@@ -1,0 +1,9 @@
+//! `anfis collect`: sweeps PD-controlled flights of the thesis quadcopter from a
+//! distribution of initial conditions and writes (e, ė, U) datasets. Knows nothing about
+//! fuzzy logic or training.
+
+pub mod config;
+pub mod run;
+
+pub use config::{Sweep, SweepConfig};
+pub use run::{collect, initial_conditions, write_outputs, Collected, InitCond};

@@ -1,0 +1,330 @@
+//! Running a sweep: draw initial conditions, fly every variant from each, select, and
+//! write the (e, ė, U) datasets with their manifest.
+
+use std::io::Write;
+use std::path::Path;
+
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+use serde::Serialize;
+
+use super::config::{Dist, Sweep};
+use crate::control::PdController;
+use crate::error::{Error, Result};
+use crate::metrics::{control_effort, flight_metrics};
+use crate::quad::{idx, simulate, Flight, NX};
+
+/// One initial condition, in the units of the config (m, deg, m/s, deg/s).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct InitCond {
+    /// z₀ [m].
+    pub z: f64,
+    /// φ₀ [deg].
+    pub phi_deg: f64,
+    /// θ₀ [deg].
+    pub theta_deg: f64,
+    /// ψ₀ [deg].
+    pub psi_deg: f64,
+    /// ż₀ [m/s].
+    pub vz: f64,
+    /// p₀ [deg/s].
+    pub p_deg_s: f64,
+    /// q₀ [deg/s].
+    pub q_deg_s: f64,
+    /// r₀ [deg/s].
+    pub r_deg_s: f64,
+}
+
+impl InitCond {
+    /// The plant state (SI units, radians).
+    pub fn state(&self) -> [f64; NX] {
+        let mut s = [0.0; NX];
+        s[idx::Z] = self.z;
+        s[idx::PHI] = self.phi_deg.to_radians();
+        s[idx::THETA] = self.theta_deg.to_radians();
+        s[idx::PSI] = self.psi_deg.to_radians();
+        s[idx::VZ] = self.vz;
+        s[idx::P] = self.p_deg_s.to_radians();
+        s[idx::Q] = self.q_deg_s.to_radians();
+        s[idx::R] = self.r_deg_s.to_radians();
+        s
+    }
+}
+
+/// Draws the sweep's initial conditions: grid components take the i-th element of the
+/// grid product (cycling, last component fastest), range components are uniform draws
+/// from a ChaCha8 generator seeded with the config's seed, in component order per flight.
+pub fn initial_conditions(sweep: &Sweep) -> Vec<InitCond> {
+    let comps = sweep.raw.init.components();
+    let sizes: Vec<usize> = comps
+        .iter()
+        .map(|(_, d)| match d {
+            Dist::Grid { grid } => grid.len(),
+            _ => 1,
+        })
+        .collect();
+    let mut rng = ChaCha8Rng::seed_from_u64(sweep.raw.seed);
+    (0..sweep.flights)
+        .map(|i| {
+            let mut rest = i;
+            let mut grid_index = vec![0usize; comps.len()];
+            for c in (0..comps.len()).rev() {
+                grid_index[c] = rest % sizes[c];
+                rest /= sizes[c];
+            }
+            let v: Vec<f64> = comps
+                .iter()
+                .enumerate()
+                .map(|(c, (_, d))| match d {
+                    Dist::Fixed(v) => *v,
+                    Dist::Range { range: [lo, hi] } => {
+                        if lo == hi {
+                            *lo
+                        } else {
+                            rng.gen_range(*lo..=*hi)
+                        }
+                    }
+                    Dist::Grid { grid } => grid[grid_index[c]],
+                })
+                .collect();
+            InitCond {
+                z: v[0],
+                phi_deg: v[1],
+                theta_deg: v[2],
+                psi_deg: v[3],
+                vz: v[4],
+                p_deg_s: v[5],
+                q_deg_s: v[6],
+                r_deg_s: v[7],
+            }
+        })
+        .collect()
+}
+
+/// The fate of one simulated flight.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct RunRecord {
+    /// Initial-condition index.
+    pub flight: usize,
+    /// Variant name.
+    pub variant: String,
+    /// Initial condition.
+    pub init: InitCond,
+    /// Selection cost (ITAE terms + effort), when computed.
+    pub cost: f64,
+    /// Time at a PWM limit [s].
+    pub saturated_s: f64,
+    /// Whether its rows are in the datasets.
+    pub kept: bool,
+    /// Why it was not kept.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub reason: Option<String>,
+}
+
+/// Counts for the manifest.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Summary {
+    /// Flights simulated (initial conditions × variants).
+    pub simulated: usize,
+    /// Flights whose rows were kept.
+    pub kept: usize,
+    /// Flights not kept.
+    pub rejected: usize,
+    /// Rows in altitude.csv.
+    pub altitude_rows: usize,
+    /// Rows in attitude.csv.
+    pub attitude_rows: usize,
+}
+
+/// A finished sweep.
+pub struct Collected {
+    /// altitude.csv contents.
+    pub altitude: Vec<u8>,
+    /// attitude.csv contents.
+    pub attitude: Vec<u8>,
+    /// Per-flight records.
+    pub runs: Vec<RunRecord>,
+    /// Counts.
+    pub summary: Summary,
+}
+
+fn fly(sweep: &Sweep, ic: &InitCond, v: usize) -> Result<Flight> {
+    let mut c = PdController::new(
+        &sweep.plant,
+        &sweep.variants[v].gains,
+        sweep.sim.sample_time,
+        sweep.raw.filter_init,
+        [0.0; 4],
+    );
+    simulate(&sweep.plant, &sweep.sim, &ic.state(), &mut c)
+}
+
+fn cost(sweep: &Sweep, f: &Flight) -> f64 {
+    let Some(sel) = &sweep.raw.selection else {
+        return f64::NAN;
+    };
+    let m = flight_metrics(f, [0.0; 4], sweep.sim.sample_time);
+    let itae: f64 = m.axes().iter().zip(sel.itae_weights).map(|(a, w)| w * a.itae).sum();
+    itae + sel.effort_weight * control_effort(f, &sweep.plant, sweep.sim.sample_time)
+}
+
+/// Runs the sweep on up to `threads` threads; `progress` is called after each initial
+/// condition. Results do not depend on the thread count.
+pub fn collect(sweep: &Sweep, threads: usize, progress: &(dyn Fn() + Sync)) -> Result<Collected> {
+    let ics = initial_conditions(sweep);
+    let nv = sweep.variants.len();
+    let threads = threads.clamp(1, ics.len());
+    // Each worker takes a contiguous block so output order is the IC order.
+    let chunk = ics.len().div_ceil(threads);
+    let results: Vec<Result<Vec<(Flight, f64)>>> = std::thread::scope(|scope| {
+        let handles: Vec<_> = ics
+            .chunks(chunk)
+            .map(|block| {
+                scope.spawn(move || {
+                    let mut out = Vec::with_capacity(block.len() * nv);
+                    for ic in block {
+                        for v in 0..nv {
+                            let f = fly(sweep, ic, v)?;
+                            let c = cost(sweep, &f);
+                            out.push((f, c));
+                        }
+                        progress();
+                    }
+                    Ok(out)
+                })
+            })
+            .collect();
+        handles.into_iter().map(|h| h.join().expect("sweep worker panicked")).collect()
+    });
+    let mut flights = Vec::with_capacity(ics.len() * nv);
+    for r in results {
+        flights.extend(r?);
+    }
+
+    let mut runs = Vec::with_capacity(flights.len());
+    let mut kept = vec![false; flights.len()];
+    for (i, ic) in ics.iter().enumerate() {
+        let mut best: Option<(usize, f64)> = None;
+        for v in 0..nv {
+            let k = i * nv + v;
+            let (f, c) = &flights[k];
+            let reason = if let Some((t, why)) = &f.diverged {
+                Some(format!("diverged at t = {t:.2} s: {why}"))
+            } else if let Some(limit) = sweep.raw.selection.as_ref().and_then(|s| s.max_saturated_s) {
+                (f.saturated_s > limit).then(|| format!("at a PWM limit for {:.2} s > {limit} s", f.saturated_s))
+            } else {
+                None
+            };
+            if reason.is_none() {
+                if sweep.raw.selection.is_some() {
+                    if best.is_none_or(|(_, bc)| *c < bc) {
+                        best = Some((k, *c));
+                    }
+                } else {
+                    kept[k] = true;
+                }
+            }
+            runs.push(RunRecord {
+                flight: i,
+                variant: sweep.variants[v].name.clone(),
+                init: *ic,
+                cost: *c,
+                saturated_s: f.saturated_s,
+                kept: false,
+                reason,
+            });
+        }
+        if let Some((k, _)) = best {
+            kept[k] = true;
+        }
+    }
+    for (k, r) in runs.iter_mut().enumerate() {
+        r.kept = kept[k];
+        if !r.kept && r.reason.is_none() {
+            r.reason = Some("a variant with lower cost was kept".into());
+        }
+    }
+
+    let mut altitude = b"e,de,u\n".to_vec();
+    let mut attitude = b"e,de,u\n".to_vec();
+    let (mut na, mut nt) = (0, 0);
+    let every = sweep.raw.record_every;
+    for (k, (f, _)) in flights.iter().enumerate() {
+        if !kept[k] {
+            continue;
+        }
+        for r in f.rows.iter().step_by(every) {
+            write_row(&mut altitude, r.e[0], r.de[0], r.u[0]);
+            na += 1;
+        }
+        for axis in 1..4 {
+            for r in f.rows.iter().step_by(every) {
+                write_row(&mut attitude, r.e[axis], r.de[axis], r.u[axis]);
+                nt += 1;
+            }
+        }
+    }
+    let n_kept = kept.iter().filter(|k| **k).count();
+    Ok(Collected {
+        altitude,
+        attitude,
+        summary: Summary {
+            simulated: flights.len(),
+            kept: n_kept,
+            rejected: flights.len() - n_kept,
+            altitude_rows: na,
+            attitude_rows: nt,
+        },
+        runs,
+    })
+}
+
+fn write_row(out: &mut Vec<u8>, e: f64, de: f64, u: f64) {
+    writeln!(out, "{e:?},{de:?},{u:?}").expect("writing to a Vec cannot fail");
+}
+
+/// The manifest written beside the datasets.
+#[derive(Serialize)]
+struct Manifest<'a> {
+    format: &'static str,
+    tool: &'static str,
+    version: &'static str,
+    seed: u64,
+    config: &'a super::config::SweepConfig,
+    variants: &'a [super::config::Variant],
+    plant: &'a crate::quad::PlantParams,
+    summary: &'a Summary,
+    files: serde_json::Value,
+    runs: &'a [RunRecord],
+}
+
+/// Writes DIR/altitude.csv, DIR/attitude.csv and DIR/manifest.json. All three are written
+/// to temporaries first and renamed only when every one is complete.
+pub fn write_outputs(dir: &Path, sweep: &Sweep, c: &Collected) -> Result<()> {
+    if dir.exists() && !dir.is_dir() {
+        return Err(Error::file(dir, None, "output directory is a file"));
+    }
+    std::fs::create_dir_all(dir).map_err(|e| Error::io(dir, e))?;
+    let manifest = Manifest {
+        format: "anfis-sweep-manifest",
+        tool: "anfis",
+        version: crate::VERSION,
+        seed: sweep.raw.seed,
+        config: &sweep.raw,
+        variants: &sweep.variants,
+        plant: sweep.plant.params(),
+        summary: &c.summary,
+        files: serde_json::json!({
+            "altitude.csv": {"rows": c.summary.altitude_rows, "columns": ["e", "de", "u"], "u": "U1 [N], including m*g"},
+            "attitude.csv": {"rows": c.summary.attitude_rows, "columns": ["e", "de", "u"], "u": "U2..U4 [N*m], phi, theta and psi pooled"},
+        }),
+        runs: &c.runs,
+    };
+    let mut json = serde_json::to_vec_pretty(&manifest).map_err(|e| Error::Numeric(e.to_string()))?;
+    json.push(b'\n');
+    crate::io::atomic::write_set(&[
+        (dir.join("altitude.csv"), &c.altitude),
+        (dir.join("attitude.csv"), &c.attitude),
+        (dir.join("manifest.json"), &json),
+    ])
+}
