@@ -4,11 +4,16 @@ use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
 fn anfis(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_anfis")).args(args).output().expect("run anfis")
+    Command::new(env!("CARGO_BIN_EXE_anfis"))
+        .args(args)
+        .output()
+        .expect("run anfis")
 }
 
 fn data(name: &str) -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../tests/data").join(name)
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../tests/data")
+        .join(name)
 }
 
 fn tmpdir(tag: &str) -> PathBuf {
@@ -26,13 +31,28 @@ fn stderr(o: &Output) -> String {
 fn simulate_writes_the_contract_columns() {
     let dir = tmpdir("sim");
     let out = dir.join("flight.csv");
-    let o = anfis(&["simulate", "--controller", "pd", "--init", "z=2,phi=15,theta=15,psi=15", "--duration", "20", "--out", out.to_str().unwrap()]);
+    let o = anfis(&[
+        "simulate",
+        "--controller",
+        "pd",
+        "--init",
+        "z=2,phi=15,theta=15,psi=15",
+        "--duration",
+        "20",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
     assert!(o.status.success(), "{}", stderr(&o));
     let text = std::fs::read_to_string(&out).unwrap();
     let mut lines = text.lines();
     let header = lines.next().unwrap();
-    assert!(header.starts_with("t,x,y,z,vx,vy,vz,phi,theta,psi,p,q,r,w1,w2,w3,w4"), "{header}");
-    let rows: Vec<Vec<f64>> = lines.map(|l| l.split(',').map(|v| v.parse().unwrap()).collect()).collect();
+    assert!(
+        header.starts_with("t,x,y,z,vx,vy,vz,phi,theta,psi,p,q,r,w1,w2,w3,w4"),
+        "{header}"
+    );
+    let rows: Vec<Vec<f64>> = lines
+        .map(|l| l.split(',').map(|v| v.parse().unwrap()).collect())
+        .collect();
     assert_eq!(rows.len(), 2001);
     assert_eq!(rows[0][0], 0.0);
     assert_eq!(rows[0][3], 2.0);
@@ -49,7 +69,13 @@ fn open_loop_runs_eight_seconds() {
     let text = std::fs::read_to_string(&out).unwrap();
     assert_eq!(text.lines().count(), 802);
     // Stage 1 (thesis): all four motors at ω_e + 2000 sin(πt); at t = 0.5 s that is ω_e + 2000.
-    let row: Vec<f64> = text.lines().nth(51).unwrap().split(',').map(|v| v.parse().unwrap()).collect();
+    let row: Vec<f64> = text
+        .lines()
+        .nth(51)
+        .unwrap()
+        .split(',')
+        .map(|v| v.parse().unwrap())
+        .collect();
     assert!((row[0] - 0.5).abs() < 1e-12);
     assert!((row[13] - (6657.5 + 2000.0)).abs() < 0.1, "{}", row[13]);
     // Climbs during the first half second (thesis: ascends, then ≈ 0.3 m).
@@ -63,8 +89,20 @@ fn design_json_reproduces_thesis_figures() {
     let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
     assert!((v["hover_rpm"].as_f64().unwrap() - 6657.5).abs() < 0.05);
     for axis in ["z", "phi", "theta", "psi"] {
-        for key in ["kp", "kd", "n", "poles", "rise_time", "settling_time", "overshoot_pct", "peak"] {
-            assert!(!v["loops"][axis][key].is_null(), "missing loops.{axis}.{key}");
+        for key in [
+            "kp",
+            "kd",
+            "n",
+            "poles",
+            "rise_time",
+            "settling_time",
+            "overshoot_pct",
+            "peak",
+        ] {
+            assert!(
+                !v["loops"][axis][key].is_null(),
+                "missing loops.{axis}.{key}"
+            );
         }
     }
     // Thesis Table "Step response characteristics": rise 1.53 s, settling 12 s,
@@ -78,16 +116,36 @@ fn design_json_reproduces_thesis_figures() {
 
 #[test]
 fn design_from_specs_places_poles() {
-    let o = anfis(&["design", "--json", "--spec", "z:wn=1,zeta=0.8", "--spec", "attitude:ts=4,os=5"]);
+    let o = anfis(&[
+        "design",
+        "--json",
+        "--spec",
+        "z:wn=1,zeta=0.8",
+        "--spec",
+        "attitude:ts=4,os=5",
+    ]);
     assert!(o.status.success(), "{}", stderr(&o));
     let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
     let poles = v["loops"]["z"]["poles"].as_array().unwrap();
-    assert!(poles.iter().any(|p| (p[0].as_f64().unwrap() + 0.8).abs() < 1e-9 && (p[1].as_f64().unwrap().abs() - 0.6).abs() < 1e-9), "{poles:?}");
+    assert!(
+        poles
+            .iter()
+            .any(|p| (p[0].as_f64().unwrap() + 0.8).abs() < 1e-9
+                && (p[1].as_f64().unwrap().abs() - 0.6).abs() < 1e-9),
+        "{poles:?}"
+    );
     assert!(v["loops"]["phi"]["kp"].as_f64().unwrap() != 3.08e-3);
 }
 
 fn collect(out: &Path, config: &Path) -> Output {
-    anfis(&["collect", "--config", config.to_str().unwrap(), "--out-dir", out.to_str().unwrap(), "--quiet"])
+    anfis(&[
+        "collect",
+        "--config",
+        config.to_str().unwrap(),
+        "--out-dir",
+        out.to_str().unwrap(),
+        "--quiet",
+    ])
 }
 
 #[test]
@@ -98,17 +156,30 @@ fn collect_is_deterministic_and_complete() {
     let o = collect(&a, &cfg);
     assert!(o.status.success(), "{}", stderr(&o));
     // A different thread count must not change a byte.
-    let o = anfis(&["collect", "--config", cfg.to_str().unwrap(), "--out-dir", b.to_str().unwrap(), "--quiet", "--threads", "1"]);
+    let o = anfis(&[
+        "collect",
+        "--config",
+        cfg.to_str().unwrap(),
+        "--out-dir",
+        b.to_str().unwrap(),
+        "--quiet",
+        "--threads",
+        "1",
+    ]);
     assert!(o.status.success(), "{}", stderr(&o));
     for f in ["altitude.csv", "attitude.csv", "manifest.json"] {
-        let (x, y) = (std::fs::read(a.join(f)).unwrap(), std::fs::read(b.join(f)).unwrap());
+        let (x, y) = (
+            std::fs::read(a.join(f)).unwrap(),
+            std::fs::read(b.join(f)).unwrap(),
+        );
         assert!(x == y, "{f} differs between runs");
     }
     let alt = std::fs::read_to_string(a.join("altitude.csv")).unwrap();
     let att = std::fs::read_to_string(a.join("attitude.csv")).unwrap();
     assert_eq!(alt.lines().next(), Some("e,de,u"));
     assert_eq!(att.lines().next(), Some("e,de,u"));
-    let m: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(a.join("manifest.json")).unwrap()).unwrap();
+    let m: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(a.join("manifest.json")).unwrap()).unwrap();
     let kept = m["summary"]["kept"].as_u64().unwrap() as usize;
     assert_eq!(m["summary"]["simulated"].as_u64(), Some(18));
     // Selection keeps at most one variant per initial condition.
@@ -116,9 +187,20 @@ fn collect_is_deterministic_and_complete() {
     // 3 s at 0.01 s → 301 rows, every 5th → 61 per flight and axis.
     assert_eq!(alt.lines().count() - 1, kept * 61);
     assert_eq!(att.lines().count() - 1, kept * 61 * 3);
-    assert_eq!(m["summary"]["altitude_rows"].as_u64().unwrap() as usize, kept * 61);
+    assert_eq!(
+        m["summary"]["altitude_rows"].as_u64().unwrap() as usize,
+        kept * 61
+    );
     // U1 includes the mg feed-forward: near hover it is ≈ 8.83 N.
-    let last_u: f64 = alt.lines().last().unwrap().split(',').nth(2).unwrap().parse().unwrap();
+    let last_u: f64 = alt
+        .lines()
+        .last()
+        .unwrap()
+        .split(',')
+        .nth(2)
+        .unwrap()
+        .parse()
+        .unwrap();
     assert!(last_u > 4.0 && last_u < 14.0, "{last_u}");
 }
 
@@ -126,10 +208,26 @@ fn collect_is_deterministic_and_complete() {
 fn bad_config_exits_2_and_writes_nothing() {
     let dir = tmpdir("badcfg");
     let cases = [
-        ("unknown.json", r#"{"seed": 1, "duration": 2, "init": {}, "bogus": 1}"#, "bogus"),
-        ("neg.json", r#"{"seed": 1, "duration": -2, "init": {}}"#, "duration"),
-        ("filter.json", r#"{"seed": 1, "duration": 2, "init": {}, "variants": [{"name": "x", "gains": {"z": {"kp": 1, "kd": 1, "n": 0}}}]}"#, "n"),
-        ("syntax.json", r#"{"seed": 1, "duration": 2,"#, "syntax.json"),
+        (
+            "unknown.json",
+            r#"{"seed": 1, "duration": 2, "init": {}, "bogus": 1}"#,
+            "bogus",
+        ),
+        (
+            "neg.json",
+            r#"{"seed": 1, "duration": -2, "init": {}}"#,
+            "duration",
+        ),
+        (
+            "filter.json",
+            r#"{"seed": 1, "duration": 2, "init": {}, "variants": [{"name": "x", "gains": {"z": {"kp": 1, "kd": 1, "n": 0}}}]}"#,
+            "n",
+        ),
+        (
+            "syntax.json",
+            r#"{"seed": 1, "duration": 2,"#,
+            "syntax.json",
+        ),
     ];
     for (name, text, needle) in cases {
         let cfg = dir.join(name);
@@ -149,18 +247,38 @@ fn bad_plant_file_names_field() {
     let dir = tmpdir("badplant");
     let plant = dir.join("plant.toml");
     std::fs::write(&plant, "mass = -1.0\n").unwrap();
-    let o = anfis(&["simulate", "--controller", "pd", "--plant", plant.to_str().unwrap()]);
+    let o = anfis(&[
+        "simulate",
+        "--controller",
+        "pd",
+        "--plant",
+        plant.to_str().unwrap(),
+    ]);
     assert_eq!(o.status.code(), Some(2));
     let msg = stderr(&o);
     assert!(msg.contains("plant.toml") && msg.contains("mass"), "{msg}");
     std::fs::write(&plant, "masss = 1.0\n").unwrap();
-    let o = anfis(&["simulate", "--controller", "pd", "--plant", plant.to_str().unwrap()]);
+    let o = anfis(&[
+        "simulate",
+        "--controller",
+        "pd",
+        "--plant",
+        plant.to_str().unwrap(),
+    ]);
     assert_eq!(o.status.code(), Some(2));
     assert!(stderr(&o).contains("masss"), "{}", stderr(&o));
     let json = dir.join("plant.json");
     std::fs::write(&json, r#"{"omega_max_rpm": 5000}"#).unwrap();
     let out = dir.join("never.csv");
-    let o = anfis(&["simulate", "--controller", "pd", "--plant", json.to_str().unwrap(), "--out", out.to_str().unwrap()]);
+    let o = anfis(&[
+        "simulate",
+        "--controller",
+        "pd",
+        "--plant",
+        json.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+    ]);
     assert_eq!(o.status.code(), Some(2));
     assert!(stderr(&o).contains("omega_max_rpm"));
     assert!(!out.exists());

@@ -2,7 +2,9 @@
 
 use anfis::control::{FilterInit, PdController, PdSet};
 use anfis::quad::dynamics::{derivative, mix, thrust_torques};
-use anfis::quad::sim::{initial_state, simulate, Actuation, Command, Controller, Measurement, SimConfig};
+use anfis::quad::sim::{
+    initial_state, simulate, Actuation, Command, Controller, Measurement, SimConfig,
+};
 use anfis::quad::{idx, Plant, PlantParams, NX};
 
 /// Holds fixed motor speeds (rpm).
@@ -11,12 +13,19 @@ struct Fixed([f64; 4]);
 impl Controller for Fixed {
     fn reset(&mut self, _m: &Measurement) {}
     fn step(&mut self, _m: &Measurement) -> Command {
-        Command { actuation: Actuation::Rpm(self.0), e: [0.0; 4], de: [0.0; 4] }
+        Command {
+            actuation: Actuation::Rpm(self.0),
+            e: [0.0; 4],
+            de: [0.0; 4],
+        }
     }
 }
 
 fn cfg(duration: f64) -> SimConfig {
-    SimConfig { duration, ..SimConfig::default() }
+    SimConfig {
+        duration,
+        ..SimConfig::default()
+    }
 }
 
 #[test]
@@ -35,10 +44,20 @@ fn hover_holds() {
 #[test]
 fn free_fall() {
     let plant = Plant::default();
-    let f = simulate(&plant, &cfg(2.0), &initial_state(100.0, 0.0, 0.0, 0.0), &mut Fixed([0.0; 4])).unwrap();
+    let f = simulate(
+        &plant,
+        &cfg(2.0),
+        &initial_state(100.0, 0.0, 0.0, 0.0),
+        &mut Fixed([0.0; 4]),
+    )
+    .unwrap();
     let last = f.rows.last().unwrap();
     let want = 100.0 - 0.5 * 9.81 * 2.0 * 2.0;
-    assert!((last.state[idx::Z] - want).abs() < 1e-9, "{}", last.state[idx::Z]);
+    assert!(
+        (last.state[idx::Z] - want).abs() < 1e-9,
+        "{}",
+        last.state[idx::Z]
+    );
     assert!((last.state[idx::VZ] + 9.81 * 2.0).abs() < 1e-9);
     // Motors at 0 rpm are at the lower PWM limit the whole time.
     assert!((f.saturated_s - 2.0).abs() < 1e-9, "{}", f.saturated_s);
@@ -59,7 +78,11 @@ fn pure_yaw_torque_changes_only_psi() {
     }
     // ψ = ½ (τψ/Izz) t².
     let want = 0.5 * 1e-3 / plant.izz * 4.0;
-    assert!((last.state[idx::PSI] - want).abs() < 1e-9, "{}", last.state[idx::PSI]);
+    assert!(
+        (last.state[idx::PSI] - want).abs() < 1e-9,
+        "{}",
+        last.state[idx::PSI]
+    );
 }
 
 #[test]
@@ -89,9 +112,23 @@ fn gyroscopic_coupling_present() {
 
 fn thesis_flight(substeps: usize, init: [f64; NX]) -> Vec<[f64; NX]> {
     let plant = Plant::default();
-    let cfg = SimConfig { substeps, ..SimConfig::default() };
-    let mut pd = PdController::new(&plant, &PdSet::THESIS, cfg.sample_time, FilterInit::Error, [0.0; 4]);
-    simulate(&plant, &cfg, &init, &mut pd).unwrap().rows.iter().map(|r| r.state).collect()
+    let cfg = SimConfig {
+        substeps,
+        ..SimConfig::default()
+    };
+    let mut pd = PdController::new(
+        &plant,
+        &PdSet::THESIS,
+        cfg.sample_time,
+        FilterInit::Error,
+        [0.0; 4],
+    );
+    simulate(&plant, &cfg, &init, &mut pd)
+        .unwrap()
+        .rows
+        .iter()
+        .map(|r| r.state)
+        .collect()
 }
 
 #[test]
@@ -108,9 +145,14 @@ fn substep_convergence() {
         let worst = base
             .iter()
             .zip(&fine)
-            .flat_map(|(a, b)| [idx::Z, idx::PHI, idx::THETA, idx::PSI].map(|i| (a[i] - b[i]).abs()))
+            .flat_map(|(a, b)| {
+                [idx::Z, idx::PHI, idx::THETA, idx::PSI].map(|i| (a[i] - b[i]).abs())
+            })
             .fold(0.0, f64::max);
-        assert!(worst < 1e-6, "halving the sub-step moved the flight by {worst}");
+        assert!(
+            worst < 1e-6,
+            "halving the sub-step moved the flight by {worst}"
+        );
     }
 }
 
@@ -125,7 +167,10 @@ fn pd_stabilises_thesis_case_within_limits() {
     }
     impl AbsMax for [f64; NX] {
         fn state_abs_max(&self) -> f64 {
-            [idx::Z, idx::PHI, idx::THETA, idx::PSI].iter().map(|&i| self[i].abs()).fold(0.0, f64::max)
+            [idx::Z, idx::PHI, idx::THETA, idx::PSI]
+                .iter()
+                .map(|&i| self[i].abs())
+                .fold(0.0, f64::max)
         }
     }
 }
@@ -134,7 +179,13 @@ fn pd_stabilises_thesis_case_within_limits() {
 fn divergence_is_reported_without_nan_rows() {
     let plant = Plant::default();
     // Full thrust on two motors, none on the others: the vehicle flips.
-    let f = simulate(&plant, &cfg(20.0), &[0.0; NX], &mut Fixed([10_000.0, 0.0, 0.0, 10_000.0])).unwrap();
+    let f = simulate(
+        &plant,
+        &cfg(20.0),
+        &[0.0; NX],
+        &mut Fixed([10_000.0, 0.0, 0.0, 10_000.0]),
+    )
+    .unwrap();
     assert!(f.diverged.is_some());
     assert!(f.rows.iter().all(|r| r.state.iter().all(|v| v.is_finite())));
     assert!(f.into_result().is_err());
@@ -143,35 +194,57 @@ fn divergence_is_reported_without_nan_rows() {
 #[test]
 fn motor_lag_slows_the_response() {
     let base = Plant::default();
-    let lagged = PlantParams { motor_time_constant: 0.05, ..PlantParams::default() }.check().unwrap();
+    let lagged = PlantParams {
+        motor_time_constant: 0.05,
+        ..PlantParams::default()
+    }
+    .check()
+    .unwrap();
     // Hover for the first tick (the lagged motors start at that command), then +10 %.
     struct Step(f64);
     impl Controller for Step {
         fn reset(&mut self, _m: &Measurement) {}
         fn step(&mut self, m: &Measurement) -> Command {
             let w = if m.t < 0.005 { self.0 } else { 1.1 * self.0 };
-            Command { actuation: Actuation::Rpm([w; 4]), e: [0.0; 4], de: [0.0; 4] }
+            Command {
+                actuation: Actuation::Rpm([w; 4]),
+                e: [0.0; 4],
+                de: [0.0; 4],
+            }
         }
     }
     let w = base.hover_rpm();
     let a = simulate(&base, &cfg(0.2), &[0.0; NX], &mut Step(w)).unwrap();
     let b = simulate(&lagged, &cfg(0.2), &[0.0; NX], &mut Step(w)).unwrap();
     assert!(b.rows[5].omega[0] < a.rows[5].omega[0]);
-    let (za, zb) = (a.rows.last().unwrap().state[idx::Z], b.rows.last().unwrap().state[idx::Z]);
+    let (za, zb) = (
+        a.rows.last().unwrap().state[idx::Z],
+        b.rows.last().unwrap().state[idx::Z],
+    );
     assert!(zb < za && zb > 0.0, "{za} {zb}");
 }
 
 #[test]
 fn noise_is_seeded() {
     let noisy = PlantParams {
-        noise: anfis::quad::NoiseParams { z: 0.01, angle: 0.001, seed: 7 },
+        noise: anfis::quad::NoiseParams {
+            z: 0.01,
+            angle: 0.001,
+            seed: 7,
+        },
         ..PlantParams::default()
     }
     .check()
     .unwrap();
     let run = || {
         let mut pd = PdController::new(&noisy, &PdSet::THESIS, 0.01, FilterInit::Error, [0.0; 4]);
-        simulate(&noisy, &cfg(2.0), &initial_state(1.0, 0.0, 0.0, 0.0), &mut pd).unwrap()
+        simulate(
+            &noisy,
+            &cfg(2.0),
+            &initial_state(1.0, 0.0, 0.0, 0.0),
+            &mut pd,
+        )
+        .unwrap()
     };
     let (a, b) = (run(), run());
     assert_eq!(a, b);
@@ -182,9 +255,27 @@ fn noise_is_seeded() {
 #[test]
 fn bad_plant_values_are_rejected() {
     for (p, field) in [
-        (PlantParams { mass: 0.0, ..PlantParams::default() }, "mass"),
-        (PlantParams { omega_max_rpm: 6000.0, ..PlantParams::default() }, "omega_max_rpm"),
-        (PlantParams { ixx: f64::NAN, ..PlantParams::default() }, "ixx"),
+        (
+            PlantParams {
+                mass: 0.0,
+                ..PlantParams::default()
+            },
+            "mass",
+        ),
+        (
+            PlantParams {
+                omega_max_rpm: 6000.0,
+                ..PlantParams::default()
+            },
+            "omega_max_rpm",
+        ),
+        (
+            PlantParams {
+                ixx: f64::NAN,
+                ..PlantParams::default()
+            },
+            "ixx",
+        ),
     ] {
         let e = p.check().unwrap_err().to_string();
         assert!(e.contains(field), "{e}");

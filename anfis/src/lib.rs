@@ -14,10 +14,12 @@
 pub mod control;
 pub mod design;
 pub mod error;
+pub mod fis;
 pub mod io;
 pub mod metrics;
 pub mod quad;
 pub mod sweep;
+pub mod train;
 
 pub use error::{Error, Result};
 

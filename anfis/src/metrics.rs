@@ -81,7 +81,11 @@ pub fn axis_metrics(e: &[f64], dt: f64) -> AxisMetrics {
             .map(|k| k as f64 * dt)
             .unwrap_or(f64::NAN)
     };
-    let rise_time = if e0 == 0.0 { 0.0 } else { first_below(0.1) - first_below(0.9) };
+    let rise_time = if e0 == 0.0 {
+        0.0
+    } else {
+        first_below(0.1) - first_below(0.9)
+    };
     let iae = e.iter().map(|v| v.abs()).sum::<f64>() * dt;
     let itae = e
         .iter()
@@ -104,12 +108,18 @@ pub fn flight_metrics(flight: &Flight, setpoint: [f64; 4], dt: f64) -> FlightMet
     let cols = [idx::Z, idx::PHI, idx::THETA, idx::PSI];
     let m: Vec<AxisMetrics> = (0..4)
         .map(|k| {
-            let e: Vec<f64> = flight.rows.iter().map(|r| setpoint[k] - r.state[cols[k]]).collect();
+            let e: Vec<f64> = flight
+                .rows
+                .iter()
+                .map(|r| setpoint[k] - r.state[cols[k]])
+                .collect();
             axis_metrics(&e, dt)
         })
         .collect();
     let pwm = flight.rows.iter().flat_map(|r| r.pwm);
-    let (lo, hi) = pwm.fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), p| (lo.min(p), hi.max(p)));
+    let (lo, hi) = pwm.fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), p| {
+        (lo.min(p), hi.max(p))
+    });
     FlightMetrics {
         z: m[0],
         phi: m[1],
@@ -128,7 +138,12 @@ pub fn control_effort(flight: &Flight, plant: &Plant, dt: f64) -> f64 {
     flight
         .rows
         .iter()
-        .map(|r| r.pwm.iter().map(|p| ((p - hover) / span).powi(2)).sum::<f64>())
+        .map(|r| {
+            r.pwm
+                .iter()
+                .map(|p| ((p - hover) / span).powi(2))
+                .sum::<f64>()
+        })
         .sum::<f64>()
         * dt
 }

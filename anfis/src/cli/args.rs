@@ -22,6 +22,135 @@ pub enum Command {
     Simulate(SimulateArgs),
     /// Sweep PD-controlled flights and write (e, de, u) training datasets.
     Collect(CollectArgs),
+    /// Train a Sugeno ANFIS model with MATLAB's hybrid rule.
+    Train(TrainArgs),
+    /// Evaluate a model (JSON or MATLAB .fis) on a CSV of inputs.
+    Eval(EvalArgs),
+    /// Convert a model between anfis JSON and MATLAB .fis.
+    Export(ExportArgs),
+}
+
+/// Learning method.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum MethodArg {
+    /// Least squares + back-propagation (MATLAB's default).
+    Hybrid,
+    /// Back-propagation only (MATLAB's method 0).
+    Backprop,
+}
+
+/// Model selection.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum SelectArg {
+    /// Minimum training RMSE.
+    Train,
+    /// Minimum validation RMSE.
+    Validation,
+}
+
+/// Consequent order.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum OrderArg {
+    /// First order: p·x + r (MATLAB's default).
+    Linear,
+    /// Zero order: a constant per rule.
+    Constant,
+}
+
+/// `anfis train`.
+#[derive(Debug, Args)]
+pub struct TrainArgs {
+    /// Training data CSV: header row; every column but the last is an input, the last the target.
+    #[arg(long)]
+    pub data: PathBuf,
+    /// Validation (checking) data CSV with the same columns.
+    #[arg(long)]
+    pub validation: Option<PathBuf>,
+    /// MFs per input: one count for all, or one per input (`7,6`).
+    #[arg(long, default_value = "5")]
+    pub mfs: String,
+    /// MF family for all inputs or per input (`gbell`, `gauss`, `gauss2`, `tri`, `trap`, `dsig`, `psig`, `pi`; `mf` suffix optional).
+    #[arg(long, default_value = "gbellmf")]
+    pub mf_type: String,
+    /// Start from this system (JSON or .fis) instead of the genfis1 grid partition.
+    #[arg(long, conflicts_with_all = ["mfs", "mf_type"])]
+    pub init_model: Option<PathBuf>,
+    /// Consequent order.
+    #[arg(long, value_enum, default_value = "linear")]
+    pub order: OrderArg,
+    /// Epochs.
+    #[arg(long, default_value_t = 10)]
+    pub epochs: usize,
+    /// Stop when the training RMSE reaches this.
+    #[arg(long, default_value_t = 0.0)]
+    pub error_goal: f64,
+    /// Initial step size.
+    #[arg(long, default_value_t = 0.01)]
+    pub step_size: f64,
+    /// Step-size decrease rate.
+    #[arg(long, default_value_t = 0.9)]
+    pub decrease_rate: f64,
+    /// Step-size increase rate.
+    #[arg(long, default_value_t = 1.1)]
+    pub increase_rate: f64,
+    /// Learning method.
+    #[arg(long, value_enum, default_value = "hybrid")]
+    pub method: MethodArg,
+    /// Ridge regularization of the least-squares pass (1e-6 equals MATLAB's RLS).
+    #[arg(long, default_value_t = 1e-6)]
+    pub ridge: f64,
+    /// Which epoch's model to save (default: validation when --validation is given, else train).
+    #[arg(long, value_enum)]
+    pub select: Option<SelectArg>,
+    /// Model name (default: the output file's stem).
+    #[arg(long)]
+    pub name: Option<String>,
+    /// Where to write the model JSON.
+    #[arg(long)]
+    pub out: PathBuf,
+    /// Print one JSON object with the per-epoch errors.
+    #[arg(long)]
+    pub json: bool,
+    /// No progress output.
+    #[arg(long)]
+    pub quiet: bool,
+}
+
+/// `anfis eval`.
+#[derive(Debug, Args)]
+pub struct EvalArgs {
+    /// Model (anfis JSON or MATLAB .fis).
+    #[arg(long)]
+    pub model: PathBuf,
+    /// Input CSV: header, one column per model input in model order.
+    #[arg(long)]
+    pub input: PathBuf,
+    /// Output CSV (default: stdout).
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+}
+
+/// Export format.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum FormatArg {
+    /// MATLAB .fis text.
+    Fis,
+    /// anfis model JSON.
+    Json,
+}
+
+/// `anfis export`.
+#[derive(Debug, Args)]
+pub struct ExportArgs {
+    /// Model (anfis JSON or MATLAB .fis).
+    #[arg(long)]
+    pub model: PathBuf,
+    /// Output format.
+    #[arg(long, value_enum)]
+    pub format: FormatArg,
+    /// Output file.
+    #[arg(long)]
+    pub out: PathBuf,
 }
 
 /// `anfis design`.

@@ -8,7 +8,9 @@ use super::progress;
 pub fn run(a: CollectArgs) -> anyhow::Result<()> {
     let sweep = SweepConfig::load(&a.config)?;
     if a.out_dir.exists() && !a.out_dir.is_dir() {
-        return Err(anfis::Error::file(&a.out_dir, None, "--out-dir is a file, not a directory").into());
+        return Err(
+            anfis::Error::file(&a.out_dir, None, "--out-dir is a file, not a directory").into(),
+        );
     }
     let threads = a
         .threads

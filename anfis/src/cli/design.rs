@@ -21,7 +21,10 @@ pub fn run(a: DesignArgs) -> anyhow::Result<()> {
     let report = design(&plant, &gains, &choices)?;
     if a.json {
         let mut v = serde_json::to_value(&report)?;
-        v["thesis_step_response"] = serde_json::json!(THESIS_STEP.iter().map(|(k, v)| (k.to_string(), serde_json::Value::from(*v))).collect::<serde_json::Map<_, _>>());
+        v["thesis_step_response"] = serde_json::json!(THESIS_STEP
+            .iter()
+            .map(|(k, v)| (k.to_string(), serde_json::Value::from(*v)))
+            .collect::<serde_json::Map<_, _>>());
         println!("{}", serde_json::to_string_pretty(&v)?);
     } else {
         print_human(&report);
@@ -30,7 +33,10 @@ pub fn run(a: DesignArgs) -> anyhow::Result<()> {
 }
 
 fn print_human(r: &DesignReport) {
-    println!("hover speed     {:.1} rpm (thesis: 6657.5 rpm), PWM {:.1} us", r.hover_rpm, r.hover_pwm);
+    println!(
+        "hover speed     {:.1} rpm (thesis: 6657.5 rpm), PWM {:.1} us",
+        r.hover_rpm, r.hover_pwm
+    );
     println!();
     println!(
         "{:<6} {:>10} {:>10} {:>9} {:>10} {:>10} {:>10} {:>8}  poles",

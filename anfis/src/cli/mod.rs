@@ -2,11 +2,14 @@
 //! them into checked library types before any work starts.
 
 mod args;
-mod parse;
 mod collect;
 mod design;
+mod eval;
+mod export;
+mod parse;
 mod progress;
 mod simulate;
+mod train;
 
 use clap::Parser;
 
@@ -19,5 +22,8 @@ pub fn run() -> anyhow::Result<()> {
         Command::Design(a) => design::run(a),
         Command::Simulate(a) => simulate::run(a),
         Command::Collect(a) => collect::run(a),
+        Command::Train(a) => train::run(a),
+        Command::Eval(a) => eval::run(a),
+        Command::Export(a) => export::run(a),
     }
 }

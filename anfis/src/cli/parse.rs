@@ -21,7 +21,8 @@ pub fn gains(path: Option<&Path>) -> Result<PdSet> {
         return Ok(PdSet::THESIS);
     };
     let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, e))?;
-    let g: PdSet = serde_json::from_str(&text).map_err(|e| Error::file(path, Some(e.line()), e.to_string()))?;
+    let g: PdSet = serde_json::from_str(&text)
+        .map_err(|e| Error::file(path, Some(e.line()), e.to_string()))?;
     g.check().map_err(|e| e.in_file(path))?;
     Ok(g)
 }
@@ -66,12 +67,12 @@ pub fn init_state(text: &str) -> Result<[f64; NX]> {
             "p" => (idx::P, true),
             "q" => (idx::Q, true),
             "r" => (idx::R, true),
-            _ => {
-                return Err(Error::flag(
-                    "--init",
-                    format!("unknown key `{k}` (expected x, y, z, vx, vy, vz, phi, theta, psi, p, q, r)"),
-                ))
-            }
+            _ => return Err(Error::flag(
+                "--init",
+                format!(
+                    "unknown key `{k}` (expected x, y, z, vx, vy, vz, phi, theta, psi, p, q, r)"
+                ),
+            )),
         };
         s[i] = if deg { v.to_radians() } else { v };
     }
@@ -87,7 +88,12 @@ pub fn setpoint(text: &str) -> Result<[f64; 4]> {
             "phi" => sp[1] = v.to_radians(),
             "theta" => sp[2] = v.to_radians(),
             "psi" => sp[3] = v.to_radians(),
-            _ => return Err(Error::flag("--setpoint", format!("unknown key `{k}` (expected z, phi, theta, psi)"))),
+            _ => {
+                return Err(Error::flag(
+                    "--setpoint",
+                    format!("unknown key `{k}` (expected z, phi, theta, psi)"),
+                ))
+            }
         }
     }
     Ok(sp)
@@ -107,14 +113,20 @@ pub fn specs(values: &[String]) -> Result<[LoopChoice; 4]> {
             "psi" => &[3],
             "attitude" => &[1, 2, 3],
             other => {
-                return Err(Error::flag("--spec", format!("unknown axis `{other}` (expected z, phi, theta, psi, attitude)")))
+                return Err(Error::flag(
+                    "--spec",
+                    format!("unknown axis `{other}` (expected z, phi, theta, psi, attitude)"),
+                ))
             }
         };
         let kv = key_values("--spec", rest)?;
         let get = |k: &str| kv.iter().find(|(n, _)| n == k).map(|(_, v)| *v);
         for (k, _) in &kv {
             if !["wn", "zeta", "ts", "os", "n"].contains(&k.as_str()) {
-                return Err(Error::flag("--spec", format!("unknown key `{k}` (expected wn, zeta, ts, os, n)")));
+                return Err(Error::flag(
+                    "--spec",
+                    format!("unknown key `{k}` (expected wn, zeta, ts, os, n)"),
+                ));
             }
         }
         let n = get("n").unwrap_or(anfis::control::THESIS_N);
@@ -125,9 +137,15 @@ pub fn specs(values: &[String]) -> Result<[LoopChoice; 4]> {
                 overshoot_pct: os,
                 n,
             },
-            _ => return Err(Error::flag("--spec", format!("`{v}`: give wn and zeta, or ts and os"))),
+            _ => {
+                return Err(Error::flag(
+                    "--spec",
+                    format!("`{v}`: give wn and zeta, or ts and os"),
+                ))
+            }
         };
-        spec.wn_zeta_n().map_err(|e| Error::flag("--spec", format!("`{v}`: {e}")))?;
+        spec.wn_zeta_n()
+            .map_err(|e| Error::flag("--spec", format!("`{v}`: {e}")))?;
         for &a in axes {
             out[a] = LoopChoice::Design(spec);
         }

@@ -12,7 +12,8 @@ use super::args::{FilterInitArg, SimulateArgs};
 use super::parse;
 
 /// The CSV header; the first 17 columns are fixed by the issue tracker's contract.
-pub const HEADER: &str = "t,x,y,z,vx,vy,vz,phi,theta,psi,p,q,r,w1,w2,w3,w4,pwm1,pwm2,pwm3,pwm4,u1,u2,u3,u4";
+pub const HEADER: &str =
+    "t,x,y,z,vx,vy,vz,phi,theta,psi,p,q,r,w1,w2,w3,w4,pwm1,pwm2,pwm3,pwm4,u1,u2,u3,u4";
 
 pub fn filter_init(a: FilterInitArg) -> FilterInit {
     match a {
@@ -28,23 +29,36 @@ pub fn run(a: SimulateArgs) -> anyhow::Result<()> {
     if !a.open_loop && a.controller.is_none() {
         return Err(Error::flag("--controller", "give --controller pd or --open-loop").into());
     }
-    let duration = a.duration.unwrap_or(if a.open_loop { OPEN_LOOP_DURATION } else { 20.0 });
+    let duration = a.duration.unwrap_or(if a.open_loop {
+        OPEN_LOOP_DURATION
+    } else {
+        20.0
+    });
     let cfg = SimConfig {
         sample_time: a.sample_time,
         substeps: a.substeps,
         duration,
     };
     cfg.check().map_err(|e| match e {
-        Error::Input { message, origin: anfis::error::Origin::Flag(f) } => {
-            Error::flag(format!("--{}", f.replace('_', "-")), message)
-        }
+        Error::Input {
+            message,
+            origin: anfis::error::Origin::Flag(f),
+        } => Error::flag(format!("--{}", f.replace('_', "-")), message),
         other => other,
     })?;
     let mut controller: Box<dyn Controller> = if a.open_loop {
-        Box::new(SignalGenerator { hover_rpm: plant.hover_rpm() })
+        Box::new(SignalGenerator {
+            hover_rpm: plant.hover_rpm(),
+        })
     } else {
         let gains = parse::gains(a.gains.as_deref())?;
-        Box::new(PdController::new(&plant, &gains, a.sample_time, filter_init(a.filter_init), setpoint))
+        Box::new(PdController::new(
+            &plant,
+            &gains,
+            a.sample_time,
+            filter_init(a.filter_init),
+            setpoint,
+        ))
     };
     let flight = simulate(&plant, &cfg, &init, controller.as_mut())?;
     if let Some(out) = &a.out {
@@ -68,10 +82,17 @@ pub fn run(a: SimulateArgs) -> anyhow::Result<()> {
                 axis.settling_time, axis.overshoot_pct, axis.max_abs_error, axis.itae
             );
         }
-        println!("PWM {:.1}..{:.1} us, {:.2} s at a limit", m.pwm_min, m.pwm_max, m.saturated_s);
+        println!(
+            "PWM {:.1}..{:.1} us, {:.2} s at a limit",
+            m.pwm_min, m.pwm_max, m.saturated_s
+        );
     }
     if let Some((t, why)) = &flight.diverged {
-        return Err(Error::Diverged { t: *t, reason: why.clone() }.into());
+        return Err(Error::Diverged {
+            t: *t,
+            reason: why.clone(),
+        }
+        .into());
     }
     Ok(())
 }

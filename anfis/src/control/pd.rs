@@ -40,7 +40,11 @@ impl PdGains {
 
     /// Checks the gains: finite, Kp, Kd ≥ 0, N > 0.
     pub fn check(&self, what: &str) -> Result<()> {
-        for (name, v, strict) in [("kp", self.kp, false), ("kd", self.kd, false), ("n", self.n, true)] {
+        for (name, v, strict) in [
+            ("kp", self.kp, false),
+            ("kd", self.kd, false),
+            ("n", self.n, true),
+        ] {
             let ok = v.is_finite() && if strict { v > 0.0 } else { v >= 0.0 };
             if !ok {
                 let bound = if strict { "> 0" } else { ">= 0" };
@@ -107,7 +111,13 @@ pub struct PdController {
 
 impl PdController {
     /// A PD controller holding `setpoint` (z, φ, θ, ψ), sampled every `ts` seconds.
-    pub fn new(plant: &Plant, gains: &PdSet, ts: f64, init: FilterInit, setpoint: [f64; 4]) -> Self {
+    pub fn new(
+        plant: &Plant,
+        gains: &PdSet,
+        ts: f64,
+        init: FilterInit,
+        setpoint: [f64; 4],
+    ) -> Self {
         let loops = gains.loops();
         PdController {
             gains: loops,
@@ -125,7 +135,8 @@ impl Controller for PdController {
     #[inline]
     fn step(&mut self, m: &Measurement) -> Command {
         let (e, de) = self.signals.step(m.controlled());
-        let mut u: [f64; 4] = std::array::from_fn(|k| self.gains[k].kp * e[k] + self.gains[k].kd * de[k]);
+        let mut u: [f64; 4] =
+            std::array::from_fn(|k| self.gains[k].kp * e[k] + self.gains[k].kd * de[k]);
         u[0] += self.weight;
         Command {
             actuation: Actuation::Forces(u),

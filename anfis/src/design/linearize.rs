@@ -85,11 +85,19 @@ mod tests {
         b[idx::R][3] = 1.0 / plant.izz;
         for i in 0..NX {
             for j in 0..NX {
-                assert!((lin.a[i][j] - a[i][j]).abs() < 1e-7, "A[{i}][{j}] = {}", lin.a[i][j]);
+                assert!(
+                    (lin.a[i][j] - a[i][j]).abs() < 1e-7,
+                    "A[{i}][{j}] = {}",
+                    lin.a[i][j]
+                );
             }
             for j in 0..4 {
                 let tol = 1e-7 * b[i][j].abs().max(1.0);
-                assert!((lin.b[i][j] - b[i][j]).abs() < tol, "B[{i}][{j}] = {}", lin.b[i][j]);
+                assert!(
+                    (lin.b[i][j] - b[i][j]).abs() < tol,
+                    "B[{i}][{j}] = {}",
+                    lin.b[i][j]
+                );
             }
         }
     }

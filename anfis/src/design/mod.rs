@@ -62,7 +62,10 @@ impl LoopSpec {
                     return Err(Error::flag("settling_time", "must be a finite number > 0"));
                 }
                 if !(overshoot_pct > 0.0 && overshoot_pct < 100.0) {
-                    return Err(Error::flag("overshoot_pct", "must be between 0 and 100 (exclusive)"));
+                    return Err(Error::flag(
+                        "overshoot_pct",
+                        "must be between 0 and 100 (exclusive)",
+                    ));
                 }
                 let l = (overshoot_pct / 100.0).ln();
                 let zeta = -l / (std::f64::consts::PI.powi(2) + l * l).sqrt();
@@ -81,7 +84,10 @@ impl LoopSpec {
         if n <= 2.0 * zeta * wn {
             return Err(Error::flag(
                 "n",
-                format!("filter coefficient N = {n} must exceed 2ζωn = {}", 2.0 * zeta * wn),
+                format!(
+                    "filter coefficient N = {n} must exceed 2ζωn = {}",
+                    2.0 * zeta * wn
+                ),
             ));
         }
         Ok((wn, zeta, n))
@@ -253,8 +259,9 @@ pub fn design(plant: &Plant, gains: &PdSet, choices: &[LoopChoice; 4]) -> Result
     for k in 0..4 {
         let g = match &choices[k] {
             LoopChoice::Given => given[k],
-            LoopChoice::Design(spec) => place_poles(b[k], spec)
-                .map_err(|e| prefix_field(e, crate::AXES[k]))?,
+            LoopChoice::Design(spec) => {
+                place_poles(b[k], spec).map_err(|e| prefix_field(e, crate::AXES[k]))?
+            }
         };
         reports.push(analyse_loop(b[k], &g));
     }
@@ -291,19 +298,43 @@ mod tests {
     #[test]
     fn pole_placement_hits_the_poles() {
         let b = 1.0 / 0.9;
-        let g = place_poles(b, &LoopSpec::Poles { wn: 1.2, zeta: 0.8, n: THESIS_N }).unwrap();
+        let g = place_poles(
+            b,
+            &LoopSpec::Poles {
+                wn: 1.2,
+                zeta: 0.8,
+                n: THESIS_N,
+            },
+        )
+        .unwrap();
         let r = analyse_loop(b, &g);
         let want_re = -0.8 * 1.2;
         let want_im = 1.2 * (1.0f64 - 0.64).sqrt();
-        assert!(r.poles.iter().any(|p| (p[0] - want_re).abs() < 1e-9 && (p[1] - want_im).abs() < 1e-9), "{:?}", r.poles);
-        assert!(r.poles.iter().any(|p| (p[0] + (THESIS_N - 2.0 * 0.8 * 1.2)).abs() < 1e-7), "{:?}", r.poles);
+        assert!(
+            r.poles
+                .iter()
+                .any(|p| (p[0] - want_re).abs() < 1e-9 && (p[1] - want_im).abs() < 1e-9),
+            "{:?}",
+            r.poles
+        );
+        assert!(
+            r.poles
+                .iter()
+                .any(|p| (p[0] + (THESIS_N - 2.0 * 0.8 * 1.2)).abs() < 1e-7),
+            "{:?}",
+            r.poles
+        );
     }
 
     #[test]
     fn response_spec_converts() {
-        let (wn, zeta, _) = LoopSpec::Response { settling_time: 4.0, overshoot_pct: 4.32, n: THESIS_N }
-            .wn_zeta_n()
-            .unwrap();
+        let (wn, zeta, _) = LoopSpec::Response {
+            settling_time: 4.0,
+            overshoot_pct: 4.32,
+            n: THESIS_N,
+        }
+        .wn_zeta_n()
+        .unwrap();
         assert!((zeta - 0.7077).abs() < 1e-3, "{zeta}");
         assert!((wn - 4.0 / (zeta * 4.0)).abs() < 1e-12);
     }

@@ -20,7 +20,10 @@ impl C64 {
         C64::new(self.re - o.re, self.im - o.im)
     }
     fn mul(self, o: C64) -> C64 {
-        C64::new(self.re * o.re - self.im * o.im, self.re * o.im + self.im * o.re)
+        C64::new(
+            self.re * o.re - self.im * o.im,
+            self.re * o.im + self.im * o.re,
+        )
     }
     fn div(self, o: C64) -> C64 {
         let d = o.re * o.re + o.im * o.im;

@@ -141,7 +141,10 @@ pub fn step_info(y: &[f64], dt: f64, final_value: f64) -> StepInfo {
     let rising = final_value >= 0.0;
     let rise_time = first_crossing(y, dt, 0.9 * final_value, rising)
         - first_crossing(y, dt, 0.1 * final_value, rising);
-    let max_err = y.iter().map(|v| (v - final_value).abs()).fold(0.0, f64::max);
+    let max_err = y
+        .iter()
+        .map(|v| (v - final_value).abs())
+        .fold(0.0, f64::max);
     let thr = 0.02 * max_err;
     let settling_time = match y.iter().rposition(|v| (v - final_value).abs() > thr) {
         None => 0.0,
@@ -152,10 +155,13 @@ pub fn step_info(y: &[f64], dt: f64, final_value: f64) -> StepInfo {
             (k as f64 + frac.clamp(0.0, 1.0)) * dt
         }
     };
-    let (kpk, peak) = y
-        .iter()
-        .enumerate()
-        .fold((0, 0.0f64), |(ki, m), (k, v)| if v.abs() > m { (k, v.abs()) } else { (ki, m) });
+    let (kpk, peak) = y.iter().enumerate().fold((0, 0.0f64), |(ki, m), (k, v)| {
+        if v.abs() > m {
+            (k, v.abs())
+        } else {
+            (ki, m)
+        }
+    });
     let ymax = y.iter().copied().fold(f64::NEG_INFINITY, f64::max);
     let ymin = y.iter().copied().fold(f64::INFINITY, f64::min);
     let overshoot = if final_value == 0.0 {

@@ -29,7 +29,11 @@ pub fn write_atomic_with(
     fill: impl FnOnce(&mut dyn Write) -> std::io::Result<()>,
 ) -> Result<()> {
     if path.is_dir() {
-        return Err(Error::file(path, None, "is a directory, expected a file path"));
+        return Err(Error::file(
+            path,
+            None,
+            "is a directory, expected a file path",
+        ));
     }
     let tmp = temp_path(path);
     let result = (|| {
@@ -54,7 +58,11 @@ pub fn write_set(files: &[(PathBuf, &[u8])]) -> Result<()> {
     for (path, bytes) in files {
         if path.is_dir() {
             cleanup(&temps);
-            return Err(Error::file(path, None, "is a directory, expected a file path"));
+            return Err(Error::file(
+                path,
+                None,
+                "is a directory, expected a file path",
+            ));
         }
         let tmp = temp_path(path);
         if let Err(e) = std::fs::write(&tmp, bytes) {

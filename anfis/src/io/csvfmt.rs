@@ -33,7 +33,9 @@ impl Table {
 
     /// One column, copied.
     pub fn column(&self, j: usize) -> Vec<f64> {
-        (0..self.rows()).map(|i| self.values[i * self.cols() + j]).collect()
+        (0..self.rows())
+            .map(|i| self.values[i * self.cols() + j])
+            .collect()
     }
 }
 
@@ -74,12 +76,20 @@ pub fn parse_table(path: &Path, text: &str) -> Result<Table> {
             return Err(Error::file(
                 path,
                 line,
-                format!("expected {} fields as in the header, found {}", header.len(), rec.len()),
+                format!(
+                    "expected {} fields as in the header, found {}",
+                    header.len(),
+                    rec.len()
+                ),
             ));
         }
         for (j, field) in rec.iter().enumerate() {
             let v: f64 = field.parse().map_err(|_| {
-                Error::file(path, line, format!("column `{}`: `{field}` is not a number", header[j]))
+                Error::file(
+                    path,
+                    line,
+                    format!("column `{}`: `{field}` is not a number", header[j]),
+                )
             })?;
             if !v.is_finite() {
                 return Err(Error::file(

@@ -305,7 +305,10 @@ pub fn simulate(
     let mut rows = Vec::with_capacity(periods + 1);
     let mut saturated = 0usize;
     if let Some(reason) = runaway(&s) {
-        return Err(Error::flag("init", format!("initial state invalid: {reason}")));
+        return Err(Error::flag(
+            "init",
+            format!("initial state invalid: {reason}"),
+        ));
     }
     let m0 = sensor.measure(0.0, &s);
     controller.reset(&m0);
@@ -317,7 +320,11 @@ pub fn simulate(
         let cmd = controller.step(&m);
         let (pwm, w_cmd, sat) = actuate(plant, &cmd.actuation);
         // Without lag the motors follow the command at once; with lag they start at it.
-        let w_now = if lag { *omega.get_or_insert(w_cmd) } else { w_cmd };
+        let w_now = if lag {
+            *omega.get_or_insert(w_cmd)
+        } else {
+            w_cmd
+        };
         let u = match cmd.actuation {
             Actuation::Forces(u) => u,
             Actuation::Rpm(_) => thrust_torques(plant, &w_cmd.map(|v| v * v)),

@@ -211,9 +211,9 @@ fn check_dist(d: &Dist, name: &str) -> Result<usize> {
         Dist::Range { range: [lo, hi] } if !(lo.is_finite() && hi.is_finite() && lo <= hi) => {
             Err(Error::flag(field, "range must be finite with lo <= hi"))
         }
-        Dist::Grid { grid } if grid.is_empty() || grid.iter().any(|v| !v.is_finite()) => {
-            Err(Error::flag(field, "grid must be a non-empty list of finite numbers"))
-        }
+        Dist::Grid { grid } if grid.is_empty() || grid.iter().any(|v| !v.is_finite()) => Err(
+            Error::flag(field, "grid must be a non-empty list of finite numbers"),
+        ),
         Dist::Grid { grid } => Ok(grid.len()),
         _ => Ok(1),
     }
@@ -243,7 +243,10 @@ impl VariantSpec {
     fn resolve(&self, plant: &Plant, index: usize) -> Result<Variant> {
         let field = |s: &str| format!("variants[{index}].{s}");
         if self.gains.is_some() && self.design.is_some() {
-            return Err(Error::flag(field("design"), "give either `gains` or `design`, not both"));
+            return Err(Error::flag(
+                field("design"),
+                "give either `gains` or `design`, not both",
+            ));
         }
         let mut loops = PdSet::THESIS.loops();
         if let Some(g) = &self.gains {
@@ -260,9 +263,10 @@ impl VariantSpec {
             for k in 0..4 {
                 if let Some(spec) = set[k] {
                     loops[k] = place_poles(b[k], &spec).map_err(|e| match e {
-                        Error::Input { origin: crate::error::Origin::Flag(f), message } => {
-                            Error::flag(field(&format!("design.{}.{f}", crate::AXES[k])), message)
-                        }
+                        Error::Input {
+                            origin: crate::error::Origin::Flag(f),
+                            message,
+                        } => Error::flag(field(&format!("design.{}.{f}", crate::AXES[k])), message),
                         other => other,
                     })?;
                 }
@@ -275,9 +279,10 @@ impl VariantSpec {
             psi: loops[3],
         };
         gains.check().map_err(|e| match e {
-            Error::Input { origin: crate::error::Origin::Flag(f), message } => {
-                Error::flag(field(&format!("gains.{f}")), message)
-            }
+            Error::Input {
+                origin: crate::error::Origin::Flag(f),
+                message,
+            } => Error::flag(field(&format!("gains.{f}")), message),
             other => other,
         })?;
         Ok(Variant {
@@ -332,18 +337,29 @@ impl SweepConfig {
         let mut variants = Vec::with_capacity(specs.len());
         for (i, v) in specs.iter().enumerate() {
             if variants.iter().any(|w: &Variant| w.name == v.name) {
-                return Err(Error::flag(format!("variants[{i}].name"), format!("duplicate name `{}`", v.name)));
+                return Err(Error::flag(
+                    format!("variants[{i}].name"),
+                    format!("duplicate name `{}`", v.name),
+                ));
             }
             variants.push(v.resolve(&plant, i)?);
         }
         if let Some(s) = &self.selection {
             if s.itae_weights.iter().any(|w| !(w.is_finite() && *w >= 0.0)) {
-                return Err(Error::flag("selection.itae_weights", "must be finite numbers >= 0"));
+                return Err(Error::flag(
+                    "selection.itae_weights",
+                    "must be finite numbers >= 0",
+                ));
             }
             if !(s.effort_weight.is_finite() && s.effort_weight >= 0.0) {
-                return Err(Error::flag("selection.effort_weight", "must be a finite number >= 0"));
+                return Err(Error::flag(
+                    "selection.effort_weight",
+                    "must be a finite number >= 0",
+                ));
             }
-            if s.max_saturated_s.is_some_and(|m| !(m.is_finite() && m >= 0.0)) {
+            if s.max_saturated_s
+                .is_some_and(|m| !(m.is_finite() && m >= 0.0))
+            {
                 return Err(Error::flag("selection.max_saturated_s", "must be >= 0"));
             }
         }

@@ -164,7 +164,12 @@ fn cost(sweep: &Sweep, f: &Flight) -> f64 {
         return f64::NAN;
     };
     let m = flight_metrics(f, [0.0; 4], sweep.sim.sample_time);
-    let itae: f64 = m.axes().iter().zip(sel.itae_weights).map(|(a, w)| w * a.itae).sum();
+    let itae: f64 = m
+        .axes()
+        .iter()
+        .zip(sel.itae_weights)
+        .map(|(a, w)| w * a.itae)
+        .sum();
     itae + sel.effort_weight * control_effort(f, &sweep.plant, sweep.sim.sample_time)
 }
 
@@ -194,7 +199,10 @@ pub fn collect(sweep: &Sweep, threads: usize, progress: &(dyn Fn() + Sync)) -> R
                 })
             })
             .collect();
-        handles.into_iter().map(|h| h.join().expect("sweep worker panicked")).collect()
+        handles
+            .into_iter()
+            .map(|h| h.join().expect("sweep worker panicked"))
+            .collect()
     });
     let mut flights = Vec::with_capacity(ics.len() * nv);
     for r in results {
@@ -210,8 +218,10 @@ pub fn collect(sweep: &Sweep, threads: usize, progress: &(dyn Fn() + Sync)) -> R
             let (f, c) = &flights[k];
             let reason = if let Some((t, why)) = &f.diverged {
                 Some(format!("diverged at t = {t:.2} s: {why}"))
-            } else if let Some(limit) = sweep.raw.selection.as_ref().and_then(|s| s.max_saturated_s) {
-                (f.saturated_s > limit).then(|| format!("at a PWM limit for {:.2} s > {limit} s", f.saturated_s))
+            } else if let Some(limit) = sweep.raw.selection.as_ref().and_then(|s| s.max_saturated_s)
+            {
+                (f.saturated_s > limit)
+                    .then(|| format!("at a PWM limit for {:.2} s > {limit} s", f.saturated_s))
             } else {
                 None
             };
@@ -320,7 +330,8 @@ pub fn write_outputs(dir: &Path, sweep: &Sweep, c: &Collected) -> Result<()> {
         }),
         runs: &c.runs,
     };
-    let mut json = serde_json::to_vec_pretty(&manifest).map_err(|e| Error::Numeric(e.to_string()))?;
+    let mut json =
+        serde_json::to_vec_pretty(&manifest).map_err(|e| Error::Numeric(e.to_string()))?;
     json.push(b'\n');
     crate::io::atomic::write_set(&[
         (dir.join("altitude.csv"), &c.altitude),

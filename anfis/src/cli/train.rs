@@ -1,0 +1,221 @@
+//! `anfis train`.
+
+use std::path::Path;
+
+use anfis::fis::MfKind;
+use anfis::io::model::to_json;
+use anfis::train::{genfis1, train, Dataset, EpochRecord, Method, Order, Select, TrainOptions};
+use anfis::Error;
+use sha2::{Digest, Sha256};
+
+use super::args::{MethodArg, OrderArg, SelectArg, TrainArgs};
+use super::progress;
+
+/// Checked `anfis train` settings.
+struct TrainConfig {
+    mfs: Vec<usize>,
+    kinds: Vec<MfKind>,
+    order: Order,
+    opts: TrainOptions,
+    name: String,
+}
+
+fn per_input<T: Clone>(flag: &str, items: Vec<T>, n: usize) -> anfis::Result<Vec<T>> {
+    match items.len() {
+        1 => Ok(vec![items[0].clone(); n]),
+        k if k == n => Ok(items),
+        k => Err(Error::flag(
+            flag,
+            format!("gives {k} values for {n} inputs (give one, or one per input)"),
+        )),
+    }
+}
+
+/// The default model name: the output file's stem, made a C identifier.
+pub fn default_name(out: &Path) -> String {
+    let stem = out
+        .file_stem()
+        .map(|s| s.to_string_lossy().into_owned())
+        .unwrap_or_default();
+    let mut s: String = stem
+        .chars()
+        .map(|c| {
+            if c.is_ascii_alphanumeric() || c == '_' {
+                c
+            } else {
+                '_'
+            }
+        })
+        .collect();
+    if s.is_empty() || s.starts_with(|c: char| c.is_ascii_digit()) {
+        s.insert_str(0, "anfis_");
+    }
+    s
+}
+
+fn config(a: &TrainArgs, n_inputs: usize) -> anfis::Result<TrainConfig> {
+    let mfs = a
+        .mfs
+        .split(',')
+        .map(|s| {
+            s.trim()
+                .parse::<usize>()
+                .map_err(|_| Error::flag("--mfs", format!("`{s}` is not a count")))
+        })
+        .collect::<anfis::Result<Vec<_>>>()?;
+    if mfs.iter().any(|&m| !(2..=64).contains(&m)) {
+        return Err(Error::flag("--mfs", "each count must be between 2 and 64"));
+    }
+    let mfs = per_input("--mfs", mfs, n_inputs)?;
+    let rules: u128 = mfs.iter().map(|&m| m as u128).product();
+    if rules > 100_000 {
+        return Err(Error::flag(
+            "--mfs",
+            format!("{rules} rules is more than this tool trains (100000)"),
+        ));
+    }
+    let kinds = a
+        .mf_type
+        .split(',')
+        .map(|s| {
+            MfKind::parse(s).ok_or_else(|| {
+                Error::flag(
+                    "--mf-type",
+                    format!("unknown membership function type `{s}`"),
+                )
+            })
+        })
+        .collect::<anfis::Result<Vec<_>>>()?;
+    let kinds = per_input("--mf-type", kinds, n_inputs)?;
+    let opts = TrainOptions {
+        epochs: a.epochs,
+        error_goal: a.error_goal,
+        step_size: a.step_size,
+        decrease_rate: a.decrease_rate,
+        increase_rate: a.increase_rate,
+        method: match a.method {
+            MethodArg::Hybrid => Method::Hybrid,
+            MethodArg::Backprop => Method::Backprop,
+        },
+        ridge: a.ridge,
+        select: match a.select {
+            None => Select::Auto,
+            Some(SelectArg::Train) => Select::Train,
+            Some(SelectArg::Validation) => Select::Validation,
+        },
+    };
+    opts.check()?;
+    if opts.select == Select::Validation && a.validation.is_none() {
+        return Err(Error::flag(
+            "--select",
+            "validation selection needs --validation",
+        ));
+    }
+    let order = match a.order {
+        OrderArg::Linear => Order::First,
+        OrderArg::Constant => Order::Zero,
+    };
+    let name = a.name.clone().unwrap_or_else(|| default_name(&a.out));
+    Ok(TrainConfig {
+        mfs,
+        kinds,
+        order,
+        opts,
+        name,
+    })
+}
+
+fn sha256(path: &Path) -> anfis::Result<String> {
+    let bytes = std::fs::read(path).map_err(|e| Error::io(path, e))?;
+    Ok(format!("{:x}", Sha256::digest(&bytes)))
+}
+
+pub fn run(a: TrainArgs) -> anyhow::Result<()> {
+    let data = Dataset::read(&a.data)?;
+    let validation = a.validation.as_deref().map(Dataset::read).transpose()?;
+    if let Some(v) = &validation {
+        if v.n_inputs != data.n_inputs {
+            return Err(Error::file(
+                a.validation.as_deref().unwrap(),
+                Some(1),
+                format!(
+                    "has {} input columns, the training data {}",
+                    v.n_inputs, data.n_inputs
+                ),
+            )
+            .into());
+        }
+    }
+    let cfg = config(&a, data.n_inputs)?;
+    if a.out.is_dir() {
+        return Err(Error::file(&a.out, None, "--out is a directory").into());
+    }
+    let init = match &a.init_model {
+        Some(p) => anfis::io::read_fis(p)?,
+        None => genfis1(&data, &cfg.mfs, &cfg.kinds, cfg.order).map_err(|e| e.in_file(&a.data))?,
+    };
+    let pb = progress::bar(cfg.opts.epochs as u64, a.quiet, "train");
+    let result = train(
+        init,
+        &data,
+        validation.as_ref(),
+        &cfg.opts,
+        &mut |r: &EpochRecord| {
+            pb.set_message(format!("rmse {:.6}", r.train_rmse));
+            pb.inc(1);
+        },
+    )?;
+    pb.finish_and_clear();
+    let mut fis = result.fis;
+    fis.name = cfg.name.clone();
+    let epochs = serde_json::to_value(&result.epochs)?;
+    let provenance = serde_json::json!({
+        "tool": "anfis",
+        "version": anfis::VERSION,
+        "data": {"path": a.data.display().to_string(), "sha256": sha256(&a.data)?, "rows": data.rows()},
+        "validation": match (&a.validation, &validation) {
+            (Some(p), Some(v)) => serde_json::json!({"path": p.display().to_string(), "sha256": sha256(p)?, "rows": v.rows()}),
+            _ => serde_json::Value::Null,
+        },
+        "init_model": a.init_model.as_ref().map(|p| p.display().to_string()),
+        "mfs": cfg.mfs,
+        "mf_types": cfg.kinds.iter().map(|k| k.name()).collect::<Vec<_>>(),
+        "options": cfg.opts,
+        "epochs": epochs,
+        "best_epoch": result.best_epoch,
+        "best_train_rmse": result.best_train_rmse,
+        "best_validation_rmse": result.best_validation_rmse,
+        "selected_by": result.selected_by,
+    });
+    anfis::io::write_atomic(&a.out, to_json(&fis, &provenance).as_bytes())?;
+    if a.json {
+        let v = serde_json::json!({
+            "epochs": epochs,
+            "best_epoch": result.best_epoch,
+            "best_train_rmse": result.best_train_rmse,
+            "best_validation_rmse": result.best_validation_rmse,
+            "model": a.out.display().to_string(),
+        });
+        println!("{}", serde_json::to_string_pretty(&v)?);
+    } else if !a.quiet {
+        for r in &result.epochs {
+            match r.validation_rmse {
+                Some(v) => eprintln!(
+                    "{:>5}  train {:.9}  validation {:.9}  step {:.6}",
+                    r.epoch, r.train_rmse, v, r.step_size
+                ),
+                None => eprintln!(
+                    "{:>5}  train {:.9}  step {:.6}",
+                    r.epoch, r.train_rmse, r.step_size
+                ),
+            }
+        }
+        eprintln!(
+            "saved epoch {} (train RMSE {:.9}) to {}",
+            result.best_epoch,
+            result.best_train_rmse,
+            a.out.display()
+        );
+    }
+    Ok(())
+}

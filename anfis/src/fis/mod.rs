@@ -1,0 +1,12 @@
+//! Sugeno fuzzy inference: MATLAB's membership-function families and `evalfis`
+//! semantics. The one evaluator that training, code generation and closed-loop
+//! verification all go through.
+
+pub mod mf;
+pub mod system;
+
+pub use mf::{Mf, MfKind};
+pub use system::{
+    AndMethod, Connective, Consequent, Defuzz, Evaluator, Fis, Input, InputMf, OrMethod, Output,
+    OutputMf, Rule,
+};

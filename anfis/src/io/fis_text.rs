@@ -1,0 +1,429 @@
+//! MATLAB's `.fis` text format (Sugeno systems): import and export.
+//!
+//! Sections `[System]` (Name, Type, Version, NumInputs, NumOutputs, NumRules, AndMethod,
+//! OrMethod, ImpMethod, AggMethod, DefuzzMethod), `[Input1]…` and `[Output1]` (Name, Range,
+//! NumMFs, `MFj='name':'type',[params]`), and `[Rules]` with lines
+//! `i1 i2 …, o (w) : c` (antecedent indices, consequent index, weight, 1 = AND / 2 = OR).
+//! Export writes every number in shortest round-trip form, so import → export → import
+//! gives the same system.
+
+use std::collections::BTreeMap;
+use std::fmt::Write as _;
+use std::path::Path;
+
+use super::model::{and_name, defuzz_name, make_consequent, make_mf, or_name, parse_methods};
+use crate::error::{Error, Result};
+use crate::fis::{Connective, Fis, Input, InputMf, Output, OutputMf, Rule};
+
+struct Section {
+    line: usize,
+    keys: BTreeMap<String, (usize, String)>,
+    mfs: Vec<(usize, usize, String)>,
+    body: Vec<(usize, String)>,
+}
+
+fn unquote(v: &str) -> String {
+    let v = v.trim();
+    v.strip_prefix('\'')
+        .and_then(|s| s.strip_suffix('\''))
+        .unwrap_or(v)
+        .to_string()
+}
+
+fn numbers(path: &Path, line: usize, text: &str) -> Result<Vec<f64>> {
+    let t = text.trim();
+    let inner = t
+        .strip_prefix('[')
+        .and_then(|s| s.strip_suffix(']'))
+        .ok_or_else(|| Error::file(path, Some(line), format!("expected [numbers], got `{t}`")))?;
+    inner
+        .split(|c: char| c.is_whitespace() || c == ',')
+        .filter(|s| !s.is_empty())
+        .map(|s| {
+            let v: f64 = s
+                .parse()
+                .map_err(|_| Error::file(path, Some(line), format!("`{s}` is not a number")))?;
+            if v.is_finite() {
+                Ok(v)
+            } else {
+                Err(Error::file(
+                    path,
+                    Some(line),
+                    format!("`{s}` is not finite"),
+                ))
+            }
+        })
+        .collect()
+}
+
+/// Reads a .fis file.
+pub fn read(path: &Path) -> Result<Fis> {
+    let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, e))?;
+    parse(path, &text)
+}
+
+/// Parses .fis text; `path` is for messages.
+pub fn parse(path: &Path, text: &str) -> Result<Fis> {
+    let mut sections: BTreeMap<String, Section> = BTreeMap::new();
+    let mut current: Option<String> = None;
+    for (k, raw) in text.lines().enumerate() {
+        let line = k + 1;
+        let l = raw.trim();
+        if l.is_empty() || l.starts_with('%') || l.starts_with('#') {
+            continue;
+        }
+        if l.starts_with('[') && l.ends_with(']') && !l.contains('=') {
+            let name = l[1..l.len() - 1].trim().to_string();
+            if sections.contains_key(&name) {
+                return Err(Error::file(
+                    path,
+                    Some(line),
+                    format!("section [{name}] appears twice"),
+                ));
+            }
+            sections.insert(
+                name.clone(),
+                Section {
+                    line,
+                    keys: BTreeMap::new(),
+                    mfs: Vec::new(),
+                    body: Vec::new(),
+                },
+            );
+            current = Some(name);
+            continue;
+        }
+        let Some(name) = &current else {
+            return Err(Error::file(
+                path,
+                Some(line),
+                "text before the first [section]",
+            ));
+        };
+        let sec = sections.get_mut(name).expect("current section exists");
+        if name == "Rules" {
+            sec.body.push((line, l.to_string()));
+            continue;
+        }
+        let (key, value) = l.split_once('=').ok_or_else(|| {
+            Error::file(path, Some(line), format!("expected Key=Value, got `{l}`"))
+        })?;
+        let key = key.trim();
+        if let Some(j) = key.strip_prefix("MF").and_then(|n| n.parse::<usize>().ok()) {
+            sec.mfs.push((line, j, value.trim().to_string()));
+        } else {
+            sec.keys
+                .insert(key.to_string(), (line, value.trim().to_string()));
+        }
+    }
+    let section = |name: &str| {
+        sections
+            .get(name)
+            .ok_or_else(|| Error::file(path, None, format!("missing section [{name}]")))
+    };
+    let sys = section("System")?;
+    let get = |s: &Section, sname: &str, key: &str| -> Result<(usize, String)> {
+        s.keys
+            .get(key)
+            .cloned()
+            .ok_or_else(|| Error::file(path, Some(s.line), format!("[{sname}] has no {key}")))
+    };
+    let count = |s: &Section, sname: &str, key: &str| -> Result<usize> {
+        let (line, v) = get(s, sname, key)?;
+        v.trim()
+            .parse::<usize>()
+            .map_err(|_| Error::file(path, Some(line), format!("{key}=`{v}` is not a count")))
+    };
+    let (tline, ty) = get(sys, "System", "Type")?;
+    if unquote(&ty) != "sugeno" {
+        return Err(Error::file(
+            path,
+            Some(tline),
+            format!("Type={ty}: only Sugeno systems are supported"),
+        ));
+    }
+    let name = sys
+        .keys
+        .get("Name")
+        .map(|(_, v)| unquote(v))
+        .unwrap_or_else(|| "fis".into());
+    let n_in = count(sys, "System", "NumInputs")?;
+    let n_out = count(sys, "System", "NumOutputs")?;
+    if n_out != 1 {
+        let line = sys.keys.get("NumOutputs").map(|(l, _)| *l);
+        return Err(Error::file(
+            path,
+            line,
+            format!("NumOutputs={n_out}: only single-output systems are supported"),
+        ));
+    }
+    let n_rules = count(sys, "System", "NumRules")?;
+    let method = |key: &str, default: &str| {
+        sys.keys
+            .get(key)
+            .map(|(_, v)| unquote(v))
+            .unwrap_or_else(|| default.into())
+    };
+    let (and, or, defuzz) = parse_methods(
+        &method("AndMethod", "prod"),
+        &method("OrMethod", "probor"),
+        &method("DefuzzMethod", "wtaver"),
+        &method("ImpMethod", "prod"),
+        &method("AggMethod", "sum"),
+    )
+    .map_err(|(key, msg)| {
+        Error::file(
+            path,
+            sys.keys.get(&key).map(|(l, _)| *l),
+            format!("{key}: {msg}"),
+        )
+    })?;
+
+    let var = |sname: &str| -> Result<(String, [f64; 2], &Section)> {
+        let s = section(sname)?;
+        let vname = s
+            .keys
+            .get("Name")
+            .map(|(_, v)| unquote(v))
+            .unwrap_or_else(|| sname.to_lowercase());
+        let (rl, rv) = get(s, sname, "Range")?;
+        let r = numbers(path, rl, &rv)?;
+        if r.len() != 2 || r[0] > r[1] {
+            return Err(Error::file(
+                path,
+                Some(rl),
+                "Range must be [lo hi] with lo <= hi",
+            ));
+        }
+        let nmf = count(s, sname, "NumMFs")?;
+        if s.mfs.len() != nmf {
+            return Err(Error::file(
+                path,
+                Some(s.line),
+                format!(
+                    "[{sname}] says NumMFs={nmf} but lists {} MF lines",
+                    s.mfs.len()
+                ),
+            ));
+        }
+        for (k, (line, j, _)) in s.mfs.iter().enumerate() {
+            if *j != k + 1 {
+                return Err(Error::file(
+                    path,
+                    Some(*line),
+                    format!("expected MF{}, found MF{j}", k + 1),
+                ));
+            }
+        }
+        Ok((vname, [r[0], r[1]], s))
+    };
+    // 'name':'type',[params]
+    let split_mf = |line: usize, v: &str| -> Result<(String, String, Vec<f64>)> {
+        let (head, params) = v.split_once(',').ok_or_else(|| {
+            Error::file(
+                path,
+                Some(line),
+                format!("expected 'name':'type',[params], got `{v}`"),
+            )
+        })?;
+        let (n, t) = head.split_once(':').ok_or_else(|| {
+            Error::file(
+                path,
+                Some(line),
+                format!("expected 'name':'type', got `{head}`"),
+            )
+        })?;
+        Ok((unquote(n), unquote(t), numbers(path, line, params)?))
+    };
+
+    let mut inputs = Vec::with_capacity(n_in);
+    for i in 1..=n_in {
+        let sname = format!("Input{i}");
+        let (vname, range, s) = var(&sname)?;
+        let mut mfs = Vec::with_capacity(s.mfs.len());
+        for (line, _, v) in &s.mfs {
+            let (mname, ty, params) = split_mf(*line, v)?;
+            let mf = make_mf(&ty, &params).map_err(|m| Error::file(path, Some(*line), m))?;
+            mfs.push(InputMf { name: mname, mf });
+        }
+        inputs.push(Input {
+            name: vname,
+            range,
+            mfs,
+        });
+    }
+    let (oname, orange, os) = var("Output1")?;
+    let mut omfs = Vec::with_capacity(os.mfs.len());
+    for (line, _, v) in &os.mfs {
+        let (mname, ty, params) = split_mf(*line, v)?;
+        let c =
+            make_consequent(&ty, &params, n_in).map_err(|m| Error::file(path, Some(*line), m))?;
+        omfs.push(OutputMf {
+            name: mname,
+            consequent: c,
+        });
+    }
+
+    let rs = section("Rules")?;
+    if rs.body.len() != n_rules {
+        return Err(Error::file(
+            path,
+            Some(rs.line),
+            format!("NumRules={n_rules} but [Rules] has {} lines", rs.body.len()),
+        ));
+    }
+    let mut rules = Vec::with_capacity(n_rules);
+    for (line, l) in &rs.body {
+        let bad = |m: &str| Error::file(path, Some(*line), format!("rule `{l}`: {m}"));
+        let (ante, rest) = l
+            .split_once(',')
+            .ok_or_else(|| bad("expected `i1 i2 …, o (w) : c`"))?;
+        let antecedent: Vec<i32> = ante
+            .split_whitespace()
+            .map(|s| {
+                s.parse::<f64>()
+                    .ok()
+                    .filter(|v| v.fract() == 0.0)
+                    .map(|v| v as i32)
+            })
+            .collect::<Option<_>>()
+            .ok_or_else(|| bad("antecedent indices must be integers"))?;
+        if antecedent.len() != n_in {
+            return Err(bad(&format!(
+                "{} antecedent indices for {n_in} inputs",
+                antecedent.len()
+            )));
+        }
+        let (cons, rest) = rest
+            .split_once('(')
+            .ok_or_else(|| bad("missing (weight)"))?;
+        let (w, conn) = rest
+            .split_once(')')
+            .ok_or_else(|| bad("missing ) after the weight"))?;
+        let cons: Vec<i64> = cons
+            .split_whitespace()
+            .map(|s| {
+                s.parse::<f64>()
+                    .ok()
+                    .filter(|v| v.fract() == 0.0)
+                    .map(|v| v as i64)
+            })
+            .collect::<Option<_>>()
+            .ok_or_else(|| bad("consequent index must be an integer"))?;
+        if cons.len() != 1 || cons[0] < 0 {
+            return Err(bad("expected one non-negative consequent index"));
+        }
+        let weight: f64 = w
+            .trim()
+            .parse()
+            .map_err(|_| bad("weight is not a number"))?;
+        let conn = conn
+            .trim()
+            .strip_prefix(':')
+            .ok_or_else(|| bad("missing `: connective`"))?
+            .trim();
+        let connective = match conn {
+            "1" => Connective::And,
+            "2" => Connective::Or,
+            _ => return Err(bad("connective must be 1 (AND) or 2 (OR)")),
+        };
+        rules.push(Rule {
+            antecedent,
+            consequent: cons[0] as usize,
+            weight,
+            connective,
+        });
+    }
+    Fis::new(
+        name,
+        inputs,
+        Output {
+            name: oname,
+            range: orange,
+            mfs: omfs,
+        },
+        rules,
+        and,
+        or,
+        defuzz,
+    )
+    .map_err(|e| match e {
+        Error::Input {
+            origin: crate::error::Origin::Flag(f),
+            message,
+        } => Error::file(path, None, format!("{f}: {message}")),
+        other => other,
+    })
+}
+
+fn num(v: f64) -> String {
+    format!("{v:?}")
+}
+
+fn list(v: &[f64]) -> String {
+    v.iter().map(|x| num(*x)).collect::<Vec<_>>().join(" ")
+}
+
+/// Writes a system as .fis text that MATLAB's `readfis` (and Octave's fuzzy-logic-toolkit)
+/// load unchanged.
+pub fn to_text(fis: &Fis) -> String {
+    let mut s = String::new();
+    let w = &mut s;
+    let _ = writeln!(w, "[System]");
+    let _ = writeln!(w, "Name='{}'", fis.name);
+    let _ = writeln!(w, "Type='sugeno'");
+    let _ = writeln!(w, "Version=2.0");
+    let _ = writeln!(w, "NumInputs={}", fis.inputs.len());
+    let _ = writeln!(w, "NumOutputs=1");
+    let _ = writeln!(w, "NumRules={}", fis.rules.len());
+    let _ = writeln!(w, "AndMethod='{}'", and_name(fis.and_method));
+    let _ = writeln!(w, "OrMethod='{}'", or_name(fis.or_method));
+    let _ = writeln!(w, "ImpMethod='prod'");
+    let _ = writeln!(w, "AggMethod='sum'");
+    let _ = writeln!(w, "DefuzzMethod='{}'", defuzz_name(fis.defuzz));
+    for (i, inp) in fis.inputs.iter().enumerate() {
+        let _ = writeln!(w, "\n[Input{}]", i + 1);
+        let _ = writeln!(w, "Name='{}'", inp.name);
+        let _ = writeln!(w, "Range=[{}]", list(&inp.range));
+        let _ = writeln!(w, "NumMFs={}", inp.mfs.len());
+        for (j, m) in inp.mfs.iter().enumerate() {
+            let _ = writeln!(
+                w,
+                "MF{}='{}':'{}',[{}]",
+                j + 1,
+                m.name,
+                m.mf.kind.name(),
+                list(m.mf.params())
+            );
+        }
+    }
+    let _ = writeln!(w, "\n[Output1]");
+    let _ = writeln!(w, "Name='{}'", fis.output.name);
+    let _ = writeln!(w, "Range=[{}]", list(&fis.output.range));
+    let _ = writeln!(w, "NumMFs={}", fis.output.mfs.len());
+    for (j, m) in fis.output.mfs.iter().enumerate() {
+        let _ = writeln!(
+            w,
+            "MF{}='{}':'{}',[{}]",
+            j + 1,
+            m.name,
+            m.consequent.type_name(),
+            list(&m.consequent.params())
+        );
+    }
+    let _ = writeln!(w, "\n[Rules]");
+    for r in &fis.rules {
+        let ante = r
+            .antecedent
+            .iter()
+            .map(|a| a.to_string())
+            .collect::<Vec<_>>()
+            .join(" ");
+        let c = match r.connective {
+            Connective::And => 1,
+            Connective::Or => 2,
+        };
+        let _ = writeln!(w, "{ante}, {} ({}) : {c}", r.consequent, num(r.weight));
+    }
+    s
+}

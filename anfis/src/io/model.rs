@@ -1,0 +1,385 @@
+//! The model file: JSON with `"format": "anfis-model"`, `"version": 1`.
+//!
+//! ```json
+//! {"format": "anfis-model", "version": 1, "name": "altitude", "type": "sugeno",
+//!  "and_method": "prod", "or_method": "probor", "imp_method": "prod", "agg_method": "sum",
+//!  "defuzz_method": "wtaver",
+//!  "inputs": [{"name": "e", "range": [lo, hi], "mfs": [{"name", "type": "gbellmf", "params": [a, b, c]}]}],
+//!  "output": {"name": "u", "range": [lo, hi], "mfs": [{"name", "type": "linear", "params": [p1, …, pn, r]}]},
+//!  "rules": [{"antecedent": [1, 1], "consequent": 1, "weight": 1.0, "connective": "and"}],
+//!  "provenance": {…}}
+//! ```
+//! `provenance` is free-form (training data SHA-256, options, per-epoch errors).
+
+use std::path::Path;
+
+use serde::{Deserialize, Serialize};
+
+use crate::error::{Error, Result};
+use crate::fis::{
+    AndMethod, Connective, Consequent, Defuzz, Fis, Input, InputMf, Mf, MfKind, OrMethod, Output,
+    OutputMf, Rule,
+};
+
+/// The format tag.
+pub const FORMAT: &str = "anfis-model";
+/// The only version this build reads and writes.
+pub const VERSION: u32 = 1;
+
+#[derive(Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct MfJson {
+    name: String,
+    #[serde(rename = "type")]
+    kind: String,
+    params: Vec<f64>,
+}
+
+#[derive(Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct VarJson {
+    name: String,
+    range: [f64; 2],
+    mfs: Vec<MfJson>,
+}
+
+#[derive(Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RuleJson {
+    antecedent: Vec<i32>,
+    consequent: usize,
+    #[serde(default = "one")]
+    weight: f64,
+    #[serde(default = "and")]
+    connective: String,
+}
+
+fn one() -> f64 {
+    1.0
+}
+fn and() -> String {
+    "and".into()
+}
+
+#[derive(Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct ModelJson {
+    format: String,
+    version: u32,
+    name: String,
+    #[serde(rename = "type", default = "sugeno")]
+    kind: String,
+    and_method: String,
+    or_method: String,
+    #[serde(default = "prod")]
+    imp_method: String,
+    #[serde(default = "sum")]
+    agg_method: String,
+    defuzz_method: String,
+    inputs: Vec<VarJson>,
+    output: VarJson,
+    rules: Vec<RuleJson>,
+    #[serde(default, skip_serializing_if = "serde_json::Value::is_null")]
+    provenance: serde_json::Value,
+}
+
+fn sugeno() -> String {
+    "sugeno".into()
+}
+fn prod() -> String {
+    "prod".into()
+}
+fn sum() -> String {
+    "sum".into()
+}
+
+/// A model with its provenance.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Model {
+    /// The system.
+    pub fis: Fis,
+    /// Free-form provenance (null when absent).
+    pub provenance: serde_json::Value,
+}
+
+/// Serializes a model to pretty JSON (floats in shortest round-trip form).
+pub fn to_json(fis: &Fis, provenance: &serde_json::Value) -> String {
+    let var_in = |i: &Input| VarJson {
+        name: i.name.clone(),
+        range: i.range,
+        mfs: i
+            .mfs
+            .iter()
+            .map(|m| MfJson {
+                name: m.name.clone(),
+                kind: m.mf.kind.name().into(),
+                params: m.mf.params().to_vec(),
+            })
+            .collect(),
+    };
+    let m = ModelJson {
+        format: FORMAT.into(),
+        version: VERSION,
+        name: fis.name.clone(),
+        kind: "sugeno".into(),
+        and_method: and_name(fis.and_method).into(),
+        or_method: or_name(fis.or_method).into(),
+        imp_method: "prod".into(),
+        agg_method: "sum".into(),
+        defuzz_method: defuzz_name(fis.defuzz).into(),
+        inputs: fis.inputs.iter().map(var_in).collect(),
+        output: VarJson {
+            name: fis.output.name.clone(),
+            range: fis.output.range,
+            mfs: fis
+                .output
+                .mfs
+                .iter()
+                .map(|m| MfJson {
+                    name: m.name.clone(),
+                    kind: m.consequent.type_name().into(),
+                    params: m.consequent.params(),
+                })
+                .collect(),
+        },
+        rules: fis
+            .rules
+            .iter()
+            .map(|r| RuleJson {
+                antecedent: r.antecedent.clone(),
+                consequent: r.consequent,
+                weight: r.weight,
+                connective: match r.connective {
+                    Connective::And => "and".into(),
+                    Connective::Or => "or".into(),
+                },
+            })
+            .collect(),
+        provenance: provenance.clone(),
+    };
+    let mut s = serde_json::to_string_pretty(&m).expect("model serializes");
+    s.push('\n');
+    s
+}
+
+/// MATLAB's name of an AND method.
+pub fn and_name(m: AndMethod) -> &'static str {
+    match m {
+        AndMethod::Prod => "prod",
+        AndMethod::Min => "min",
+    }
+}
+
+/// MATLAB's name of an OR method.
+pub fn or_name(m: OrMethod) -> &'static str {
+    match m {
+        OrMethod::ProbOr => "probor",
+        OrMethod::Max => "max",
+    }
+}
+
+/// MATLAB's name of a defuzzification method.
+pub fn defuzz_name(m: Defuzz) -> &'static str {
+    match m {
+        Defuzz::WtAver => "wtaver",
+        Defuzz::WtSum => "wtsum",
+    }
+}
+
+/// Parses the method names shared by JSON and .fis.
+pub fn parse_methods(
+    and: &str,
+    or: &str,
+    defuzz: &str,
+    imp: &str,
+    agg: &str,
+) -> std::result::Result<(AndMethod, OrMethod, Defuzz), (String, String)> {
+    let and = match and {
+        "prod" => AndMethod::Prod,
+        "min" => AndMethod::Min,
+        o => {
+            return Err((
+                "AndMethod".into(),
+                format!("`{o}` is not supported (prod or min)"),
+            ))
+        }
+    };
+    let or = match or {
+        "probor" => OrMethod::ProbOr,
+        "max" => OrMethod::Max,
+        o => {
+            return Err((
+                "OrMethod".into(),
+                format!("`{o}` is not supported (probor or max)"),
+            ))
+        }
+    };
+    let d = match defuzz {
+        "wtaver" => Defuzz::WtAver,
+        "wtsum" => Defuzz::WtSum,
+        o => {
+            return Err((
+                "DefuzzMethod".into(),
+                format!("`{o}` is not a Sugeno defuzzification (wtaver or wtsum)"),
+            ))
+        }
+    };
+    // For Sugeno systems MATLAB's evaluation multiplies by the firing strength and sums,
+    // whatever these say; accept only the values that describe that.
+    if !matches!(imp, "prod" | "min") {
+        return Err(("ImpMethod".into(), format!("`{imp}` is not supported")));
+    }
+    if !matches!(agg, "sum" | "max" | "probor") {
+        return Err(("AggMethod".into(), format!("`{agg}` is not supported")));
+    }
+    Ok((and, or, d))
+}
+
+/// Builds an input MF, checking the family and the parameter count.
+pub fn make_mf(kind: &str, params: &[f64]) -> std::result::Result<Mf, String> {
+    let k = MfKind::parse(kind)
+        .filter(|k| k.name() == kind)
+        .ok_or_else(|| format!("unknown membership function type `{kind}`"))?;
+    if params.len() != k.n_params() {
+        return Err(format!(
+            "{} takes {} parameters, got {}",
+            k.name(),
+            k.n_params(),
+            params.len()
+        ));
+    }
+    Ok(Mf::new(k, params))
+}
+
+/// Builds a consequent from a MATLAB output MF type.
+pub fn make_consequent(
+    kind: &str,
+    params: &[f64],
+    n_inputs: usize,
+) -> std::result::Result<Consequent, String> {
+    match kind {
+        "linear" if params.len() == n_inputs + 1 => Ok(Consequent::Linear(params.to_vec())),
+        "linear" => Err(format!(
+            "linear takes {} parameters (one per input and a constant), got {}",
+            n_inputs + 1,
+            params.len()
+        )),
+        "constant" if params.len() == 1 => Ok(Consequent::Constant(params[0])),
+        "constant" => Err(format!("constant takes 1 parameter, got {}", params.len())),
+        other => Err(format!(
+            "output MF type `{other}` is not a Sugeno consequent (linear or constant)"
+        )),
+    }
+}
+
+/// Reads a model JSON file.
+pub fn read(path: &Path) -> Result<Model> {
+    let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, e))?;
+    parse(path, &text)
+}
+
+/// Parses model JSON text; `path` is for messages.
+pub fn parse(path: &Path, text: &str) -> Result<Model> {
+    let v: serde_json::Value =
+        serde_json::from_str(text).map_err(|e| Error::file(path, Some(e.line()), e.to_string()))?;
+    if v.get("format").and_then(|f| f.as_str()) != Some(FORMAT) {
+        return Err(Error::field(
+            path,
+            "format",
+            format!("expected \"{FORMAT}\""),
+        ));
+    }
+    match v.get("version").and_then(|f| f.as_u64()) {
+        Some(1) => {}
+        Some(other) => {
+            return Err(Error::field(
+                path,
+                "version",
+                format!("version {other} is not supported by this build (reads version {VERSION})"),
+            ))
+        }
+        None => return Err(Error::field(path, "version", "missing or not an integer")),
+    }
+    let m: ModelJson =
+        serde_json::from_value(v).map_err(|e| Error::file(path, None, e.to_string()))?;
+    if m.kind != "sugeno" {
+        return Err(Error::field(
+            path,
+            "type",
+            format!("`{}`: only Sugeno systems are supported", m.kind),
+        ));
+    }
+    let (and, or, defuzz) = parse_methods(
+        &m.and_method,
+        &m.or_method,
+        &m.defuzz_method,
+        &m.imp_method,
+        &m.agg_method,
+    )
+    .map_err(|(f, msg)| Error::field(path, f, msg))?;
+    let n = m.inputs.len();
+    let mut inputs = Vec::with_capacity(n);
+    for (i, inp) in m.inputs.into_iter().enumerate() {
+        let mut mfs = Vec::with_capacity(inp.mfs.len());
+        for (j, mf) in inp.mfs.into_iter().enumerate() {
+            let f = make_mf(&mf.kind, &mf.params)
+                .map_err(|msg| Error::field(path, format!("inputs[{i}].mfs[{j}]"), msg))?;
+            mfs.push(InputMf {
+                name: mf.name,
+                mf: f,
+            });
+        }
+        inputs.push(Input {
+            name: inp.name,
+            range: inp.range,
+            mfs,
+        });
+    }
+    let mut omfs = Vec::with_capacity(m.output.mfs.len());
+    for (j, mf) in m.output.mfs.into_iter().enumerate() {
+        let c = make_consequent(&mf.kind, &mf.params, n)
+            .map_err(|msg| Error::field(path, format!("output.mfs[{j}]"), msg))?;
+        omfs.push(OutputMf {
+            name: mf.name,
+            consequent: c,
+        });
+    }
+    let mut rules = Vec::with_capacity(m.rules.len());
+    for (r, rule) in m.rules.into_iter().enumerate() {
+        let connective = match rule.connective.as_str() {
+            "and" => Connective::And,
+            "or" => Connective::Or,
+            o => {
+                return Err(Error::field(
+                    path,
+                    format!("rules[{r}].connective"),
+                    format!("`{o}` (expected and, or)"),
+                ))
+            }
+        };
+        rules.push(Rule {
+            antecedent: rule.antecedent,
+            consequent: rule.consequent,
+            weight: rule.weight,
+            connective,
+        });
+    }
+    let fis = Fis::new(
+        m.name,
+        inputs,
+        Output {
+            name: m.output.name,
+            range: m.output.range,
+            mfs: omfs,
+        },
+        rules,
+        and,
+        or,
+        defuzz,
+    )
+    .map_err(|e| e.in_file(path))?;
+    Ok(Model {
+        fis,
+        provenance: m.provenance,
+    })
+}

@@ -1,0 +1,199 @@
+//! The least-squares half of the hybrid rule.
+//!
+//! MATLAB's `anfis` estimates the consequents by recursive least squares started from
+//! θ = 0 and covariance S = γI with γ = 1e6 (its `anfisKalman(fis, 1, 1e6)` reset, once
+//! per epoch). That recursion computes exactly θ = (AᵀA + γ⁻¹I)⁻¹Aᵀy, i.e. ridge least
+//! squares with λ = 1/γ = 1e-6 — which is what is solved here, in one batch:
+//! Cholesky of AᵀA + λI (faer), then one step of iterative refinement with the residual
+//! computed from A itself (corrected semi-normal equations), which recovers the accuracy
+//! the normal equations lose on ill-conditioned regressors. If the matrix is not
+//! positive definite (λ = 0 with rules that never fire), a pseudo-inverse from the
+//! symmetric eigendecomposition gives the minimum-norm solution; never NaN.
+
+use faer::linalg::solvers::Solve;
+use faer::{Accum, Mat, Par, Side};
+
+use crate::error::{Error, Result};
+
+/// MATLAB's RLS initial covariance factor γ = 1e6, as a ridge λ = 1/γ.
+pub const MATLAB_RIDGE: f64 = 1e-6;
+
+/// Solves min ‖Aθ − y‖² + λ‖θ‖² where `at` is Aᵀ (P × N, one regressor per column).
+pub fn ridge_solve(at: &Mat<f64>, y: &[f64], lambda: f64) -> Result<Vec<f64>> {
+    let p = at.nrows();
+    let n = at.ncols();
+    let ycol = Mat::from_fn(n, 1, |i, _| y[i]);
+    let mut g = Mat::<f64>::zeros(p, p);
+    faer::linalg::matmul::matmul(
+        g.as_mut(),
+        Accum::Replace,
+        at.as_ref(),
+        at.transpose(),
+        1.0,
+        Par::Seq,
+    );
+    let mut b = Mat::<f64>::zeros(p, 1);
+    faer::linalg::matmul::matmul(
+        b.as_mut(),
+        Accum::Replace,
+        at.as_ref(),
+        ycol.as_ref(),
+        1.0,
+        Par::Seq,
+    );
+    for i in 0..p {
+        g[(i, i)] += lambda;
+    }
+    let theta = match g.llt(Side::Lower) {
+        Ok(llt) => {
+            let mut theta = llt.solve(&b);
+            // One refinement step: δ solves (AᵀA + λI)δ = Aᵀ(y − Aθ) − λθ.
+            let mut r = ycol.clone();
+            faer::linalg::matmul::matmul(
+                r.as_mut(),
+                Accum::Add,
+                at.transpose(),
+                theta.as_ref(),
+                -1.0,
+                Par::Seq,
+            );
+            let mut c = Mat::<f64>::zeros(p, 1);
+            faer::linalg::matmul::matmul(
+                c.as_mut(),
+                Accum::Replace,
+                at.as_ref(),
+                r.as_ref(),
+                1.0,
+                Par::Seq,
+            );
+            for i in 0..p {
+                c[(i, 0)] -= lambda * theta[(i, 0)];
+            }
+            let delta = llt.solve(&c);
+            for i in 0..p {
+                theta[(i, 0)] += delta[(i, 0)];
+            }
+            theta
+        }
+        Err(_) => pseudo_inverse_solve(&g, &b)?,
+    };
+    let out: Vec<f64> = (0..p).map(|i| theta[(i, 0)]).collect();
+    if out.iter().all(|v| v.is_finite()) {
+        Ok(out)
+    } else {
+        // Cholesky can succeed on a numerically singular matrix and still overflow.
+        let theta = pseudo_inverse_solve(&g, &b)?;
+        Ok((0..p).map(|i| theta[(i, 0)]).collect())
+    }
+}
+
+fn pseudo_inverse_solve(g: &Mat<f64>, b: &Mat<f64>) -> Result<Mat<f64>> {
+    let p = g.nrows();
+    let evd = g
+        .self_adjoint_eigen(Side::Lower)
+        .map_err(|e| Error::Numeric(format!("eigendecomposition failed: {e:?}")))?;
+    let s = evd.S();
+    let u = evd.U();
+    let smax = (0..p).map(|i| s[i].abs()).fold(0.0, f64::max);
+    let tol = smax * p as f64 * f64::EPSILON;
+    let mut theta = Mat::<f64>::zeros(p, 1);
+    for k in 0..p {
+        let sk = s[k];
+        if sk <= tol {
+            continue;
+        }
+        let mut proj = 0.0;
+        for i in 0..p {
+            proj += u[(i, k)] * b[(i, 0)];
+        }
+        let coef = proj / sk;
+        for i in 0..p {
+            theta[(i, 0)] += coef * u[(i, k)];
+        }
+    }
+    if (0..p).all(|i| theta[(i, 0)].is_finite()) {
+        Ok(theta)
+    } else {
+        Err(Error::Numeric(
+            "least-squares solution is not finite".into(),
+        ))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn matches_exact_solution() {
+        // y = 2x + 1 on 5 points: θ = (2, 1) up to the tiny ridge.
+        let xs = [0.0, 1.0, 2.0, 3.0, 4.0];
+        let at = Mat::from_fn(2, 5, |i, j| if i == 0 { xs[j] } else { 1.0 });
+        let y: Vec<f64> = xs.iter().map(|x| 2.0 * x + 1.0).collect();
+        let t = ridge_solve(&at, &y, 0.0).unwrap();
+        assert!(
+            (t[0] - 2.0).abs() < 1e-12 && (t[1] - 1.0).abs() < 1e-12,
+            "{t:?}"
+        );
+        let t = ridge_solve(&at, &y, MATLAB_RIDGE).unwrap();
+        assert!(
+            (t[0] - 2.0).abs() < 1e-6 && (t[1] - 1.0).abs() < 1e-6,
+            "{t:?}"
+        );
+    }
+
+    #[test]
+    fn ridge_equals_rls_from_large_covariance() {
+        // Recursive least squares from θ = 0, S = 1e6·I (MATLAB's anfisKalman) against the
+        // batch ridge solution with λ = 1e-6.
+        let n = 40;
+        let at = Mat::from_fn(3, n, |i, j| {
+            let x = j as f64 / n as f64;
+            [x, x * x, 1.0][i]
+        });
+        let y: Vec<f64> = (0..n).map(|j| (j as f64 * 0.37).sin()).collect();
+        let mut s = [[0.0f64; 3]; 3];
+        for (i, row) in s.iter_mut().enumerate() {
+            row[i] = 1e6;
+        }
+        let mut th = [0.0f64; 3];
+        for j in 0..n {
+            let a = [at[(0, j)], at[(1, j)], at[(2, j)]];
+            let sa: Vec<f64> = (0..3)
+                .map(|i| (0..3).map(|k| s[i][k] * a[k]).sum())
+                .collect();
+            let denom = 1.0 + (0..3).map(|i| a[i] * sa[i]).sum::<f64>();
+            for i in 0..3 {
+                for k in 0..3 {
+                    s[i][k] -= sa[i] * sa[k] / denom;
+                }
+            }
+            let pred: f64 = (0..3).map(|i| a[i] * th[i]).sum();
+            let sa2: Vec<f64> = (0..3)
+                .map(|i| (0..3).map(|k| s[i][k] * a[k]).sum())
+                .collect();
+            for i in 0..3 {
+                th[i] += sa2[i] * (y[j] - pred);
+            }
+        }
+        let t = ridge_solve(&at, &y, MATLAB_RIDGE).unwrap();
+        for i in 0..3 {
+            assert!(
+                (t[i] - th[i]).abs() < 1e-6 * (1.0 + th[i].abs()),
+                "{t:?} vs {th:?}"
+            );
+        }
+    }
+
+    #[test]
+    fn rank_deficient_is_finite() {
+        // A column of zeros (a rule that never fires).
+        let at = Mat::from_fn(2, 4, |i, j| if i == 0 { j as f64 } else { 0.0 });
+        let y = [0.0, 1.0, 2.0, 3.0];
+        for lambda in [0.0, MATLAB_RIDGE] {
+            let t = ridge_solve(&at, &y, lambda).unwrap();
+            assert!(t.iter().all(|v| v.is_finite()));
+            assert!((t[0] - 1.0).abs() < 1e-6 && t[1].abs() < 1e-9, "{t:?}");
+        }
+    }
+}

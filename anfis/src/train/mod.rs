@@ -1,0 +1,80 @@
+//! MATLAB-compatible ANFIS training (Jang 1993's hybrid rule as MATLAB's `anfis` runs it):
+//! the initial grid partition ([`genfis`]), the least-squares pass ([`lse`]) and the
+//! epoch loop with MATLAB's step-size rule ([`hybrid`]). Knows nothing about quadcopters.
+
+pub mod genfis;
+pub mod hybrid;
+pub mod lse;
+
+pub use genfis::{genfis1, Order};
+pub use hybrid::{train, EpochRecord, Method, Select, TrainOptions, TrainResult};
+
+use crate::error::{Error, Result};
+use crate::io::csvfmt::Table;
+use std::path::Path;
+
+/// Training or validation data: inputs row-major, one target per row.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Dataset {
+    /// Number of inputs.
+    pub n_inputs: usize,
+    /// Input column names.
+    pub names: Vec<String>,
+    /// Target column name.
+    pub target: String,
+    /// Inputs, `rows × n_inputs`.
+    pub x: Vec<f64>,
+    /// Targets.
+    pub y: Vec<f64>,
+}
+
+impl Dataset {
+    /// Splits a table: every column but the last is an input, the last is the target.
+    pub fn from_table(path: &Path, t: Table) -> Result<Dataset> {
+        if t.cols() < 2 {
+            return Err(Error::file(
+                path,
+                Some(1),
+                "needs at least two columns (inputs, then the target)",
+            ));
+        }
+        if t.rows() == 0 {
+            return Err(Error::file(path, None, "has no data rows"));
+        }
+        let n = t.cols() - 1;
+        let mut x = Vec::with_capacity(t.rows() * n);
+        let mut y = Vec::with_capacity(t.rows());
+        for i in 0..t.rows() {
+            let r = t.row(i);
+            x.extend_from_slice(&r[..n]);
+            y.push(r[n]);
+        }
+        Ok(Dataset {
+            n_inputs: n,
+            names: t.header[..n].to_vec(),
+            target: t.header[n].clone(),
+            x,
+            y,
+        })
+    }
+
+    /// Reads a CSV data file.
+    pub fn read(path: &Path) -> Result<Dataset> {
+        Dataset::from_table(path, crate::io::csvfmt::read_table(path)?)
+    }
+
+    /// Number of rows.
+    pub fn rows(&self) -> usize {
+        self.y.len()
+    }
+
+    /// Input column i.
+    pub fn column(&self, i: usize) -> Vec<f64> {
+        self.x.chunks_exact(self.n_inputs).map(|r| r[i]).collect()
+    }
+
+    /// One input row.
+    pub fn row(&self, j: usize) -> &[f64] {
+        &self.x[j * self.n_inputs..(j + 1) * self.n_inputs]
+    }
+}
