@@ -183,7 +183,7 @@ fn collect_is_deterministic_and_complete() {
     let kept = m["summary"]["kept"].as_u64().unwrap() as usize;
     assert_eq!(m["summary"]["simulated"].as_u64(), Some(18));
     // Selection keeps at most one variant per initial condition.
-    assert!(kept <= 6 && kept >= 1, "{kept}");
+    assert!((1..=6).contains(&kept), "{kept}");
     // 3 s at 0.01 s → 301 rows, every 5th → 61 per flight and axis.
     assert_eq!(alt.lines().count() - 1, kept * 61);
     assert_eq!(att.lines().count() - 1, kept * 61 * 3);

@@ -10,6 +10,9 @@
 //! name the file and the place.
 
 #![warn(missing_docs)]
+// Index loops mirror the equations (ẋᵢ, Aᵢⱼ, θᵣₖ) they implement; iterator chains would
+// hide the indices the doc comments refer to.
+#![allow(clippy::needless_range_loop)]
 
 pub mod control;
 pub mod design;
@@ -17,6 +20,7 @@ pub mod error;
 pub mod fis;
 pub mod io;
 pub mod metrics;
+pub mod par;
 pub mod quad;
 pub mod sweep;
 pub mod train;

@@ -28,6 +28,22 @@ pub enum Command {
     Eval(EvalArgs),
     /// Convert a model between anfis JSON and MATLAB .fis.
     Export(ExportArgs),
+    /// Run the whole job: collect, train altitude and attitude models, report.
+    Pipeline(PipelineArgs),
+}
+
+/// `anfis pipeline`.
+#[derive(Debug, Args)]
+pub struct PipelineArgs {
+    /// Pipeline configuration (JSON); paths in it are relative to it.
+    #[arg(long, default_value = "datasets/pipeline.json")]
+    pub config: PathBuf,
+    /// Output directory.
+    #[arg(long)]
+    pub out_dir: PathBuf,
+    /// No progress output.
+    #[arg(long)]
+    pub quiet: bool,
 }
 
 /// Learning method.

@@ -7,6 +7,7 @@ mod design;
 mod eval;
 mod export;
 mod parse;
+mod pipeline;
 mod progress;
 mod simulate;
 mod train;
@@ -25,5 +26,6 @@ pub fn run() -> anyhow::Result<()> {
         Command::Train(a) => train::run(a),
         Command::Eval(a) => eval::run(a),
         Command::Export(a) => export::run(a),
+        Command::Pipeline(a) => pipeline::run(a),
     }
 }

@@ -67,12 +67,14 @@ pub fn init_state(text: &str) -> Result<[f64; NX]> {
             "p" => (idx::P, true),
             "q" => (idx::Q, true),
             "r" => (idx::R, true),
-            _ => return Err(Error::flag(
-                "--init",
-                format!(
+            _ => {
+                return Err(Error::flag(
+                    "--init",
+                    format!(
                     "unknown key `{k}` (expected x, y, z, vx, vy, vz, phi, theta, psi, p, q, r)"
                 ),
-            )),
+                ))
+            }
         };
         s[i] = if deg { v.to_radians() } else { v };
     }

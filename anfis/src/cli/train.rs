@@ -4,7 +4,9 @@ use std::path::Path;
 
 use anfis::fis::MfKind;
 use anfis::io::model::to_json;
-use anfis::train::{genfis1, train, Dataset, EpochRecord, Method, Order, Select, TrainOptions};
+use anfis::train::{
+    genfis1, train, Dataset, EpochRecord, Method, Order, Select, TrainOptions, TrainResult,
+};
 use anfis::Error;
 use sha2::{Digest, Sha256};
 
@@ -130,13 +132,28 @@ fn sha256(path: &Path) -> anfis::Result<String> {
     Ok(format!("{:x}", Sha256::digest(&bytes)))
 }
 
-pub fn run(a: TrainArgs) -> anyhow::Result<()> {
-    let data = Dataset::read(&a.data)?;
-    let validation = a.validation.as_deref().map(Dataset::read).transpose()?;
-    if let Some(v) = &validation {
+/// One training run: what `anfis train` and `anfis pipeline` both execute.
+pub struct TrainJob<'a> {
+    pub data: &'a Path,
+    pub validation: Option<&'a Path>,
+    pub init_model: Option<&'a Path>,
+    pub mfs: Vec<usize>,
+    pub kinds: Vec<MfKind>,
+    pub order: Order,
+    pub opts: TrainOptions,
+    pub name: String,
+    pub out: &'a Path,
+    pub quiet: bool,
+}
+
+/// Reads the data, trains, and writes the model with its provenance (atomically).
+pub fn execute(job: &TrainJob) -> anyhow::Result<TrainResult> {
+    let data = Dataset::read(job.data)?;
+    let validation = job.validation.map(Dataset::read).transpose()?;
+    if let (Some(v), Some(p)) = (&validation, job.validation) {
         if v.n_inputs != data.n_inputs {
             return Err(Error::file(
-                a.validation.as_deref().unwrap(),
+                p,
                 Some(1),
                 format!(
                     "has {} input columns, the training data {}",
@@ -146,51 +163,70 @@ pub fn run(a: TrainArgs) -> anyhow::Result<()> {
             .into());
         }
     }
-    let cfg = config(&a, data.n_inputs)?;
-    if a.out.is_dir() {
-        return Err(Error::file(&a.out, None, "--out is a directory").into());
+    if job.out.is_dir() {
+        return Err(Error::file(job.out, None, "--out is a directory").into());
     }
-    let init = match &a.init_model {
+    let init = match job.init_model {
         Some(p) => anfis::io::read_fis(p)?,
-        None => genfis1(&data, &cfg.mfs, &cfg.kinds, cfg.order).map_err(|e| e.in_file(&a.data))?,
+        None => genfis1(&data, &job.mfs, &job.kinds, job.order).map_err(|e| e.in_file(job.data))?,
     };
-    let pb = progress::bar(cfg.opts.epochs as u64, a.quiet, "train");
-    let result = train(
+    let pb = progress::bar(job.opts.epochs as u64, job.quiet, "train");
+    let mut result = train(
         init,
         &data,
         validation.as_ref(),
-        &cfg.opts,
+        &job.opts,
         &mut |r: &EpochRecord| {
             pb.set_message(format!("rmse {:.6}", r.train_rmse));
             pb.inc(1);
         },
     )?;
     pb.finish_and_clear();
-    let mut fis = result.fis;
-    fis.name = cfg.name.clone();
-    let epochs = serde_json::to_value(&result.epochs)?;
+    result.fis.name = job.name.clone();
     let provenance = serde_json::json!({
         "tool": "anfis",
         "version": anfis::VERSION,
-        "data": {"path": a.data.display().to_string(), "sha256": sha256(&a.data)?, "rows": data.rows()},
-        "validation": match (&a.validation, &validation) {
+        "data": {"path": job.data.display().to_string(), "sha256": sha256(job.data)?, "rows": data.rows()},
+        "validation": match (job.validation, &validation) {
             (Some(p), Some(v)) => serde_json::json!({"path": p.display().to_string(), "sha256": sha256(p)?, "rows": v.rows()}),
             _ => serde_json::Value::Null,
         },
-        "init_model": a.init_model.as_ref().map(|p| p.display().to_string()),
-        "mfs": cfg.mfs,
-        "mf_types": cfg.kinds.iter().map(|k| k.name()).collect::<Vec<_>>(),
-        "options": cfg.opts,
-        "epochs": epochs,
+        "init_model": job.init_model.map(|p| p.display().to_string()),
+        "mfs": job.mfs,
+        "mf_types": job.kinds.iter().map(|k| k.name()).collect::<Vec<_>>(),
+        "options": job.opts,
+        "epochs": result.epochs,
         "best_epoch": result.best_epoch,
         "best_train_rmse": result.best_train_rmse,
         "best_validation_rmse": result.best_validation_rmse,
         "selected_by": result.selected_by,
     });
-    anfis::io::write_atomic(&a.out, to_json(&fis, &provenance).as_bytes())?;
+    anfis::io::write_atomic(job.out, to_json(&result.fis, &provenance).as_bytes())?;
+    Ok(result)
+}
+
+pub fn run(a: TrainArgs) -> anyhow::Result<()> {
+    // The input count decides how per-input flags expand; read just the header first.
+    let n_inputs = anfis::io::csvfmt::read_header(&a.data)?
+        .len()
+        .saturating_sub(1);
+    let cfg = config(&a, n_inputs.max(1))?;
+    let job = TrainJob {
+        data: &a.data,
+        validation: a.validation.as_deref(),
+        init_model: a.init_model.as_deref(),
+        mfs: cfg.mfs,
+        kinds: cfg.kinds,
+        order: cfg.order,
+        opts: cfg.opts,
+        name: cfg.name,
+        out: &a.out,
+        quiet: a.quiet,
+    };
+    let result = execute(&job)?;
     if a.json {
         let v = serde_json::json!({
-            "epochs": epochs,
+            "epochs": result.epochs,
             "best_epoch": result.best_epoch,
             "best_train_rmse": result.best_train_rmse,
             "best_validation_rmse": result.best_validation_rmse,

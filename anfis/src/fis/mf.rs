@@ -281,6 +281,45 @@ impl Mf {
         }
     }
 
+    /// μ(x) and an auxiliary value that [`Mf::grad_aux`] reuses to avoid recomputing a
+    /// power: for gbellmf ((x−c)/a)²ᵇ, otherwise unused.
+    #[inline]
+    pub fn eval_aux(&self, x: f64) -> (f64, f64) {
+        if self.kind == MfKind::GBell {
+            let p = &self.p;
+            let t = (x - p[2]) / p[0];
+            let t2 = t * t;
+            if t2 == 0.0 {
+                return (self.eval(x), 0.0);
+            }
+            let tb = if p[1] == 2.0 { t2 * t2 } else { t2.powf(p[1]) };
+            (1.0 / (1.0 + tb), tb)
+        } else {
+            (self.eval(x), 0.0)
+        }
+    }
+
+    /// [`Mf::grad`] given the auxiliary value from [`Mf::eval_aux`] at the same x.
+    #[inline]
+    pub fn grad_aux(&self, x: f64, aux: f64, out: &mut [f64; 4]) {
+        if self.kind != MfKind::GBell {
+            return self.grad(x, out);
+        }
+        *out = [0.0; 4];
+        let (a, b, c) = (self.p[0], self.p[1], self.p[2]);
+        let t = (x - c) / a;
+        let t2 = t * t;
+        if t2 == 0.0 {
+            return;
+        }
+        let tb = aux;
+        let y = 1.0 / (1.0 + tb);
+        let dy_dtb = -y * y;
+        out[0] = dy_dtb * (-2.0 * b * tb / a);
+        out[1] = dy_dtb * (tb * t2.ln());
+        out[2] = dy_dtb * (-2.0 * b * tb / (x - c));
+    }
+
     /// ∂μ/∂pₖ at x for each parameter, written to `out[..n_params]`.
     pub fn grad(&self, x: f64, out: &mut [f64; 4]) {
         *out = [0.0; 4];
@@ -293,7 +332,7 @@ impl Mf {
                 if t2 == 0.0 {
                     return; // flat top: every derivative is 0 (b > 0)
                 }
-                let tb = t2.powf(b);
+                let tb = if b == 2.0 { t2 * t2 } else { t2.powf(b) };
                 let y = 1.0 / (1.0 + tb);
                 let dy_dtb = -y * y;
                 // tb = (t²)^b: ∂/∂a = 2b·tb/a·(−1), ∂/∂c = −2b·tb/(x−c), ∂/∂b = tb·ln t².

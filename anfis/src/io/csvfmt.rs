@@ -46,6 +46,19 @@ pub fn read_table(path: &Path) -> Result<Table> {
     parse_table(path, &text)
 }
 
+/// Reads only the header row of a CSV file (the column names).
+pub fn read_header(path: &Path) -> Result<Vec<String>> {
+    let file = std::fs::File::open(path).map_err(|e| Error::io(path, e))?;
+    let mut rdr = csv::ReaderBuilder::new()
+        .has_headers(true)
+        .trim(csv::Trim::All)
+        .from_reader(file);
+    let h = rdr
+        .headers()
+        .map_err(|e| Error::file(path, Some(1), format!("unreadable header: {e}")))?;
+    Ok(h.iter().map(str::to_string).collect())
+}
+
 /// Parses CSV text (see [`read_table`]); `path` is only used in messages.
 pub fn parse_table(path: &Path, text: &str) -> Result<Table> {
     let mut rdr = csv::ReaderBuilder::new()

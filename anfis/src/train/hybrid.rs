@@ -20,10 +20,11 @@
 
 use serde::Serialize;
 
-use super::lse::{ridge_solve, MATLAB_RIDGE};
+use super::lse::{ridge_solve_chunked, MATLAB_RIDGE};
 use super::Dataset;
 use crate::error::{Error, Result};
 use crate::fis::{AndMethod, Connective, Consequent, Defuzz, Evaluator, Fis};
+use crate::par::{for_each_mut, map_chunks, CHUNK};
 
 /// Learning method.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
@@ -225,28 +226,48 @@ fn layout(fis: &Fis) -> Result<Layout> {
     })
 }
 
-/// Per-row forward quantities of one epoch.
+/// Per-row forward quantities of one epoch, for one chunk of rows.
 struct Forward {
+    rows: std::ops::Range<usize>,
     mu: Vec<f64>,
+    aux: Vec<f64>,
     wn: Vec<f64>,
     sum_w: Vec<f64>,
 }
 
-fn forward(fis: &Fis, lay: &Layout, data: &Dataset) -> Forward {
-    let rows = data.rows();
+impl Forward {
+    fn new(lay: &Layout, rows: std::ops::Range<usize>) -> Forward {
+        let len = rows.len();
+        let nr = lay.ante.len();
+        Forward {
+            rows,
+            mu: vec![0.0; len * lay.n_mfs],
+            aux: vec![0.0; len * lay.n_mfs],
+            wn: vec![0.0; len * nr],
+            sum_w: vec![0.0; len],
+        }
+    }
+}
+
+fn forward_chunk(fis: &Fis, lay: &Layout, data: &Dataset, out: &mut Forward) {
     let nr = lay.ante.len();
-    let mut mu = vec![0.0; rows * lay.n_mfs];
-    let mut wn = vec![0.0; rows * nr];
-    let mut sum_w = vec![0.0; rows];
-    for j in 0..rows {
+    let Forward {
+        rows,
+        mu,
+        aux,
+        wn,
+        sum_w,
+    } = out;
+    for (jj, j) in rows.clone().enumerate() {
         let x = data.row(j);
-        let m = &mut mu[j * lay.n_mfs..(j + 1) * lay.n_mfs];
+        let m = &mut mu[jj * lay.n_mfs..(jj + 1) * lay.n_mfs];
+        let ax = &mut aux[jj * lay.n_mfs..(jj + 1) * lay.n_mfs];
         for (i, inp) in fis.inputs.iter().enumerate() {
             for (k, f) in inp.mfs.iter().enumerate() {
-                m[lay.offsets[i] + k] = f.mf.eval(x[i]);
+                (m[lay.offsets[i] + k], ax[lay.offsets[i] + k]) = f.mf.eval_aux(x[i]);
             }
         }
-        let w = &mut wn[j * nr..(j + 1) * nr];
+        let w = &mut wn[jj * nr..(jj + 1) * nr];
         let mut s = 0.0;
         for (r, a) in lay.ante.iter().enumerate() {
             let mut p = 1.0;
@@ -263,9 +284,20 @@ fn forward(fis: &Fis, lay: &Layout, data: &Dataset) -> Forward {
                 *v /= s;
             }
         }
-        sum_w[j] = s;
+        sum_w[jj] = s;
     }
-    Forward { mu, wn, sum_w }
+}
+
+/// Buffers for every chunk of `data`, reused across epochs.
+fn forward_buffers(lay: &Layout, data: &Dataset) -> Vec<Forward> {
+    let n = data.rows();
+    (0..n.div_ceil(CHUNK))
+        .map(|k| Forward::new(lay, k * CHUNK..((k + 1) * CHUNK).min(n)))
+        .collect()
+}
+
+fn forward(fis: &Fis, lay: &Layout, data: &Dataset, bufs: &mut [Forward]) {
+    for_each_mut(bufs, |_, b| forward_chunk(fis, lay, data, b));
 }
 
 fn set_consequents(fis: &mut Fis, lay: &Layout, theta: &[f64]) {
@@ -285,45 +317,45 @@ fn solve_consequents(
     fis: &mut Fis,
     lay: &Layout,
     data: &Dataset,
-    fw: &Forward,
+    fw: &[Forward],
     ridge: f64,
 ) -> Result<()> {
-    let rows = data.rows();
     let nr = lay.ante.len();
     let width = if lay.linear { lay.n + 1 } else { 1 };
-    let p = nr * width;
     // Aᵀ, one regressor per column: rule r contributes w̄ᵣ·[x₁ … xₙ 1] (MATLAB's order).
-    let mut at = faer::Mat::<f64>::zeros(p, rows);
-    for j in 0..rows {
-        let x = data.row(j);
-        let w = &fw.wn[j * nr..(j + 1) * nr];
-        let col = at.col_as_slice_mut(j);
-        for r in 0..nr {
-            if lay.linear {
-                for i in 0..lay.n {
-                    col[r * width + i] = w[r] * x[i];
+    let theta = ridge_solve_chunked(nr * width, &data.y, ridge, |rows, at| {
+        let chunk = &fw[rows.start / CHUNK];
+        debug_assert_eq!(chunk.rows, rows);
+        for (jj, j) in rows.enumerate() {
+            let x = data.row(j);
+            let w = &chunk.wn[jj * nr..(jj + 1) * nr];
+            let col = at.col_as_slice_mut(jj);
+            for r in 0..nr {
+                if lay.linear {
+                    for i in 0..lay.n {
+                        col[r * width + i] = w[r] * x[i];
+                    }
+                    col[r * width + lay.n] = w[r];
+                } else {
+                    col[r] = w[r];
                 }
-                col[r * width + lay.n] = w[r];
-            } else {
-                col[r] = w[r];
             }
         }
-    }
-    let theta = ridge_solve(&at, &data.y, ridge)?;
+    })?;
     set_consequents(fis, lay, &theta);
     Ok(())
 }
 
-/// Training RMSE and the gradient of Σe² w.r.t. every premise parameter (and, for
-/// back-propagation, every consequent parameter), with the current system.
-fn error_and_gradient(
+/// Partial sums of one chunk: Σe², premise gradient, consequent gradient.
+type Partial = (f64, Vec<[f64; 4]>, Vec<f64>);
+
+fn gradient_chunk(
     fis: &Fis,
     lay: &Layout,
     data: &Dataset,
     fw: &Forward,
     with_consequents: bool,
-) -> (f64, Vec<[f64; 4]>, Vec<f64>) {
-    let rows = data.rows();
+) -> Partial {
     let nr = lay.ante.len();
     let n = lay.n;
     let width = if lay.linear { n + 1 } else { 1 };
@@ -342,24 +374,38 @@ fn error_and_gradient(
     let mut cgrad = vec![0.0; if with_consequents { nr * width } else { 0 }];
     let mut de_dmu = vec![0.0; lay.n_mfs];
     let mut f = vec![0.0; nr];
+    // Consequent parameters flat, rule by rule, for a tight inner loop.
+    let theta: Vec<f64> = lay
+        .cons
+        .iter()
+        .flat_map(|&o| fis.output.mfs[o].consequent.params())
+        .collect();
     let mut sse = 0.0;
     let mut dmu = [0.0; 4];
     let mid = fis.default_output();
-    for j in 0..rows {
+    for (jj, j) in fw.rows.clone().enumerate() {
         let x = data.row(j);
-        let w = &fw.wn[j * nr..(j + 1) * nr];
-        let mu = &fw.mu[j * lay.n_mfs..(j + 1) * lay.n_mfs];
-        let s = fw.sum_w[j];
-        let mut yhat = 0.0;
-        for r in 0..nr {
-            f[r] = fis.output.mfs[lay.cons[r]].consequent.eval(x);
-            yhat += w[r] * f[r];
-        }
+        let w = &fw.wn[jj * nr..(jj + 1) * nr];
+        let mu = &fw.mu[jj * lay.n_mfs..(jj + 1) * lay.n_mfs];
+        let aux = &fw.aux[jj * lay.n_mfs..(jj + 1) * lay.n_mfs];
+        let s = fw.sum_w[jj];
         if s == 0.0 {
             // No rule fires: the evaluator's midpoint output, and no gradient.
             let e = data.y[j] - mid;
             sse += e * e;
             continue;
+        }
+        let mut yhat = 0.0;
+        for r in 0..nr {
+            let t = &theta[r * width..(r + 1) * width];
+            let mut z = t[width - 1];
+            if lay.linear {
+                for i in 0..n {
+                    z += t[i] * x[i];
+                }
+            }
+            f[r] = z;
+            yhat += w[r] * z;
         }
         let e = data.y[j] - yhat;
         sse += e * e;
@@ -401,13 +447,62 @@ fn error_and_gradient(
             if d == 0.0 {
                 continue;
             }
-            mf.grad(x[input_of[m]], &mut dmu);
+            mf.grad_aux(x[input_of[m]], aux[m], &mut dmu);
             for k in 0..mf.kind.n_params() {
                 grad[m][k] += d * dmu[k];
             }
         }
     }
-    ((sse / rows as f64).sqrt(), grad, cgrad)
+    (sse, grad, cgrad)
+}
+
+/// Training RMSE and the gradient of Σe² w.r.t. every premise parameter (and, for
+/// back-propagation, every consequent parameter), with the current system. Chunk sums
+/// are added in chunk order (deterministic).
+fn error_and_gradient(
+    fis: &Fis,
+    lay: &Layout,
+    data: &Dataset,
+    fw: &[Forward],
+    with_consequents: bool,
+) -> Partial {
+    let parts = map_chunks(fw.len(), 1, |k, _| {
+        gradient_chunk(fis, lay, data, &fw[k], with_consequents)
+    });
+    let mut it = parts.into_iter();
+    let (mut sse, mut grad, mut cgrad) =
+        it.next()
+            .unwrap_or((0.0, vec![[0.0; 4]; lay.n_mfs], Vec::new()));
+    for (s, g, c) in it {
+        sse += s;
+        for (a, b) in grad.iter_mut().zip(&g) {
+            for k in 0..4 {
+                a[k] += b[k];
+            }
+        }
+        for (a, b) in cgrad.iter_mut().zip(&c) {
+            *a += b;
+        }
+    }
+    ((sse / data.rows() as f64).sqrt(), grad, cgrad)
+}
+
+/// Σe² of `fis` on `data` and its gradient with respect to every premise parameter, in
+/// input/MF/parameter order — the quantity the hybrid rule's backward pass descends.
+/// Exposed so tests can check it against finite differences.
+pub fn sse_gradient(fis: &Fis, data: &Dataset) -> Result<(f64, Vec<f64>)> {
+    let lay = layout(fis)?;
+    let mut fw = forward_buffers(&lay, data);
+    forward(fis, &lay, data, &mut fw);
+    let (rmse, grad, _) = error_and_gradient(fis, &lay, data, &fw, false);
+    let flat = fis
+        .inputs
+        .iter()
+        .flat_map(|i| i.mfs.iter())
+        .zip(&grad)
+        .flat_map(|(m, g)| g[..m.mf.kind.n_params()].to_vec())
+        .collect();
+    Ok((rmse * rmse * data.rows() as f64, flat))
 }
 
 fn rmse(fis: &Fis, data: &Dataset) -> f64 {
@@ -490,6 +585,7 @@ pub fn train(
         .max(1e-300)
         * 1e-9;
     let mut fis = init;
+    let mut fw = forward_buffers(&lay, data);
     let mut ss = opts.step_size;
     let (mut last_dec, mut last_inc) = (0usize, 0usize);
     let mut errors = Vec::with_capacity(opts.epochs);
@@ -497,7 +593,7 @@ pub fn train(
     let mut best_train: Option<(f64, usize, Fis, Option<f64>)> = None;
     let mut best_val: Option<(f64, usize, Fis, f64)> = None;
     for i in 0..opts.epochs {
-        let fw = forward(&fis, &lay, data);
+        forward(&fis, &lay, data, &mut fw);
         if opts.method == Method::Hybrid {
             solve_consequents(&mut fis, &lay, data, &fw, opts.ridge)?;
         }

@@ -10,45 +10,81 @@
 //! positive definite (λ = 0 with rules that never fire), a pseudo-inverse from the
 //! symmetric eigendecomposition gives the minimum-norm solution; never NaN.
 
+use std::ops::Range;
+
+use faer::linalg::matmul::triangular::{self, BlockStructure};
 use faer::linalg::solvers::Solve;
 use faer::{Accum, Mat, Par, Side};
+
+use crate::par::{map_chunks, CHUNK};
 
 use crate::error::{Error, Result};
 
 /// MATLAB's RLS initial covariance factor γ = 1e6, as a ridge λ = 1/γ.
 pub const MATLAB_RIDGE: f64 = 1e-6;
 
-/// Solves min ‖Aθ − y‖² + λ‖θ‖² where `at` is Aᵀ (P × N, one regressor per column).
-pub fn ridge_solve(at: &Mat<f64>, y: &[f64], lambda: f64) -> Result<Vec<f64>> {
-    let p = at.nrows();
-    let n = at.ncols();
-    let ycol = Mat::from_fn(n, 1, |i, _| y[i]);
+/// Solves min ‖Aθ − y‖² + λ‖θ‖² for A given chunk by chunk: `fill(rows, at)` writes Aᵀ
+/// for `rows` (one regressor per column) into the P × rows.len() matrix `at`. The Gram
+/// matrix and right-hand side are accumulated per fixed-size chunk and summed in chunk
+/// order, so the result does not depend on the thread count.
+pub fn ridge_solve_chunked(
+    p: usize,
+    y: &[f64],
+    lambda: f64,
+    fill: impl Fn(Range<usize>, &mut Mat<f64>) + Sync,
+) -> Result<Vec<f64>> {
+    let n = y.len();
+    let build = |rows: Range<usize>| {
+        let mut at = Mat::<f64>::zeros(p, rows.len());
+        fill(rows.clone(), &mut at);
+        let ycol = Mat::from_fn(rows.len(), 1, |i, _| y[rows.start + i]);
+        (at, ycol)
+    };
+    let parts = map_chunks(n, CHUNK, |_, rows| {
+        let (at, ycol) = build(rows);
+        let mut g = Mat::<f64>::zeros(p, p);
+        triangular::matmul(
+            g.as_mut(),
+            BlockStructure::TriangularLower,
+            Accum::Replace,
+            at.as_ref(),
+            BlockStructure::Rectangular,
+            at.transpose(),
+            BlockStructure::Rectangular,
+            1.0,
+            Par::Seq,
+        );
+        let mut b = Mat::<f64>::zeros(p, 1);
+        faer::linalg::matmul::matmul(
+            b.as_mut(),
+            Accum::Replace,
+            at.as_ref(),
+            ycol.as_ref(),
+            1.0,
+            Par::Seq,
+        );
+        (g, b)
+    });
     let mut g = Mat::<f64>::zeros(p, p);
-    faer::linalg::matmul::matmul(
-        g.as_mut(),
-        Accum::Replace,
-        at.as_ref(),
-        at.transpose(),
-        1.0,
-        Par::Seq,
-    );
     let mut b = Mat::<f64>::zeros(p, 1);
-    faer::linalg::matmul::matmul(
-        b.as_mut(),
-        Accum::Replace,
-        at.as_ref(),
-        ycol.as_ref(),
-        1.0,
-        Par::Seq,
-    );
-    for i in 0..p {
-        g[(i, i)] += lambda;
+    for (gc, bc) in &parts {
+        for j in 0..p {
+            for i in j..p {
+                g[(i, j)] += gc[(i, j)];
+            }
+            b[(j, 0)] += bc[(j, 0)];
+        }
     }
-    let theta = match g.llt(Side::Lower) {
-        Ok(llt) => {
-            let mut theta = llt.solve(&b);
-            // One refinement step: δ solves (AᵀA + λI)δ = Aᵀ(y − Aθ) − λθ.
-            let mut r = ycol.clone();
+    for j in 0..p {
+        for i in 0..j {
+            g[(i, j)] = g[(j, i)];
+        }
+        g[(j, j)] += lambda;
+    }
+    let residual_product = |theta: &Mat<f64>| {
+        // Aᵀ(y − Aθ), chunk by chunk.
+        let parts = map_chunks(n, CHUNK, |_, rows| {
+            let (at, mut r) = build(rows);
             faer::linalg::matmul::matmul(
                 r.as_mut(),
                 Accum::Add,
@@ -66,6 +102,44 @@ pub fn ridge_solve(at: &Mat<f64>, y: &[f64], lambda: f64) -> Result<Vec<f64>> {
                 1.0,
                 Par::Seq,
             );
+            c
+        });
+        let mut c = Mat::<f64>::zeros(p, 1);
+        for part in &parts {
+            for i in 0..p {
+                c[(i, 0)] += part[(i, 0)];
+            }
+        }
+        c
+    };
+    solve_normal(&g, &b, lambda, residual_product)
+}
+
+/// Solves min ‖Aθ − y‖² + λ‖θ‖² where `at` is Aᵀ (P × N, one regressor per column).
+pub fn ridge_solve(at: &Mat<f64>, y: &[f64], lambda: f64) -> Result<Vec<f64>> {
+    let p = at.nrows();
+    ridge_solve_chunked(p, y, lambda, |rows, dst| {
+        for (k, j) in rows.enumerate() {
+            for i in 0..p {
+                dst[(i, k)] = at[(i, j)];
+            }
+        }
+    })
+}
+
+/// Cholesky solve of (G + λI)θ = b with one corrected-semi-normal refinement step;
+/// `residual_product(θ)` returns Aᵀ(y − Aθ).
+fn solve_normal(
+    g: &Mat<f64>,
+    b: &Mat<f64>,
+    lambda: f64,
+    residual_product: impl Fn(&Mat<f64>) -> Mat<f64>,
+) -> Result<Vec<f64>> {
+    let p = g.nrows();
+    let theta = match g.llt(Side::Lower) {
+        Ok(llt) => {
+            let mut theta = llt.solve(b);
+            let mut c = residual_product(&theta);
             for i in 0..p {
                 c[(i, 0)] -= lambda * theta[(i, 0)];
             }
@@ -75,14 +149,14 @@ pub fn ridge_solve(at: &Mat<f64>, y: &[f64], lambda: f64) -> Result<Vec<f64>> {
             }
             theta
         }
-        Err(_) => pseudo_inverse_solve(&g, &b)?,
+        Err(_) => pseudo_inverse_solve(g, b)?,
     };
     let out: Vec<f64> = (0..p).map(|i| theta[(i, 0)]).collect();
     if out.iter().all(|v| v.is_finite()) {
         Ok(out)
     } else {
         // Cholesky can succeed on a numerically singular matrix and still overflow.
-        let theta = pseudo_inverse_solve(&g, &b)?;
+        let theta = pseudo_inverse_solve(g, b)?;
         Ok((0..p).map(|i| theta[(i, 0)]).collect())
     }
 }

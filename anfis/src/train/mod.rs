@@ -7,7 +7,7 @@ pub mod hybrid;
 pub mod lse;
 
 pub use genfis::{genfis1, Order};
-pub use hybrid::{train, EpochRecord, Method, Select, TrainOptions, TrainResult};
+pub use hybrid::{sse_gradient, train, EpochRecord, Method, Select, TrainOptions, TrainResult};
 
 use crate::error::{Error, Result};
 use crate::io::csvfmt::Table;

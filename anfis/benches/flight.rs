@@ -1,0 +1,33 @@
+//! Closed-loop PD flight throughput: the thesis case (z 2 m, φ θ ψ 15°), 20 simulated
+//! seconds at the default settings (Ts 0.01 s, RK4 sub-steps as default). Simulated
+//! seconds per wall second = 20 / (time per iteration).
+
+use anfis::control::{FilterInit, PdController, PdSet};
+use anfis::quad::{initial_state, simulate, Plant, SimConfig};
+use criterion::{criterion_group, criterion_main, Criterion, Throughput};
+
+fn thesis_flight(c: &mut Criterion) {
+    let plant = Plant::default();
+    let cfg = SimConfig::default();
+    let d = |a: f64| a.to_radians();
+    let init = initial_state(2.0, d(15.0), d(15.0), d(15.0));
+    let mut g = c.benchmark_group("pd_flight");
+    // One "element" = one simulated second.
+    g.throughput(Throughput::Elements(cfg.duration as u64));
+    g.bench_function("thesis_20s", |b| {
+        b.iter(|| {
+            let mut pd = PdController::new(
+                &plant,
+                &PdSet::THESIS,
+                cfg.sample_time,
+                FilterInit::Error,
+                [0.0; 4],
+            );
+            simulate(&plant, &cfg, &init, &mut pd).unwrap()
+        })
+    });
+    g.finish();
+}
+
+criterion_group!(benches, thesis_flight);
+criterion_main!(benches);
