@@ -17,6 +17,7 @@
 pub mod control;
 pub mod design;
 pub mod error;
+pub mod firmware;
 pub mod fis;
 pub mod io;
 pub mod metrics;

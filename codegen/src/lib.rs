@@ -1,1 +1,129 @@
+//! # anfis-codegen
+//!
+//! Turns a Sugeno system of the anfis core into standalone firmware sources: C99 (`.h` +
+//! `.c`) or a `no_std` Rust module, as direct evaluation (`eval`) or a multilinear lookup
+//! table (`lut`), optionally with the per-tick controller an autopilot calls.
+//!
+//! The pipeline is: [`emit::EmitModel`] (target-neutral tables, f32) → a per-language view
+//! with every literal formatted to round-trip (`c`, `rust`) → askama templates that hold
+//! layout only. The generated arithmetic is emulated here ([`measure`]) with the very
+//! runtime code the Rust target ships, and with libm for C, to report the largest error
+//! against the reference (the core's f64 evaluation). Codegen knows nothing about
+//! training, quadcopters or the core's types: it is handed a [`SystemSpec`] and a
+//! reference evaluator.
 
+#![warn(missing_docs)]
+
+mod c;
+pub mod emit;
+pub mod lut;
+pub mod measure;
+pub mod names;
+mod rust;
+pub mod rt;
+pub mod spec;
+
+pub use emit::{ControllerSpec, EmitModel};
+pub use spec::{ConsequentSpec, Family, InputSpec, MfSpec, Reference, RuleSpec, SystemSpec};
+
+/// Generator version recorded in every file's header.
+pub const VERSION: &str = env!("CARGO_PKG_VERSION");
+
+/// Errors of the code generator.
+#[derive(Debug, thiserror::Error)]
+pub enum CodegenError {
+    /// The request or the model cannot be expressed by the target.
+    #[error("{0}")]
+    Unsupported(String),
+    /// A bad option value.
+    #[error("{flag}: {message}")]
+    Option {
+        /// The option.
+        flag: String,
+        /// What is wrong.
+        message: String,
+    },
+    /// A template failed to render (a bug).
+    #[error("template: {0}")]
+    Template(#[from] askama::Error),
+}
+
+/// Target language.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Lang {
+    /// C99 (also valid C++).
+    C,
+    /// `no_std` Rust.
+    Rust,
+}
+
+/// How the generated code computes the output.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Variant {
+    /// Evaluate the fuzzy system.
+    Eval,
+    /// Interpolate in a table of the given size per input.
+    Lut(LutSizing),
+}
+
+/// How the table size is chosen.
+#[derive(Debug, Clone, PartialEq)]
+pub enum LutSizing {
+    /// Grid points per input.
+    Size(Vec<usize>),
+    /// The smallest uniform grid whose measured error is at most this.
+    MaxError(f64),
+    /// 33 points per input for up to two inputs, fewer for more (≤ 65,536 entries).
+    Default,
+}
+
+/// Where the model came from, for the header comment.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Source {
+    /// The model file's name as given.
+    pub file: String,
+    /// SHA-256 of the model file's bytes (hex).
+    pub sha256: String,
+}
+
+/// A generation request.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Options {
+    /// Target language.
+    pub lang: Lang,
+    /// Variant.
+    pub variant: Variant,
+    /// Base name of the files and symbols (a C identifier).
+    pub name: String,
+    /// Also emit the per-tick controller.
+    pub controller: Option<ControllerSpec>,
+}
+
+/// The generated set.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Generated {
+    /// (file name, contents), in a fixed order.
+    pub files: Vec<(String, String)>,
+    /// Table points per input (lut only).
+    pub table_size: Option<Vec<usize>>,
+    /// Largest |generated − core f64| found on the probe set (lut: plus a 10 % margin).
+    pub max_abs_error: f64,
+    /// Number of probe points.
+    pub probe_points: usize,
+}
+
+/// Generates the sources for `fis`; `reference` is the core's evaluator of the same system.
+pub fn generate(fis: &SystemSpec, reference: Reference, src: &Source, opts: &Options) -> Result<Generated, CodegenError> {
+    names::check_name(&opts.name)?;
+    let (mut model, table_size) = emit::EmitModel::build(fis, reference, opts)?;
+    let (max_abs_error, probe_points) = match &model.kind {
+        emit::EmitKind::Eval(_) => measure::eval_error(reference, &model, opts.lang),
+        emit::EmitKind::Lut(_) => measure::lut_error(reference, &model),
+    };
+    model.header = emit::header_lines(fis, src, opts, table_size.as_deref(), max_abs_error, probe_points);
+    let files = match opts.lang {
+        Lang::C => c::render(&model)?,
+        Lang::Rust => rust::render(&model)?,
+    };
+    Ok(Generated { files, table_size, max_abs_error, probe_points })
+}

@@ -30,6 +30,73 @@ pub enum Command {
     Export(ExportArgs),
     /// Run the whole job: collect, train altitude and attitude models, report.
     Pipeline(PipelineArgs),
+    /// Generate standalone C99 or no_std Rust sources for a model.
+    Codegen(CodegenArgs),
+}
+
+/// Target language.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum LangArg {
+    /// C99 (`.h` + `.c`), also valid C++.
+    C,
+    /// A no_std Rust module.
+    Rust,
+}
+
+/// Generated variant.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum VariantArg {
+    /// Evaluate the fuzzy system.
+    Eval,
+    /// Interpolate in a precomputed table.
+    Lut,
+}
+
+/// `anfis codegen`.
+#[derive(Debug, Args)]
+pub struct CodegenArgs {
+    /// Model (anfis JSON or MATLAB .fis).
+    #[arg(long)]
+    pub model: PathBuf,
+    /// Target language.
+    #[arg(long, value_enum)]
+    pub lang: LangArg,
+    /// Direct evaluation or lookup table.
+    #[arg(long, value_enum)]
+    pub variant: VariantArg,
+    /// Base name of files and symbols (default: the model name).
+    #[arg(long)]
+    pub name: Option<String>,
+    /// Table points per input, e.g. 33x33 (lut).
+    #[arg(long, conflicts_with = "lut_error")]
+    pub lut_size: Option<String>,
+    /// The smallest uniform table whose measured error is at most this (lut).
+    #[arg(long)]
+    pub lut_error: Option<f64>,
+    /// Also emit the per-tick controller (two-input e, de models).
+    #[arg(long)]
+    pub controller: bool,
+    /// Derivative-filter coefficient N [1/s] (default: from the model's provenance).
+    #[arg(long)]
+    pub filter_n: Option<f64>,
+    /// Controller sample time [s] (default: from the model's provenance).
+    #[arg(long)]
+    pub sample_time: Option<f64>,
+    /// Added to the model output (default 0: the default altitude model already includes m*g).
+    #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
+    pub feed_forward: f64,
+    /// Output clamp LO,HI (default: the model's output range).
+    #[arg(long, allow_negative_numbers = true)]
+    pub output_limits: Option<String>,
+    /// Filter state after reset.
+    #[arg(long, value_enum)]
+    pub filter_init: Option<FilterInitArg>,
+    /// Output directory.
+    #[arg(long)]
+    pub out_dir: PathBuf,
+    /// Print a JSON summary.
+    #[arg(long)]
+    pub json: bool,
 }
 
 /// `anfis pipeline`.

@@ -2,6 +2,7 @@
 //! them into checked library types before any work starts.
 
 mod args;
+mod codegen;
 mod collect;
 mod design;
 mod eval;
@@ -27,5 +28,6 @@ pub fn run() -> anyhow::Result<()> {
         Command::Eval(a) => eval::run(a),
         Command::Export(a) => export::run(a),
         Command::Pipeline(a) => pipeline::run(a),
+        Command::Codegen(a) => codegen::run(a),
     }
 }

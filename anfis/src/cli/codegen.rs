@@ -1,0 +1,117 @@
+//! `anfis codegen`.
+
+use std::path::Path;
+
+use anfis::Error;
+use anfis_codegen::{ControllerSpec, Lang, LutSizing, Options, Source, Variant};
+use sha2::{Digest, Sha256};
+
+use super::args::{CodegenArgs, FilterInitArg, LangArg, VariantArg};
+
+fn numbers(flag: &str, text: &str, sep: char) -> anfis::Result<Vec<f64>> {
+    text.split(sep)
+        .map(|s| {
+            s.trim()
+                .parse::<f64>()
+                .ok()
+                .filter(|v| v.is_finite())
+                .ok_or_else(|| Error::flag(flag, format!("`{s}` is not a finite number")))
+        })
+        .collect()
+}
+
+/// The checked request, model and source description.
+pub fn options(a: &CodegenArgs, m: &anfis::io::model::Model) -> anyhow::Result<Options> {
+    let fis = &m.fis;
+    let variant = match a.variant {
+        VariantArg::Eval => {
+            if a.lut_size.is_some() || a.lut_error.is_some() {
+                return Err(Error::flag("--lut-size", "only applies to --variant lut").into());
+            }
+            Variant::Eval
+        }
+        VariantArg::Lut => Variant::Lut(match (&a.lut_size, a.lut_error) {
+            (Some(s), _) => LutSizing::Size(
+                s.split('x')
+                    .map(|v| v.trim().parse::<usize>().map_err(|_| Error::flag("--lut-size", format!("`{s}` is not like 33x33"))))
+                    .collect::<anfis::Result<Vec<_>>>()?,
+            ),
+            (None, Some(e)) => LutSizing::MaxError(e),
+            (None, None) => LutSizing::Default,
+        }),
+    };
+    let prov = m.provenance.get("controller");
+    let from_prov = |key: &str| prov.and_then(|c| c.get(key)).and_then(|v| v.as_f64());
+    let controller = if a.controller {
+        let n = a.filter_n.or_else(|| from_prov("n")).ok_or_else(|| {
+            Error::flag("--filter-n", "the model's provenance has no filter coefficient; give --filter-n")
+        })?;
+        let sample_time = a.sample_time.or_else(|| from_prov("sample_time")).ok_or_else(|| {
+            Error::flag("--sample-time", "the model's provenance has no sample time; give --sample-time")
+        })?;
+        let limits = match &a.output_limits {
+            Some(t) => {
+                let v = numbers("--output-limits", t, ',')?;
+                if v.len() != 2 {
+                    return Err(Error::flag("--output-limits", "expected LO,HI").into());
+                }
+                [v[0], v[1]]
+            }
+            None => fis.output.range,
+        };
+        let zero_init = match a.filter_init {
+            Some(FilterInitArg::Zero) => true,
+            Some(FilterInitArg::Error) => false,
+            None => prov.and_then(|c| c.get("filter_init")).and_then(|v| v.as_str()) == Some("zero"),
+        };
+        Some(ControllerSpec { n, sample_time, feed_forward: a.feed_forward, limits, zero_init })
+    } else {
+        None
+    };
+    Ok(Options {
+        lang: match a.lang {
+            LangArg::C => Lang::C,
+            LangArg::Rust => Lang::Rust,
+        },
+        variant,
+        name: a.name.clone().unwrap_or_else(|| fis.name.clone()),
+        controller,
+    })
+}
+
+fn source(path: &Path) -> anfis::Result<Source> {
+    let bytes = std::fs::read(path).map_err(|e| Error::io(path, e))?;
+    Ok(Source {
+        file: path.file_name().map(|f| f.to_string_lossy().into_owned()).unwrap_or_default(),
+        sha256: format!("{:x}", Sha256::digest(&bytes)),
+    })
+}
+
+pub fn run(a: CodegenArgs) -> anyhow::Result<()> {
+    if a.out_dir.exists() && !a.out_dir.is_dir() {
+        return Err(Error::file(&a.out_dir, None, "--out-dir is a file, not a directory").into());
+    }
+    let model = anfis::io::read_model(&a.model)?;
+    let opts = options(&a, &model)?;
+    let src = source(&a.model)?;
+    let generated = anfis::firmware::generate(&model.fis, &src, &opts).map_err(|e| anyhow::anyhow!("{}: {e}", a.model.display()))?;
+    std::fs::create_dir_all(&a.out_dir).map_err(|e| Error::io(&a.out_dir, e))?;
+    let files: Vec<(std::path::PathBuf, &[u8])> =
+        generated.files.iter().map(|(name, text)| (a.out_dir.join(name), text.as_bytes())).collect();
+    anfis::io::atomic::write_set(&files)?;
+    if a.json {
+        let v = serde_json::json!({
+            "files": files.iter().map(|(p, _)| p.display().to_string()).collect::<Vec<_>>(),
+            "lang": match opts.lang { Lang::C => "c", Lang::Rust => "rust" },
+            "variant": match opts.variant { Variant::Eval => "eval", Variant::Lut(_) => "lut" },
+            "name": opts.name,
+            "table_size": generated.table_size,
+            "table_entries": generated.table_size.as_ref().map(|s| s.iter().product::<usize>()),
+            "max_abs_error": generated.max_abs_error,
+            "probe_points": generated.probe_points,
+            "controller": opts.controller.is_some(),
+        });
+        println!("{}", serde_json::to_string_pretty(&v)?);
+    }
+    Ok(())
+}

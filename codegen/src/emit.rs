@@ -1,0 +1,305 @@
+//! The target-neutral model of what to emit: single-precision tables for direct
+//! evaluation or interpolation, the controller constants, and the header text. Language
+//! backends only format these; templates only lay them out.
+
+use crate::spec::{ConsequentSpec, Reference, SystemSpec};
+
+use crate::{lut, CodegenError, Lang, LutSizing, Options, Source, Variant};
+
+type Fis = SystemSpec;
+
+/// The per-tick controller around a two-input (e, ė) model, as the simulator computes it:
+/// e = setpoint − measurement, ė = N·(e − x_f), x_f ← a·x_f + (1 − a)·e with a = e^(−N·Ts),
+/// u = clamp(model(e, ė) + feed_forward, limits).
+#[derive(Debug, Clone, PartialEq)]
+pub struct ControllerSpec {
+    /// Filter coefficient N [1/s].
+    pub n: f64,
+    /// Sample time Ts [s].
+    pub sample_time: f64,
+    /// Added to the model output (e.g. m·g when the model was trained on U₁ − mg).
+    pub feed_forward: f64,
+    /// Output clamp [lo, hi].
+    pub limits: [f64; 2],
+    /// Reset sets x_f = 0 (Simulink's default) instead of x_f = e (bumpless).
+    pub zero_init: bool,
+}
+
+/// Tables for direct evaluation (see the runtime in `runtime/fis.rs`).
+#[derive(Debug, Clone, PartialEq)]
+pub struct EvalTables {
+    /// MF family codes.
+    pub mf_kind: Vec<u8>,
+    /// Input index of each MF.
+    pub mf_input: Vec<u8>,
+    /// MF parameters.
+    pub mf_params: Vec<[f32; 4]>,
+    /// Rules × inputs: signed 1-based flat MF index.
+    pub rule_ante: Vec<i16>,
+    /// Rule consequent (1-based, 0 none).
+    pub rule_cons: Vec<u16>,
+    /// Rule weights.
+    pub rule_weight: Vec<f32>,
+    /// 1 for OR rules.
+    pub rule_or: Vec<u8>,
+    /// Consequent coefficients, n + 1 per output MF.
+    pub cons: Vec<f32>,
+    /// AND is min (else prod).
+    pub and_min: bool,
+    /// OR is max (else probor).
+    pub or_max: bool,
+    /// Weighted sum (else weighted average).
+    pub wtsum: bool,
+    /// No-rule-fires output.
+    pub default_output: f32,
+}
+
+/// A lookup table.
+#[derive(Debug, Clone, PartialEq)]
+pub struct LutTable {
+    /// Points per input.
+    pub size: Vec<u16>,
+    /// Values, first input slowest.
+    pub values: Vec<f32>,
+}
+
+/// What the generated code computes.
+#[derive(Debug, Clone, PartialEq)]
+pub enum EmitKind {
+    /// Direct evaluation.
+    Eval(EvalTables),
+    /// Interpolation.
+    Lut(LutTable),
+}
+
+/// Controller constants in single precision.
+#[derive(Debug, Clone, PartialEq)]
+pub struct EmitController {
+    /// N.
+    pub n: f32,
+    /// a = e^(−N·Ts).
+    pub a: f32,
+    /// 1 − a.
+    pub one_minus_a: f32,
+    /// Feed-forward.
+    pub feed_forward: f32,
+    /// Output lower limit.
+    pub u_min: f32,
+    /// Output upper limit.
+    pub u_max: f32,
+    /// Reset to x_f = 0.
+    pub zero_init: bool,
+    /// N and Ts as given, for the header.
+    pub n_f64: f64,
+    /// Sample time as given.
+    pub ts: f64,
+}
+
+/// Everything a backend needs.
+#[derive(Debug, Clone, PartialEq)]
+pub struct EmitModel {
+    /// Base name.
+    pub name: String,
+    /// Input names.
+    pub input_names: Vec<String>,
+    /// Range lower bounds.
+    pub lo: Vec<f32>,
+    /// Range upper bounds.
+    pub hi: Vec<f32>,
+    /// Eval or lut.
+    pub kind: EmitKind,
+    /// Controller, if requested.
+    pub controller: Option<EmitController>,
+    /// Header comment lines (no comment markers).
+    pub header: Vec<String>,
+}
+
+fn f32_of(v: f64, what: &str) -> Result<f32, CodegenError> {
+    let f = v as f32;
+    if !v.is_finite() || !f.is_finite() {
+        return Err(CodegenError::Unsupported(format!("{what} = {v} is not representable in single precision")));
+    }
+    Ok(f)
+}
+
+fn eval_tables(fis: &Fis) -> Result<EvalTables, CodegenError> {
+    let n = fis.n_inputs();
+    let total_mfs = fis.n_input_mfs();
+    if fis.rules.is_empty() || total_mfs == 0 || fis.consequents.is_empty() {
+        return Err(CodegenError::Unsupported("the model has no rules, input MFs or output MFs to evaluate".into()));
+    }
+    if n > 255 || total_mfs > i16::MAX as usize || fis.rules.len() > u16::MAX as usize || fis.consequents.len() > u16::MAX as usize {
+        return Err(CodegenError::Unsupported("the model is larger than the generated tables index (255 inputs, 32767 MFs, 65535 rules)".into()));
+    }
+    let mut t = EvalTables {
+        mf_kind: Vec::with_capacity(total_mfs),
+        mf_input: Vec::with_capacity(total_mfs),
+        mf_params: Vec::with_capacity(total_mfs),
+        rule_ante: Vec::with_capacity(fis.rules.len() * n),
+        rule_cons: Vec::with_capacity(fis.rules.len()),
+        rule_weight: Vec::with_capacity(fis.rules.len()),
+        rule_or: Vec::with_capacity(fis.rules.len()),
+        cons: Vec::with_capacity(fis.consequents.len() * (n + 1)),
+        and_min: fis.and_min,
+        or_max: fis.or_max,
+        wtsum: fis.wtsum,
+        default_output: f32_of(fis.default_output(), "output range midpoint")?,
+    };
+    let mut offsets = Vec::with_capacity(n);
+    for (i, inp) in fis.inputs.iter().enumerate() {
+        offsets.push(t.mf_kind.len());
+        for (j, m) in inp.mfs.iter().enumerate() {
+            t.mf_kind.push(m.family.code());
+            t.mf_input.push(i as u8);
+            let mut p = [0.0f32; 4];
+            if m.params.len() > 4 {
+                return Err(CodegenError::Unsupported(format!("input {} MF {} has {} parameters", i + 1, j + 1, m.params.len())));
+            }
+            for (k, v) in m.params.iter().enumerate() {
+                p[k] = f32_of(*v, &format!("input {} MF {} parameter {}", i + 1, j + 1, k + 1))?;
+            }
+            t.mf_params.push(p);
+        }
+    }
+    for r in &fis.rules {
+        for (i, &a) in r.antecedent.iter().enumerate() {
+            let flat = if a == 0 { 0 } else { (offsets[i] + a.unsigned_abs() as usize) as i16 };
+            t.rule_ante.push(if a < 0 { -flat } else { flat });
+        }
+        t.rule_cons.push(r.consequent as u16);
+        t.rule_weight.push(r.weight as f32);
+        if r.consequent > fis.consequents.len() {
+            return Err(CodegenError::Unsupported(format!("a rule names consequent {} of {}", r.consequent, fis.consequents.len())));
+        }
+        t.rule_or.push(r.or as u8);
+    }
+    for (j, c) in fis.consequents.iter().enumerate() {
+        match c {
+            ConsequentSpec::Linear(p) => {
+                if p.len() != n + 1 {
+                    return Err(CodegenError::Unsupported(format!("output MF {} has {} coefficients for {n} inputs", j + 1, p.len())));
+                }
+                for (k, v) in p.iter().enumerate() {
+                    t.cons.push(f32_of(*v, &format!("output MF {} parameter {}", j + 1, k + 1))?);
+                }
+            }
+            ConsequentSpec::Constant(c) => {
+                t.cons.extend(std::iter::repeat_n(0.0, n));
+                t.cons.push(f32_of(*c, &format!("output MF {} constant", j + 1))?);
+            }
+        }
+    }
+    Ok(t)
+}
+
+fn controller(fis: &Fis, spec: &ControllerSpec) -> Result<EmitController, CodegenError> {
+    if fis.n_inputs() != 2 {
+        return Err(CodegenError::Unsupported(format!(
+            "--controller needs a two-input (e, de) model; `{}` has {} inputs",
+            fis.name,
+            fis.n_inputs()
+        )));
+    }
+    let opt = |flag: &str, m: &str| CodegenError::Option { flag: flag.into(), message: m.into() };
+    if !(spec.n.is_finite() && spec.n > 0.0) {
+        return Err(opt("--filter-n", "must be a finite number > 0"));
+    }
+    if !(spec.sample_time.is_finite() && spec.sample_time > 0.0) {
+        return Err(opt("--sample-time", "must be a finite number > 0"));
+    }
+    if !(spec.limits[0].is_finite() && spec.limits[1].is_finite() && spec.limits[0] < spec.limits[1]) {
+        return Err(opt("--output-limits", "must be finite with lo < hi"));
+    }
+    let a = (-spec.n * spec.sample_time).exp();
+    Ok(EmitController {
+        n: f32_of(spec.n, "N")?,
+        a: a as f32,
+        one_minus_a: (1.0 - a) as f32,
+        feed_forward: f32_of(spec.feed_forward, "feed-forward")?,
+        u_min: f32_of(spec.limits[0], "output lower limit")?,
+        u_max: f32_of(spec.limits[1], "output upper limit")?,
+        zero_init: spec.zero_init,
+        n_f64: spec.n,
+        ts: spec.sample_time,
+    })
+}
+
+impl EmitModel {
+    /// Builds the tables for `opts`; also returns the table size for lut.
+    pub fn build(fis: &Fis, reference: Reference, opts: &Options) -> Result<(EmitModel, Option<Vec<usize>>), CodegenError> {
+        let lo = fis.inputs.iter().enumerate().map(|(i, v)| f32_of(v.range[0], &format!("input {} range", i + 1))).collect::<Result<Vec<_>, _>>()?;
+        let hi = fis.inputs.iter().enumerate().map(|(i, v)| f32_of(v.range[1], &format!("input {} range", i + 1))).collect::<Result<Vec<_>, _>>()?;
+        let (kind, size) = match &opts.variant {
+            Variant::Eval => (EmitKind::Eval(eval_tables(fis)?), None),
+            Variant::Lut(sizing) => {
+                let size = match sizing {
+                    LutSizing::Size(s) => lut::check_size(fis, s)?,
+                    LutSizing::Default => lut::default_size(fis.n_inputs()),
+                    LutSizing::MaxError(e) => lut::size_for_error(fis, reference, &lo, &hi, *e)?,
+                };
+                (EmitKind::Lut(lut::build(fis, reference, &size)?), Some(size))
+            }
+        };
+        let controller = opts.controller.as_ref().map(|c| controller(fis, c)).transpose()?;
+        Ok((
+            EmitModel {
+                name: opts.name.clone(),
+                input_names: fis.inputs.iter().map(|i| i.name.clone()).collect(),
+                lo,
+                hi,
+                kind,
+                controller,
+                header: Vec::new(),
+            },
+            size,
+        ))
+    }
+
+    /// Number of inputs.
+    pub fn n_inputs(&self) -> usize {
+        self.lo.len()
+    }
+}
+
+/// The header comment every generated file opens with.
+pub fn header_lines(fis: &Fis, src: &Source, opts: &Options, size: Option<&[usize]>, err: f64, probes: usize) -> Vec<String> {
+    let mut h = vec![
+        format!("Generated by anfis-codegen {} from `{}`. Do not edit.", crate::VERSION, src.file),
+        format!("model: {}  (source SHA-256 {})", fis.name, src.sha256),
+        "inputs (clamped to these ranges; NaN reads as the range midpoint):".to_string(),
+    ];
+    for inp in &fis.inputs {
+        h.push(format!("  {} in [{:?}, {:?}]", inp.name, inp.range[0], inp.range[1]));
+    }
+    h.push(format!("output: {} in [{:?}, {:?}]", fis.output_name, fis.output_range[0], fis.output_range[1]));
+    let math = match opts.lang {
+        Lang::C => "single precision, <math.h> expf/powf/fabsf",
+        Lang::Rust => "single precision, built-in exp/ln approximations (no libm)",
+    };
+    match size {
+        None => h.push(format!(
+            "variant: eval ({} rules, {} input MFs; {math})",
+            fis.rules.len(),
+            fis.n_input_mfs()
+        )),
+        Some(s) => h.push(format!(
+            "variant: lut {} multilinear, {} entries (single precision)",
+            s.iter().map(|v| v.to_string()).collect::<Vec<_>>().join("x"),
+            s.iter().product::<usize>()
+        )),
+    }
+    let what = if size.is_some() { "interpolation error bound (max on probes off the grid, +10 %)" } else { "max |error|" };
+    h.push(format!("{what} vs the core's f64 evaluation: {err:.3e} on {probes} probe points"));
+    if let Some(c) = &opts.controller {
+        h.push(format!(
+            "controller: e = setpoint - measurement, de filtered with N = {:?} 1/s at Ts = {:?} s, feed-forward {:?}, output clamped to [{:?}, {:?}], reset x_f = {}",
+            c.n,
+            c.sample_time,
+            c.feed_forward,
+            c.limits[0],
+            c.limits[1],
+            if c.zero_init { "0" } else { "e" }
+        ));
+    }
+    h
+}

@@ -1,0 +1,100 @@
+//! Lookup tables: building the grid from the core's f64 evaluation, and choosing its size.
+
+use crate::emit::LutTable;
+use crate::spec::{Reference, SystemSpec as Fis};
+use crate::CodegenError;
+
+/// Largest table this generator writes (entries).
+pub const MAX_ENTRIES: usize = 1 << 20;
+
+/// 33 points per input for one or two inputs; for more, as many as keep ≤ 65,536 entries.
+pub fn default_size(n: usize) -> Vec<usize> {
+    let per = if n <= 2 { 33 } else { ((65_536f64).powf(1.0 / n as f64).floor() as usize).max(2) };
+    vec![per; n]
+}
+
+/// Checks a requested size.
+pub fn check_size(fis: &Fis, size: &[usize]) -> Result<Vec<usize>, CodegenError> {
+    let opt = |m: String| CodegenError::Option { flag: "--lut-size".into(), message: m };
+    if size.len() != fis.n_inputs() {
+        return Err(opt(format!("gives {} sizes for {} inputs", size.len(), fis.n_inputs())));
+    }
+    if size.iter().any(|&s| !(2..=u16::MAX as usize).contains(&s)) {
+        return Err(opt("each size must be between 2 and 65535".into()));
+    }
+    let total = size.iter().try_fold(1usize, |acc, &s| acc.checked_mul(s)).unwrap_or(usize::MAX);
+    if total > MAX_ENTRIES {
+        return Err(opt(format!("{total} entries is more than {MAX_ENTRIES}")));
+    }
+    Ok(size.to_vec())
+}
+
+/// Grid coordinate k of input i (exact at both ends).
+pub fn grid_point(lo: f64, hi: f64, size: usize, k: usize) -> f64 {
+    if k + 1 == size {
+        hi
+    } else {
+        lo + (hi - lo) * k as f64 / (size - 1) as f64
+    }
+}
+
+/// The table: the core's f64 output at every grid point, stored as f32.
+pub fn build(fis: &Fis, reference: Reference, size: &[usize]) -> Result<LutTable, CodegenError> {
+    let n = fis.n_inputs();
+    let total: usize = size.iter().product();
+    let mut x = vec![0.0; n];
+    let mut values = Vec::with_capacity(total);
+    for idx in 0..total {
+        let mut rest = idx;
+        for i in (0..n).rev() {
+            let k = rest % size[i];
+            rest /= size[i];
+            let r = fis.inputs[i].range;
+            x[i] = grid_point(r[0], r[1], size[i], k);
+        }
+        let v = reference(&x) as f32;
+        if !v.is_finite() {
+            return Err(CodegenError::Unsupported(format!("the model's output at {x:?} is not representable in single precision")));
+        }
+        values.push(v);
+    }
+    Ok(LutTable { size: size.iter().map(|&s| s as u16).collect(), values })
+}
+
+/// The smallest uniform size whose measured bound is ≤ `target`.
+pub fn size_for_error(fis: &Fis, reference: Reference, lo: &[f32], hi: &[f32], target: f64) -> Result<Vec<usize>, CodegenError> {
+    if !(target.is_finite() && target > 0.0) {
+        return Err(CodegenError::Option { flag: "--lut-error".into(), message: "must be a finite number > 0".into() });
+    }
+    let n = fis.n_inputs();
+    let max_per = (MAX_ENTRIES as f64).powf(1.0 / n as f64).floor() as usize;
+    let mut err_at = |s: usize| -> Result<f64, CodegenError> {
+        let t = build(fis, &mut *reference, &vec![s; n])?;
+        Ok(crate::measure::lut_error_of(&mut *reference, &t, lo, hi).0)
+    };
+    // Double the cell count until the bound is met, then bisect.
+    let (mut ok, mut bad) = (None, 2usize);
+    let mut s = 2usize;
+    while s <= max_per.max(2) {
+        if err_at(s)? <= target {
+            ok = Some(s);
+            break;
+        }
+        bad = s;
+        s = (s - 1) * 2 + 1;
+    }
+    let Some(mut good) = ok else {
+        return Err(CodegenError::Unsupported(format!(
+            "no table of at most {MAX_ENTRIES} entries reaches --lut-error {target}"
+        )));
+    };
+    while good - bad > 1 {
+        let mid = (good + bad) / 2;
+        if err_at(mid)? <= target {
+            good = mid;
+        } else {
+            bad = mid;
+        }
+    }
+    Ok(vec![good; n])
+}

@@ -1,0 +1,99 @@
+//! The runtime the generated Rust module ships, compiled here too: [`approx`] is exactly
+//! the generated code's arithmetic (core-only exp/ln/pow approximations); [`libm`] is the
+//! same evaluation with the platform's libm, which is what the generated C computes.
+
+#![allow(missing_docs, dead_code)]
+
+/// Builds a runtime's table view over [`crate::emit::EvalTables`]; each runtime module
+/// has its own (identically shaped) `Fis` type.
+macro_rules! fis_tables_fn {
+    () => {
+        /// Builds tables from owned vectors.
+        pub(crate) fn fis_tables<'a>(t: &'a crate::emit::EvalTables, lo: &'a [f32], hi: &'a [f32]) -> FisTables<'a> {
+            FisTables {
+                lo,
+                hi,
+                mf_kind: &t.mf_kind,
+                mf_input: &t.mf_input,
+                mf_params: &t.mf_params,
+                rule_ante: &t.rule_ante,
+                rule_cons: &t.rule_cons,
+                rule_weight: &t.rule_weight,
+                rule_or: &t.rule_or,
+                cons: &t.cons,
+                and_min: t.and_min,
+                or_max: t.or_max,
+                wtsum: t.wtsum,
+                default_output: t.default_output,
+            }
+        }
+    };
+}
+
+/// Runtime sources, as included into generated Rust modules.
+pub const MATH_SRC: &str = include_str!("runtime/math.rs");
+/// Direct-evaluation runtime source.
+pub const FIS_SRC: &str = include_str!("runtime/fis.rs");
+/// Lookup-table runtime source.
+pub const LUT_SRC: &str = include_str!("runtime/lut.rs");
+
+/// The generated Rust arithmetic.
+pub mod approx {
+    include!("runtime/math.rs");
+    include!("runtime/fis.rs");
+    include!("runtime/lut.rs");
+
+    pub(crate) use self::{Fis as FisTables, Lut as LutTables};
+
+    /// Runs the shipped evaluation.
+    pub(crate) fn eval_fis(f: &FisTables, inputs: &[f32], x: &mut [f32], mu: &mut [f32]) -> f32 {
+        rt_eval_fis(f, inputs, x, mu)
+    }
+
+    /// Runs the shipped interpolation.
+    pub(crate) fn eval_lut(t: &LutTables, inputs: &[f32], cell: &mut [usize], frac: &mut [f32]) -> f32 {
+        rt_eval_lut(t, inputs, cell, frac)
+    }
+
+    /// The shipped exp (for tests of its error bound).
+    pub fn exp(x: f32) -> f32 {
+        rt_exp(x)
+    }
+
+    /// The shipped natural log.
+    pub fn ln(x: f32) -> f32 {
+        rt_ln(x)
+    }
+
+    /// The shipped power.
+    pub fn pow(x: f32, y: f32) -> f32 {
+        rt_pow(x, y)
+    }
+
+    fis_tables_fn!();
+
+    /// Builds a table view.
+    pub(crate) fn lut_tables<'a>(t: &'a crate::emit::LutTable, lo: &'a [f32], hi: &'a [f32]) -> LutTables<'a> {
+        LutTables { lo, hi, size: &t.size, values: &t.values }
+    }
+}
+
+/// The same evaluation with libm's expf/powf: what the generated C computes.
+pub mod libm {
+    fn rt_exp(x: f32) -> f32 {
+        x.exp()
+    }
+    fn rt_pow(x: f32, y: f32) -> f32 {
+        x.powf(y)
+    }
+    include!("runtime/fis.rs");
+
+    pub(crate) use self::Fis as FisTables;
+
+    /// Runs the evaluation.
+    pub(crate) fn eval_fis(f: &FisTables, inputs: &[f32], x: &mut [f32], mu: &mut [f32]) -> f32 {
+        rt_eval_fis(f, inputs, x, mu)
+    }
+
+    fis_tables_fn!();
+}
