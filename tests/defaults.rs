@@ -1,48 +1,116 @@
-//! The committed defaults are exactly what the committed configs produce.
-//! `UPDATE_GOLDEN=1 cargo test --test defaults` rewrites them.
+//! The committed defaults are exactly what the committed configs produce:
+//! datasets/ (byte for byte), datasets/models/ (parameters within 1e-9 relative; byte for
+//! byte on a machine whose floating point matches the one that made them) and generated/
+//! (byte for byte). `UPDATE_GOLDEN=1 cargo test --test defaults` rewrites them.
 
-use std::path::{Path, PathBuf};
-use std::process::Command;
+mod support;
 
-fn root() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("..")
+use std::path::Path;
+
+use support::*;
+
+fn files(dir: &Path) -> Vec<String> {
+    let mut out = Vec::new();
+    let mut stack = vec![dir.to_path_buf()];
+    while let Some(d) = stack.pop() {
+        for e in std::fs::read_dir(&d).unwrap() {
+            let p = e.unwrap().path();
+            if p.is_dir() {
+                stack.push(p);
+            } else {
+                out.push(p.strip_prefix(dir).unwrap().to_string_lossy().into_owned());
+            }
+        }
+    }
+    out.sort();
+    out
+}
+
+fn numbers(v: &serde_json::Value, out: &mut Vec<f64>) {
+    match v {
+        serde_json::Value::Number(n) => out.push(n.as_f64().unwrap()),
+        serde_json::Value::Array(a) => a.iter().for_each(|x| numbers(x, out)),
+        serde_json::Value::Object(o) => o.values().for_each(|x| numbers(x, out)),
+        _ => {}
+    }
+}
+
+fn first_diff(a: &str, b: &str) -> Option<usize> {
+    a.lines()
+        .zip(b.lines())
+        .position(|(x, y)| x != y)
+        .map(|l| l + 1)
 }
 
 #[test]
-fn datasets_match_their_sweep_config() {
-    let out = std::env::temp_dir().join(format!("anfis-defaults-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&out);
-    let cfg = root().join("datasets/sweep.json");
-    let o = Command::new(env!("CARGO_BIN_EXE_anfis"))
-        .args([
-            "collect",
-            "--config",
-            cfg.to_str().unwrap(),
-            "--out-dir",
-            out.to_str().unwrap(),
-            "--quiet",
-        ])
-        .output()
-        .unwrap();
+fn pipeline_reproduces_the_committed_defaults() {
+    let out = tmpdir("defaults");
+    let cfg = root().join("datasets/pipeline.json");
+    let o = anfis(&[
+        "pipeline",
+        "--config",
+        cfg.to_str().unwrap(),
+        "--out-dir",
+        out.to_str().unwrap(),
+        "--quiet",
+    ]);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let update = std::env::var_os("UPDATE_GOLDEN").is_some();
-    for f in ["altitude.csv", "attitude.csv", "manifest.json"] {
-        let fresh = std::fs::read(out.join(f)).unwrap();
-        let golden = root().join("datasets").join(f);
-        if update {
-            std::fs::write(&golden, &fresh).unwrap();
-            continue;
+    let pairs = [
+        ("datasets", "datasets"),
+        ("models", "datasets/models"),
+        ("generated", "generated"),
+    ];
+    if update {
+        for (from, to) in pairs {
+            for f in files(&out.join(from)) {
+                let dst = root().join(to).join(&f);
+                std::fs::create_dir_all(dst.parent().unwrap()).unwrap();
+                std::fs::copy(out.join(from).join(&f), dst).unwrap();
+            }
         }
-        let committed = std::fs::read(&golden).unwrap_or_default();
-        if fresh != committed {
-            let (a, b) = (
-                String::from_utf8_lossy(&committed),
-                String::from_utf8_lossy(&fresh),
-            );
-            let first = a.lines().zip(b.lines()).position(|(x, y)| x != y);
+        return;
+    }
+    let mut models_identical = true;
+    for (from, to) in pairs {
+        let fresh_files = files(&out.join(from));
+        assert!(!fresh_files.is_empty());
+        for f in fresh_files {
+            let fresh = std::fs::read_to_string(out.join(from).join(&f)).unwrap();
+            let committed = std::fs::read_to_string(root().join(to).join(&f)).unwrap_or_default();
+            if fresh == committed {
+                continue;
+            }
+            if from == "models" {
+                // Tolerate last-digit differences from another machine's SIMD kernels.
+                let (mut a, mut b) = (Vec::new(), Vec::new());
+                numbers(&serde_json::from_str(&fresh).unwrap(), &mut a);
+                numbers(&serde_json::from_str(&committed).unwrap(), &mut b);
+                assert_eq!(a.len(), b.len(), "{to}/{f}: structure differs");
+                for (x, y) in a.iter().zip(&b) {
+                    assert!(
+                        (x - y).abs() <= 1e-9 * (1.0 + x.abs().max(y.abs())),
+                        "{to}/{f}: {x} vs {y}"
+                    );
+                }
+                models_identical = false;
+                continue;
+            }
+            if from == "generated" && !models_identical {
+                // The header carries the model's SHA-256, which changes with any last digit.
+                let strip = |s: &str| {
+                    s.lines()
+                        .filter(|l| !l.contains("SHA-256"))
+                        .collect::<Vec<_>>()
+                        .join("\n")
+                };
+                if strip(&fresh) == strip(&committed) {
+                    continue;
+                }
+            }
             panic!(
-                "datasets/{f} differs from what datasets/sweep.json produces (first differing line {:?}); rerun with UPDATE_GOLDEN=1 if the change is intended",
-                first.map(|l| l + 1)
+                "{to}/{f} differs from what datasets/pipeline.json produces (first differing line {:?}); rerun with UPDATE_GOLDEN=1 if intended",
+                first_diff(&committed, &fresh)
             );
         }
     }

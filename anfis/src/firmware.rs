@@ -31,7 +31,14 @@ pub fn spec(fis: &Fis) -> SystemSpec {
             .map(|i| InputSpec {
                 name: i.name.clone(),
                 range: i.range,
-                mfs: i.mfs.iter().map(|m| MfSpec { family: family(m.mf.kind), params: m.mf.params().to_vec() }).collect(),
+                mfs: i
+                    .mfs
+                    .iter()
+                    .map(|m| MfSpec {
+                        family: family(m.mf.kind),
+                        params: m.mf.params().to_vec(),
+                    })
+                    .collect(),
             })
             .collect(),
         output_name: fis.output.name.clone(),

@@ -14,7 +14,10 @@ pub fn cfloat(v: f32) -> String {
 }
 
 fn rows<T>(items: &[T], per: usize, fmt: impl Fn(&T) -> String) -> Vec<String> {
-    items.chunks(per).map(|c| c.iter().map(&fmt).collect::<Vec<_>>().join(", ")).collect()
+    items
+        .chunks(per)
+        .map(|c| c.iter().map(&fmt).collect::<Vec<_>>().join(", "))
+        .collect()
 }
 
 pub struct CCtrl {
@@ -116,19 +119,44 @@ fn view(e: &EmitModel) -> CView {
             v.n_cons = t.cons.len() / (n + 1);
             v.mf_kind = rows(&t.mf_kind, 16, |k| k.to_string());
             v.mf_input = rows(&t.mf_input, 16, |k| k.to_string());
-            v.mf_params = t.mf_params.iter().map(|p| format!("{{{}}}", list(p))).collect();
-            v.rule_ante = t.rule_ante.chunks(n).map(|r| format!("{{{}}}", r.iter().map(|a| a.to_string()).collect::<Vec<_>>().join(", "))).collect();
+            v.mf_params = t
+                .mf_params
+                .iter()
+                .map(|p| format!("{{{}}}", list(p)))
+                .collect();
+            v.rule_ante = t
+                .rule_ante
+                .chunks(n)
+                .map(|r| {
+                    format!(
+                        "{{{}}}",
+                        r.iter()
+                            .map(|a| a.to_string())
+                            .collect::<Vec<_>>()
+                            .join(", ")
+                    )
+                })
+                .collect();
             v.rule_cons = rows(&t.rule_cons, 16, |k| k.to_string());
             v.rule_weight = rows(&t.rule_weight, 8, |w| cfloat(*w));
             v.rule_or = rows(&t.rule_or, 16, |k| k.to_string());
-            v.cons = t.cons.chunks(n + 1).map(|c| format!("{{{}}}", list(c))).collect();
+            v.cons = t
+                .cons
+                .chunks(n + 1)
+                .map(|c| format!("{{{}}}", list(c)))
+                .collect();
             v.and_min = t.and_min as u8;
             v.or_max = t.or_max as u8;
             v.wtsum = t.wtsum as u8;
             v.default_output = cfloat(t.default_output);
         }
         EmitKind::Lut(t) => {
-            v.sizes = t.size.iter().map(|s| s.to_string()).collect::<Vec<_>>().join(", ");
+            v.sizes = t
+                .size
+                .iter()
+                .map(|s| s.to_string())
+                .collect::<Vec<_>>()
+                .join(", ");
             v.n_entries = t.values.len();
             v.values = rows(&t.values, 8, |x| cfloat(*x));
         }

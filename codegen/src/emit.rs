@@ -117,7 +117,9 @@ pub struct EmitModel {
 fn f32_of(v: f64, what: &str) -> Result<f32, CodegenError> {
     let f = v as f32;
     if !v.is_finite() || !f.is_finite() {
-        return Err(CodegenError::Unsupported(format!("{what} = {v} is not representable in single precision")));
+        return Err(CodegenError::Unsupported(format!(
+            "{what} = {v} is not representable in single precision"
+        )));
     }
     Ok(f)
 }
@@ -126,9 +128,15 @@ fn eval_tables(fis: &Fis) -> Result<EvalTables, CodegenError> {
     let n = fis.n_inputs();
     let total_mfs = fis.n_input_mfs();
     if fis.rules.is_empty() || total_mfs == 0 || fis.consequents.is_empty() {
-        return Err(CodegenError::Unsupported("the model has no rules, input MFs or output MFs to evaluate".into()));
+        return Err(CodegenError::Unsupported(
+            "the model has no rules, input MFs or output MFs to evaluate".into(),
+        ));
     }
-    if n > 255 || total_mfs > i16::MAX as usize || fis.rules.len() > u16::MAX as usize || fis.consequents.len() > u16::MAX as usize {
+    if n > 255
+        || total_mfs > i16::MAX as usize
+        || fis.rules.len() > u16::MAX as usize
+        || fis.consequents.len() > u16::MAX as usize
+    {
         return Err(CodegenError::Unsupported("the model is larger than the generated tables index (255 inputs, 32767 MFs, 65535 rules)".into()));
     }
     let mut t = EvalTables {
@@ -153,23 +161,39 @@ fn eval_tables(fis: &Fis) -> Result<EvalTables, CodegenError> {
             t.mf_input.push(i as u8);
             let mut p = [0.0f32; 4];
             if m.params.len() > 4 {
-                return Err(CodegenError::Unsupported(format!("input {} MF {} has {} parameters", i + 1, j + 1, m.params.len())));
+                return Err(CodegenError::Unsupported(format!(
+                    "input {} MF {} has {} parameters",
+                    i + 1,
+                    j + 1,
+                    m.params.len()
+                )));
             }
             for (k, v) in m.params.iter().enumerate() {
-                p[k] = f32_of(*v, &format!("input {} MF {} parameter {}", i + 1, j + 1, k + 1))?;
+                p[k] = f32_of(
+                    *v,
+                    &format!("input {} MF {} parameter {}", i + 1, j + 1, k + 1),
+                )?;
             }
             t.mf_params.push(p);
         }
     }
     for r in &fis.rules {
         for (i, &a) in r.antecedent.iter().enumerate() {
-            let flat = if a == 0 { 0 } else { (offsets[i] + a.unsigned_abs() as usize) as i16 };
+            let flat = if a == 0 {
+                0
+            } else {
+                (offsets[i] + a.unsigned_abs() as usize) as i16
+            };
             t.rule_ante.push(if a < 0 { -flat } else { flat });
         }
         t.rule_cons.push(r.consequent as u16);
         t.rule_weight.push(r.weight as f32);
         if r.consequent > fis.consequents.len() {
-            return Err(CodegenError::Unsupported(format!("a rule names consequent {} of {}", r.consequent, fis.consequents.len())));
+            return Err(CodegenError::Unsupported(format!(
+                "a rule names consequent {} of {}",
+                r.consequent,
+                fis.consequents.len()
+            )));
         }
         t.rule_or.push(r.or as u8);
     }
@@ -177,15 +201,23 @@ fn eval_tables(fis: &Fis) -> Result<EvalTables, CodegenError> {
         match c {
             ConsequentSpec::Linear(p) => {
                 if p.len() != n + 1 {
-                    return Err(CodegenError::Unsupported(format!("output MF {} has {} coefficients for {n} inputs", j + 1, p.len())));
+                    return Err(CodegenError::Unsupported(format!(
+                        "output MF {} has {} coefficients for {n} inputs",
+                        j + 1,
+                        p.len()
+                    )));
                 }
                 for (k, v) in p.iter().enumerate() {
-                    t.cons.push(f32_of(*v, &format!("output MF {} parameter {}", j + 1, k + 1))?);
+                    t.cons.push(f32_of(
+                        *v,
+                        &format!("output MF {} parameter {}", j + 1, k + 1),
+                    )?);
                 }
             }
             ConsequentSpec::Constant(c) => {
                 t.cons.extend(std::iter::repeat_n(0.0, n));
-                t.cons.push(f32_of(*c, &format!("output MF {} constant", j + 1))?);
+                t.cons
+                    .push(f32_of(*c, &format!("output MF {} constant", j + 1))?);
             }
         }
     }
@@ -200,14 +232,20 @@ fn controller(fis: &Fis, spec: &ControllerSpec) -> Result<EmitController, Codege
             fis.n_inputs()
         )));
     }
-    let opt = |flag: &str, m: &str| CodegenError::Option { flag: flag.into(), message: m.into() };
+    let opt = |flag: &str, m: &str| CodegenError::Option {
+        flag: flag.into(),
+        message: m.into(),
+    };
     if !(spec.n.is_finite() && spec.n > 0.0) {
         return Err(opt("--filter-n", "must be a finite number > 0"));
     }
     if !(spec.sample_time.is_finite() && spec.sample_time > 0.0) {
         return Err(opt("--sample-time", "must be a finite number > 0"));
     }
-    if !(spec.limits[0].is_finite() && spec.limits[1].is_finite() && spec.limits[0] < spec.limits[1]) {
+    if !(spec.limits[0].is_finite()
+        && spec.limits[1].is_finite()
+        && spec.limits[0] < spec.limits[1])
+    {
         return Err(opt("--output-limits", "must be finite with lo < hi"));
     }
     let a = (-spec.n * spec.sample_time).exp();
@@ -226,9 +264,23 @@ fn controller(fis: &Fis, spec: &ControllerSpec) -> Result<EmitController, Codege
 
 impl EmitModel {
     /// Builds the tables for `opts`; also returns the table size for lut.
-    pub fn build(fis: &Fis, reference: Reference, opts: &Options) -> Result<(EmitModel, Option<Vec<usize>>), CodegenError> {
-        let lo = fis.inputs.iter().enumerate().map(|(i, v)| f32_of(v.range[0], &format!("input {} range", i + 1))).collect::<Result<Vec<_>, _>>()?;
-        let hi = fis.inputs.iter().enumerate().map(|(i, v)| f32_of(v.range[1], &format!("input {} range", i + 1))).collect::<Result<Vec<_>, _>>()?;
+    pub fn build(
+        fis: &Fis,
+        reference: Reference,
+        opts: &Options,
+    ) -> Result<(EmitModel, Option<Vec<usize>>), CodegenError> {
+        let lo = fis
+            .inputs
+            .iter()
+            .enumerate()
+            .map(|(i, v)| f32_of(v.range[0], &format!("input {} range", i + 1)))
+            .collect::<Result<Vec<_>, _>>()?;
+        let hi = fis
+            .inputs
+            .iter()
+            .enumerate()
+            .map(|(i, v)| f32_of(v.range[1], &format!("input {} range", i + 1)))
+            .collect::<Result<Vec<_>, _>>()?;
         let (kind, size) = match &opts.variant {
             Variant::Eval => (EmitKind::Eval(eval_tables(fis)?), None),
             Variant::Lut(sizing) => {
@@ -237,10 +289,17 @@ impl EmitModel {
                     LutSizing::Default => lut::default_size(fis.n_inputs()),
                     LutSizing::MaxError(e) => lut::size_for_error(fis, reference, &lo, &hi, *e)?,
                 };
-                (EmitKind::Lut(lut::build(fis, reference, &size)?), Some(size))
+                (
+                    EmitKind::Lut(lut::build(fis, reference, &size)?),
+                    Some(size),
+                )
             }
         };
-        let controller = opts.controller.as_ref().map(|c| controller(fis, c)).transpose()?;
+        let controller = opts
+            .controller
+            .as_ref()
+            .map(|c| controller(fis, c))
+            .transpose()?;
         Ok((
             EmitModel {
                 name: opts.name.clone(),
@@ -262,16 +321,33 @@ impl EmitModel {
 }
 
 /// The header comment every generated file opens with.
-pub fn header_lines(fis: &Fis, src: &Source, opts: &Options, size: Option<&[usize]>, err: f64, probes: usize) -> Vec<String> {
+pub fn header_lines(
+    fis: &Fis,
+    src: &Source,
+    opts: &Options,
+    size: Option<&[usize]>,
+    err: f64,
+    probes: usize,
+) -> Vec<String> {
     let mut h = vec![
-        format!("Generated by anfis-codegen {} from `{}`. Do not edit.", crate::VERSION, src.file),
+        format!(
+            "Generated by anfis-codegen {} from `{}`. Do not edit.",
+            crate::VERSION,
+            src.file
+        ),
         format!("model: {}  (source SHA-256 {})", fis.name, src.sha256),
         "inputs (clamped to these ranges; NaN reads as the range midpoint):".to_string(),
     ];
     for inp in &fis.inputs {
-        h.push(format!("  {} in [{:?}, {:?}]", inp.name, inp.range[0], inp.range[1]));
+        h.push(format!(
+            "  {} in [{:?}, {:?}]",
+            inp.name, inp.range[0], inp.range[1]
+        ));
     }
-    h.push(format!("output: {} in [{:?}, {:?}]", fis.output_name, fis.output_range[0], fis.output_range[1]));
+    h.push(format!(
+        "output: {} in [{:?}, {:?}]",
+        fis.output_name, fis.output_range[0], fis.output_range[1]
+    ));
     let math = match opts.lang {
         Lang::C => "single precision, <math.h> expf/powf/fabsf",
         Lang::Rust => "single precision, built-in exp/ln approximations (no libm)",
@@ -284,12 +360,21 @@ pub fn header_lines(fis: &Fis, src: &Source, opts: &Options, size: Option<&[usiz
         )),
         Some(s) => h.push(format!(
             "variant: lut {} multilinear, {} entries (single precision)",
-            s.iter().map(|v| v.to_string()).collect::<Vec<_>>().join("x"),
+            s.iter()
+                .map(|v| v.to_string())
+                .collect::<Vec<_>>()
+                .join("x"),
             s.iter().product::<usize>()
         )),
     }
-    let what = if size.is_some() { "interpolation error bound (max on probes off the grid, +10 %)" } else { "max |error|" };
-    h.push(format!("{what} vs the core's f64 evaluation: {err:.3e} on {probes} probe points"));
+    let what = if size.is_some() {
+        "interpolation error bound (max on probes off the grid, +10 %)"
+    } else {
+        "max |error|"
+    };
+    h.push(format!(
+        "{what} vs the core's f64 evaluation: {err:.3e} on {probes} probe points"
+    ));
     if let Some(c) = &opts.controller {
         h.push(format!(
             "controller: e = setpoint - measurement, de filtered with N = {:?} 1/s at Ts = {:?} s, feed-forward {:?}, output clamped to [{:?}, {:?}], reset x_f = {}",

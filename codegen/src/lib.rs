@@ -19,8 +19,8 @@ pub mod emit;
 pub mod lut;
 pub mod measure;
 pub mod names;
-mod rust;
 pub mod rt;
+mod rust;
 pub mod spec;
 
 pub use emit::{ControllerSpec, EmitModel};
@@ -113,17 +113,34 @@ pub struct Generated {
 }
 
 /// Generates the sources for `fis`; `reference` is the core's evaluator of the same system.
-pub fn generate(fis: &SystemSpec, reference: Reference, src: &Source, opts: &Options) -> Result<Generated, CodegenError> {
+pub fn generate(
+    fis: &SystemSpec,
+    reference: Reference,
+    src: &Source,
+    opts: &Options,
+) -> Result<Generated, CodegenError> {
     names::check_name(&opts.name)?;
     let (mut model, table_size) = emit::EmitModel::build(fis, reference, opts)?;
     let (max_abs_error, probe_points) = match &model.kind {
         emit::EmitKind::Eval(_) => measure::eval_error(reference, &model, opts.lang),
         emit::EmitKind::Lut(_) => measure::lut_error(reference, &model),
     };
-    model.header = emit::header_lines(fis, src, opts, table_size.as_deref(), max_abs_error, probe_points);
+    model.header = emit::header_lines(
+        fis,
+        src,
+        opts,
+        table_size.as_deref(),
+        max_abs_error,
+        probe_points,
+    );
     let files = match opts.lang {
         Lang::C => c::render(&model)?,
         Lang::Rust => rust::render(&model)?,
     };
-    Ok(Generated { files, table_size, max_abs_error, probe_points })
+    Ok(Generated {
+        files,
+        table_size,
+        max_abs_error,
+        probe_points,
+    })
 }

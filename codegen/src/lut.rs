@@ -9,20 +9,34 @@ pub const MAX_ENTRIES: usize = 1 << 20;
 
 /// 33 points per input for one or two inputs; for more, as many as keep ≤ 65,536 entries.
 pub fn default_size(n: usize) -> Vec<usize> {
-    let per = if n <= 2 { 33 } else { ((65_536f64).powf(1.0 / n as f64).floor() as usize).max(2) };
+    let per = if n <= 2 {
+        33
+    } else {
+        ((65_536f64).powf(1.0 / n as f64).floor() as usize).max(2)
+    };
     vec![per; n]
 }
 
 /// Checks a requested size.
 pub fn check_size(fis: &Fis, size: &[usize]) -> Result<Vec<usize>, CodegenError> {
-    let opt = |m: String| CodegenError::Option { flag: "--lut-size".into(), message: m };
+    let opt = |m: String| CodegenError::Option {
+        flag: "--lut-size".into(),
+        message: m,
+    };
     if size.len() != fis.n_inputs() {
-        return Err(opt(format!("gives {} sizes for {} inputs", size.len(), fis.n_inputs())));
+        return Err(opt(format!(
+            "gives {} sizes for {} inputs",
+            size.len(),
+            fis.n_inputs()
+        )));
     }
     if size.iter().any(|&s| !(2..=u16::MAX as usize).contains(&s)) {
         return Err(opt("each size must be between 2 and 65535".into()));
     }
-    let total = size.iter().try_fold(1usize, |acc, &s| acc.checked_mul(s)).unwrap_or(usize::MAX);
+    let total = size
+        .iter()
+        .try_fold(1usize, |acc, &s| acc.checked_mul(s))
+        .unwrap_or(usize::MAX);
     if total > MAX_ENTRIES {
         return Err(opt(format!("{total} entries is more than {MAX_ENTRIES}")));
     }
@@ -54,17 +68,31 @@ pub fn build(fis: &Fis, reference: Reference, size: &[usize]) -> Result<LutTable
         }
         let v = reference(&x) as f32;
         if !v.is_finite() {
-            return Err(CodegenError::Unsupported(format!("the model's output at {x:?} is not representable in single precision")));
+            return Err(CodegenError::Unsupported(format!(
+                "the model's output at {x:?} is not representable in single precision"
+            )));
         }
         values.push(v);
     }
-    Ok(LutTable { size: size.iter().map(|&s| s as u16).collect(), values })
+    Ok(LutTable {
+        size: size.iter().map(|&s| s as u16).collect(),
+        values,
+    })
 }
 
 /// The smallest uniform size whose measured bound is ≤ `target`.
-pub fn size_for_error(fis: &Fis, reference: Reference, lo: &[f32], hi: &[f32], target: f64) -> Result<Vec<usize>, CodegenError> {
+pub fn size_for_error(
+    fis: &Fis,
+    reference: Reference,
+    lo: &[f32],
+    hi: &[f32],
+    target: f64,
+) -> Result<Vec<usize>, CodegenError> {
     if !(target.is_finite() && target > 0.0) {
-        return Err(CodegenError::Option { flag: "--lut-error".into(), message: "must be a finite number > 0".into() });
+        return Err(CodegenError::Option {
+            flag: "--lut-error".into(),
+            message: "must be a finite number > 0".into(),
+        });
     }
     let n = fis.n_inputs();
     let max_per = (MAX_ENTRIES as f64).powf(1.0 / n as f64).floor() as usize;

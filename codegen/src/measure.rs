@@ -25,7 +25,9 @@ fn axis(lo: f32, hi: f32, k: usize, count: usize) -> f32 {
 
 /// (max |error|, probe count) of the eval variant.
 pub fn eval_error(reference: Reference, m: &EmitModel, lang: Lang) -> (f64, usize) {
-    let EmitKind::Eval(t) = &m.kind else { unreachable!("eval tables") };
+    let EmitKind::Eval(t) = &m.kind else {
+        unreachable!("eval tables")
+    };
     let n = m.n_inputs();
     let per = (EVAL_PROBES.powf(1.0 / n as f64).floor() as usize).clamp(2, 201);
     let total = per.pow(n as u32);
@@ -55,7 +57,10 @@ pub fn eval_error(reference: Reference, m: &EmitModel, lang: Lang) -> (f64, usiz
 pub fn lut_error_of(reference: Reference, t: &LutTable, lo: &[f32], hi: &[f32]) -> (f64, usize) {
     let n = lo.len();
     let cells: Vec<usize> = t.size.iter().map(|&s| s as usize - 1).collect();
-    let n_cells = cells.iter().try_fold(1usize, |a, &c| a.checked_mul(c)).unwrap_or(usize::MAX);
+    let n_cells = cells
+        .iter()
+        .try_fold(1usize, |a, &c| a.checked_mul(c))
+        .unwrap_or(usize::MAX);
     let view = rt::approx::lut_tables(t, lo, hi);
     let (mut cell, mut frac) = (vec![0usize; n], vec![0.0f32; n]);
     let mut inp = vec![0.0f32; n];
@@ -70,7 +75,10 @@ pub fn lut_error_of(reference: Reference, t: &LutTable, lo: &[f32], hi: &[f32]) 
     };
     let count;
     if n_cells <= LUT_PROBES {
-        let q = ((LUT_PROBES as f64 / n_cells as f64).powf(1.0 / n as f64).floor() as usize).max(1);
+        let q = ((LUT_PROBES as f64 / n_cells as f64)
+            .powf(1.0 / n as f64)
+            .floor() as usize)
+            .max(1);
         let per: Vec<usize> = cells.iter().map(|c| c * q).collect();
         count = per.iter().product::<usize>();
         for idx in 0..count {
@@ -79,7 +87,8 @@ pub fn lut_error_of(reference: Reference, t: &LutTable, lo: &[f32], hi: &[f32]) 
                 let k = rest % per[i];
                 rest /= per[i];
                 let f = (k as f64 + 0.5) / per[i] as f64;
-                inp[i] = ((lo[i] as f64 + (hi[i] as f64 - lo[i] as f64) * f) as f32).clamp(lo[i], hi[i]);
+                inp[i] =
+                    ((lo[i] as f64 + (hi[i] as f64 - lo[i] as f64) * f) as f32).clamp(lo[i], hi[i]);
             }
             probe(&inp, &mut inp64);
         }
@@ -89,9 +98,12 @@ pub fn lut_error_of(reference: Reference, t: &LutTable, lo: &[f32], hi: &[f32]) 
         count = LUT_PROBES;
         for _ in 0..count {
             for i in 0..n {
-                state = state.wrapping_mul(6_364_136_223_846_793_005).wrapping_add(1_442_695_040_888_963_407);
+                state = state
+                    .wrapping_mul(6_364_136_223_846_793_005)
+                    .wrapping_add(1_442_695_040_888_963_407);
                 let f = (state >> 11) as f64 / (1u64 << 53) as f64;
-                inp[i] = ((lo[i] as f64 + (hi[i] as f64 - lo[i] as f64) * f) as f32).clamp(lo[i], hi[i]);
+                inp[i] =
+                    ((lo[i] as f64 + (hi[i] as f64 - lo[i] as f64) * f) as f32).clamp(lo[i], hi[i]);
             }
             probe(&inp, &mut inp64);
         }
@@ -101,6 +113,8 @@ pub fn lut_error_of(reference: Reference, t: &LutTable, lo: &[f32], hi: &[f32]) 
 
 /// (bound, probe count) of the lut variant.
 pub fn lut_error(reference: Reference, m: &EmitModel) -> (f64, usize) {
-    let EmitKind::Lut(t) = &m.kind else { unreachable!("lut table") };
+    let EmitKind::Lut(t) = &m.kind else {
+        unreachable!("lut table")
+    };
     lut_error_of(reference, t, &m.lo, &m.hi)
 }

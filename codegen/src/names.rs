@@ -4,24 +4,114 @@ use crate::CodegenError;
 
 const KEYWORDS: &[&str] = &[
     // C and C++
-    "auto", "break", "case", "char", "const", "continue", "default", "do", "double", "else", "enum", "extern",
-    "float", "for", "goto", "if", "inline", "int", "long", "register", "restrict", "return", "short", "signed",
-    "sizeof", "static", "struct", "switch", "typedef", "union", "unsigned", "void", "volatile", "while", "bool",
-    "class", "delete", "new", "namespace", "operator", "private", "protected", "public", "template", "this",
-    "throw", "try", "catch", "virtual", "friend", "using", "typename", "explicit", "mutable", "true", "false",
+    "auto",
+    "break",
+    "case",
+    "char",
+    "const",
+    "continue",
+    "default",
+    "do",
+    "double",
+    "else",
+    "enum",
+    "extern",
+    "float",
+    "for",
+    "goto",
+    "if",
+    "inline",
+    "int",
+    "long",
+    "register",
+    "restrict",
+    "return",
+    "short",
+    "signed",
+    "sizeof",
+    "static",
+    "struct",
+    "switch",
+    "typedef",
+    "union",
+    "unsigned",
+    "void",
+    "volatile",
+    "while",
+    "bool",
+    "class",
+    "delete",
+    "new",
+    "namespace",
+    "operator",
+    "private",
+    "protected",
+    "public",
+    "template",
+    "this",
+    "throw",
+    "try",
+    "catch",
+    "virtual",
+    "friend",
+    "using",
+    "typename",
+    "explicit",
+    "mutable",
+    "true",
+    "false",
     // Rust
-    "as", "crate", "dyn", "fn", "impl", "in", "let", "loop", "match", "mod", "move", "mut", "pub", "ref", "self",
-    "super", "trait", "type", "unsafe", "use", "where", "async", "await", "abstract", "become", "box", "final",
-    "macro", "override", "priv", "typeof", "unsized", "yield", "core", "std",
+    "as",
+    "crate",
+    "dyn",
+    "fn",
+    "impl",
+    "in",
+    "let",
+    "loop",
+    "match",
+    "mod",
+    "move",
+    "mut",
+    "pub",
+    "ref",
+    "self",
+    "super",
+    "trait",
+    "type",
+    "unsafe",
+    "use",
+    "where",
+    "async",
+    "await",
+    "abstract",
+    "become",
+    "box",
+    "final",
+    "macro",
+    "override",
+    "priv",
+    "typeof",
+    "unsized",
+    "yield",
+    "core",
+    "std",
 ];
 
 /// Checks that `name` can name files, C symbols and a Rust module.
 pub fn check_name(name: &str) -> Result<(), CodegenError> {
-    let bad = |m: &str| Err(CodegenError::Option { flag: "--name".into(), message: format!("`{name}` {m}") });
+    let bad = |m: &str| {
+        Err(CodegenError::Option {
+            flag: "--name".into(),
+            message: format!("`{name}` {m}"),
+        })
+    };
     let mut chars = name.chars();
     match chars.next() {
         None => return bad("is empty"),
-        Some(c) if !(c.is_ascii_alphabetic() || c == '_') => return bad("is not a C identifier (must start with a letter or _)"),
+        Some(c) if !(c.is_ascii_alphabetic() || c == '_') => {
+            return bad("is not a C identifier (must start with a letter or _)")
+        }
         _ => {}
     }
     if !chars.all(|c| c.is_ascii_alphanumeric() || c == '_') {
@@ -30,7 +120,9 @@ pub fn check_name(name: &str) -> Result<(), CodegenError> {
     if KEYWORDS.contains(&name) {
         return bad("is a C, C++ or Rust keyword");
     }
-    if name.starts_with("__") || (name.starts_with('_') && name.chars().nth(1).is_some_and(|c| c.is_ascii_uppercase())) {
+    if name.starts_with("__")
+        || (name.starts_with('_') && name.chars().nth(1).is_some_and(|c| c.is_ascii_uppercase()))
+    {
         return bad("is reserved in C (leading __ or _ and a capital)");
     }
     if name.len() > 48 {

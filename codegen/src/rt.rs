@@ -9,7 +9,11 @@
 macro_rules! fis_tables_fn {
     () => {
         /// Builds tables from owned vectors.
-        pub(crate) fn fis_tables<'a>(t: &'a crate::emit::EvalTables, lo: &'a [f32], hi: &'a [f32]) -> FisTables<'a> {
+        pub(crate) fn fis_tables<'a>(
+            t: &'a crate::emit::EvalTables,
+            lo: &'a [f32],
+            hi: &'a [f32],
+        ) -> FisTables<'a> {
             FisTables {
                 lo,
                 hi,
@@ -51,7 +55,12 @@ pub mod approx {
     }
 
     /// Runs the shipped interpolation.
-    pub(crate) fn eval_lut(t: &LutTables, inputs: &[f32], cell: &mut [usize], frac: &mut [f32]) -> f32 {
+    pub(crate) fn eval_lut(
+        t: &LutTables,
+        inputs: &[f32],
+        cell: &mut [usize],
+        frac: &mut [f32],
+    ) -> f32 {
         rt_eval_lut(t, inputs, cell, frac)
     }
 
@@ -73,8 +82,17 @@ pub mod approx {
     fis_tables_fn!();
 
     /// Builds a table view.
-    pub(crate) fn lut_tables<'a>(t: &'a crate::emit::LutTable, lo: &'a [f32], hi: &'a [f32]) -> LutTables<'a> {
-        LutTables { lo, hi, size: &t.size, values: &t.values }
+    pub(crate) fn lut_tables<'a>(
+        t: &'a crate::emit::LutTable,
+        lo: &'a [f32],
+        hi: &'a [f32],
+    ) -> LutTables<'a> {
+        LutTables {
+            lo,
+            hi,
+            size: &t.size,
+            values: &t.values,
+        }
     }
 }
 

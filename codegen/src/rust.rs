@@ -13,7 +13,10 @@ pub fn rfloat(v: f32) -> String {
 }
 
 fn rows<T>(items: &[T], per: usize, fmt: impl Fn(&T) -> String) -> Vec<String> {
-    items.chunks(per).map(|c| c.iter().map(&fmt).collect::<Vec<_>>().join(", ")).collect()
+    items
+        .chunks(per)
+        .map(|c| c.iter().map(&fmt).collect::<Vec<_>>().join(", "))
+        .collect()
 }
 
 pub struct RCtrl {
@@ -104,8 +107,21 @@ fn view(e: &EmitModel) -> RView {
             v.n_rules = t.rule_cons.len();
             v.mf_kind = rows(&t.mf_kind, 16, |k| k.to_string());
             v.mf_input = rows(&t.mf_input, 16, |k| k.to_string());
-            v.mf_params = t.mf_params.iter().map(|p| format!("[{}]", list(p))).collect();
-            v.rule_ante = t.rule_ante.chunks(n).map(|r| r.iter().map(|a| a.to_string()).collect::<Vec<_>>().join(", ")).collect();
+            v.mf_params = t
+                .mf_params
+                .iter()
+                .map(|p| format!("[{}]", list(p)))
+                .collect();
+            v.rule_ante = t
+                .rule_ante
+                .chunks(n)
+                .map(|r| {
+                    r.iter()
+                        .map(|a| a.to_string())
+                        .collect::<Vec<_>>()
+                        .join(", ")
+                })
+                .collect();
             v.rule_cons = rows(&t.rule_cons, 16, |k| k.to_string());
             v.rule_weight = rows(&t.rule_weight, 8, |w| rfloat(*w));
             v.rule_or = rows(&t.rule_or, 16, |k| k.to_string());
@@ -118,7 +134,12 @@ fn view(e: &EmitModel) -> RView {
             v.runtime = format!("{}\n{}", MATH_SRC.trim_end(), FIS_SRC.trim_end());
         }
         EmitKind::Lut(t) => {
-            v.sizes = t.size.iter().map(|s| s.to_string()).collect::<Vec<_>>().join(", ");
+            v.sizes = t
+                .size
+                .iter()
+                .map(|s| s.to_string())
+                .collect::<Vec<_>>()
+                .join(", ");
             v.n_entries = t.values.len();
             v.values = rows(&t.values, 8, |x| rfloat(*x));
             v.runtime = LUT_SRC.trim_end().to_string();

@@ -20,6 +20,19 @@ fn numbers(flag: &str, text: &str, sep: char) -> anfis::Result<Vec<f64>> {
         .collect()
 }
 
+/// The controller a model's provenance describes (N, sample time, filter init from its
+/// sweep), with no feed-forward and the model's output range as the clamp.
+pub fn default_controller(m: &anfis::io::model::Model) -> Option<ControllerSpec> {
+    let c = m.provenance.get("controller")?;
+    Some(ControllerSpec {
+        n: c.get("n")?.as_f64()?,
+        sample_time: c.get("sample_time")?.as_f64()?,
+        feed_forward: 0.0,
+        limits: m.fis.output.range,
+        zero_init: c.get("filter_init").and_then(|v| v.as_str()) == Some("zero"),
+    })
+}
+
 /// The checked request, model and source description.
 pub fn options(a: &CodegenArgs, m: &anfis::io::model::Model) -> anyhow::Result<Options> {
     let fis = &m.fis;
@@ -33,7 +46,11 @@ pub fn options(a: &CodegenArgs, m: &anfis::io::model::Model) -> anyhow::Result<O
         VariantArg::Lut => Variant::Lut(match (&a.lut_size, a.lut_error) {
             (Some(s), _) => LutSizing::Size(
                 s.split('x')
-                    .map(|v| v.trim().parse::<usize>().map_err(|_| Error::flag("--lut-size", format!("`{s}` is not like 33x33"))))
+                    .map(|v| {
+                        v.trim().parse::<usize>().map_err(|_| {
+                            Error::flag("--lut-size", format!("`{s}` is not like 33x33"))
+                        })
+                    })
                     .collect::<anfis::Result<Vec<_>>>()?,
             ),
             (None, Some(e)) => LutSizing::MaxError(e),
@@ -44,11 +61,20 @@ pub fn options(a: &CodegenArgs, m: &anfis::io::model::Model) -> anyhow::Result<O
     let from_prov = |key: &str| prov.and_then(|c| c.get(key)).and_then(|v| v.as_f64());
     let controller = if a.controller {
         let n = a.filter_n.or_else(|| from_prov("n")).ok_or_else(|| {
-            Error::flag("--filter-n", "the model's provenance has no filter coefficient; give --filter-n")
+            Error::flag(
+                "--filter-n",
+                "the model's provenance has no filter coefficient; give --filter-n",
+            )
         })?;
-        let sample_time = a.sample_time.or_else(|| from_prov("sample_time")).ok_or_else(|| {
-            Error::flag("--sample-time", "the model's provenance has no sample time; give --sample-time")
-        })?;
+        let sample_time = a
+            .sample_time
+            .or_else(|| from_prov("sample_time"))
+            .ok_or_else(|| {
+                Error::flag(
+                    "--sample-time",
+                    "the model's provenance has no sample time; give --sample-time",
+                )
+            })?;
         let limits = match &a.output_limits {
             Some(t) => {
                 let v = numbers("--output-limits", t, ',')?;
@@ -62,9 +88,19 @@ pub fn options(a: &CodegenArgs, m: &anfis::io::model::Model) -> anyhow::Result<O
         let zero_init = match a.filter_init {
             Some(FilterInitArg::Zero) => true,
             Some(FilterInitArg::Error) => false,
-            None => prov.and_then(|c| c.get("filter_init")).and_then(|v| v.as_str()) == Some("zero"),
+            None => {
+                prov.and_then(|c| c.get("filter_init"))
+                    .and_then(|v| v.as_str())
+                    == Some("zero")
+            }
         };
-        Some(ControllerSpec { n, sample_time, feed_forward: a.feed_forward, limits, zero_init })
+        Some(ControllerSpec {
+            n,
+            sample_time,
+            feed_forward: a.feed_forward,
+            limits,
+            zero_init,
+        })
     } else {
         None
     };
@@ -79,10 +115,38 @@ pub fn options(a: &CodegenArgs, m: &anfis::io::model::Model) -> anyhow::Result<O
     })
 }
 
+/// Generates the set for `model` (read from `path`) and writes it into `out_dir`
+/// atomically; returns what was generated and the paths written.
+pub fn generate_to(
+    path: &Path,
+    model: &anfis::io::model::Model,
+    opts: &Options,
+    out_dir: &Path,
+) -> anyhow::Result<(anfis_codegen::Generated, Vec<std::path::PathBuf>)> {
+    if out_dir.exists() && !out_dir.is_dir() {
+        return Err(Error::file(out_dir, None, "--out-dir is a file, not a directory").into());
+    }
+    let src = source(path)?;
+    let generated = anfis::firmware::generate(&model.fis, &src, opts)
+        .map_err(|e| anyhow::anyhow!("{}: {e}", path.display()))?;
+    std::fs::create_dir_all(out_dir).map_err(|e| Error::io(out_dir, e))?;
+    let files: Vec<(std::path::PathBuf, &[u8])> = generated
+        .files
+        .iter()
+        .map(|(name, text)| (out_dir.join(name), text.as_bytes()))
+        .collect();
+    anfis::io::atomic::write_set(&files)?;
+    let paths = files.into_iter().map(|(p, _)| p).collect();
+    Ok((generated, paths))
+}
+
 fn source(path: &Path) -> anfis::Result<Source> {
     let bytes = std::fs::read(path).map_err(|e| Error::io(path, e))?;
     Ok(Source {
-        file: path.file_name().map(|f| f.to_string_lossy().into_owned()).unwrap_or_default(),
+        file: path
+            .file_name()
+            .map(|f| f.to_string_lossy().into_owned())
+            .unwrap_or_default(),
         sha256: format!("{:x}", Sha256::digest(&bytes)),
     })
 }
@@ -93,15 +157,10 @@ pub fn run(a: CodegenArgs) -> anyhow::Result<()> {
     }
     let model = anfis::io::read_model(&a.model)?;
     let opts = options(&a, &model)?;
-    let src = source(&a.model)?;
-    let generated = anfis::firmware::generate(&model.fis, &src, &opts).map_err(|e| anyhow::anyhow!("{}: {e}", a.model.display()))?;
-    std::fs::create_dir_all(&a.out_dir).map_err(|e| Error::io(&a.out_dir, e))?;
-    let files: Vec<(std::path::PathBuf, &[u8])> =
-        generated.files.iter().map(|(name, text)| (a.out_dir.join(name), text.as_bytes())).collect();
-    anfis::io::atomic::write_set(&files)?;
+    let (generated, paths) = generate_to(&a.model, &model, &opts, &a.out_dir)?;
     if a.json {
         let v = serde_json::json!({
-            "files": files.iter().map(|(p, _)| p.display().to_string()).collect::<Vec<_>>(),
+            "files": paths.iter().map(|p| p.display().to_string()).collect::<Vec<_>>(),
             "lang": match opts.lang { Lang::C => "c", Lang::Rust => "rust" },
             "variant": match opts.variant { Variant::Eval => "eval", Variant::Lut(_) => "lut" },
             "name": opts.name,

@@ -11,7 +11,10 @@ use anfis::train::{Order, TrainOptions, TrainResult};
 use anfis::Error;
 use serde::Deserialize;
 
+use anfis_codegen::{Lang, LutSizing, Options, Variant};
+
 use super::args::PipelineArgs;
+use super::codegen;
 use super::train::{execute, TrainJob};
 
 /// Training settings of the pipeline (both models).
@@ -26,6 +29,14 @@ struct TrainSection {
     epochs: usize,
     #[serde(default = "step")]
     step_size: f64,
+    /// Ridge λ of the least-squares pass (1e-6 reproduces MATLAB; larger values keep the
+    /// consequents of rules the data barely reaches small, which firmware in f32 prefers).
+    #[serde(default = "ridge")]
+    ridge: f64,
+}
+
+fn ridge() -> f64 {
+    anfis::train::lse::MATLAB_RIDGE
 }
 
 fn five() -> usize {
@@ -50,6 +61,9 @@ struct PipelineConfig {
     train: TrainSection,
 }
 
+/// Default lookup-table accuracy, as a fraction of the model's output span.
+const LUT_ERROR_FRACTION: f64 = 0.005;
+
 struct Stage {
     name: &'static str,
     seconds: f64,
@@ -70,6 +84,7 @@ pub fn run(a: PipelineArgs) -> anyhow::Result<()> {
     let opts = TrainOptions {
         epochs: cfg.train.epochs,
         step_size: cfg.train.step_size,
+        ridge: cfg.train.ridge,
         ..TrainOptions::default()
     };
     opts.check().map_err(|e| e.in_file(&a.config))?;
@@ -139,8 +154,50 @@ pub fn run(a: PipelineArgs) -> anyhow::Result<()> {
         trained.push((name, r));
     }
 
+    let t = Instant::now();
+    let gen_dir = a.out_dir.join("generated");
+    let mut generated = Vec::new();
+    for (name, _) in &trained {
+        let path = models.join(format!("{name}.json"));
+        let model = anfis::io::read_model(&path)?;
+        let controller = codegen::default_controller(&model).ok_or_else(|| {
+            anyhow::anyhow!(
+                "{}: no filter coefficient and sample time in the provenance",
+                path.display()
+            )
+        })?;
+        for (lang, dir) in [
+            (Lang::C, gen_dir.join("c")),
+            (Lang::Rust, gen_dir.join("rust/src")),
+        ] {
+            // Tables sized to 0.5 % of the output span: the smallest uniform grid that
+            // meets it (bilinear interpolation of these models needs ~100 points per input).
+            let span = model.fis.output.range[1] - model.fis.output.range[0];
+            let lut = LutSizing::MaxError(LUT_ERROR_FRACTION * span);
+            for (variant, suffix) in [(Variant::Eval, "eval"), (Variant::Lut(lut), "lut")] {
+                let opts = Options {
+                    lang,
+                    variant,
+                    name: format!("{name}_{suffix}"),
+                    controller: Some(controller.clone()),
+                };
+                let (g, _) = codegen::generate_to(&path, &model, &opts, &dir)?;
+                generated.push((opts.name.clone(), lang, g));
+            }
+        }
+    }
+    write_rust_crate(&gen_dir.join("rust"), &generated)?;
+    stages.push(Stage {
+        name: "codegen",
+        seconds: t.elapsed().as_secs_f64(),
+    });
+    log(
+        stages.last().unwrap(),
+        &format!("{} source sets in {}", generated.len(), gen_dir.display()),
+    );
+
     let mut md = String::from("# anfis pipeline report\n\n");
-    md.push_str("Stages run: collect, train. Code generation and closed-loop verification are not part of this build's pipeline yet.\n\n");
+    md.push_str("Stages run: collect, train, codegen. Closed-loop verification is not part of this build's pipeline yet.\n\n");
     md.push_str("| stage | seconds |\n|---|---|\n");
     for s in &stages {
         md.push_str(&format!("| {} | {:.2} |\n", s.name, s.seconds));
@@ -157,9 +214,28 @@ pub fn run(a: PipelineArgs) -> anyhow::Result<()> {
             r.best_train_rmse
         ));
     }
+    md.push_str("\n## Generated code\n\n| name | language | table | max abs error vs core |\n|---|---|---|---|\n");
+    for (name, lang, g) in &generated {
+        let table = g
+            .table_size
+            .as_ref()
+            .map(|s| {
+                s.iter()
+                    .map(|v| v.to_string())
+                    .collect::<Vec<_>>()
+                    .join("x")
+            })
+            .unwrap_or_else(|| "-".into());
+        let lang = if *lang == Lang::C { "C" } else { "Rust" };
+        md.push_str(&format!(
+            "| {name} | {lang} | {table} | {:.3e} |\n",
+            g.max_abs_error
+        ));
+    }
     let report = serde_json::json!({
         "stages": stages.iter().map(|s| serde_json::json!({"name": s.name, "seconds": s.seconds})).collect::<Vec<_>>(),
         "datasets": collected.summary,
+        "generated": generated.iter().map(|(n, l, g)| serde_json::json!({"name": n, "lang": if *l == Lang::C { "c" } else { "rust" }, "table_size": g.table_size, "max_abs_error": g.max_abs_error})).collect::<Vec<_>>(),
         "models": trained.iter().map(|(n, r)| serde_json::json!({"name": n, "epochs": r.epochs, "best_epoch": r.best_epoch, "best_train_rmse": r.best_train_rmse})).collect::<Vec<_>>(),
     });
     let mut json = serde_json::to_vec_pretty(&report)?;
@@ -174,5 +250,25 @@ pub fn run(a: PipelineArgs) -> anyhow::Result<()> {
             a.out_dir.join("report.md").display()
         );
     }
+    Ok(())
+}
+
+/// Cargo.toml and lib.rs of the generated `no_std` crate.
+fn write_rust_crate(
+    dir: &Path,
+    generated: &[(String, Lang, anfis_codegen::Generated)],
+) -> anyhow::Result<()> {
+    let cargo = "# Generated by anfis pipeline: the default controllers as a no_std crate.\n[package]\nname = \"anfis-generated\"\nversion = \"0.1.0\"\nedition = \"2021\"\npublish = false\n\n[lib]\npath = \"src/lib.rs\"\n\n[profile.dev]\npanic = \"abort\"\n\n[profile.release]\npanic = \"abort\"\n\n# Not part of the anfis workspace.\n[workspace]\n";
+    let mut lib = String::from("//! The default anfis controllers, generated by `anfis pipeline`: altitude and attitude,\n//! direct evaluation (`*_eval`) and lookup table (`*_lut`). No dependencies, no unsafe.\n#![no_std]\n\n");
+    for (name, lang, _) in generated {
+        if *lang == Lang::Rust {
+            lib.push_str(&format!("pub mod {name};\n"));
+        }
+    }
+    std::fs::create_dir_all(dir.join("src")).map_err(|e| Error::io(dir, e))?;
+    anfis::io::atomic::write_set(&[
+        (dir.join("Cargo.toml"), cargo.as_bytes()),
+        (dir.join("src/lib.rs"), lib.as_bytes()),
+    ])?;
     Ok(())
 }

@@ -127,6 +127,48 @@ fn config(a: &TrainArgs, n_inputs: usize) -> anfis::Result<TrainConfig> {
     })
 }
 
+/// A path's file name: provenance records names and hashes, not machine-specific paths,
+/// so the same data gives the same model file wherever it lives.
+fn file_name(path: &Path) -> String {
+    path.file_name()
+        .map(|f| f.to_string_lossy().into_owned())
+        .unwrap_or_default()
+}
+
+/// When the data was written by `anfis collect`, the filter coefficient N, sample time and
+/// filter initialization the flights used (read from the manifest beside the data), so that
+/// generated controllers compute ė exactly as the data's did. Null when absent or when the
+/// sweep's variants use different N.
+fn sweep_controller(data: &Path) -> serde_json::Value {
+    let manifest = data
+        .parent()
+        .unwrap_or(Path::new("."))
+        .join("manifest.json");
+    let Ok(text) = std::fs::read_to_string(&manifest) else {
+        return serde_json::Value::Null;
+    };
+    let Ok(m) = serde_json::from_str::<serde_json::Value>(&text) else {
+        return serde_json::Value::Null;
+    };
+    if m["format"] != "anfis-sweep-manifest" {
+        return serde_json::Value::Null;
+    }
+    let ns: Vec<f64> = m["variants"]
+        .as_array()
+        .into_iter()
+        .flatten()
+        .flat_map(|v| anfis::AXES.map(|a| v["gains"][a]["n"].as_f64()))
+        .collect::<Option<Vec<_>>>()
+        .unwrap_or_default();
+    let (Some(first), Some(ts)) = (ns.first().copied(), m["config"]["sample_time"].as_f64()) else {
+        return serde_json::Value::Null;
+    };
+    if ns.iter().any(|n| *n != first) {
+        return serde_json::Value::Null;
+    }
+    serde_json::json!({"n": first, "sample_time": ts, "filter_init": m["config"]["filter_init"].clone()})
+}
+
 fn sha256(path: &Path) -> anfis::Result<String> {
     let bytes = std::fs::read(path).map_err(|e| Error::io(path, e))?;
     Ok(format!("{:x}", Sha256::digest(&bytes)))
@@ -186,12 +228,13 @@ pub fn execute(job: &TrainJob) -> anyhow::Result<TrainResult> {
     let provenance = serde_json::json!({
         "tool": "anfis",
         "version": anfis::VERSION,
-        "data": {"path": job.data.display().to_string(), "sha256": sha256(job.data)?, "rows": data.rows()},
+        "data": {"file": file_name(job.data), "sha256": sha256(job.data)?, "rows": data.rows()},
         "validation": match (job.validation, &validation) {
-            (Some(p), Some(v)) => serde_json::json!({"path": p.display().to_string(), "sha256": sha256(p)?, "rows": v.rows()}),
+            (Some(p), Some(v)) => serde_json::json!({"file": file_name(p), "sha256": sha256(p)?, "rows": v.rows()}),
             _ => serde_json::Value::Null,
         },
-        "init_model": job.init_model.map(|p| p.display().to_string()),
+        "init_model": job.init_model.map(file_name),
+        "controller": sweep_controller(job.data),
         "mfs": job.mfs,
         "mf_types": job.kinds.iter().map(|k| k.name()).collect::<Vec<_>>(),
         "options": job.opts,

@@ -2,8 +2,9 @@
 // exp: x = k·ln2 + r with |r| ≤ ln2/2 (Cody–Waite split of ln2), e^r by a degree-7
 // Taylor polynomial (truncation < 5e-9 relative), scaled by 2^k through the exponent bits.
 // ln: x = m·2^e with m in [√½, √2), ln m = 2·atanh(s), s = (m − 1)/(m + 1), |s| < 0.172,
-// series to s⁹ (truncation < 1e-9). Measured bound (tests in anfis-codegen): relative
-// error of exp and pow ≤ 1e-6 over their useful ranges, absolute error of ln ≤ 3e-7.
+// series to s⁹ (truncation < 1e-9). Measured bounds (tests in anfis-codegen): relative
+// error of exp ≤ 1e-6; error of ln ≤ 3e-7 + 2⁻²³·|ln x| (about one unit in the last place);
+// relative error of x^y ≤ 1.5e-7·(1 + |y·ln x|), the f32 rounding of y·ln x amplified by exp.
 
 fn rt_exp(x: f32) -> f32 {
     if x.is_nan() {
@@ -55,7 +56,9 @@ fn rt_ln(x: f32) -> f32 {
     let s = (m - 1.0) / (m + 1.0);
     let s2 = s * s;
     let series = 2.0 * s * (1.0 + s2 * (0.333_333_34 + s2 * (0.2 + s2 * (0.142_857_15 + s2 * 0.111_111_11))));
-    e as f32 * core::f32::consts::LN_2 + series
+    // ln 2 split so that e·LN2_HI is exact for |e| < 256.
+    let ef = e as f32;
+    ef * 0.693_145_75 + (series + ef * 1.428_606_8e-6)
 }
 
 // x^y for x > 0.

@@ -1,0 +1,189 @@
+//! The shipped runtime's math, the table orientation, names and option checks.
+
+use anfis_codegen::rt::approx;
+use anfis_codegen::*;
+
+#[test]
+fn exp_ln_pow_error_bounds() {
+    // The bounds stated in runtime/math.rs, against f64 libm over the ranges MFs use:
+    // exp relative ≤ 1e-6, ln ≤ 3e-7 + 2⁻²³·|ln x|, pow relative ≤ 1.5e-7·(1 + |y ln x|).
+    let mut worst = (0.0f64, 0.0f64, 0.0f64);
+    for k in 0..200_000 {
+        let x = -87.0 + 175.0 * k as f64 / 200_000.0;
+        let got = approx::exp(x as f32) as f64;
+        let want = (x as f32 as f64).exp();
+        worst.0 = worst.0.max(((got - want) / want).abs());
+        let y = 1e-30f64 * (1e60f64).powf(k as f64 / 200_000.0);
+        let got = approx::ln(y as f32) as f64;
+        let want = (y as f32 as f64).ln();
+        worst.1 = worst
+            .1
+            .max((got - want).abs() - 2f64.powi(-23) * want.abs());
+    }
+    for &b in &[0.3f32, 1.0, 1.7, 2.5, 4.0, 8.0] {
+        for k in 1..20_000 {
+            let t = k as f32 * 5e-4; // t² of a gbell, 0 < t ≤ 10
+            let got = approx::pow(t, b) as f64;
+            let want = (t as f64).powf(b as f64);
+            if want > 1e-30 && want < 1e30 {
+                let allowed = 1.5e-7 * (1.0 + (b as f64 * (t as f64).ln()).abs());
+                worst.2 = worst.2.max(((got - want) / want).abs() / allowed);
+            }
+        }
+    }
+    assert!(worst.0 <= 1e-6, "exp relative error {}", worst.0);
+    assert!(worst.1 <= 3e-7, "ln error beyond 2^-23·|ln x|: {}", worst.1);
+    assert!(
+        worst.2 <= 1.0,
+        "pow error beyond 1.5e-7·(1 + |y ln x|): ratio {}",
+        worst.2
+    );
+    assert_eq!(approx::exp(-200.0), 0.0);
+    assert!(approx::ln(0.0).is_infinite());
+}
+
+/// f(x, y) = 3x − 0.5y + 1 as a one-rule Sugeno system: bilinear interpolation is exact,
+/// so any transposition or misplaced stride shows at once.
+fn plane(x_range: [f64; 2], y_range: [f64; 2]) -> SystemSpec {
+    let inp = |name: &str, r: [f64; 2]| InputSpec {
+        name: name.into(),
+        range: r,
+        mfs: vec![MfSpec {
+            family: Family::Trap,
+            params: vec![r[0] - 1.0, r[0] - 1.0, r[1] + 1.0, r[1] + 1.0],
+        }],
+    };
+    SystemSpec {
+        name: "plane".into(),
+        inputs: vec![inp("x", x_range), inp("y", y_range)],
+        output_name: "z".into(),
+        output_range: [-100.0, 100.0],
+        consequents: vec![ConsequentSpec::Linear(vec![3.0, -0.5, 1.0])],
+        rules: vec![RuleSpec {
+            antecedent: vec![1, 1],
+            consequent: 1,
+            weight: 1.0,
+            or: false,
+        }],
+        and_min: false,
+        or_max: false,
+        wtsum: false,
+    }
+}
+
+fn src() -> Source {
+    Source {
+        file: "test".into(),
+        sha256: "0".repeat(64),
+    }
+}
+
+#[test]
+fn asymmetric_non_square_tables_are_not_transposed() {
+    let spec = plane([0.0, 1.0], [-5.0, 20.0]);
+    let f = |x: &[f64]| 3.0 * x[0] - 0.5 * x[1] + 1.0;
+    let opts = Options {
+        lang: Lang::Rust,
+        variant: Variant::Lut(LutSizing::Size(vec![3, 7])),
+        name: "plane".into(),
+        controller: None,
+    };
+    let (model, size) = EmitModel::build(&spec, &mut |x: &[f64]| f(x), &opts).unwrap();
+    assert_eq!(size, Some(vec![3, 7]));
+    let emit::EmitKind::Lut(t) = &model.kind else {
+        panic!("lut")
+    };
+    // Row-major, first input slowest: entry (i, j) = f(x_i, y_j).
+    assert_eq!(t.values.len(), 21);
+    assert_eq!(t.values[0], f(&[0.0, -5.0]) as f32);
+    assert_eq!(t.values[6], f(&[0.0, 20.0]) as f32);
+    assert_eq!(t.values[7], f(&[0.5, -5.0]) as f32);
+    assert_eq!(t.values[20], f(&[1.0, 20.0]) as f32);
+    let (bound, probes) = measure::lut_error(&mut |x: &[f64]| f(x), &model);
+    assert!(probes > 1000);
+    assert!(bound < 1e-5, "a plane interpolates exactly; bound {bound}");
+}
+
+#[test]
+fn lut_error_target_picks_a_grid_that_meets_it() {
+    // A curved surface: the chosen grid must meet the target, the next smaller must not.
+    let mut spec = plane([-2.0, 3.0], [0.0, 1.0]);
+    spec.inputs[0].mfs = vec![MfSpec {
+        family: Family::Gauss,
+        params: vec![1.0, 0.0],
+    }];
+    spec.consequents = vec![ConsequentSpec::Constant(2.0)];
+    spec.rules[0].antecedent = vec![1, 0];
+    // One rule, wtaver: output is the constant wherever it fires; use wtsum to see μ.
+    spec.wtsum = true;
+    let f = |x: &[f64]| 2.0 * (-x[0] * x[0] / 2.0).exp();
+    let target = 1e-3;
+    let opts = Options {
+        lang: Lang::C,
+        variant: Variant::Lut(LutSizing::MaxError(target)),
+        name: "g".into(),
+        controller: None,
+    };
+    let g = generate(&spec, &mut |x: &[f64]| f(x), &src(), &opts).unwrap();
+    let size = g.table_size.clone().unwrap();
+    assert!(g.max_abs_error <= target, "{}", g.max_abs_error);
+    let smaller = Options {
+        variant: Variant::Lut(LutSizing::Size(vec![size[0] - 1, size[1] - 1])),
+        ..opts
+    };
+    let g2 = generate(&spec, &mut |x: &[f64]| f(x), &src(), &smaller).unwrap();
+    assert!(g2.max_abs_error > target, "{size:?} is not the smallest");
+}
+
+#[test]
+fn names_must_be_identifiers() {
+    for bad in ["", "1abc", "a-b", "static", "fn", "__x", "_X", "é"] {
+        assert!(names::check_name(bad).is_err(), "{bad}");
+    }
+    for good in ["altitude", "alt_lut2", "_x"] {
+        assert!(names::check_name(good).is_ok(), "{good}");
+    }
+}
+
+#[test]
+fn controller_needs_two_inputs() {
+    let mut spec = plane([0.0, 1.0], [0.0, 1.0]);
+    spec.inputs.push(spec.inputs[0].clone());
+    spec.consequents = vec![ConsequentSpec::Constant(1.0)];
+    spec.rules[0].antecedent = vec![1, 1, 1];
+    let opts = Options {
+        lang: Lang::C,
+        variant: Variant::Eval,
+        name: "three".into(),
+        controller: Some(ControllerSpec {
+            n: 100.0,
+            sample_time: 0.01,
+            feed_forward: 0.0,
+            limits: [-1.0, 1.0],
+            zero_init: false,
+        }),
+    };
+    let e = generate(&spec, &mut |_: &[f64]| 1.0, &src(), &opts).unwrap_err();
+    assert!(e.to_string().contains("two-input"), "{e}");
+}
+
+#[test]
+fn float_literals_round_trip() {
+    for v in [
+        0.1f32,
+        1.0,
+        -0.0,
+        1e-7,
+        3.4e38,
+        f32::MIN_POSITIVE,
+        2.5e-40,
+        123456.78,
+    ] {
+        let s = format!("{v:?}");
+        assert_eq!(s.parse::<f32>().unwrap().to_bits(), v.to_bits(), "{s}");
+        assert!(
+            s.contains('.') || s.contains('e'),
+            "{s} is not a float literal"
+        );
+    }
+}

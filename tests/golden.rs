@@ -1,0 +1,517 @@
+//! Generated C: golden outputs (byte for byte, `UPDATE_GOLDEN=1` rewrites), strict
+//! compilation as C99 and C++, golden vectors through the compiled code against the core,
+//! the controller step against the simulator's filter, the Cortex-M4F build and its size.
+
+mod support;
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Stdio};
+
+use std::io::Write;
+use support::*;
+
+const CFLAGS: &[&str] = &[
+    "-std=c99",
+    "-Wall",
+    "-Wextra",
+    "-Werror",
+    "-pedantic",
+    "-Wdouble-promotion",
+    "-Wshadow",
+    "-Wfloat-equal",
+    "-Wcast-align",
+    "-Wstrict-prototypes",
+    "-Wundef",
+    "-O2",
+];
+const CXXFLAGS: &[&str] = &[
+    "-x",
+    "c++",
+    "-std=c++11",
+    "-Wall",
+    "-Wextra",
+    "-Werror",
+    "-pedantic",
+    "-Wdouble-promotion",
+    "-Wshadow",
+    "-Wfloat-equal",
+    "-O2",
+];
+
+/// The golden set: tests/data/mixed.fis (three inputs, every evaluator feature) as C and
+/// Rust, eval and lut.
+fn golden_cases() -> Vec<(&'static str, Vec<&'static str>)> {
+    vec![
+        ("mixed_eval", vec!["--lang", "c", "--variant", "eval"]),
+        (
+            "mixed_lut",
+            vec!["--lang", "c", "--variant", "lut", "--lut-size", "9x7x5"],
+        ),
+        ("mixed_eval", vec!["--lang", "rust", "--variant", "eval"]),
+        (
+            "mixed_lut",
+            vec!["--lang", "rust", "--variant", "lut", "--lut-size", "9x7x5"],
+        ),
+    ]
+}
+
+#[test]
+fn golden_outputs_match() {
+    let model = root().join("tests/data/mixed.fis");
+    let golden = root().join("tests/golden");
+    let update = std::env::var_os("UPDATE_GOLDEN").is_some();
+    let out = tmpdir("golden");
+    for (name, flags) in golden_cases() {
+        let mut args = vec![
+            "codegen",
+            "--model",
+            model.to_str().unwrap(),
+            "--name",
+            name,
+            "--out-dir",
+            out.to_str().unwrap(),
+        ];
+        args.extend(flags);
+        let o = anfis(&args);
+        assert!(
+            o.status.success(),
+            "{name}: {}",
+            String::from_utf8_lossy(&o.stderr)
+        );
+    }
+    for entry in std::fs::read_dir(&out).unwrap() {
+        let p = entry.unwrap().path();
+        let file = p.file_name().unwrap().to_owned();
+        let fresh = std::fs::read_to_string(&p).unwrap();
+        let g = golden.join(&file);
+        if update {
+            std::fs::write(&g, &fresh).unwrap();
+            continue;
+        }
+        let committed = std::fs::read_to_string(&g).unwrap_or_default();
+        if fresh != committed {
+            let line = committed
+                .lines()
+                .zip(fresh.lines())
+                .position(|(a, b)| a != b)
+                .map(|l| l + 1);
+            panic!(
+                "tests/golden/{} differs (first different line {line:?}):\n  committed: {:?}\n  generated: {:?}\nrerun with UPDATE_GOLDEN=1 if intended",
+                file.to_string_lossy(),
+                line.and_then(|l| committed.lines().nth(l - 1)),
+                line.and_then(|l| fresh.lines().nth(l - 1)),
+            );
+        }
+    }
+}
+
+/// Every generated C file the tests check: the committed defaults and the golden set.
+fn c_files() -> Vec<PathBuf> {
+    let mut v = Vec::new();
+    for dir in [root().join("generated/c"), root().join("tests/golden")] {
+        let mut files: Vec<PathBuf> = std::fs::read_dir(&dir)
+            .unwrap()
+            .map(|e| e.unwrap().path())
+            .filter(|p| p.extension().is_some_and(|e| e == "c"))
+            .collect();
+        files.sort();
+        v.extend(files);
+    }
+    assert!(v.len() >= 6, "{v:?}");
+    v
+}
+
+fn model_for(c: &Path) -> anfis::fis::Fis {
+    let stem = c.file_stem().unwrap().to_str().unwrap();
+    let path = if stem.starts_with("mixed") {
+        root().join("tests/data/mixed.fis")
+    } else {
+        root()
+            .join("datasets/models")
+            .join(format!("{}.json", stem.rsplit_once('_').unwrap().0))
+    };
+    anfis::io::read_fis(&path).unwrap()
+}
+
+fn cc(args: &[&str]) -> std::process::Output {
+    Command::new("cc")
+        .args(args)
+        .output()
+        .expect("a C compiler (cc) is needed for these tests")
+}
+
+#[test]
+fn generated_c_compiles_strictly_as_c99_and_cxx() {
+    let out = tmpdir("cstrict");
+    for c in c_files() {
+        let o = cc(&[
+            CFLAGS,
+            &[
+                "-c",
+                c.to_str().unwrap(),
+                "-o",
+                out.join("x.o").to_str().unwrap(),
+            ],
+        ]
+        .concat());
+        assert!(
+            o.status.success(),
+            "{}: {}",
+            c.display(),
+            String::from_utf8_lossy(&o.stderr)
+        );
+        let o = Command::new("c++")
+            .args(
+                [
+                    CXXFLAGS,
+                    &[
+                        "-c",
+                        c.to_str().unwrap(),
+                        "-o",
+                        out.join("y.o").to_str().unwrap(),
+                    ],
+                ]
+                .concat(),
+            )
+            .output()
+            .expect("c++");
+        assert!(
+            o.status.success(),
+            "{} as C++: {}",
+            c.display(),
+            String::from_utf8_lossy(&o.stderr)
+        );
+    }
+}
+
+/// Builds a harness: mode `eval` reads input vectors, mode `step` (setpoint, measurement) pairs.
+fn harness(c: &Path, dir: &Path, with_step: bool) -> PathBuf {
+    let name = c.file_stem().unwrap().to_str().unwrap();
+    let upper = name.to_ascii_uppercase();
+    let step = if with_step {
+        format!(
+            "    if (argc > 1 && strcmp(argv[1], \"step\") == 0) {{\n        {name}_state_t s = {{0.0f, 0}};\n        float sp, y;\n        while (scanf(\"%f %f\", &sp, &y) == 2) printf(\"%.9g\\n\", (double){name}_step(&s, sp, y));\n        return 0;\n    }}\n"
+        )
+    } else {
+        String::new()
+    };
+    let main = format!(
+        "#include <stdio.h>\n#include <string.h>\n#include \"{name}.h\"\nint main(int argc, char **argv) {{\n    float in[{upper}_NUM_INPUTS];\n    int i;\n    (void)argv;\n{step}    for (;;) {{\n        for (i = 0; i < {upper}_NUM_INPUTS; ++i) if (scanf(\"%f\", &in[i]) != 1) return 0;\n        printf(\"%.9g\\n\", (double){name}_eval(in));\n    }}\n}}\n"
+    );
+    let main_c = dir.join(format!("main_{name}.c"));
+    std::fs::write(&main_c, main).unwrap();
+    let exe = dir.join(format!("run_{name}"));
+    let inc = format!("-I{}", c.parent().unwrap().display());
+    let o = cc(&[
+        "-std=c99",
+        "-O2",
+        &inc,
+        main_c.to_str().unwrap(),
+        c.to_str().unwrap(),
+        "-lm",
+        "-o",
+        exe.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    exe
+}
+
+fn run(exe: &Path, args: &[&str], input: &str) -> Vec<f64> {
+    let mut child = Command::new(exe)
+        .args(args)
+        .stdin(Stdio::piped())
+        .stdout(Stdio::piped())
+        .spawn()
+        .unwrap();
+    child
+        .stdin
+        .take()
+        .unwrap()
+        .write_all(input.as_bytes())
+        .unwrap();
+    let out = child.wait_with_output().unwrap();
+    String::from_utf8(out.stdout)
+        .unwrap()
+        .lines()
+        .map(|l| l.parse().unwrap())
+        .collect()
+}
+
+#[test]
+fn compiled_c_matches_the_core_on_golden_vectors() {
+    let dir = tmpdir("cvec");
+    for c in c_files() {
+        let fis = model_for(&c);
+        let text = std::fs::read_to_string(&c).unwrap();
+        let is_lut = text.contains("variant: lut");
+        let span = fis.output.range[1] - fis.output.range[0];
+        // eval: within 1e-5 of the output span; lut: within the bound the file states.
+        let tol = if is_lut {
+            stated_bound(&text)
+        } else {
+            1e-5 * span
+        };
+        let exe = harness(&c, &dir, false);
+        let vs = vectors(&fis);
+        let input: String = vs
+            .iter()
+            .map(|v| v.iter().map(|x| format!("{x:?} ")).collect::<String>() + "\n")
+            .collect::<String>()
+            .replace("NaN", "nan");
+        let got = run(&exe, &[], &input);
+        assert_eq!(got.len(), vs.len(), "{}", c.display());
+        let mut worst = 0.0f64;
+        for (v, g) in vs.iter().zip(&got) {
+            assert!(g.is_finite(), "{}: non-finite output at {v:?}", c.display());
+            worst = worst.max((g - reference(&fis, v)).abs());
+        }
+        assert!(worst <= tol, "{}: max error {worst} > {tol}", c.display());
+    }
+}
+
+#[test]
+fn controller_step_matches_the_simulators_filter() {
+    // x_f ← a·x_f + (1 − a)·e and ė = N·(e − x_f), as anfis::control::DerivativeFilter
+    // computes it in f64 for the simulator; the generated step in f32 must follow it.
+    let dir = tmpdir("cstep");
+    for name in ["altitude_eval", "attitude_eval"] {
+        let c = root().join("generated/c").join(format!("{name}.c"));
+        let model = anfis::io::read_model(
+            &root()
+                .join("datasets/models")
+                .join(format!("{}.json", name.split('_').next().unwrap())),
+        )
+        .unwrap();
+        let n = model.provenance["controller"]["n"].as_f64().unwrap();
+        let ts = model.provenance["controller"]["sample_time"]
+            .as_f64()
+            .unwrap();
+        let exe = harness(&c, &dir, true);
+        let fis = &model.fis;
+        let span = fis.output.range[1] - fis.output.range[0];
+        let r = fis.inputs[0].range;
+        let mut filt =
+            anfis::control::DerivativeFilter::new(n, ts, anfis::control::FilterInit::Error);
+        let mut input = String::new();
+        let mut want = Vec::new();
+        for k in 0..400 {
+            let t = k as f64 * ts;
+            let y = (0.5 * (r[0] + r[1]) + 0.4 * (r[1] - r[0]) * (1.3 * t).sin()) as f32;
+            let e = (0.0f32 - y) as f64;
+            if k == 0 {
+                filt.reset(e);
+            }
+            let de = filt.step(e);
+            let u = reference(fis, &[e as f32, de as f32])
+                .clamp(fis.output.range[0], fis.output.range[1]);
+            input.push_str(&format!("0 {y:?}\n"));
+            want.push(u);
+        }
+        let got = run(&exe, &["step"], &input);
+        assert_eq!(got.len(), want.len());
+        let worst = got
+            .iter()
+            .zip(&want)
+            .map(|(g, w)| (g - w).abs())
+            .fold(0.0, f64::max);
+        assert!(worst <= 1e-4 * span, "{name}: step deviates by {worst}");
+    }
+}
+
+#[test]
+fn cortex_m4f_build_and_size() {
+    let gcc = "arm-none-eabi-gcc";
+    if Command::new(gcc).arg("--version").output().is_err() {
+        eprintln!("skipped: {gcc} not installed (.ci/run installs Debian's gcc-arm-none-eabi)");
+        return;
+    }
+    let dir = tmpdir("m4");
+    for c in c_files() {
+        let obj = dir.join("m4.o");
+        let o = Command::new(gcc)
+            .args(
+                [
+                    CFLAGS,
+                    &[
+                        "-mcpu=cortex-m4",
+                        "-mthumb",
+                        "-mfpu=fpv4-sp-d16",
+                        "-mfloat-abi=hard",
+                        "-Os",
+                        "-c",
+                        c.to_str().unwrap(),
+                        "-o",
+                        obj.to_str().unwrap(),
+                    ],
+                ]
+                .concat(),
+            )
+            .output()
+            .unwrap();
+        assert!(
+            o.status.success(),
+            "{}: {}",
+            c.display(),
+            String::from_utf8_lossy(&o.stderr)
+        );
+        let size = Command::new("arm-none-eabi-size")
+            .arg(&obj)
+            .output()
+            .unwrap();
+        let line = String::from_utf8_lossy(&size.stdout)
+            .lines()
+            .nth(1)
+            .unwrap_or_default()
+            .to_string();
+        let f: Vec<&str> = line.split_whitespace().collect();
+        eprintln!(
+            "cortex-m4f {}: flash {} B (text {} + data {}), RAM {} B",
+            c.file_name().unwrap().to_string_lossy(),
+            f[0].parse::<u64>().unwrap() + f[1].parse::<u64>().unwrap(),
+            f[0],
+            f[1],
+            f[1].parse::<u64>().unwrap() + f[2].parse::<u64>().unwrap()
+        );
+    }
+}
+
+#[test]
+fn generated_rust_crate_builds_no_std() {
+    let manifest = root().join("generated/rust/Cargo.toml");
+    let target_dir = root().join("target/generated-rust");
+    let installed = Command::new("rustup")
+        .args(["target", "list", "--installed"])
+        .output()
+        .map(|o| String::from_utf8_lossy(&o.stdout).contains("thumbv7em-none-eabihf"))
+        .unwrap_or(false);
+    let mut args = vec![
+        "build",
+        "--release",
+        "--manifest-path",
+        manifest.to_str().unwrap(),
+        "--target-dir",
+        target_dir.to_str().unwrap(),
+    ];
+    if installed {
+        args.extend(["--target", "thumbv7em-none-eabihf"]);
+        eprintln!("building generated/rust for thumbv7em-none-eabihf");
+    } else {
+        eprintln!("thumbv7em-none-eabihf not installed: building generated/rust for the host with panic=abort");
+    }
+    let o = Command::new(env!("CARGO"))
+        .args(&args)
+        .stdin(Stdio::null())
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let warnings = String::from_utf8_lossy(&o.stderr)
+        .matches("warning:")
+        .count();
+    assert_eq!(warnings, 0, "{}", String::from_utf8_lossy(&o.stderr));
+}
+
+#[test]
+fn bad_codegen_requests_exit_2_and_write_nothing() {
+    let dir = tmpdir("badgen");
+    let model = root().join("tests/data/mixed.fis");
+    let file = dir.join("afile");
+    std::fs::write(&file, "x").unwrap();
+    let out = dir.join("out");
+    let cases: Vec<(Vec<&str>, &str)> = vec![
+        (
+            vec![
+                "--lang",
+                "c",
+                "--variant",
+                "eval",
+                "--name",
+                "1bad",
+                "--out-dir",
+                out.to_str().unwrap(),
+            ],
+            "identifier",
+        ),
+        (
+            vec![
+                "--lang",
+                "c",
+                "--variant",
+                "eval",
+                "--out-dir",
+                file.to_str().unwrap(),
+            ],
+            "is a file",
+        ),
+        (
+            vec![
+                "--lang",
+                "c",
+                "--variant",
+                "eval",
+                "--controller",
+                "--filter-n",
+                "100",
+                "--sample-time",
+                "0.01",
+                "--out-dir",
+                out.to_str().unwrap(),
+            ],
+            "two-input",
+        ),
+        (
+            vec![
+                "--lang",
+                "c",
+                "--variant",
+                "eval",
+                "--controller",
+                "--out-dir",
+                out.to_str().unwrap(),
+            ],
+            "--filter-n",
+        ),
+        (
+            vec![
+                "--lang",
+                "rust",
+                "--variant",
+                "lut",
+                "--lut-size",
+                "4x4",
+                "--out-dir",
+                out.to_str().unwrap(),
+            ],
+            "3 inputs",
+        ),
+    ];
+    for (flags, needle) in cases {
+        let mut args = vec!["codegen", "--model", model.to_str().unwrap()];
+        args.extend(flags.iter().copied());
+        let o = anfis(&args);
+        assert_eq!(o.status.code(), Some(2), "{flags:?}");
+        let e = String::from_utf8_lossy(&o.stderr);
+        assert!(e.contains(needle), "{flags:?}: {e}");
+        assert!(
+            !out.exists() || std::fs::read_dir(&out).unwrap().next().is_none(),
+            "{flags:?} wrote files"
+        );
+    }
+    let bad = dir.join("bad.json");
+    let good = std::fs::read_to_string(root().join("datasets/models/altitude.json")).unwrap();
+    let mut v: serde_json::Value = serde_json::from_str(&good).unwrap();
+    v["inputs"][0]["mfs"][0]["params"][0] = serde_json::json!(0.0);
+    std::fs::write(&bad, v.to_string()).unwrap();
+    let o = anfis(&[
+        "codegen",
+        "--model",
+        bad.to_str().unwrap(),
+        "--lang",
+        "c",
+        "--variant",
+        "eval",
+        "--out-dir",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("bad.json"));
+}

@@ -1,0 +1,109 @@
+//! The generated Rust modules, compiled into this test on the host, against the core.
+
+mod support;
+
+// The modules are compiled whole (this test uses part of each) and kept exactly as
+// generated (rustfmt must not touch the golden files).
+#[allow(dead_code)]
+#[rustfmt::skip]
+#[path = "../generated/rust/src/altitude_eval.rs"]
+mod altitude_eval;
+#[allow(dead_code)]
+#[rustfmt::skip]
+#[path = "../generated/rust/src/altitude_lut.rs"]
+mod altitude_lut;
+#[allow(dead_code)]
+#[rustfmt::skip]
+#[path = "../generated/rust/src/attitude_eval.rs"]
+mod attitude_eval;
+#[allow(dead_code)]
+#[rustfmt::skip]
+#[path = "../generated/rust/src/attitude_lut.rs"]
+mod attitude_lut;
+#[allow(dead_code)]
+#[rustfmt::skip]
+#[path = "golden/mixed_eval.rs"]
+mod mixed_eval;
+#[allow(dead_code)]
+#[rustfmt::skip]
+#[path = "golden/mixed_lut.rs"]
+mod mixed_lut;
+
+use support::*;
+
+fn check<const N: usize>(model: &std::path::Path, file: &str, eval: fn(&[f32; N]) -> f32) {
+    let fis = anfis::io::read_fis(model).unwrap();
+    let text = std::fs::read_to_string(root().join(file)).unwrap();
+    let span = fis.output.range[1] - fis.output.range[0];
+    let tol = if text.contains("variant: lut") {
+        stated_bound(&text)
+    } else {
+        1e-5 * span
+    };
+    let mut worst = 0.0f64;
+    for v in vectors(&fis) {
+        let x: [f32; N] = v.clone().try_into().unwrap();
+        let got = eval(&x) as f64;
+        assert!(got.is_finite(), "{file}: non-finite at {v:?}");
+        worst = worst.max((got - reference(&fis, &v)).abs());
+    }
+    assert!(worst <= tol, "{file}: max error {worst} > {tol}");
+}
+
+#[test]
+fn generated_rust_matches_the_core() {
+    let m = |n: &str| root().join("datasets/models").join(n);
+    check(
+        &m("altitude.json"),
+        "generated/rust/src/altitude_eval.rs",
+        altitude_eval::eval,
+    );
+    check(
+        &m("altitude.json"),
+        "generated/rust/src/altitude_lut.rs",
+        altitude_lut::eval,
+    );
+    check(
+        &m("attitude.json"),
+        "generated/rust/src/attitude_eval.rs",
+        attitude_eval::eval,
+    );
+    check(
+        &m("attitude.json"),
+        "generated/rust/src/attitude_lut.rs",
+        attitude_lut::eval,
+    );
+    let mixed = root().join("tests/data/mixed.fis");
+    check(&mixed, "tests/golden/mixed_eval.rs", mixed_eval::eval);
+    check(&mixed, "tests/golden/mixed_lut.rs", mixed_lut::eval);
+}
+
+#[test]
+fn rust_controller_follows_the_filter() {
+    let model = anfis::io::read_model(&root().join("datasets/models/altitude.json")).unwrap();
+    let n = model.provenance["controller"]["n"].as_f64().unwrap();
+    let ts = model.provenance["controller"]["sample_time"]
+        .as_f64()
+        .unwrap();
+    let fis = &model.fis;
+    let mut c = altitude_eval::Controller::new();
+    let mut filt = anfis::control::DerivativeFilter::new(n, ts, anfis::control::FilterInit::Error);
+    let span = fis.output.range[1] - fis.output.range[0];
+    let mut worst = 0.0f64;
+    for k in 0..300 {
+        let y = (1.5 * (0.9 * k as f64 * ts).cos()) as f32;
+        let e = (0.0f32 - y) as f64;
+        if k == 0 {
+            filt.reset(e);
+        }
+        let de = filt.step(e);
+        let want =
+            reference(fis, &[e as f32, de as f32]).clamp(fis.output.range[0], fis.output.range[1]);
+        worst = worst.max((c.step(0.0, y) as f64 - want).abs());
+    }
+    assert!(worst <= 1e-4 * span, "{worst}");
+    // NaN measurements never poison the state.
+    let u = c.step(0.0, f32::NAN);
+    assert!(u.is_finite());
+    assert!(c.step(0.0, 0.1).is_finite());
+}

@@ -1,0 +1,98 @@
+//! Helpers shared by the workspace tests: paths, running the binary, golden vectors.
+#![allow(dead_code)]
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+use anfis::fis::{Evaluator, Fis};
+
+/// The workspace root.
+pub fn root() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("..")
+}
+
+/// Runs the `anfis` binary.
+pub fn anfis(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_anfis"))
+        .args(args)
+        .output()
+        .expect("run anfis")
+}
+
+/// A fresh temporary directory for one test.
+pub fn tmpdir(tag: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("anfis-{tag}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+/// Golden input vectors: a grid inside the ranges (edges included), points beyond each
+/// range, and a NaN in each input.
+pub fn vectors(fis: &Fis) -> Vec<Vec<f32>> {
+    let n = fis.n_inputs();
+    let per: usize = if n <= 2 {
+        9
+    } else if n <= 4 {
+        4
+    } else {
+        2
+    };
+    let mut out = Vec::new();
+    let total = per.pow(n as u32);
+    for idx in 0..total {
+        let mut rest = idx;
+        let mut v = vec![0.0f32; n];
+        for i in (0..n).rev() {
+            let k = rest % per;
+            rest /= per;
+            let r = fis.inputs[i].range;
+            v[i] = (r[0] + (r[1] - r[0]) * k as f64 / (per - 1) as f64) as f32;
+        }
+        out.push(v);
+    }
+    let mid: Vec<f32> = fis
+        .inputs
+        .iter()
+        .map(|i| (0.5 * (i.range[0] + i.range[1])) as f32)
+        .collect();
+    for i in 0..n {
+        let r = fis.inputs[i].range;
+        let span = (r[1] - r[0]).max(1.0);
+        for x in [r[0] - span, r[1] + 2.0 * span, f64::NAN] {
+            let mut v = mid.clone();
+            v[i] = x as f32;
+            out.push(v);
+        }
+    }
+    out
+}
+
+/// The generated code's documented semantics, in f64 through the core: clamp each input
+/// to its range, NaN reads as the midpoint.
+pub fn reference(fis: &Fis, v: &[f32]) -> f64 {
+    let x: Vec<f64> = v
+        .iter()
+        .zip(&fis.inputs)
+        .map(|(&x, i)| {
+            let (lo, hi) = (i.range[0] as f32, i.range[1] as f32);
+            let c = if x.is_nan() {
+                0.5 * (lo + hi)
+            } else {
+                x.clamp(lo, hi)
+            };
+            c as f64
+        })
+        .collect();
+    Evaluator::new(fis).eval(&x)
+}
+
+/// The error bound a generated file states in its header.
+pub fn stated_bound(text: &str) -> f64 {
+    let line = text
+        .lines()
+        .find(|l| l.contains("vs the core's f64 evaluation:"))
+        .expect("header states its error");
+    let after = line.split("evaluation:").nth(1).unwrap();
+    after.split_whitespace().next().unwrap().parse().unwrap()
+}
