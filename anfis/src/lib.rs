@@ -25,6 +25,7 @@ pub mod par;
 pub mod quad;
 pub mod sweep;
 pub mod train;
+pub mod verify;
 
 pub use error::{Error, Result};
 

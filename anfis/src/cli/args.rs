@@ -32,6 +32,34 @@ pub enum Command {
     Pipeline(PipelineArgs),
     /// Generate standalone C99 or no_std Rust sources for a model.
     Codegen(CodegenArgs),
+    /// Fly the thesis cases and a random set with PD, ANFIS and the generated code.
+    Verify(VerifyArgs),
+}
+
+/// `anfis verify`.
+#[derive(Debug, Args)]
+pub struct VerifyArgs {
+    /// Directory with altitude.json and attitude.json.
+    #[arg(long, default_value = "datasets/models")]
+    pub models: PathBuf,
+    /// Directory with the generated c/ and rust/src/ sets (altitude_eval, altitude_lut, attitude_eval, attitude_lut).
+    #[arg(long, default_value = "generated")]
+    pub generated: PathBuf,
+    /// Sweep configuration whose gain variants compete as fixed-gain PD controllers.
+    #[arg(long, default_value = "datasets/sweep.json")]
+    pub sweep: PathBuf,
+    /// Number of random initial conditions.
+    #[arg(long, default_value_t = 100)]
+    pub random: usize,
+    /// Where to build the generated code (default: a temporary directory).
+    #[arg(long)]
+    pub build_dir: Option<PathBuf>,
+    /// Print one JSON object.
+    #[arg(long)]
+    pub json: bool,
+    /// No progress output.
+    #[arg(long)]
+    pub quiet: bool,
 }
 
 /// Target language.
@@ -259,6 +287,8 @@ pub struct DesignArgs {
 pub enum ControllerKind {
     /// The thesis's PD loops (or --gains).
     Pd,
+    /// The ANFIS altitude and attitude models in --models.
+    Anfis,
 }
 
 /// Derivative-filter initial state.
@@ -301,6 +331,9 @@ pub struct SimulateArgs {
     /// PD gain file (JSON).
     #[arg(long)]
     pub gains: Option<PathBuf>,
+    /// Directory with altitude.json and attitude.json (for --controller anfis).
+    #[arg(long, default_value = "datasets/models")]
+    pub models: PathBuf,
     /// Derivative-filter initial state.
     #[arg(long, value_enum, default_value = "error")]
     pub filter_init: FilterInitArg,

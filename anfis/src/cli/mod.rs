@@ -7,11 +7,13 @@ mod collect;
 mod design;
 mod eval;
 mod export;
+mod native;
 mod parse;
 mod pipeline;
 mod progress;
 mod simulate;
 mod train;
+mod verify;
 
 use clap::Parser;
 
@@ -29,5 +31,6 @@ pub fn run() -> anyhow::Result<()> {
         Command::Export(a) => export::run(a),
         Command::Pipeline(a) => pipeline::run(a),
         Command::Codegen(a) => codegen::run(a),
+        Command::Verify(a) => verify::run(a),
     }
 }

@@ -8,7 +8,9 @@ use anfis::quad::openloop::{SignalGenerator, OPEN_LOOP_DURATION};
 use anfis::quad::{simulate, Controller, Flight, SimConfig};
 use anfis::{Error, AXES};
 
-use super::args::{FilterInitArg, SimulateArgs};
+use anfis::verify::{load_models, AnfisController};
+
+use super::args::{ControllerKind, FilterInitArg, SimulateArgs};
 use super::parse;
 
 /// The CSV header; the first 17 columns are fixed by the issue tracker's contract.
@@ -46,10 +48,13 @@ pub fn run(a: SimulateArgs) -> anyhow::Result<()> {
         } => Error::flag(format!("--{}", f.replace('_', "-")), message),
         other => other,
     })?;
+    let models = if a.controller == Some(ControllerKind::Anfis) { Some(load_models(&a.models)?) } else { None };
     let mut controller: Box<dyn Controller> = if a.open_loop {
         Box::new(SignalGenerator {
             hover_rpm: plant.hover_rpm(),
         })
+    } else if let Some((alt, att, f)) = &models {
+        Box::new(AnfisController::new(&alt.fis, &att.fis, *f, 0.0, setpoint)?)
     } else {
         let gains = parse::gains(a.gains.as_deref())?;
         Box::new(PdController::new(
