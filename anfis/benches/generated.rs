@@ -22,7 +22,10 @@ fn inputs(fis: &anfis::fis::Fis, n: usize) -> Vec<[f32; 2]> {
         .map(|k| {
             let u = (k as f64 * 0.618_033_988_75).fract();
             let v = (k as f64 * 0.414_213_562_37).fract();
-            [(a[0] + (a[1] - a[0]) * u) as f32, (b[0] + (b[1] - b[0]) * v) as f32]
+            [
+                (a[0] + (a[1] - a[0]) * u) as f32,
+                (b[0] + (b[1] - b[0]) * v) as f32,
+            ]
         })
         .collect()
 }
@@ -34,10 +37,24 @@ fn bench(c: &mut Criterion) {
     let xs64: Vec<[f64; 2]> = xs.iter().map(|x| [x[0] as f64, x[1] as f64]).collect();
     let mut g = c.benchmark_group("altitude_25_rules");
     g.throughput(Throughput::Elements(xs.len() as u64));
-    g.bench_function("generated_rust_eval", |b| b.iter(|| xs.iter().map(|x| altitude_eval::eval(black_box(x))).sum::<f32>()));
-    g.bench_function("generated_rust_lut", |b| b.iter(|| xs.iter().map(|x| altitude_lut::eval(black_box(x))).sum::<f32>()));
+    g.bench_function("generated_rust_eval", |b| {
+        b.iter(|| {
+            xs.iter()
+                .map(|x| altitude_eval::eval(black_box(x)))
+                .sum::<f32>()
+        })
+    });
+    g.bench_function("generated_rust_lut", |b| {
+        b.iter(|| {
+            xs.iter()
+                .map(|x| altitude_lut::eval(black_box(x)))
+                .sum::<f32>()
+        })
+    });
     let mut ev = Evaluator::new(&fis);
-    g.bench_function("core_f64", |b| b.iter(|| xs64.iter().map(|x| ev.eval(black_box(x))).sum::<f64>()));
+    g.bench_function("core_f64", |b| {
+        b.iter(|| xs64.iter().map(|x| ev.eval(black_box(x))).sum::<f64>())
+    });
     g.finish();
 }
 

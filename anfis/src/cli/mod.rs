@@ -11,7 +11,9 @@ mod native;
 mod parse;
 mod pipeline;
 mod progress;
+mod report;
 mod simulate;
+mod svg;
 mod train;
 mod verify;
 

@@ -6,12 +6,17 @@ use std::ffi::c_void;
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
-use anyhow::{anyhow, bail, Context};
 use anfis::verify::AxisSteps;
+use anyhow::{anyhow, bail, Context};
 use libloading::Library;
 
 /// The four sets the pipeline generates, `<model>_<variant>`.
-pub const SETS: [&str; 4] = ["altitude_eval", "altitude_lut", "attitude_eval", "attitude_lut"];
+pub const SETS: [&str; 4] = [
+    "altitude_eval",
+    "altitude_lut",
+    "attitude_eval",
+    "attitude_lut",
+];
 
 /// The generated C controller state (`<name>_state_t` in the generated header).
 #[repr(C)]
@@ -46,11 +51,16 @@ pub fn build_c(gen: &Path, scratch: &Path) -> anyhow::Result<PathBuf> {
         .try_get_compiler()
         .context("no C compiler found to build the generated C")?;
     let mut cmd = tool.to_command();
-    cmd.args(["-std=c99", "-shared", "-fPIC", "-O2"]).arg(format!("-I{}", cdir.display()));
+    cmd.args(["-std=c99", "-shared", "-fPIC", "-O2"])
+        .arg(format!("-I{}", cdir.display()));
     cmd.args(&sources).arg("-lm").arg("-o").arg(&out);
     let o = cmd.output().context("running the C compiler")?;
     if !o.status.success() {
-        bail!("the generated C in {} failed to build:\n{}", cdir.display(), String::from_utf8_lossy(&o.stderr));
+        bail!(
+            "the generated C in {} failed to build:\n{}",
+            cdir.display(),
+            String::from_utf8_lossy(&o.stderr)
+        );
     }
     Ok(out)
 }
@@ -79,14 +89,24 @@ pub fn build_rust(gen: &Path, scratch: &Path) -> anyhow::Result<PathBuf> {
     std::fs::write(dir.join("src/lib.rs"), lib)?;
     let cargo = std::env::var_os("CARGO").unwrap_or_else(|| "cargo".into());
     let o = Command::new(cargo)
-        .args(["build", "--release", "--quiet", "--offline", "--manifest-path"])
+        .args([
+            "build",
+            "--release",
+            "--quiet",
+            "--offline",
+            "--manifest-path",
+        ])
         .arg(dir.join("Cargo.toml"))
         .arg("--target-dir")
         .arg(dir.join("target"))
         .output()
         .context("running cargo to build the generated Rust")?;
     if !o.status.success() {
-        bail!("the generated Rust in {} failed to build:\n{}", src.display(), String::from_utf8_lossy(&o.stderr));
+        bail!(
+            "the generated Rust in {} failed to build:\n{}",
+            src.display(),
+            String::from_utf8_lossy(&o.stderr)
+        );
     }
     Ok(dir.join("target/release/libanfis_generated_rs.so"))
 }
@@ -103,10 +123,19 @@ impl CPair {
     pub fn new(lib: &Library, alt: &str, att: &str) -> anyhow::Result<CPair> {
         // SAFETY: the library was built from the generated sources, whose headers declare
         // `float <name>_step(<name>_state_t *, float, float)` with that struct layout.
-        let get = |n: &str| -> anyhow::Result<CStep> { unsafe { Ok(*lib.get::<CStep>(format!("{n}_step\0").as_bytes()).map_err(|e| anyhow!("{n}_step: {e}"))?) } };
-        Ok(CPair { alt: get(alt)?, att: get(att)?, state: [CState::default(); 4] })
+        let get = |n: &str| -> anyhow::Result<CStep> {
+            unsafe {
+                Ok(*lib
+                    .get::<CStep>(format!("{n}_step\0").as_bytes())
+                    .map_err(|e| anyhow!("{n}_step: {e}"))?)
+            }
+        };
+        Ok(CPair {
+            alt: get(alt)?,
+            att: get(att)?,
+            state: [CState::default(); 4],
+        })
     }
-
 }
 
 impl AxisSteps for CPair {
@@ -136,16 +165,31 @@ impl RsPair {
         // SAFETY: the wrapper built by `build_rust` exports exactly these signatures.
         unsafe {
             let sym = |n: String| -> anyhow::Result<*const c_void> {
-                Ok(*lib.get::<*const c_void>(format!("{n}\0").as_bytes()).map_err(|e| anyhow!("{n}: {e}"))?)
+                Ok(*lib
+                    .get::<*const c_void>(format!("{n}\0").as_bytes())
+                    .map_err(|e| anyhow!("{n}: {e}"))?)
             };
-            let new = [std::mem::transmute::<*const c_void, RsNew>(sym(format!("{alt}_rs_new"))?), std::mem::transmute::<*const c_void, RsNew>(sym(format!("{att}_rs_new"))?)];
-            let step = [std::mem::transmute::<*const c_void, RsStep>(sym(format!("{alt}_rs_step"))?), std::mem::transmute::<*const c_void, RsStep>(sym(format!("{att}_rs_step"))?)];
-            let free = [std::mem::transmute::<*const c_void, RsFree>(sym(format!("{alt}_rs_free"))?), std::mem::transmute::<*const c_void, RsFree>(sym(format!("{att}_rs_free"))?)];
+            let new = [
+                std::mem::transmute::<*const c_void, RsNew>(sym(format!("{alt}_rs_new"))?),
+                std::mem::transmute::<*const c_void, RsNew>(sym(format!("{att}_rs_new"))?),
+            ];
+            let step = [
+                std::mem::transmute::<*const c_void, RsStep>(sym(format!("{alt}_rs_step"))?),
+                std::mem::transmute::<*const c_void, RsStep>(sym(format!("{att}_rs_step"))?),
+            ];
+            let free = [
+                std::mem::transmute::<*const c_void, RsFree>(sym(format!("{alt}_rs_free"))?),
+                std::mem::transmute::<*const c_void, RsFree>(sym(format!("{att}_rs_free"))?),
+            ];
             let ctrl = [new[0](), new[1](), new[1](), new[1]()];
-            Ok(RsPair { new, step, free, ctrl })
+            Ok(RsPair {
+                new,
+                step,
+                free,
+                ctrl,
+            })
         }
     }
-
 }
 
 impl AxisSteps for RsPair {

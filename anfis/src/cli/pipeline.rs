@@ -1,21 +1,22 @@
 //! `anfis pipeline`: the main job on one config — sweep, train the altitude and attitude
-//! models, and report. Code generation and closed-loop verification join this pipeline
-//! when they land (issue tracker: the code generator and `anfis verify`).
+//! models, generate C and Rust (eval and lut, with controllers), verify in closed loop
+//! with the generated code flying, and write the report.
 
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
-use anfis::fis::MfKind;
-use anfis::sweep::{collect, write_outputs, SweepConfig};
+use anfis::fis::{Fis, MfKind};
+use anfis::sweep::{collect, write_outputs, Collected, SweepConfig};
 use anfis::train::{Order, TrainOptions, TrainResult};
 use anfis::Error;
-use serde::Deserialize;
-
 use anfis_codegen::{Lang, LutSizing, Options, Variant};
+use serde::Deserialize;
 
 use super::args::PipelineArgs;
 use super::codegen;
+use super::report;
 use super::train::{execute, TrainJob};
+use super::verify::verify;
 
 /// Training settings of the pipeline (both models).
 #[derive(Debug, Clone, Deserialize)]
@@ -35,10 +36,6 @@ struct TrainSection {
     ridge: f64,
 }
 
-fn ridge() -> f64 {
-    anfis::train::lse::MATLAB_RIDGE
-}
-
 fn five() -> usize {
     5
 }
@@ -51,6 +48,20 @@ fn step() -> f64 {
 fn gbell() -> String {
     "gbellmf".into()
 }
+fn ridge() -> f64 {
+    anfis::train::lse::MATLAB_RIDGE
+}
+fn hundred() -> usize {
+    100
+}
+
+/// Verification settings.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct VerifySection {
+    #[serde(default = "hundred")]
+    random: usize,
+}
 
 /// The pipeline file.
 #[derive(Debug, Clone, Deserialize)]
@@ -59,14 +70,44 @@ struct PipelineConfig {
     /// Sweep configuration, relative to the pipeline file.
     sweep: PathBuf,
     train: TrainSection,
+    #[serde(default = "default_verify")]
+    verify: VerifySection,
+}
+
+fn default_verify() -> VerifySection {
+    VerifySection { random: 100 }
 }
 
 /// Default lookup-table accuracy, as a fraction of the model's output span.
 const LUT_ERROR_FRACTION: f64 = 0.005;
 
-struct Stage {
-    name: &'static str,
-    seconds: f64,
+/// A finished stage and its wall time.
+pub struct Stage {
+    pub name: &'static str,
+    pub seconds: f64,
+}
+
+/// A trained model with the system it started from.
+pub struct Trained {
+    pub name: &'static str,
+    pub result: TrainResult,
+    pub initial: Fis,
+}
+
+/// One generated source set.
+pub struct GeneratedSet {
+    pub name: String,
+    pub lang: Lang,
+    pub generated: anfis_codegen::Generated,
+}
+
+/// Everything the report needs.
+pub struct Outcome {
+    pub stages: Vec<Stage>,
+    pub collected: Collected,
+    pub trained: Vec<Trained>,
+    pub generated: Vec<GeneratedSet>,
+    pub verification: super::verify::Verification,
 }
 
 pub fn run(a: PipelineArgs) -> anyhow::Result<()> {
@@ -88,14 +129,15 @@ pub fn run(a: PipelineArgs) -> anyhow::Result<()> {
         ..TrainOptions::default()
     };
     opts.check().map_err(|e| e.in_file(&a.config))?;
-    let sweep = SweepConfig::load(&base.join(&cfg.sweep))?;
+    let sweep_path = base.join(&cfg.sweep);
+    let sweep = SweepConfig::load(&sweep_path)?;
     if a.out_dir.exists() && !a.out_dir.is_dir() {
         return Err(Error::file(&a.out_dir, None, "--out-dir is a file").into());
     }
     let mut stages = Vec::new();
     let log = |s: &Stage, detail: &str| {
         if !a.quiet {
-            eprintln!("pipeline: {:<8} {:>7.2} s  {detail}", s.name, s.seconds);
+            eprintln!("pipeline: {:<9} {:>7.2} s  {detail}", s.name, s.seconds);
         }
     };
 
@@ -118,8 +160,8 @@ pub fn run(a: PipelineArgs) -> anyhow::Result<()> {
 
     let models = a.out_dir.join("models");
     std::fs::create_dir_all(&models).map_err(|e| Error::io(&models, e))?;
-    let mut trained: Vec<(&str, TrainResult)> = Vec::new();
-    for name in ["altitude", "attitude"] {
+    let mut trained = Vec::new();
+    for (name, stage) in [("altitude", "train-z"), ("attitude", "train-att")] {
         let t = Instant::now();
         let data = data_dir.join(format!("{name}.csv"));
         let out = models.join(format!("{name}.json"));
@@ -135,30 +177,30 @@ pub fn run(a: PipelineArgs) -> anyhow::Result<()> {
             out: &out,
             quiet: true,
         };
-        let r = execute(&job)?;
+        let (result, initial) = execute(&job)?;
         stages.push(Stage {
-            name: if name == "altitude" {
-                "train-z"
-            } else {
-                "train-att"
-            },
+            name: stage,
             seconds: t.elapsed().as_secs_f64(),
         });
         log(
             stages.last().unwrap(),
             &format!(
                 "{name}: best epoch {} train RMSE {:.6}",
-                r.best_epoch, r.best_train_rmse
+                result.best_epoch, result.best_train_rmse
             ),
         );
-        trained.push((name, r));
+        trained.push(Trained {
+            name,
+            result,
+            initial,
+        });
     }
 
     let t = Instant::now();
     let gen_dir = a.out_dir.join("generated");
     let mut generated = Vec::new();
-    for (name, _) in &trained {
-        let path = models.join(format!("{name}.json"));
+    for tr in &trained {
+        let path = models.join(format!("{}.json", tr.name));
         let model = anfis::io::read_model(&path)?;
         let controller = codegen::default_controller(&model).ok_or_else(|| {
             anyhow::anyhow!(
@@ -166,23 +208,31 @@ pub fn run(a: PipelineArgs) -> anyhow::Result<()> {
                 path.display()
             )
         })?;
+        // Tables sized to 0.5 % of the output span: the smallest uniform grid meeting it.
+        let span = model.fis.output.range[1] - model.fis.output.range[0];
         for (lang, dir) in [
             (Lang::C, gen_dir.join("c")),
             (Lang::Rust, gen_dir.join("rust/src")),
         ] {
-            // Tables sized to 0.5 % of the output span: the smallest uniform grid that
-            // meets it (bilinear interpolation of these models needs ~100 points per input).
-            let span = model.fis.output.range[1] - model.fis.output.range[0];
-            let lut = LutSizing::MaxError(LUT_ERROR_FRACTION * span);
-            for (variant, suffix) in [(Variant::Eval, "eval"), (Variant::Lut(lut), "lut")] {
+            for (variant, suffix) in [
+                (Variant::Eval, "eval"),
+                (
+                    Variant::Lut(LutSizing::MaxError(LUT_ERROR_FRACTION * span)),
+                    "lut",
+                ),
+            ] {
                 let opts = Options {
                     lang,
                     variant,
-                    name: format!("{name}_{suffix}"),
+                    name: format!("{}_{suffix}", tr.name),
                     controller: Some(controller.clone()),
                 };
                 let (g, _) = codegen::generate_to(&path, &model, &opts, &dir)?;
-                generated.push((opts.name.clone(), lang, g));
+                generated.push(GeneratedSet {
+                    name: opts.name.clone(),
+                    lang,
+                    generated: g,
+                });
             }
         }
     }
@@ -196,73 +246,62 @@ pub fn run(a: PipelineArgs) -> anyhow::Result<()> {
         &format!("{} source sets in {}", generated.len(), gen_dir.display()),
     );
 
-    let mut md = String::from("# anfis pipeline report\n\n");
-    md.push_str("Stages run: collect, train, codegen. Closed-loop verification is not part of this build's pipeline yet.\n\n");
-    md.push_str("| stage | seconds |\n|---|---|\n");
-    for s in &stages {
-        md.push_str(&format!("| {} | {:.2} |\n", s.name, s.seconds));
-    }
-    md.push_str(&format!(
-        "\n## Datasets\n\n{} flights simulated, {} kept, {} rejected; altitude.csv {} rows, attitude.csv {} rows.\n\n## Models\n\n| model | epochs | best epoch | train RMSE |\n|---|---|---|---|\n",
-        collected.summary.simulated, collected.summary.kept, collected.summary.rejected, collected.summary.altitude_rows, collected.summary.attitude_rows
-    ));
-    for (name, r) in &trained {
-        md.push_str(&format!(
-            "| {name} | {} | {} | {:.6} |\n",
-            r.epochs.len(),
-            r.best_epoch,
-            r.best_train_rmse
-        ));
-    }
-    md.push_str("\n## Generated code\n\n| name | language | table | max abs error vs core |\n|---|---|---|---|\n");
-    for (name, lang, g) in &generated {
-        let table = g
-            .table_size
-            .as_ref()
-            .map(|s| {
-                s.iter()
-                    .map(|v| v.to_string())
-                    .collect::<Vec<_>>()
-                    .join("x")
-            })
-            .unwrap_or_else(|| "-".into());
-        let lang = if *lang == Lang::C { "C" } else { "Rust" };
-        md.push_str(&format!(
-            "| {name} | {lang} | {table} | {:.3e} |\n",
-            g.max_abs_error
-        ));
-    }
-    let report = serde_json::json!({
-        "stages": stages.iter().map(|s| serde_json::json!({"name": s.name, "seconds": s.seconds})).collect::<Vec<_>>(),
-        "datasets": collected.summary,
-        "generated": generated.iter().map(|(n, l, g)| serde_json::json!({"name": n, "lang": if *l == Lang::C { "c" } else { "rust" }, "table_size": g.table_size, "max_abs_error": g.max_abs_error})).collect::<Vec<_>>(),
-        "models": trained.iter().map(|(n, r)| serde_json::json!({"name": n, "epochs": r.epochs, "best_epoch": r.best_epoch, "best_train_rmse": r.best_train_rmse})).collect::<Vec<_>>(),
+    let t = Instant::now();
+    let build = a.out_dir.join(".build");
+    let verification = verify(
+        &models,
+        &gen_dir,
+        &sweep_path,
+        cfg.verify.random,
+        &build,
+        a.quiet,
+    )?;
+    stages.push(Stage {
+        name: "verify",
+        seconds: t.elapsed().as_secs_f64(),
     });
-    let mut json = serde_json::to_vec_pretty(&report)?;
-    json.push(b'\n');
-    anfis::io::atomic::write_set(&[
-        (a.out_dir.join("report.md"), md.as_bytes()),
-        (a.out_dir.join("report.json"), &json),
-    ])?;
+    log(
+        stages.last().unwrap(),
+        &format!(
+            "{} thesis cases, {} random flights",
+            verification.cases.len(),
+            cfg.verify.random
+        ),
+    );
+
+    let failures = verification.failures.clone();
+    let outcome = Outcome {
+        stages,
+        collected,
+        trained,
+        generated,
+        verification,
+    };
+    report::write(&a.out_dir, &sweep, &outcome)?;
     if !a.quiet {
         eprintln!(
             "pipeline: report in {}",
             a.out_dir.join("report.md").display()
         );
     }
+    if !failures.is_empty() {
+        return Err(Error::Numeric(format!(
+            "{} run(s) failed (recorded in the report): {}",
+            failures.len(),
+            failures.join("; ")
+        ))
+        .into());
+    }
     Ok(())
 }
 
 /// Cargo.toml and lib.rs of the generated `no_std` crate.
-fn write_rust_crate(
-    dir: &Path,
-    generated: &[(String, Lang, anfis_codegen::Generated)],
-) -> anyhow::Result<()> {
+fn write_rust_crate(dir: &Path, generated: &[GeneratedSet]) -> anyhow::Result<()> {
     let cargo = "# Generated by anfis pipeline: the default controllers as a no_std crate.\n[package]\nname = \"anfis-generated\"\nversion = \"0.1.0\"\nedition = \"2021\"\npublish = false\n\n[lib]\npath = \"src/lib.rs\"\n\n[profile.dev]\npanic = \"abort\"\n\n[profile.release]\npanic = \"abort\"\n\n# Not part of the anfis workspace.\n[workspace]\n";
     let mut lib = String::from("//! The default anfis controllers, generated by `anfis pipeline`: altitude and attitude,\n//! direct evaluation (`*_eval`) and lookup table (`*_lut`). No dependencies, no unsafe.\n#![no_std]\n\n");
-    for (name, lang, _) in generated {
-        if *lang == Lang::Rust {
-            lib.push_str(&format!("pub mod {name};\n"));
+    for g in generated {
+        if g.lang == Lang::Rust {
+            lib.push_str(&format!("pub mod {};\n", g.name));
         }
     }
     std::fs::create_dir_all(dir.join("src")).map_err(|e| Error::io(dir, e))?;

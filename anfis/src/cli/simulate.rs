@@ -48,7 +48,11 @@ pub fn run(a: SimulateArgs) -> anyhow::Result<()> {
         } => Error::flag(format!("--{}", f.replace('_', "-")), message),
         other => other,
     })?;
-    let models = if a.controller == Some(ControllerKind::Anfis) { Some(load_models(&a.models)?) } else { None };
+    let models = if a.controller == Some(ControllerKind::Anfis) {
+        Some(load_models(&a.models)?)
+    } else {
+        None
+    };
     let mut controller: Box<dyn Controller> = if a.open_loop {
         Box::new(SignalGenerator {
             hover_rpm: plant.hover_rpm(),

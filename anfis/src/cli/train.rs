@@ -188,8 +188,9 @@ pub struct TrainJob<'a> {
     pub quiet: bool,
 }
 
-/// Reads the data, trains, and writes the model with its provenance (atomically).
-pub fn execute(job: &TrainJob) -> anyhow::Result<TrainResult> {
+/// Reads the data, trains, and writes the model with its provenance (atomically);
+/// returns the result and the initial system training started from.
+pub fn execute(job: &TrainJob) -> anyhow::Result<(TrainResult, anfis::fis::Fis)> {
     let data = Dataset::read(job.data)?;
     let validation = job.validation.map(Dataset::read).transpose()?;
     if let (Some(v), Some(p)) = (&validation, job.validation) {
@@ -214,7 +215,7 @@ pub fn execute(job: &TrainJob) -> anyhow::Result<TrainResult> {
     };
     let pb = progress::bar(job.opts.epochs as u64, job.quiet, "train");
     let mut result = train(
-        init,
+        init.clone(),
         &data,
         validation.as_ref(),
         &job.opts,
@@ -245,7 +246,7 @@ pub fn execute(job: &TrainJob) -> anyhow::Result<TrainResult> {
         "selected_by": result.selected_by,
     });
     anfis::io::write_atomic(job.out, to_json(&result.fis, &provenance).as_bytes())?;
-    Ok(result)
+    Ok((result, init))
 }
 
 pub fn run(a: TrainArgs) -> anyhow::Result<()> {
@@ -266,7 +267,7 @@ pub fn run(a: TrainArgs) -> anyhow::Result<()> {
         out: &a.out,
         quiet: a.quiet,
     };
-    let result = execute(&job)?;
+    let (result, _) = execute(&job)?;
     if a.json {
         let v = serde_json::json!({
             "epochs": result.epochs,

@@ -7,7 +7,10 @@ use anfis::control::{ErrorSignals, PdController, PdSet};
 use anfis::metrics::FlightMetrics;
 use anfis::quad::{Plant, SimConfig};
 use anfis::sweep::SweepConfig;
-use anfis::verify::{deviation, fly, load_models, random_cases, thesis_cases, total_itae, AnfisController, AxisSteps, CaseReport, FilterSettings, Run, StepController};
+use anfis::verify::{
+    deviation, fly, load_models, random_cases, thesis_cases, total_itae, AnfisController,
+    AxisSteps, CaseReport, FilterSettings, Run, StepController,
+};
 use anfis::Error;
 use serde_json::json;
 
@@ -63,17 +66,33 @@ pub fn verify(
     let (alt, att, f) = load_models(models)?;
     let sweep = SweepConfig::load(sweep_path)?;
     let plant: &Plant = &sweep.plant;
-    let cfg = SimConfig { sample_time: f.sample_time, duration: 20.0, ..SimConfig::default() };
+    let cfg = SimConfig {
+        sample_time: f.sample_time,
+        duration: 20.0,
+        ..SimConfig::default()
+    };
     let mut failures = Vec::new();
     let native = build_native(generated, build_dir, &mut failures, quiet);
     let mut generated_sets: Vec<(&str, Box<dyn AxisSteps>)> = Vec::new();
     if let Some(l) = &native.c {
-        generated_sets.push(("c-eval", Box::new(native::CPair::new(l, "altitude_eval", "attitude_eval")?)));
-        generated_sets.push(("c-lut", Box::new(native::CPair::new(l, "altitude_lut", "attitude_lut")?)));
+        generated_sets.push((
+            "c-eval",
+            Box::new(native::CPair::new(l, "altitude_eval", "attitude_eval")?),
+        ));
+        generated_sets.push((
+            "c-lut",
+            Box::new(native::CPair::new(l, "altitude_lut", "attitude_lut")?),
+        ));
     }
     if let Some(l) = &native.rs {
-        generated_sets.push(("rust-eval", Box::new(native::RsPair::new(l, "altitude_eval", "attitude_eval")?)));
-        generated_sets.push(("rust-lut", Box::new(native::RsPair::new(l, "altitude_lut", "attitude_lut")?)));
+        generated_sets.push((
+            "rust-eval",
+            Box::new(native::RsPair::new(l, "altitude_eval", "attitude_eval")?),
+        ));
+        generated_sets.push((
+            "rust-lut",
+            Box::new(native::RsPair::new(l, "altitude_lut", "attitude_lut")?),
+        ));
     }
 
     let pd = |gains: &PdSet| PdController::new(plant, gains, cfg.sample_time, f.init, [0.0; 4]);
@@ -85,14 +104,21 @@ pub fn verify(
         let mut record = |name: &str, r: anfis::Result<Run>, failures: &mut Vec<String>| match r {
             Ok(run) => {
                 if let Some((t, why)) = &run.flight.diverged {
-                    failures.push(format!("{} / {name}: flight diverged at t = {t:.2} s ({why})", case.name));
+                    failures.push(format!(
+                        "{} / {name}: flight diverged at t = {t:.2} s ({why})",
+                        case.name
+                    ));
                     diverged.insert(name.to_string(), why.clone());
                 }
                 runs.insert(name.to_string(), run);
             }
             Err(e) => failures.push(format!("{} / {name}: {e}", case.name)),
         };
-        record("pd", fly(plant, &cfg, &case, &mut pd(&PdSet::THESIS)), &mut failures);
+        record(
+            "pd",
+            fly(plant, &cfg, &case, &mut pd(&PdSet::THESIS)),
+            &mut failures,
+        );
         let mut a = AnfisController::new(&alt.fis, &att.fis, f, 0.0, [0.0; 4])?;
         record("anfis", fly(plant, &cfg, &case, &mut a), &mut failures);
         for (name, steps) in generated_sets.iter_mut() {
@@ -113,7 +139,12 @@ pub fn verify(
     for name in ["c-eval", "c-lut", "rust-eval", "rust-lut"] {
         let d = flights
             .iter()
-            .filter_map(|runs| Some(deviation(&runs.get(name)?.flight, &runs.get("anfis")?.flight)))
+            .filter_map(|runs| {
+                Some(deviation(
+                    &runs.get(name)?.flight,
+                    &runs.get("anfis")?.flight,
+                ))
+            })
             .fold(None, |m: Option<f64>, d| Some(m.map_or(d, |m| m.max(d))));
         fidelity.insert(name.into(), d.map_or(serde_json::Value::Null, |d| json!(d)));
     }
@@ -123,7 +154,12 @@ pub fn verify(
         let d = thesis_cases()
             .iter()
             .zip(&flights)
-            .filter_map(|(case, runs)| Some(deviation(&fly(plant, &cfg, case, &mut pd(&g)).ok()?.flight, &runs.get("anfis")?.flight)))
+            .filter_map(|(case, runs)| {
+                Some(deviation(
+                    &fly(plant, &cfg, case, &mut pd(&g)).ok()?.flight,
+                    &runs.get("anfis")?.flight,
+                ))
+            })
             .fold(0.0, f64::max);
         fidelity.insert("anfis-vs-teacher".into(), json!(d));
     }
@@ -133,24 +169,54 @@ pub fn verify(
     let mut itae: BTreeMap<String, Vec<f64>> = BTreeMap::new();
     for case in &set {
         let mut push = |name: &str, r: anfis::Result<Run>, failures: &mut Vec<String>| match r {
-            Ok(run) if run.flight.diverged.is_none() => itae.entry(name.into()).or_default().push(total_itae(&run.metrics)),
-            Ok(run) => failures.push(format!("{} / {name}: flight diverged ({})", case.name, run.flight.diverged.unwrap().1)),
+            Ok(run) if run.flight.diverged.is_none() => itae
+                .entry(name.into())
+                .or_default()
+                .push(total_itae(&run.metrics)),
+            Ok(run) => failures.push(format!(
+                "{} / {name}: flight diverged ({})",
+                case.name,
+                run.flight.diverged.unwrap().1
+            )),
             Err(e) => failures.push(format!("{} / {name}: {e}", case.name)),
         };
-        push("pd", fly(plant, &cfg, case, &mut pd(&PdSet::THESIS)), &mut failures);
+        push(
+            "pd",
+            fly(plant, &cfg, case, &mut pd(&PdSet::THESIS)),
+            &mut failures,
+        );
         let mut a = AnfisController::new(&alt.fis, &att.fis, f, 0.0, [0.0; 4])?;
         push("anfis", fly(plant, &cfg, case, &mut a), &mut failures);
         for v in &sweep.variants {
-            push(&format!("variant:{}", v.name), fly(plant, &cfg, case, &mut pd(&v.gains)), &mut failures);
+            push(
+                &format!("variant:{}", v.name),
+                fly(plant, &cfg, case, &mut pd(&v.gains)),
+                &mut failures,
+            );
         }
     }
     let mean = |v: &Vec<f64>| v.iter().sum::<f64>() / v.len().max(1) as f64;
-    let complete: Vec<(&String, f64)> = itae.iter().filter(|(k, v)| k.starts_with("variant:") && v.len() == set.len()).map(|(k, v)| (k, mean(v))).collect();
+    let complete: Vec<(&String, f64)> = itae
+        .iter()
+        .filter(|(k, v)| k.starts_with("variant:") && v.len() == set.len())
+        .map(|(k, v)| (k, mean(v)))
+        .collect();
     let best = complete.iter().min_by(|a, b| a.1.total_cmp(&b.1));
     let mut mean_itae = serde_json::Map::new();
-    mean_itae.insert("pd".into(), itae.get("pd").map_or(serde_json::Value::Null, |v| json!(mean(v))));
-    mean_itae.insert("anfis".into(), itae.get("anfis").map_or(serde_json::Value::Null, |v| json!(mean(v))));
-    mean_itae.insert("best-fixed-pd".into(), best.map_or(serde_json::Value::Null, |b| json!(b.1)));
+    mean_itae.insert(
+        "pd".into(),
+        itae.get("pd")
+            .map_or(serde_json::Value::Null, |v| json!(mean(v))),
+    );
+    mean_itae.insert(
+        "anfis".into(),
+        itae.get("anfis")
+            .map_or(serde_json::Value::Null, |v| json!(mean(v))),
+    );
+    mean_itae.insert(
+        "best-fixed-pd".into(),
+        best.map_or(serde_json::Value::Null, |b| json!(b.1)),
+    );
     let winner = match (itae.get("anfis").map(mean), best.map(|b| b.1)) {
         (Some(a), Some(b)) if a < b => "anfis",
         (Some(_), Some(_)) => "best-fixed-pd",
@@ -173,22 +239,45 @@ pub fn verify(
         "claims": claims,
         "failures": failures,
     });
-    Ok(Verification { json, cases, flights, failures })
+    Ok(Verification {
+        json,
+        cases,
+        flights,
+        failures,
+    })
 }
 
 /// Settling time for comparisons: a flight that never settles counts as the full 20 s.
 fn settle(m: &FlightMetrics, axis: usize) -> f64 {
     let s = m.axes()[axis].settling_time;
-    if s.is_finite() { s } else { 20.0 }
+    if s.is_finite() {
+        s
+    } else {
+        20.0
+    }
 }
 
 /// The thesis's headline claims, measured (chapter "Closed-loop response"): in Case I the
 /// fuzzy controller settles z 43 % and φ 58 % faster than the PD (8 s vs 14 s, 5 s vs 12 s);
 /// in Case II it has far less altitude overshoot (here: smaller max |e_z|); all within the
 /// PWM limits; the generated C (eval) reproduces the ANFIS flight within 1e-3.
-fn thesis_claims(cases: &[CaseReport], fidelity: &serde_json::Map<String, serde_json::Value>) -> serde_json::Value {
-    let get = |case: &str, run: &str| cases.iter().find(|c| c.name == case).and_then(|c| c.runs.get(run)).copied();
-    let (Some(pd1), Some(an1), Some(pd2), Some(an2)) = (get("case-1", "pd"), get("case-1", "anfis"), get("case-2", "pd"), get("case-2", "anfis")) else {
+fn thesis_claims(
+    cases: &[CaseReport],
+    fidelity: &serde_json::Map<String, serde_json::Value>,
+) -> serde_json::Value {
+    let get = |case: &str, run: &str| {
+        cases
+            .iter()
+            .find(|c| c.name == case)
+            .and_then(|c| c.runs.get(run))
+            .copied()
+    };
+    let (Some(pd1), Some(an1), Some(pd2), Some(an2)) = (
+        get("case-1", "pd"),
+        get("case-1", "anfis"),
+        get("case-2", "pd"),
+        get("case-2", "anfis"),
+    ) else {
         return serde_json::Value::Null;
     };
     let z_red = 1.0 - settle(&an1, 0) / settle(&pd1, 0);
@@ -206,8 +295,17 @@ fn thesis_claims(cases: &[CaseReport], fidelity: &serde_json::Map<String, serde_
 }
 
 pub fn run(a: VerifyArgs) -> anyhow::Result<()> {
-    let scratch = a.build_dir.clone().unwrap_or_else(|| std::env::temp_dir().join(format!("anfis-verify-{}", std::process::id())));
-    let v = verify(&a.models, &a.generated, &a.sweep, a.random, &scratch, a.quiet || a.json)?;
+    let scratch = a.build_dir.clone().unwrap_or_else(|| {
+        std::env::temp_dir().join(format!("anfis-verify-{}", std::process::id()))
+    });
+    let v = verify(
+        &a.models,
+        &a.generated,
+        &a.sweep,
+        a.random,
+        &scratch,
+        a.quiet || a.json,
+    )?;
     if a.build_dir.is_none() {
         let _ = std::fs::remove_dir_all(&scratch);
     }
@@ -217,7 +315,12 @@ pub fn run(a: VerifyArgs) -> anyhow::Result<()> {
         print!("{}", human(&v));
     }
     if !v.failures.is_empty() {
-        return Err(Error::Numeric(format!("{} run(s) failed: {}", v.failures.len(), v.failures.join("; "))).into());
+        return Err(Error::Numeric(format!(
+            "{} run(s) failed: {}",
+            v.failures.len(),
+            v.failures.join("; ")
+        ))
+        .into());
     }
     Ok(())
 }
@@ -226,10 +329,21 @@ pub fn run(a: VerifyArgs) -> anyhow::Result<()> {
 pub fn human(v: &Verification) -> String {
     let mut s = String::new();
     for c in &v.cases {
-        s.push_str(&format!("{} (z {} m, phi {}°, theta {}°, psi {}°)\n", c.name, c.init.z, c.init.phi, c.init.theta, c.init.psi));
-        s.push_str("  run        z settle  phi settle  theta settle  max|ez|   ITAE(sum)  PWM range\n");
+        s.push_str(&format!(
+            "{} (z {} m, phi {}°, theta {}°, psi {}°)\n",
+            c.name, c.init.z, c.init.phi, c.init.theta, c.init.psi
+        ));
+        s.push_str(
+            "  run        z settle  phi settle  theta settle  max|ez|   ITAE(sum)  PWM range\n",
+        );
         for (name, m) in &c.runs {
-            let f = |x: f64| if x.is_finite() { format!("{x:.2} s") } else { "> 20 s".into() };
+            let f = |x: f64| {
+                if x.is_finite() {
+                    format!("{x:.2} s")
+                } else {
+                    "> 20 s".into()
+                }
+            };
             s.push_str(&format!(
                 "  {name:<10} {:>8}  {:>10}  {:>12}  {:>7.3}  {:>9.3}  {:.0}–{:.0}\n",
                 f(m.z.settling_time),
@@ -242,7 +356,10 @@ pub fn human(v: &Verification) -> String {
             ));
         }
     }
-    s.push_str(&format!("fidelity (max deviation from the ANFIS flight): {}\n", v.json["fidelity"]));
+    s.push_str(&format!(
+        "fidelity (max deviation from the ANFIS flight): {}\n",
+        v.json["fidelity"]
+    ));
     s.push_str(&format!("random set: {}\n", v.json["random"]));
     s.push_str(&format!("claims: {}\n", v.json["claims"]));
     s

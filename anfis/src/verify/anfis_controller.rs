@@ -34,12 +34,22 @@ pub struct AnfisController<'a> {
 impl<'a> AnfisController<'a> {
     /// A controller from two two-input models; `feed_forward` is added to U₁ (0 when the
     /// altitude model was trained on U₁ including m·g, as `anfis collect` writes it).
-    pub fn new(alt: &'a Fis, att: &'a Fis, f: FilterSettings, feed_forward: f64, setpoint: [f64; 4]) -> Result<Self> {
+    pub fn new(
+        alt: &'a Fis,
+        att: &'a Fis,
+        f: FilterSettings,
+        feed_forward: f64,
+        setpoint: [f64; 4],
+    ) -> Result<Self> {
         for (what, m) in [("altitude", alt), ("attitude", att)] {
             if m.n_inputs() != 2 {
                 return Err(Error::flag(
                     format!("{what} model"),
-                    format!("`{}` has {} inputs; the controller needs two (e, de)", m.name, m.n_inputs()),
+                    format!(
+                        "`{}` has {} inputs; the controller needs two (e, de)",
+                        m.name,
+                        m.n_inputs()
+                    ),
                 ));
             }
         }
@@ -62,27 +72,45 @@ impl Controller for AnfisController<'_> {
 
     fn step(&mut self, m: &Measurement) -> Command {
         let (e, de) = self.signals.step(m.controlled());
-        let clamp = |r: &[[f64; 2]; 2], k: usize| [e[k].clamp(r[0][0], r[0][1]), de[k].clamp(r[1][0], r[1][1])];
+        let clamp = |r: &[[f64; 2]; 2], k: usize| {
+            [e[k].clamp(r[0][0], r[0][1]), de[k].clamp(r[1][0], r[1][1])]
+        };
         let u = [
             self.alt.eval(&clamp(&self.alt_range, 0)) + self.feed_forward,
             self.att.eval(&clamp(&self.att_range, 1)),
             self.att.eval(&clamp(&self.att_range, 2)),
             self.att.eval(&clamp(&self.att_range, 3)),
         ];
-        Command { actuation: Actuation::Forces(u), e, de }
+        Command {
+            actuation: Actuation::Forces(u),
+            e,
+            de,
+        }
     }
 }
 
 /// Reads DIR/altitude.json and DIR/attitude.json and the filter settings their training
 /// data used (from the provenance; the thesis's N and 0.01 s when absent).
-pub fn load_models(dir: &std::path::Path) -> Result<(crate::io::model::Model, crate::io::model::Model, FilterSettings)> {
+pub fn load_models(
+    dir: &std::path::Path,
+) -> Result<(
+    crate::io::model::Model,
+    crate::io::model::Model,
+    FilterSettings,
+)> {
     let alt = crate::io::read_model(&dir.join("altitude.json"))?;
     let att = crate::io::read_model(&dir.join("attitude.json"))?;
     let c = &alt.provenance["controller"];
     let f = FilterSettings {
         n: c["n"].as_f64().unwrap_or(crate::control::THESIS_N),
-        sample_time: c["sample_time"].as_f64().unwrap_or(crate::quad::sim::THESIS_SAMPLE_TIME),
-        init: if c["filter_init"].as_str() == Some("zero") { FilterInit::Zero } else { FilterInit::Error },
+        sample_time: c["sample_time"]
+            .as_f64()
+            .unwrap_or(crate::quad::sim::THESIS_SAMPLE_TIME),
+        init: if c["filter_init"].as_str() == Some("zero") {
+            FilterInit::Zero
+        } else {
+            FilterInit::Error
+        },
     };
     Ok((alt, att, f))
 }

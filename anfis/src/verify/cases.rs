@@ -30,14 +30,22 @@ pub struct Init {
 impl Init {
     /// The plant state.
     pub fn state(&self) -> [f64; crate::quad::NX] {
-        crate::quad::initial_state(self.z, self.phi.to_radians(), self.theta.to_radians(), self.psi.to_radians())
+        crate::quad::initial_state(
+            self.z,
+            self.phi.to_radians(),
+            self.theta.to_radians(),
+            self.psi.to_radians(),
+        )
     }
 }
 
 /// The thesis's cases: "Closed-loop behaviour" (2 m, 15°, 15°, 15°), ANFIS Case I
 /// (2 m, 30°, −30°, 0°) and Case II (0 m, 70°, −60°, 20°).
 pub fn thesis_cases() -> Vec<Case> {
-    let c = |name: &str, z, phi, theta, psi| Case { name: name.into(), init: Init { z, phi, theta, psi } };
+    let c = |name: &str, z, phi, theta, psi| Case {
+        name: name.into(),
+        init: Init { z, phi, theta, psi },
+    };
     vec![
         c("thesis-15deg", 2.0, 15.0, 15.0, 15.0),
         c("case-1", 2.0, 30.0, -30.0, 0.0),
@@ -47,7 +55,7 @@ pub fn thesis_cases() -> Vec<Case> {
 
 /// Seed of the random set: distinct from any training sweep's seed by construction (the
 /// sweep seed is mixed with a constant), so verification flights are held out.
-pub const RANDOM_SEED_SALT: u64 = 0x5eed_0f_7e57;
+pub const RANDOM_SEED_SALT: u64 = 0x005e_ed0f_7e57;
 
 /// Ranges of the random set: z ∈ [−3, 3] m, φ, θ ∈ [−45°, 45°], ψ ∈ [−30°, 30°].
 pub const RANDOM_RANGES: [[f64; 2]; 4] = [[-3.0, 3.0], [-45.0, 45.0], [-45.0, 45.0], [-30.0, 30.0]];
@@ -61,7 +69,15 @@ pub fn random_cases(n: usize, seed: u64) -> Vec<Case> {
             for (x, r) in v.iter_mut().zip(RANDOM_RANGES) {
                 *x = rng.gen_range(r[0]..=r[1]);
             }
-            Case { name: format!("random-{k}"), init: Init { z: v[0], phi: v[1], theta: v[2], psi: v[3] } }
+            Case {
+                name: format!("random-{k}"),
+                init: Init {
+                    z: v[0],
+                    phi: v[1],
+                    theta: v[2],
+                    psi: v[3],
+                },
+            }
         })
         .collect()
 }

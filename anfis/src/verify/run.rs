@@ -18,7 +18,12 @@ pub struct Run {
 }
 
 /// Flies `c` from the case's initial condition to setpoint 0.
-pub fn fly(plant: &Plant, cfg: &SimConfig, case: &Case, c: &mut dyn Controller) -> crate::Result<Run> {
+pub fn fly(
+    plant: &Plant,
+    cfg: &SimConfig,
+    case: &Case,
+    c: &mut dyn Controller,
+) -> crate::Result<Run> {
     let flight = simulate(plant, cfg, &case.init.state(), c)?;
     let metrics = flight_metrics(&flight, [0.0; 4], cfg.sample_time);
     Ok(Run { flight, metrics })
@@ -33,7 +38,9 @@ pub fn deviation(a: &Flight, b: &Flight) -> f64 {
     a.rows
         .iter()
         .zip(&b.rows)
-        .flat_map(|(x, y)| [idx::Z, idx::PHI, idx::THETA, idx::PSI].map(|i| (x.state[i] - y.state[i]).abs()))
+        .flat_map(|(x, y)| {
+            [idx::Z, idx::PHI, idx::THETA, idx::PSI].map(|i| (x.state[i] - y.state[i]).abs())
+        })
         .fold(0.0, f64::max)
 }
 

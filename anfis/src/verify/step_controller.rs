@@ -35,7 +35,12 @@ impl Controller for StepController<'_> {
         let y = m.controlled();
         let (e, de) = self.signals.step(y);
         let sp = self.signals.setpoint;
-        let u: [f64; 4] = std::array::from_fn(|k| self.steps.step(k, sp[k] as f32, y[k] as f32) as f64);
-        Command { actuation: Actuation::Forces(u), e, de }
+        let u: [f64; 4] =
+            std::array::from_fn(|k| self.steps.step(k, sp[k] as f32, y[k] as f32) as f64);
+        Command {
+            actuation: Actuation::Forces(u),
+            e,
+            de,
+        }
     }
 }
