@@ -1,29 +1,13 @@
 //! `train`, `eval`, `export` end to end, MATLAB .fis interop and bad input.
 
+mod support;
+
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+
+use std::process::Output;
+use support::{anfis, tmpdir};
 
 use anfis::fis::{Connective, Evaluator};
-
-fn anfis(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_anfis"))
-        .args(args)
-        .output()
-        .expect("run anfis")
-}
-
-fn data(name: &str) -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("../tests/data")
-        .join(name)
-}
-
-fn tmpdir(tag: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("anfis-core-{tag}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap();
-    d
-}
 
 fn s(p: &Path) -> &str {
     p.to_str().unwrap()
@@ -380,4 +364,8 @@ fn bad_models_exit_2_naming_file_and_line() {
     ]);
     assert_eq!(o.status.code(), Some(2));
     assert!(err(&o).contains("version 2"), "{}", err(&o));
+}
+
+fn data(name: &str) -> PathBuf {
+    support::root().join("tests/data").join(name)
 }

@@ -1,27 +1,11 @@
 //! The flight-side commands end to end: `simulate`, `design`, `collect`, bad input.
 
+mod support;
+
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
 
-fn anfis(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_anfis"))
-        .args(args)
-        .output()
-        .expect("run anfis")
-}
-
-fn data(name: &str) -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("../tests/data")
-        .join(name)
-}
-
-fn tmpdir(tag: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("anfis-test-{tag}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap();
-    d
-}
+use std::process::Output;
+use support::{anfis, tmpdir};
 
 fn stderr(o: &Output) -> String {
     String::from_utf8_lossy(&o.stderr).into_owned()
@@ -296,4 +280,8 @@ fn bad_flags_exit_2() {
         assert_eq!(o.status.code(), Some(2), "{args:?}: {}", stderr(&o));
         assert!(!stderr(&o).contains("panicked"));
     }
+}
+
+fn data(name: &str) -> PathBuf {
+    support::root().join("tests/data").join(name)
 }

@@ -22,6 +22,7 @@ pub mod names;
 pub mod rt;
 mod rust;
 pub mod spec;
+mod view;
 
 pub use emit::{ControllerSpec, EmitModel};
 pub use spec::{ConsequentSpec, Family, InputSpec, MfSpec, Reference, RuleSpec, SystemSpec};

@@ -169,8 +169,60 @@ pub fn run(a: CodegenArgs) -> anyhow::Result<()> {
             "max_abs_error": generated.max_abs_error,
             "probe_points": generated.probe_points,
             "controller": opts.controller.is_some(),
+            "cortex_m4f": if opts.lang == Lang::C { cortex_m4f_size(&paths) } else { serde_json::Value::Null },
         });
         println!("{}", serde_json::to_string_pretty(&v)?);
     }
     Ok(())
+}
+
+/// Flash and static RAM of the generated C on Cortex-M4F (`arm-none-eabi-gcc -mcpu=cortex-m4
+/// -mthumb -mfpu=fpv4-sp-d16 -mfloat-abi=hard -Os`, then `arm-none-eabi-size`); null when
+/// the cross-compiler is not installed.
+fn cortex_m4f_size(paths: &[std::path::PathBuf]) -> serde_json::Value {
+    let Some(c) = paths
+        .iter()
+        .find(|p| p.extension().is_some_and(|e| e == "c"))
+    else {
+        return serde_json::Value::Null;
+    };
+    let obj = std::env::temp_dir().join(format!("anfis-m4-{}.o", std::process::id()));
+    let built = std::process::Command::new("arm-none-eabi-gcc")
+        .args([
+            "-std=c99",
+            "-mcpu=cortex-m4",
+            "-mthumb",
+            "-mfpu=fpv4-sp-d16",
+            "-mfloat-abi=hard",
+            "-Os",
+            "-c",
+        ])
+        .arg(c)
+        .arg("-o")
+        .arg(&obj)
+        .output();
+    let size = match built {
+        Ok(o) if o.status.success() => std::process::Command::new("arm-none-eabi-size")
+            .arg(&obj)
+            .output()
+            .ok(),
+        _ => None,
+    };
+    let _ = std::fs::remove_file(&obj);
+    let Some(size) = size else {
+        return serde_json::Value::Null;
+    };
+    let text = String::from_utf8_lossy(&size.stdout);
+    let f: Vec<u64> = text
+        .lines()
+        .nth(1)
+        .unwrap_or_default()
+        .split_whitespace()
+        .take(3)
+        .filter_map(|v| v.parse().ok())
+        .collect();
+    if f.len() < 3 {
+        return serde_json::Value::Null;
+    }
+    serde_json::json!({"flash_bytes": f[0] + f[1], "ram_bytes": f[1] + f[2], "text": f[0], "data": f[1], "bss": f[2]})
 }

@@ -54,6 +54,13 @@ impl<'a> AnfisController<'a> {
             }
         }
         let ranges = |m: &Fis| [m.inputs[0].range, m.inputs[1].range];
+        let names = |m: &Fis| m.inputs.iter().map(|i| i.name.clone()).collect::<Vec<_>>();
+        if names(alt) != names(att) {
+            return Err(Error::flag(
+                "models",
+                format!("the altitude model's inputs {:?} and the attitude model's {:?} differ; both must be (e, de) of the same filter", names(alt), names(att)),
+            ));
+        }
         Ok(AnfisController {
             alt: Evaluator::new(alt),
             att: Evaluator::new(att),
