@@ -110,7 +110,11 @@ pub fn options(a: &CodegenArgs, m: &anfis::io::model::Model) -> anyhow::Result<O
             LangArg::Rust => Lang::Rust,
         },
         variant,
-        name: a.name.clone().unwrap_or_else(|| fis.name.clone()),
+        // An explicit --name must already be valid; the model's own name is made one.
+        name: a
+            .name
+            .clone()
+            .unwrap_or_else(|| super::train::c_identifier(&fis.name)),
         controller,
     })
 }

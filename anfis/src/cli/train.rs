@@ -35,11 +35,17 @@ fn per_input<T: Clone>(flag: &str, items: Vec<T>, n: usize) -> anfis::Result<Vec
 
 /// The default model name: the output file's stem, made a C identifier.
 pub fn default_name(out: &Path) -> String {
-    let stem = out
-        .file_stem()
-        .map(|s| s.to_string_lossy().into_owned())
-        .unwrap_or_default();
-    let mut s: String = stem
+    c_identifier(
+        &out.file_stem()
+            .map(|s| s.to_string_lossy().into_owned())
+            .unwrap_or_default(),
+    )
+}
+
+/// `text` made a C identifier (other characters become `_`; a leading digit, a leading `_`
+/// or an empty result gets the prefix `anfis_`).
+pub fn c_identifier(text: &str) -> String {
+    let mut s: String = text
         .chars()
         .map(|c| {
             if c.is_ascii_alphanumeric() || c == '_' {
@@ -49,7 +55,7 @@ pub fn default_name(out: &Path) -> String {
             }
         })
         .collect();
-    if s.is_empty() || s.starts_with(|c: char| c.is_ascii_digit()) {
+    if s.is_empty() || s.starts_with(|c: char| c.is_ascii_digit() || c == '_') {
         s.insert_str(0, "anfis_");
     }
     s
