@@ -20,7 +20,7 @@
 
 use serde::Serialize;
 
-use super::lse::{ridge_solve_chunked, MATLAB_RIDGE};
+use super::lse::{ridge_solve_chunked, Regressors, MATLAB_RIDGE};
 use super::Dataset;
 use crate::error::{Error, Result};
 use crate::fis::{AndMethod, Connective, Consequent, Defuzz, Evaluator, Fis};
@@ -312,6 +312,87 @@ fn set_consequents(fis: &mut Fis, lay: &Layout, theta: &[f64]) {
     }
 }
 
+/// The hybrid rule's regressors: rule r contributes w̄ᵣ·[x₁ … xₙ 1] (MATLAB's order), or
+/// w̄ᵣ alone for constant consequents.
+struct AnfisRegressors<'a> {
+    lay: &'a Layout,
+    data: &'a Dataset,
+    fw: &'a [Forward],
+}
+
+impl AnfisRegressors<'_> {
+    fn width(&self) -> usize {
+        if self.lay.linear {
+            self.lay.n + 1
+        } else {
+            1
+        }
+    }
+}
+
+impl Regressors for AnfisRegressors<'_> {
+    fn cols(&self) -> usize {
+        self.lay.ante.len() * self.width()
+    }
+
+    fn fill(&self, rows: std::ops::Range<usize>, at: &mut faer::Mat<f64>) {
+        let (nr, n, width) = (self.lay.ante.len(), self.lay.n, self.width());
+        let chunk = &self.fw[rows.start / CHUNK];
+        debug_assert_eq!(chunk.rows, rows);
+        for (jj, j) in rows.enumerate() {
+            let x = self.data.row(j);
+            let w = &chunk.wn[jj * nr..(jj + 1) * nr];
+            let col = at.col_as_slice_mut(jj);
+            for r in 0..nr {
+                if self.lay.linear {
+                    for i in 0..n {
+                        col[r * width + i] = w[r] * x[i];
+                    }
+                    col[r * width + n] = w[r];
+                } else {
+                    col[r] = w[r];
+                }
+            }
+        }
+    }
+
+    fn add_residual_product(
+        &self,
+        rows: std::ops::Range<usize>,
+        y: &[f64],
+        theta: &[f64],
+        out: &mut [f64],
+    ) {
+        // Row by row, without forming Aᵀ: ŷ = Σᵣ w̄ᵣ θᵣ·x̃, then out += (y − ŷ)·a.
+        let (nr, n, width) = (self.lay.ante.len(), self.lay.n, self.width());
+        let chunk = &self.fw[rows.start / CHUNK];
+        let mut xt = vec![1.0; width];
+        for (jj, j) in rows.enumerate() {
+            let x = self.data.row(j);
+            if self.lay.linear {
+                xt[..n].copy_from_slice(x);
+            }
+            let w = &chunk.wn[jj * nr..(jj + 1) * nr];
+            let mut yhat = 0.0;
+            for r in 0..nr {
+                let t = &theta[r * width..(r + 1) * width];
+                let mut z = 0.0;
+                for k in 0..width {
+                    z += t[k] * xt[k];
+                }
+                yhat += w[r] * z;
+            }
+            let res = y[j] - yhat;
+            for r in 0..nr {
+                let g = res * w[r];
+                for k in 0..width {
+                    out[r * width + k] += g * xt[k];
+                }
+            }
+        }
+    }
+}
+
 /// Least-squares consequents for the current premises.
 fn solve_consequents(
     fis: &mut Fis,
@@ -320,28 +401,7 @@ fn solve_consequents(
     fw: &[Forward],
     ridge: f64,
 ) -> Result<()> {
-    let nr = lay.ante.len();
-    let width = if lay.linear { lay.n + 1 } else { 1 };
-    // Aᵀ, one regressor per column: rule r contributes w̄ᵣ·[x₁ … xₙ 1] (MATLAB's order).
-    let theta = ridge_solve_chunked(nr * width, &data.y, ridge, |rows, at| {
-        let chunk = &fw[rows.start / CHUNK];
-        debug_assert_eq!(chunk.rows, rows);
-        for (jj, j) in rows.enumerate() {
-            let x = data.row(j);
-            let w = &chunk.wn[jj * nr..(jj + 1) * nr];
-            let col = at.col_as_slice_mut(jj);
-            for r in 0..nr {
-                if lay.linear {
-                    for i in 0..lay.n {
-                        col[r * width + i] = w[r] * x[i];
-                    }
-                    col[r * width + lay.n] = w[r];
-                } else {
-                    col[r] = w[r];
-                }
-            }
-        }
-    })?;
+    let theta = ridge_solve_chunked(&AnfisRegressors { lay, data, fw }, &data.y, ridge)?;
     set_consequents(fis, lay, &theta);
     Ok(())
 }

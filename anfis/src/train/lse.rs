@@ -23,25 +23,55 @@ use crate::error::{Error, Result};
 /// MATLAB's RLS initial covariance factor γ = 1e6, as a ridge λ = 1/γ.
 pub const MATLAB_RIDGE: f64 = 1e-6;
 
-/// Solves min ‖Aθ − y‖² + λ‖θ‖² for A given chunk by chunk: `fill(rows, at)` writes Aᵀ
-/// for `rows` (one regressor per column) into the P × rows.len() matrix `at`. The Gram
-/// matrix and right-hand side are accumulated per fixed-size chunk and summed in chunk
-/// order, so the result does not depend on the thread count.
-pub fn ridge_solve_chunked(
-    p: usize,
-    y: &[f64],
-    lambda: f64,
-    fill: impl Fn(Range<usize>, &mut Mat<f64>) + Sync,
-) -> Result<Vec<f64>> {
-    let n = y.len();
-    let build = |rows: Range<usize>| {
+/// A regressor matrix A given chunk by chunk of rows.
+pub trait Regressors: Sync {
+    /// Number of columns P.
+    fn cols(&self) -> usize;
+
+    /// Writes Aᵀ for `rows` (one regressor per column) into the P × rows.len() `at`.
+    fn fill(&self, rows: Range<usize>, at: &mut Mat<f64>);
+
+    /// Adds Aᵀ(y − Aθ) over `rows` to `out`. The default builds Aᵀ; implementations that
+    /// can form a row on the fly should, since this pass then needs no matrix.
+    fn add_residual_product(&self, rows: Range<usize>, y: &[f64], theta: &[f64], out: &mut [f64]) {
+        let p = self.cols();
         let mut at = Mat::<f64>::zeros(p, rows.len());
-        fill(rows.clone(), &mut at);
-        let ycol = Mat::from_fn(rows.len(), 1, |i, _| y[rows.start + i]);
-        (at, ycol)
-    };
+        self.fill(rows.clone(), &mut at);
+        let th = Mat::from_fn(p, 1, |i, _| theta[i]);
+        let mut r = Mat::from_fn(rows.len(), 1, |i, _| y[rows.start + i]);
+        faer::linalg::matmul::matmul(
+            r.as_mut(),
+            Accum::Add,
+            at.transpose(),
+            th.as_ref(),
+            -1.0,
+            Par::Seq,
+        );
+        let mut c = Mat::<f64>::zeros(p, 1);
+        faer::linalg::matmul::matmul(
+            c.as_mut(),
+            Accum::Replace,
+            at.as_ref(),
+            r.as_ref(),
+            1.0,
+            Par::Seq,
+        );
+        for i in 0..p {
+            out[i] += c[(i, 0)];
+        }
+    }
+}
+
+/// Solves min ‖Aθ − y‖² + λ‖θ‖². The Gram matrix, right-hand side and residual product
+/// are accumulated per fixed-size chunk of rows and summed in chunk order, so the result
+/// does not depend on the thread count.
+pub fn ridge_solve_chunked(a: &dyn Regressors, y: &[f64], lambda: f64) -> Result<Vec<f64>> {
+    let n = y.len();
+    let p = a.cols();
     let parts = map_chunks(n, CHUNK, |_, rows| {
-        let (at, ycol) = build(rows);
+        let mut at = Mat::<f64>::zeros(p, rows.len());
+        a.fill(rows.clone(), &mut at);
+        let ycol = Mat::from_fn(rows.len(), 1, |i, _| y[rows.start + i]);
         let mut g = Mat::<f64>::zeros(p, p);
         triangular::matmul(
             g.as_mut(),
@@ -82,32 +112,16 @@ pub fn ridge_solve_chunked(
         g[(j, j)] += lambda;
     }
     let residual_product = |theta: &Mat<f64>| {
-        // Aᵀ(y − Aθ), chunk by chunk.
+        let th: Vec<f64> = (0..p).map(|i| theta[(i, 0)]).collect();
         let parts = map_chunks(n, CHUNK, |_, rows| {
-            let (at, mut r) = build(rows);
-            faer::linalg::matmul::matmul(
-                r.as_mut(),
-                Accum::Add,
-                at.transpose(),
-                theta.as_ref(),
-                -1.0,
-                Par::Seq,
-            );
-            let mut c = Mat::<f64>::zeros(p, 1);
-            faer::linalg::matmul::matmul(
-                c.as_mut(),
-                Accum::Replace,
-                at.as_ref(),
-                r.as_ref(),
-                1.0,
-                Par::Seq,
-            );
+            let mut c = vec![0.0; p];
+            a.add_residual_product(rows, y, &th, &mut c);
             c
         });
         let mut c = Mat::<f64>::zeros(p, 1);
         for part in &parts {
             for i in 0..p {
-                c[(i, 0)] += part[(i, 0)];
+                c[(i, 0)] += part[i];
             }
         }
         c
@@ -115,16 +129,26 @@ pub fn ridge_solve_chunked(
     solve_normal(&g, &b, lambda, residual_product)
 }
 
-/// Solves min ‖Aθ − y‖² + λ‖θ‖² where `at` is Aᵀ (P × N, one regressor per column).
-pub fn ridge_solve(at: &Mat<f64>, y: &[f64], lambda: f64) -> Result<Vec<f64>> {
-    let p = at.nrows();
-    ridge_solve_chunked(p, y, lambda, |rows, dst| {
+/// A dense Aᵀ held in memory.
+struct Dense<'a>(&'a Mat<f64>);
+
+impl Regressors for Dense<'_> {
+    fn cols(&self) -> usize {
+        self.0.nrows()
+    }
+
+    fn fill(&self, rows: Range<usize>, at: &mut Mat<f64>) {
         for (k, j) in rows.enumerate() {
-            for i in 0..p {
-                dst[(i, k)] = at[(i, j)];
+            for i in 0..self.cols() {
+                at[(i, k)] = self.0[(i, j)];
             }
         }
-    })
+    }
+}
+
+/// Solves min ‖Aθ − y‖² + λ‖θ‖² where `at` is Aᵀ (P × N, one regressor per column).
+pub fn ridge_solve(at: &Mat<f64>, y: &[f64], lambda: f64) -> Result<Vec<f64>> {
+    ridge_solve_chunked(&Dense(at), y, lambda)
 }
 
 /// Cholesky solve of (G + λI)θ = b with one corrected-semi-normal refinement step;
