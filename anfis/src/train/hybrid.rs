@@ -443,6 +443,7 @@ fn gradient_chunk(
     let mut sse = 0.0;
     let mut dmu = [0.0; 4];
     let mid = fis.default_output();
+    let two_full = n == 2 && lay.ante.iter().all(|a| a.iter().all(|&i| i != usize::MAX));
     for (jj, j) in fw.rows.clone().enumerate() {
         let x = data.row(j);
         let w = &fw.wn[jj * nr..(jj + 1) * nr];
@@ -484,24 +485,15 @@ fn gradient_chunk(
             }
         }
         de_dmu.iter_mut().for_each(|v| *v = 0.0);
-        for (r, a) in lay.ante.iter().enumerate() {
-            // ∂ŷ/∂wᵣ = (fᵣ − ŷ)/Σw; ∂wᵣ/∂μ = product of the rule's other memberships.
-            let g = de_dy * (f[r] - yhat) / s;
-            if g == 0.0 {
-                continue;
+        if two_full {
+            // Two inputs, no don't-cares (the grid partition): ∂wᵣ/∂μ₁ = μ₂ and vice versa.
+            for (r, a) in lay.ante.iter().enumerate() {
+                let g = de_dy * (f[r] - yhat) / s;
+                de_dmu[a[0]] += g * mu[a[1]];
+                de_dmu[a[1]] += g * mu[a[0]];
             }
-            for (i, &idx) in a.iter().enumerate() {
-                if idx == usize::MAX {
-                    continue;
-                }
-                let mut others = 1.0;
-                for (k, &o) in a.iter().enumerate() {
-                    if k != i && o != usize::MAX {
-                        others *= mu[o];
-                    }
-                }
-                de_dmu[idx] += g * others;
-            }
+        } else {
+            general_de_dmu(lay, mu, &f, yhat, s, de_dy, &mut de_dmu);
         }
         for (m, (&d, mf)) in de_dmu.iter().zip(&mfs).enumerate() {
             if d == 0.0 {
@@ -514,6 +506,37 @@ fn gradient_chunk(
         }
     }
     (sse, grad, cgrad)
+}
+
+/// dE/dμ for general rules: ∂ŷ/∂wᵣ = (fᵣ − ŷ)/Σw and ∂wᵣ/∂μ = the product of the rule's
+/// other memberships (don't-care inputs contribute nothing).
+fn general_de_dmu(
+    lay: &Layout,
+    mu: &[f64],
+    f: &[f64],
+    yhat: f64,
+    s: f64,
+    de_dy: f64,
+    de_dmu: &mut [f64],
+) {
+    for (r, a) in lay.ante.iter().enumerate() {
+        let g = de_dy * (f[r] - yhat) / s;
+        if g == 0.0 {
+            continue;
+        }
+        for (i, &idx) in a.iter().enumerate() {
+            if idx == usize::MAX {
+                continue;
+            }
+            let mut others = 1.0;
+            for (k, &o) in a.iter().enumerate() {
+                if k != i && o != usize::MAX {
+                    others *= mu[o];
+                }
+            }
+            de_dmu[idx] += g * others;
+        }
+    }
 }
 
 /// Training RMSE and the gradient of Σe² w.r.t. every premise parameter (and, for

@@ -4,9 +4,10 @@
 //! θ = 0 and covariance S = γI with γ = 1e6 (its `anfisKalman(fis, 1, 1e6)` reset, once
 //! per epoch). That recursion computes exactly θ = (AᵀA + γ⁻¹I)⁻¹Aᵀy, i.e. ridge least
 //! squares with λ = 1/γ = 1e-6 — which is what is solved here, in one batch:
-//! Cholesky of AᵀA + λI (faer), then one step of iterative refinement with the residual
-//! computed from A itself (corrected semi-normal equations), which recovers the accuracy
-//! the normal equations lose on ill-conditioned regressors. If the matrix is not
+//! Cholesky of AᵀA + λI (faer), then — when the factor shows the system is
+//! ill-conditioned — one step of iterative refinement with the residual computed from A
+//! itself (corrected semi-normal equations), which recovers the accuracy the normal
+//! equations lose. If the matrix is not
 //! positive definite (λ = 0 with rules that never fire), a pseudo-inverse from the
 //! symmetric eigendecomposition gives the minimum-norm solution; never NaN.
 
@@ -69,31 +70,12 @@ pub fn ridge_solve_chunked(a: &dyn Regressors, y: &[f64], lambda: f64) -> Result
     let n = y.len();
     let p = a.cols();
     let parts = map_chunks(n, CHUNK, |_, rows| {
-        let mut at = Mat::<f64>::zeros(p, rows.len());
-        a.fill(rows.clone(), &mut at);
-        let ycol = Mat::from_fn(rows.len(), 1, |i, _| y[rows.start + i]);
-        let mut g = Mat::<f64>::zeros(p, p);
-        triangular::matmul(
-            g.as_mut(),
-            BlockStructure::TriangularLower,
-            Accum::Replace,
-            at.as_ref(),
-            BlockStructure::Rectangular,
-            at.transpose(),
-            BlockStructure::Rectangular,
-            1.0,
-            Par::Seq,
-        );
-        let mut b = Mat::<f64>::zeros(p, 1);
-        faer::linalg::matmul::matmul(
-            b.as_mut(),
-            Accum::Replace,
-            at.as_ref(),
-            ycol.as_ref(),
-            1.0,
-            Par::Seq,
-        );
-        (g, b)
+        // One Aᵀ buffer per worker thread, reused across chunks and epochs: `fill` writes
+        // every entry, and a fresh P × CHUNK allocation per chunk cost page faults.
+        thread_local! {
+            static AT: std::cell::RefCell<Mat<f64>> = const { std::cell::RefCell::new(Mat::new()) };
+        }
+        AT.with_borrow_mut(|buf| gram_chunk(a, y, rows, p, buf))
     });
     let mut g = Mat::<f64>::zeros(p, p);
     let mut b = Mat::<f64>::zeros(p, 1);
@@ -127,6 +109,44 @@ pub fn ridge_solve_chunked(a: &dyn Regressors, y: &[f64], lambda: f64) -> Result
         c
     };
     solve_normal(&g, &b, lambda, residual_product)
+}
+
+/// Gram matrix (lower triangle) and Aᵀy of one chunk, in the reusable buffer `at`.
+fn gram_chunk(
+    a: &dyn Regressors,
+    y: &[f64],
+    rows: Range<usize>,
+    p: usize,
+    at: &mut Mat<f64>,
+) -> (Mat<f64>, Mat<f64>) {
+    if at.nrows() != p || at.ncols() != rows.len() {
+        *at = Mat::zeros(p, rows.len());
+    }
+    a.fill(rows.clone(), at);
+    let ycol = Mat::from_fn(rows.len(), 1, |i, _| y[rows.start + i]);
+
+    let mut g = Mat::<f64>::zeros(p, p);
+    triangular::matmul(
+        g.as_mut(),
+        BlockStructure::TriangularLower,
+        Accum::Replace,
+        at.as_ref(),
+        BlockStructure::Rectangular,
+        at.transpose(),
+        BlockStructure::Rectangular,
+        1.0,
+        Par::Seq,
+    );
+    let mut b = Mat::<f64>::zeros(p, 1);
+    faer::linalg::matmul::matmul(
+        b.as_mut(),
+        Accum::Replace,
+        at.as_ref(),
+        ycol.as_ref(),
+        1.0,
+        Par::Seq,
+    );
+    (g, b)
 }
 
 /// A dense Aᵀ held in memory.
@@ -163,6 +183,14 @@ fn solve_normal(
     let theta = match g.llt(Side::Lower) {
         Ok(llt) => {
             let mut theta = llt.solve(b);
+            // The normal equations lose about cond(G)·ε; refine only when the Cholesky
+            // factor's diagonal spread says that loss can matter (cond(G) ≳ 1e6).
+            let l = llt.L();
+            let diag = (0..p).map(|i| l[(i, i)].abs());
+            let (lo, hi) = diag.fold((f64::INFINITY, 0.0f64), |(a, b), d| (a.min(d), b.max(d)));
+            if lo > 0.0 && (hi / lo).powi(2) < 1e6 {
+                return finite_or_pinv(g, b, theta);
+            }
             let mut c = residual_product(&theta);
             for i in 0..p {
                 c[(i, 0)] -= lambda * theta[(i, 0)];
@@ -175,6 +203,11 @@ fn solve_normal(
         }
         Err(_) => pseudo_inverse_solve(g, b)?,
     };
+    finite_or_pinv(g, b, theta)
+}
+
+fn finite_or_pinv(g: &Mat<f64>, b: &Mat<f64>, theta: Mat<f64>) -> Result<Vec<f64>> {
+    let p = g.nrows();
     let out: Vec<f64> = (0..p).map(|i| theta[(i, 0)]).collect();
     if out.iter().all(|v| v.is_finite()) {
         Ok(out)
