@@ -156,9 +156,6 @@ fn source(path: &Path) -> anfis::Result<Source> {
 }
 
 pub fn run(a: CodegenArgs) -> anyhow::Result<()> {
-    if a.out_dir.exists() && !a.out_dir.is_dir() {
-        return Err(Error::file(&a.out_dir, None, "--out-dir is a file, not a directory").into());
-    }
     let model = anfis::io::read_model(&a.model)?;
     let opts = options(&a, &model)?;
     let (generated, paths) = generate_to(&a.model, &model, &opts, &a.out_dir)?;
