@@ -38,17 +38,48 @@ const CXXFLAGS: &[&str] = &[
     "-O2",
 ];
 
-/// The golden set: tests/data/mixed.fis (three inputs, every evaluator feature) as C and
-/// Rust, eval and lut.
-fn golden_cases() -> Vec<(&'static str, Vec<&'static str>)> {
+/// The golden set: tests/data/mixed.fis (three inputs, OR/NOT/weights, min/max) and
+/// tests/data/single.fis (one input, gbellmf and psigmf, wtsum) — together every MF
+/// family — as C and Rust, eval and lut.
+fn golden_cases() -> Vec<(&'static str, &'static str, Vec<&'static str>)> {
     vec![
-        ("mixed_eval", vec!["--lang", "c", "--variant", "eval"]),
         (
+            "single.fis",
+            "single_eval",
+            vec!["--lang", "c", "--variant", "eval"],
+        ),
+        (
+            "single.fis",
+            "single_lut",
+            vec!["--lang", "c", "--variant", "lut", "--lut-size", "17"],
+        ),
+        (
+            "single.fis",
+            "single_eval",
+            vec!["--lang", "rust", "--variant", "eval"],
+        ),
+        (
+            "single.fis",
+            "single_lut",
+            vec!["--lang", "rust", "--variant", "lut", "--lut-size", "17"],
+        ),
+        (
+            "mixed.fis",
+            "mixed_eval",
+            vec!["--lang", "c", "--variant", "eval"],
+        ),
+        (
+            "mixed.fis",
             "mixed_lut",
             vec!["--lang", "c", "--variant", "lut", "--lut-size", "9x7x5"],
         ),
-        ("mixed_eval", vec!["--lang", "rust", "--variant", "eval"]),
         (
+            "mixed.fis",
+            "mixed_eval",
+            vec!["--lang", "rust", "--variant", "eval"],
+        ),
+        (
+            "mixed.fis",
             "mixed_lut",
             vec!["--lang", "rust", "--variant", "lut", "--lut-size", "9x7x5"],
         ),
@@ -57,11 +88,11 @@ fn golden_cases() -> Vec<(&'static str, Vec<&'static str>)> {
 
 #[test]
 fn golden_outputs_match() {
-    let model = root().join("tests/data/mixed.fis");
     let golden = root().join("tests/golden");
     let update = std::env::var_os("UPDATE_GOLDEN").is_some();
     let out = tmpdir("golden");
-    for (name, flags) in golden_cases() {
+    for (file, name, flags) in golden_cases() {
+        let model = root().join("tests/data").join(file);
         let mut args = vec![
             "codegen",
             "--model",
@@ -117,14 +148,16 @@ fn c_files() -> Vec<PathBuf> {
         files.sort();
         v.extend(files);
     }
-    assert!(v.len() >= 6, "{v:?}");
+    assert!(v.len() >= 8, "{v:?}");
     v
 }
 
 fn model_for(c: &Path) -> anfis::fis::Fis {
     let stem = c.file_stem().unwrap().to_str().unwrap();
-    let path = if stem.starts_with("mixed") {
-        root().join("tests/data/mixed.fis")
+    let path = if stem.starts_with("mixed") || stem.starts_with("single") {
+        root()
+            .join("tests/data")
+            .join(format!("{}.fis", stem.split('_').next().unwrap()))
     } else {
         root()
             .join("datasets/models")

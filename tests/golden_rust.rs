@@ -28,6 +28,14 @@ mod mixed_eval;
 #[rustfmt::skip]
 #[path = "golden/mixed_lut.rs"]
 mod mixed_lut;
+#[allow(dead_code)]
+#[rustfmt::skip]
+#[path = "golden/single_eval.rs"]
+mod single_eval;
+#[allow(dead_code)]
+#[rustfmt::skip]
+#[path = "golden/single_lut.rs"]
+mod single_lut;
 
 use support::*;
 
@@ -76,6 +84,9 @@ fn generated_rust_matches_the_core() {
     let mixed = root().join("tests/data/mixed.fis");
     check(&mixed, "tests/golden/mixed_eval.rs", mixed_eval::eval);
     check(&mixed, "tests/golden/mixed_lut.rs", mixed_lut::eval);
+    let single = root().join("tests/data/single.fis");
+    check(&single, "tests/golden/single_eval.rs", single_eval::eval);
+    check(&single, "tests/golden/single_lut.rs", single_lut::eval);
 }
 
 #[test]
