@@ -18,22 +18,22 @@ pub struct Cli {
 pub enum Command {
     /// Hover linearization, PD loop analysis and PD design by pole placement.
     Design(DesignArgs),
-    /// Simulate the quadcopter open-loop or under PD control.
+    /// Simulate the quadcopter open-loop, under PD or under the ANFIS models.
     Simulate(SimulateArgs),
     /// Sweep PD-controlled flights and write (e, de, u) training datasets.
     Collect(CollectArgs),
     /// Train a Sugeno ANFIS model with MATLAB's hybrid rule.
     Train(TrainArgs),
-    /// Evaluate a model (JSON or MATLAB .fis) on a CSV of inputs.
-    Eval(EvalArgs),
-    /// Convert a model between anfis JSON and MATLAB .fis.
-    Export(ExportArgs),
-    /// Run the whole job: collect, train altitude and attitude models, report.
-    Pipeline(PipelineArgs),
     /// Generate standalone C99 or no_std Rust sources for a model.
     Codegen(CodegenArgs),
     /// Fly the thesis cases and a random set with PD, ANFIS and the generated code.
     Verify(VerifyArgs),
+    /// The whole job: collect, train, codegen, verify, report.
+    Pipeline(PipelineArgs),
+    /// Evaluate a model (JSON or MATLAB .fis) on a CSV of inputs.
+    Eval(EvalArgs),
+    /// Convert a model between anfis JSON and MATLAB .fis.
+    Export(ExportArgs),
 }
 
 /// `anfis verify`.
