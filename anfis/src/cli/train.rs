@@ -79,7 +79,7 @@ fn config(a: &TrainArgs, n_inputs: usize) -> anfis::Result<TrainConfig> {
     if rules > 100_000 {
         return Err(Error::flag(
             "--mfs",
-            format!("{rules} rules is more than this tool trains (100000)"),
+            format!("{rules} rules is more than this tool trains"),
         ));
     }
     let kinds = a

@@ -26,6 +26,9 @@ use crate::error::{Error, Result};
 use crate::fis::{AndMethod, Connective, Consequent, Defuzz, Evaluator, Fis};
 use crate::par::{for_each_mut, map_chunks, CHUNK};
 
+/// Most consequent parameters one least-squares pass solves for.
+pub const MAX_UNKNOWNS: usize = 2_000;
+
 /// Learning method.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
 #[serde(rename_all = "lowercase")]
@@ -660,6 +663,15 @@ pub fn train(
         (s, _) => s,
     };
     let lay = layout(&init)?;
+    // The least-squares pass keeps up to 16 P × P partial Gram matrices in flight,
+    // P = rules × consequent width: cap P so that stays within memory (2,000 → 32 MB each).
+    let unknowns = lay.ante.len() * if lay.linear { lay.n + 1 } else { 1 };
+    if unknowns > MAX_UNKNOWNS {
+        return Err(Error::flag(
+            "--mfs",
+            format!("{} rules give {unknowns} least-squares unknowns; at most {MAX_UNKNOWNS} are trained", lay.ante.len()),
+        ));
+    }
     let min_width = init
         .inputs
         .iter()

@@ -69,22 +69,31 @@ pub trait Regressors: Sync {
 pub fn ridge_solve_chunked(a: &dyn Regressors, y: &[f64], lambda: f64) -> Result<Vec<f64>> {
     let n = y.len();
     let p = a.cols();
-    let parts = map_chunks(n, CHUNK, |_, rows| {
-        // One Aᵀ buffer per worker thread, reused across chunks and epochs: `fill` writes
-        // every entry, and a fresh P × CHUNK allocation per chunk cost page faults.
-        thread_local! {
-            static AT: std::cell::RefCell<Mat<f64>> = const { std::cell::RefCell::new(Mat::new()) };
-        }
-        AT.with_borrow_mut(|buf| gram_chunk(a, y, rows, p, buf))
-    });
+    // Chunks are processed a batch at a time so that at most BATCH partial Gram matrices
+    // are alive at once; partials are still added in chunk order (deterministic).
+    const BATCH: usize = 16;
     let mut g = Mat::<f64>::zeros(p, p);
     let mut b = Mat::<f64>::zeros(p, 1);
-    for (gc, bc) in &parts {
-        for j in 0..p {
-            for i in j..p {
-                g[(i, j)] += gc[(i, j)];
+    let count = n.div_ceil(CHUNK);
+    for first in (0..count).step_by(BATCH) {
+        let last = (first + BATCH).min(count);
+        let span = first * CHUNK..(last * CHUNK).min(n);
+        let parts = map_chunks(span.len(), CHUNK, |_, rows| {
+            let rows = span.start + rows.start..span.start + rows.end;
+            // One Aᵀ buffer per worker thread, reused across chunks: `fill` writes every
+            // entry, and a fresh P × CHUNK allocation per chunk cost page faults.
+            thread_local! {
+                static AT: std::cell::RefCell<Mat<f64>> = const { std::cell::RefCell::new(Mat::new()) };
             }
-            b[(j, 0)] += bc[(j, 0)];
+            AT.with_borrow_mut(|buf| gram_chunk(a, y, rows, p, buf))
+        });
+        for (gc, bc) in &parts {
+            for j in 0..p {
+                for i in j..p {
+                    g[(i, j)] += gc[(i, j)];
+                }
+                b[(j, 0)] += bc[(j, 0)];
+            }
         }
     }
     for j in 0..p {
