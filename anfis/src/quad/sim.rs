@@ -106,8 +106,12 @@ impl SimConfig {
         if self.substeps == 0 || self.substeps > 10_000 {
             return Err(Error::flag("substeps", "must be between 1 and 10000"));
         }
-        if self.duration / self.sample_time > 1.0e8 {
-            return Err(Error::flag("duration", "more than 1e8 control periods"));
+        // A flight keeps every row in memory (about 260 bytes each): 1e7 rows ≈ 2.6 GB.
+        if self.duration / self.sample_time > 1.0e7 {
+            return Err(Error::flag(
+                "duration",
+                "more than 1e7 control periods in one flight",
+            ));
         }
         Ok(())
     }

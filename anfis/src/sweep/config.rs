@@ -344,6 +344,14 @@ impl SweepConfig {
             }
             variants.push(v.resolve(&plant, i)?);
         }
+        // Every flight of the sweep is held in memory until selection (≈ 260 bytes a row).
+        let rows = (flights as f64) * (variants.len() as f64) * (sim.periods() as f64 + 1.0);
+        if rows > 2.0e7 {
+            return Err(Error::flag(
+                "flights",
+                format!("{flights} flights × {} variants × {} rows each is more than the 2e7 rows a sweep holds", variants.len(), sim.periods() + 1),
+            ));
+        }
         if let Some(s) = &self.selection {
             if s.itae_weights.iter().any(|w| !(w.is_finite() && *w >= 0.0)) {
                 return Err(Error::flag(
