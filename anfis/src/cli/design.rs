@@ -1,18 +1,10 @@
 //! `anfis design`.
 
-use anfis::design::{design, DesignReport, LoopReport};
+use anfis::design::{design, DesignReport, LoopReport, THESIS_STEP};
 use anfis::AXES;
 
 use super::args::DesignArgs;
 use super::parse;
-
-/// The thesis's Table "Step response characteristics of the PD controllers".
-pub const THESIS_STEP: [(&str, f64); 4] = [
-    ("rise_time", 1.53),
-    ("settling_time", 12.0),
-    ("overshoot_pct", 12.5),
-    ("peak", 1.12),
-];
 
 pub fn run(a: DesignArgs) -> anyhow::Result<()> {
     let plant = parse::plant(a.plant.as_deref())?;
@@ -21,10 +13,7 @@ pub fn run(a: DesignArgs) -> anyhow::Result<()> {
     let report = design(&plant, &gains, &choices)?;
     if a.json {
         let mut v = serde_json::to_value(&report)?;
-        v["thesis_step_response"] = serde_json::json!(THESIS_STEP
-            .iter()
-            .map(|(k, v)| (k.to_string(), serde_json::Value::from(*v)))
-            .collect::<serde_json::Map<_, _>>());
+        v["thesis_step_response"] = serde_json::to_value(THESIS_STEP)?;
         println!("{}", serde_json::to_string_pretty(&v)?);
     } else {
         print_human(&report);
@@ -57,7 +46,11 @@ fn print_human(r: &DesignReport) {
         );
     }
     println!();
-    println!("thesis (Table \"Step response characteristics\"): rise 1.53 s, settling 12 s, overshoot 12.5 %, peak 1.12");
+    let t = THESIS_STEP;
+    println!(
+        "thesis (Table \"Step response characteristics\"): rise {} s, settling {} s, overshoot {} %, peak {}",
+        t.rise_time, t.settling_time, t.overshoot_pct, t.peak
+    );
     println!("figures: MATLAB stepinfo definitions (10-90 % rise, 2 % settling of the largest error, overshoot vs final value).");
 }
 

@@ -5,12 +5,12 @@ use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
 use anfis::control::PdSet;
-use anfis::design::{design, LoopChoice};
+use anfis::design::{design, LoopChoice, THESIS_STEP};
 use anfis::fis::{Evaluator, Fis};
 use anfis::metrics::FlightMetrics;
 use anfis::quad::idx;
 use anfis::sweep::Sweep;
-use anfis::verify::total_itae;
+use anfis::verify::{total_itae, THESIS_CASE1};
 use anfis_codegen::Lang;
 use serde_json::json;
 
@@ -211,10 +211,14 @@ pub fn write(out_dir: &Path, sweep: &Sweep, o: &Outcome) -> anyhow::Result<()> {
         x.as_f64()
             .map_or("> 20 s (not settled)".to_string(), |f| format!("{f:.2} s"))
     };
-    let _ = writeln!(md, "| Case I altitude settling, ANFIS vs PD | 8 s vs 14 s (−43 %) | {} vs {} ({} shorter) | {} |", s_or(&c["case1_z_settling"]["anfis_s"]), s_or(&c["case1_z_settling"]["pd_s"]), pct(&c["case1_z_settling"]), yes(c["case1_z_settling"]["met"] == true));
+    let t1 = THESIS_CASE1;
+    let _ = writeln!(md, "| Case I altitude settling, ANFIS vs PD | {} s vs {} s (−{:.0} %) | {} vs {} ({} shorter) | {} |", t1.anfis_z_settling, t1.pd_z_settling, 100.0 * t1.z_reduction, s_or(&c["case1_z_settling"]["anfis_s"]), s_or(&c["case1_z_settling"]["pd_s"]), pct(&c["case1_z_settling"]), yes(c["case1_z_settling"]["met"] == true));
     let _ = writeln!(
         md,
-        "| Case I φ settling, ANFIS vs PD | 5 s vs 12 s (−58 %) | {} vs {} ({} shorter) | {} |",
+        "| Case I φ settling, ANFIS vs PD | {} s vs {} s (−{:.0} %) | {} vs {} ({} shorter) | {} |",
+        t1.anfis_phi_settling,
+        t1.pd_phi_settling,
+        100.0 * t1.phi_reduction,
         s_or(&c["case1_phi_settling"]["anfis_s"]),
         s_or(&c["case1_phi_settling"]["pd_s"]),
         pct(&c["case1_phi_settling"]),
@@ -273,7 +277,12 @@ pub fn write(out_dir: &Path, sweep: &Sweep, o: &Outcome) -> anyhow::Result<()> {
     }
 
     md.push_str("\n## PD design figures (linearized loops) beside the thesis's\n\n| loop | kp | kd | rise | settling | overshoot | peak |\n|---|---|---|---|---|---|---|\n");
-    md.push_str("| thesis (Table \"Step response characteristics\") | | | 1.53 s | 12 s | 12.5 % | 1.12 |\n");
+    let ts = THESIS_STEP;
+    let _ = writeln!(
+        md,
+        "| thesis (Table \"Step response characteristics\") | | | {} s | {} s | {} % | {} |",
+        ts.rise_time, ts.settling_time, ts.overshoot_pct, ts.peak
+    );
     for (name, l) in anfis::AXES.iter().zip(design.loops.all()) {
         let _ = writeln!(
             md,
@@ -346,7 +355,7 @@ pub fn write(out_dir: &Path, sweep: &Sweep, o: &Outcome) -> anyhow::Result<()> {
         "generated": o.generated.iter().map(|g| json!({"name": g.name, "lang": if g.lang == Lang::C { "c" } else { "rust" }, "table_size": g.generated.table_size, "max_abs_error": g.generated.max_abs_error})).collect::<Vec<_>>(),
         "verify": v,
         "design": design,
-        "thesis": {"step_response": {"rise_time": 1.53, "settling_time": 12.0, "overshoot_pct": 12.5, "peak": 1.12}, "case1": {"pd_z_settling": 14.0, "anfis_z_settling": 8.0, "pd_phi_settling": 12.0, "anfis_phi_settling": 5.0}},
+        "thesis": {"step_response": THESIS_STEP, "case1": THESIS_CASE1},
     });
     let mut json_bytes = serde_json::to_vec_pretty(&report)?;
     json_bytes.push(b'\n');

@@ -9,7 +9,7 @@ use anfis::quad::{Plant, SimConfig};
 use anfis::sweep::SweepConfig;
 use anfis::verify::{
     deviation, fly, load_models, random_cases, thesis_cases, total_itae, AnfisController,
-    AxisSteps, CaseReport, FilterSettings, Run, StepController,
+    AxisSteps, CaseReport, FilterSettings, Run, StepController, THESIS_CASE1,
 };
 use anfis::Error;
 use serde_json::json;
@@ -280,13 +280,14 @@ fn thesis_claims(
     ) else {
         return serde_json::Value::Null;
     };
+    let t = THESIS_CASE1;
     let z_red = 1.0 - settle(&an1, 0) / settle(&pd1, 0);
     let phi_red = 1.0 - settle(&an1, 1) / settle(&pd1, 1);
     let c_fid = fidelity.get("c-eval").and_then(|v| v.as_f64());
     let within = |m: &FlightMetrics| m.pwm_min >= 1000.0 && m.pwm_max <= 2000.0;
     json!({
-        "case1_z_settling": {"pd_s": pd1.z.settling_time, "anfis_s": an1.z.settling_time, "reduction": z_red, "thesis_reduction": 0.43, "met": z_red >= 0.43},
-        "case1_phi_settling": {"pd_s": pd1.phi.settling_time, "anfis_s": an1.phi.settling_time, "reduction": phi_red, "thesis_reduction": 0.58, "met": phi_red >= 0.58},
+        "case1_z_settling": {"pd_s": pd1.z.settling_time, "anfis_s": an1.z.settling_time, "reduction": z_red, "thesis_reduction": t.z_reduction, "met": z_red >= t.z_reduction},
+        "case1_phi_settling": {"pd_s": pd1.phi.settling_time, "anfis_s": an1.phi.settling_time, "reduction": phi_red, "thesis_reduction": t.phi_reduction, "met": phi_red >= t.phi_reduction},
         "case2_max_abs_ez": {"pd": pd2.z.max_abs_error, "anfis": an2.z.max_abs_error, "met": an2.z.max_abs_error < pd2.z.max_abs_error},
         "within_pwm_limits": within(&an1) && within(&an2),
         "anfis_saturated_s": {"case-1": an1.saturated_s, "case-2": an2.saturated_s},

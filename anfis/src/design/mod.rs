@@ -43,6 +43,27 @@ pub enum LoopSpec {
     },
 }
 
+/// Step-response figures of one loop, as the thesis tabulates them.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct ThesisStep {
+    /// Rise time [s].
+    pub rise_time: f64,
+    /// Settling time [s].
+    pub settling_time: f64,
+    /// Overshoot [%].
+    pub overshoot_pct: f64,
+    /// Peak.
+    pub peak: f64,
+}
+
+/// The thesis's Table "Step response characteristics of the PD controllers".
+pub const THESIS_STEP: ThesisStep = ThesisStep {
+    rise_time: 1.53,
+    settling_time: 12.0,
+    overshoot_pct: 12.5,
+    peak: 1.12,
+};
+
 fn thesis_n() -> f64 {
     THESIS_N
 }

@@ -81,3 +81,31 @@ pub fn random_cases(n: usize, seed: u64) -> Vec<Case> {
         })
         .collect()
 }
+
+/// The thesis's Case I figures (chapter "Closed-loop response", Case I): settling times [s]
+/// of its PD and fuzzy controllers and the improvements it states.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct ThesisCase1 {
+    /// PD altitude settling time.
+    pub pd_z_settling: f64,
+    /// Fuzzy altitude settling time.
+    pub anfis_z_settling: f64,
+    /// PD roll settling time.
+    pub pd_phi_settling: f64,
+    /// Fuzzy roll settling time.
+    pub anfis_phi_settling: f64,
+    /// Stated altitude improvement ("43 %").
+    pub z_reduction: f64,
+    /// Stated roll improvement ("58 %").
+    pub phi_reduction: f64,
+}
+
+/// The thesis's Case I: z 14 s vs 8 s (43 %), φ 12 s vs 5 s (58 %).
+pub const THESIS_CASE1: ThesisCase1 = ThesisCase1 {
+    pd_z_settling: 14.0,
+    anfis_z_settling: 8.0,
+    pd_phi_settling: 12.0,
+    anfis_phi_settling: 5.0,
+    z_reduction: 0.43,
+    phi_reduction: 0.58,
+};

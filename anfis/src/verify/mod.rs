@@ -9,6 +9,6 @@ pub mod run;
 pub mod step_controller;
 
 pub use anfis_controller::{load_models, AnfisController, FilterSettings};
-pub use cases::{random_cases, thesis_cases, Case, Init};
+pub use cases::{random_cases, thesis_cases, Case, Init, THESIS_CASE1};
 pub use run::{deviation, fly, total_itae, CaseReport, Run};
 pub use step_controller::{AxisSteps, StepController};
