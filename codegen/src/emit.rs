@@ -89,10 +89,6 @@ pub struct EmitController {
     pub u_max: f32,
     /// Reset to x_f = 0.
     pub zero_init: bool,
-    /// N and Ts as given, for the header.
-    pub n_f64: f64,
-    /// Sample time as given.
-    pub ts: f64,
 }
 
 /// Everything a backend needs.
@@ -257,8 +253,6 @@ fn controller(fis: &Fis, spec: &ControllerSpec) -> Result<EmitController, Codege
         u_min: f32_of(spec.limits[0], "output lower limit")?,
         u_max: f32_of(spec.limits[1], "output upper limit")?,
         zero_init: spec.zero_init,
-        n_f64: spec.n,
-        ts: spec.sample_time,
     })
 }
 

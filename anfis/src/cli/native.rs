@@ -121,15 +121,9 @@ pub struct CPair {
 impl CPair {
     /// Looks up `<alt>_step` and `<att>_step` in `lib`.
     pub fn new(lib: &Library, alt: &str, att: &str) -> anyhow::Result<CPair> {
-        // SAFETY: the library was built from the generated sources, whose headers declare
+        // The library was built from the generated sources, whose headers declare
         // `float <name>_step(<name>_state_t *, float, float)` with that struct layout.
-        let get = |n: &str| -> anyhow::Result<CStep> {
-            unsafe {
-                Ok(*lib
-                    .get::<CStep>(format!("{n}_step\0").as_bytes())
-                    .map_err(|e| anyhow!("{n}_step: {e}"))?)
-            }
-        };
+        let get = |n: &str| symbol::<CStep>(lib, &format!("{n}_step"));
         Ok(CPair {
             alt: get(alt)?,
             att: get(att)?,
@@ -162,33 +156,28 @@ pub struct RsPair {
 impl RsPair {
     /// Looks up the wrapper's entry points for `alt` and `att`.
     pub fn new(lib: &Library, alt: &str, att: &str) -> anyhow::Result<RsPair> {
-        // SAFETY: the wrapper built by `build_rust` exports exactly these signatures.
-        unsafe {
-            let sym = |n: String| -> anyhow::Result<*const c_void> {
-                Ok(*lib
-                    .get::<*const c_void>(format!("{n}\0").as_bytes())
-                    .map_err(|e| anyhow!("{n}: {e}"))?)
-            };
-            let new = [
-                std::mem::transmute::<*const c_void, RsNew>(sym(format!("{alt}_rs_new"))?),
-                std::mem::transmute::<*const c_void, RsNew>(sym(format!("{att}_rs_new"))?),
-            ];
-            let step = [
-                std::mem::transmute::<*const c_void, RsStep>(sym(format!("{alt}_rs_step"))?),
-                std::mem::transmute::<*const c_void, RsStep>(sym(format!("{att}_rs_step"))?),
-            ];
-            let free = [
-                std::mem::transmute::<*const c_void, RsFree>(sym(format!("{alt}_rs_free"))?),
-                std::mem::transmute::<*const c_void, RsFree>(sym(format!("{att}_rs_free"))?),
-            ];
-            let ctrl = [new[0](), new[1](), new[1](), new[1]()];
-            Ok(RsPair {
-                new,
-                step,
-                free,
-                ctrl,
-            })
-        }
+        // SAFETY (the lookups): the wrapper built by `build_rust` exports exactly these
+        // signatures.
+        let new: [RsNew; 2] = [
+            symbol(lib, &format!("{alt}_rs_new"))?,
+            symbol(lib, &format!("{att}_rs_new"))?,
+        ];
+        let step = [
+            symbol(lib, &format!("{alt}_rs_step"))?,
+            symbol(lib, &format!("{att}_rs_step"))?,
+        ];
+        let free = [
+            symbol(lib, &format!("{alt}_rs_free"))?,
+            symbol(lib, &format!("{att}_rs_free"))?,
+        ];
+        // SAFETY: the constructors take nothing and return an owned controller.
+        let ctrl = unsafe { [new[0](), new[1](), new[1](), new[1]()] };
+        Ok(RsPair {
+            new,
+            step,
+            free,
+            ctrl,
+        })
     }
 }
 
@@ -218,6 +207,17 @@ impl Drop for RsPair {
             // SAFETY: as in `reset`.
             unsafe { (self.free[(k > 0) as usize])(*c) }
         }
+    }
+}
+
+/// A function pointer from `lib`; the caller vouches that `T` is the symbol's real type.
+fn symbol<T: Copy>(lib: &Library, name: &str) -> anyhow::Result<T> {
+    // SAFETY: `T` is one of this module's fn-pointer types, matching the declarations of
+    // the generated sources (C) or of the wrapper `build_rust` writes (Rust).
+    unsafe {
+        Ok(*lib
+            .get::<T>(format!("{name}\0").as_bytes())
+            .map_err(|e| anyhow!("{name}: {e}"))?)
     }
 }
 

@@ -8,7 +8,7 @@
 //! midpoint of the output range, which is what MATLAB's `evalfis` returns (with a
 //! warning). Inputs are not clamped to their ranges, as in MATLAB.
 
-use super::mf::{Mf, MfKind};
+use super::mf::Mf;
 use crate::error::{Error, Result};
 
 /// AND operator.
@@ -289,17 +289,6 @@ impl Fis {
     /// Evaluates one input vector (allocates scratch; use [`Evaluator`] in loops).
     pub fn eval(&self, x: &[f64]) -> f64 {
         Evaluator::new(self).eval(x)
-    }
-
-    /// The MF families used by the inputs.
-    pub fn mf_kinds(&self) -> Vec<MfKind> {
-        let mut k: Vec<MfKind> = self
-            .inputs
-            .iter()
-            .flat_map(|i| i.mfs.iter().map(|m| m.mf.kind))
-            .collect();
-        k.dedup();
-        k
     }
 }
 
