@@ -51,16 +51,19 @@ fn gbell() -> String {
 fn ridge() -> f64 {
     anfis::train::lse::MATLAB_RIDGE
 }
-fn hundred() -> usize {
-    100
-}
 
 /// Verification settings.
 #[derive(Debug, Clone, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[serde(deny_unknown_fields, default)]
 struct VerifySection {
-    #[serde(default = "hundred")]
+    /// Random initial conditions flown (as `anfis verify --random`).
     random: usize,
+}
+
+impl Default for VerifySection {
+    fn default() -> Self {
+        VerifySection { random: 100 }
+    }
 }
 
 /// The pipeline file.
@@ -70,12 +73,8 @@ struct PipelineConfig {
     /// Sweep configuration, relative to the pipeline file.
     sweep: PathBuf,
     train: TrainSection,
-    #[serde(default = "default_verify")]
+    #[serde(default)]
     verify: VerifySection,
-}
-
-fn default_verify() -> VerifySection {
-    VerifySection { random: 100 }
 }
 
 /// Default lookup-table accuracy, as a fraction of the model's output span.

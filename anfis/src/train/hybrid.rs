@@ -542,7 +542,7 @@ fn general_de_dmu(
     }
 }
 
-/// Training RMSE and the gradient of Σe² w.r.t. every premise parameter (and, for
+/// Training RMSE (not Σe², as in a chunk's [`Partial`]) and the gradient of Σe² w.r.t. every premise parameter (and, for
 /// back-propagation, every consequent parameter), with the current system. Chunk sums
 /// are added in chunk order (deterministic).
 fn error_and_gradient(
@@ -551,7 +551,7 @@ fn error_and_gradient(
     data: &Dataset,
     fw: &[Forward],
     with_consequents: bool,
-) -> Partial {
+) -> (f64, Vec<[f64; 4]>, Vec<f64>) {
     let parts = map_chunks(fw.len(), 1, |k, _| {
         gradient_chunk(fis, lay, data, &fw[k], with_consequents)
     });
