@@ -1,11 +1,9 @@
 //! `train`, `eval`, `export` end to end, MATLAB .fis interop and bad input.
 
-mod support;
-
 use std::path::{Path, PathBuf};
 
+use crate::support::{anfis, tmpdir};
 use std::process::Output;
-use support::{anfis, tmpdir};
 
 use anfis::fis::{Connective, Evaluator};
 
@@ -367,5 +365,5 @@ fn bad_models_exit_2_naming_file_and_line() {
 }
 
 fn data(name: &str) -> PathBuf {
-    support::root().join("tests/data").join(name)
+    crate::support::root().join("tests/data").join(name)
 }

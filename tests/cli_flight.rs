@@ -1,11 +1,9 @@
 //! The flight-side commands end to end: `simulate`, `design`, `collect`, bad input.
 
-mod support;
-
 use std::path::{Path, PathBuf};
 
+use crate::support::{anfis, tmpdir};
 use std::process::Output;
-use support::{anfis, tmpdir};
 
 fn stderr(o: &Output) -> String {
     String::from_utf8_lossy(&o.stderr).into_owned()
@@ -283,5 +281,5 @@ fn bad_flags_exit_2() {
 }
 
 fn data(name: &str) -> PathBuf {
-    support::root().join("tests/data").join(name)
+    crate::support::root().join("tests/data").join(name)
 }

@@ -3,11 +3,9 @@
 //! byte on a machine whose floating point matches the one that made them) and generated/
 //! (byte for byte). `UPDATE_GOLDEN=1 cargo test --test defaults` rewrites them.
 
-mod support;
-
 use std::path::Path;
 
-use support::*;
+use crate::support::*;
 
 fn files(dir: &Path) -> Vec<String> {
     let mut out = Vec::new();

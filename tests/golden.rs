@@ -2,13 +2,11 @@
 //! compilation as C99 and C++, golden vectors through the compiled code against the core,
 //! the controller step against the simulator's filter, the Cortex-M4F build and its size.
 
-mod support;
-
 use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
 
+use crate::support::*;
 use std::io::Write;
-use support::*;
 
 const CFLAGS: &[&str] = &[
     "-std=c99",
@@ -315,10 +313,11 @@ fn controller_step_matches_the_simulators_filter() {
                 .join(format!("{}.json", name.split('_').next().unwrap())),
         )
         .unwrap();
-        let n = model.provenance["controller"]["n"].as_f64().unwrap();
-        let ts = model.provenance["controller"]["sample_time"]
-            .as_f64()
+        let settings = model
+            .filter_settings(std::path::Path::new("model"))
             .unwrap();
+        let n = settings.n;
+        let ts = settings.sample_time;
         let exe = harness(&c, &dir, true);
         let fis = &model.fis;
         let span = fis.output.range[1] - fis.output.range[0];
@@ -355,6 +354,11 @@ fn controller_step_matches_the_simulators_filter() {
 fn cortex_m4f_build_and_size() {
     let gcc = "arm-none-eabi-gcc";
     if Command::new(gcc).arg("--version").output().is_err() {
+        // .ci/run installs it: there a missing cross-compiler is a failure, not a skip.
+        assert!(
+            !on_ci(),
+            "{gcc} is not installed; .ci/run installs Debian's gcc-arm-none-eabi"
+        );
         eprintln!("skipped: {gcc} not installed (.ci/run installs Debian's gcc-arm-none-eabi)");
         return;
     }
@@ -429,6 +433,10 @@ fn generated_rust_crate_builds_no_std() {
         args.extend(["--target", "thumbv7em-none-eabihf"]);
         eprintln!("building generated/rust for thumbv7em-none-eabihf");
     } else {
+        assert!(
+            !on_ci(),
+            "thumbv7em-none-eabihf is not installed; .ci/run adds it with rustup"
+        );
         eprintln!("thumbv7em-none-eabihf not installed: building generated/rust for the host with panic=abort");
     }
     let o = Command::new(env!("CARGO"))

@@ -1,7 +1,5 @@
 //! The generated Rust modules, compiled into this test on the host, against the core.
 
-mod support;
-
 // The modules are compiled whole (this test uses part of each) and kept exactly as
 // generated (rustfmt must not touch the golden files).
 #[allow(dead_code)]
@@ -37,7 +35,7 @@ mod single_eval;
 #[path = "golden/single_lut.rs"]
 mod single_lut;
 
-use support::*;
+use crate::support::*;
 
 fn check<const N: usize>(model: &std::path::Path, file: &str, eval: fn(&[f32; N]) -> f32) {
     let fis = anfis::io::read_fis(model).unwrap();
@@ -92,10 +90,11 @@ fn generated_rust_matches_the_core() {
 #[test]
 fn rust_controller_follows_the_filter() {
     let model = anfis::io::read_model(&root().join("datasets/models/altitude.json")).unwrap();
-    let n = model.provenance["controller"]["n"].as_f64().unwrap();
-    let ts = model.provenance["controller"]["sample_time"]
-        .as_f64()
+    let settings = model
+        .filter_settings(std::path::Path::new("model"))
         .unwrap();
+    let n = settings.n;
+    let ts = settings.sample_time;
     let fis = &model.fis;
     let mut c = altitude_eval::Controller::new();
     let mut filt = anfis::control::DerivativeFilter::new(n, ts, anfis::control::FilterInit::Error);

@@ -1,9 +1,7 @@
 //! `anfis verify` on the committed defaults: the JSON contract, the thesis's claims, the
 //! fidelity of the generated code in the loop, and bad input.
 
-mod support;
-
-use support::*;
+use crate::support::*;
 
 #[test]
 fn verify_json_contract_and_claims() {

@@ -3,14 +3,13 @@
 //! seconds per wall second = 20 / (time per iteration).
 
 use anfis::control::{FilterInit, PdController, PdSet};
-use anfis::quad::{initial_state, simulate, Plant, SimConfig};
+use anfis::quad::{simulate, InitialCondition, Plant, SimConfig};
 use criterion::{criterion_group, criterion_main, Criterion, Throughput};
 
 fn thesis_flight(c: &mut Criterion) {
     let plant = Plant::default();
     let cfg = SimConfig::default();
-    let d = |a: f64| a.to_radians();
-    let init = initial_state(2.0, d(15.0), d(15.0), d(15.0));
+    let init = InitialCondition::attitude(2.0, 15.0, 15.0, 15.0).state();
     let mut g = c.benchmark_group("pd_flight");
     // One "element" = one simulated second.
     g.throughput(Throughput::Elements(cfg.duration as u64));

@@ -1,8 +1,10 @@
 //! The library's error type.
 //!
-//! Every error that a user's input can cause is an [`Error::Input`]: it names
-//! the file (or flag) and the place in it, and the binary maps it to exit
-//! code 2. Nothing in the library panics on user input.
+//! Every error that a user's input can cause is an [`Error::Input`]: it names where the
+//! problem is — a file with its line or field, a field of a value not yet tied to a file,
+//! or a command-line flag — and the binary maps it to exit code 2. Library code names
+//! fields (`train.mfs`); only the command-line layer turns them into flags (`--mfs`).
+//! Nothing in the library panics on user input.
 
 use std::fmt;
 use std::path::{Path, PathBuf};
@@ -19,6 +21,8 @@ pub enum Origin {
         /// Field path such as `loops.z.kp`, when known.
         field: Option<String>,
     },
+    /// A field of a value that is not (yet) tied to a file, such as `step_size`.
+    Field(String),
     /// A command-line flag such as `--init`.
     Flag(String),
 }
@@ -36,6 +40,7 @@ impl fmt::Display for Origin {
                 }
                 Ok(())
             }
+            Origin::Field(field) => write!(f, "field `{field}`"),
             Origin::Flag(flag) => write!(f, "{flag}"),
         }
     }
@@ -101,6 +106,15 @@ impl Error {
         }
     }
 
+    /// An input error in a field of a value (anchored to a file later with
+    /// [`Error::in_file`], or to a flag with [`Error::as_flag`]).
+    pub fn at(field: impl Into<String>, message: impl Into<String>) -> Self {
+        Error::Input {
+            origin: Origin::Field(field.into()),
+            message: message.into(),
+        }
+    }
+
     /// An input error in a command-line flag.
     pub fn flag(flag: impl Into<String>, message: impl Into<String>) -> Self {
         Error::Input {
@@ -117,14 +131,73 @@ impl Error {
         }
     }
 
-    /// Re-anchors an input error found in a value to the file it came from.
+    /// Re-anchors an error found in a field of a value to the file it came from.
     pub fn in_file(self, path: &Path) -> Self {
         match self {
             Error::Input {
-                origin: Origin::Flag(field),
+                origin: Origin::Field(field),
                 message,
             } => Error::field(path, field, message),
             other => other,
         }
+    }
+
+    /// Puts `prefix.` in front of the field an error names (`mfs` → `train.mfs`).
+    pub fn within(self, prefix: &str) -> Self {
+        match self {
+            Error::Input {
+                origin: Origin::Field(field),
+                message,
+            } => Error::at(format!("{prefix}.{field}"), message),
+            Error::Input {
+                origin:
+                    Origin::File {
+                        path,
+                        line,
+                        field: Some(field),
+                    },
+                message,
+            } => Error::Input {
+                origin: Origin::File {
+                    path,
+                    line,
+                    field: Some(format!("{prefix}.{field}")),
+                },
+                message,
+            },
+            other => other,
+        }
+    }
+
+    /// Turns an error in a field into one in the flag `flag(field)` names; fields with
+    /// no flag keep their name.
+    pub fn as_flag(self, flag: impl Fn(&str) -> Option<String>) -> Self {
+        match self {
+            Error::Input {
+                origin: Origin::Field(field),
+                message,
+            } => match flag(&field) {
+                Some(f) => Error::flag(f, message),
+                None => Error::at(field, message),
+            },
+            other => other,
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn fields_are_anchored_prefixed_and_mapped() {
+        let e = Error::at("mfs", "bad")
+            .within("train")
+            .in_file(Path::new("p.json"));
+        assert_eq!(e.to_string(), "p.json: field `train.mfs`: bad");
+        let e =
+            Error::at("step_size", "bad").as_flag(|f| Some(format!("--{}", f.replace('_', "-"))));
+        assert_eq!(e.to_string(), "--step-size: bad");
+        assert_eq!(Error::at("x", "bad").to_string(), "field `x`: bad");
     }
 }

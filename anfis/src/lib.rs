@@ -8,7 +8,12 @@
 //! Every input a user can give is checked once, at the boundary, into a type whose
 //! invariants the rest of the code relies on; failures are [`Error::Input`] values that
 //! name the file and the place.
+//!
+//! The core knows nothing of the command line, of code generation or of loading
+//! generated code: those live in `anfis-codegen`, `anfis-study`, `anfis-native` and the
+//! `anfis` binary, which all depend on this crate and never the other way round.
 
+#![forbid(unsafe_code)]
 #![warn(missing_docs)]
 // Index loops mirror the equations (ẋᵢ, Aᵢⱼ, θᵣₖ) they implement; iterator chains would
 // hide the indices the doc comments refer to.
@@ -17,7 +22,6 @@
 pub mod control;
 pub mod design;
 pub mod error;
-pub mod firmware;
 pub mod fis;
 pub mod io;
 pub mod metrics;
@@ -25,7 +29,6 @@ pub mod par;
 pub mod quad;
 pub mod sweep;
 pub mod train;
-pub mod verify;
 
 pub use error::{Error, Result};
 

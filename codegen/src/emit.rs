@@ -3,6 +3,7 @@
 //! backends only format these; templates only lay them out.
 
 use crate::spec::{ConsequentSpec, Reference, SystemSpec};
+pub use crate::tables::{EvalTables, LutTable};
 
 use crate::{lut, CodegenError, Lang, LutSizing, Options, Source, Variant};
 
@@ -23,44 +24,6 @@ pub struct ControllerSpec {
     pub limits: [f64; 2],
     /// Reset sets x_f = 0 (Simulink's default) instead of x_f = e (bumpless).
     pub zero_init: bool,
-}
-
-/// Tables for direct evaluation (see the runtime in `runtime/fis.rs`).
-#[derive(Debug, Clone, PartialEq)]
-pub struct EvalTables {
-    /// MF family codes.
-    pub mf_kind: Vec<u8>,
-    /// Input index of each MF.
-    pub mf_input: Vec<u8>,
-    /// MF parameters.
-    pub mf_params: Vec<[f32; 4]>,
-    /// Rules × inputs: signed 1-based flat MF index.
-    pub rule_ante: Vec<i16>,
-    /// Rule consequent (1-based, 0 none).
-    pub rule_cons: Vec<u16>,
-    /// Rule weights.
-    pub rule_weight: Vec<f32>,
-    /// 1 for OR rules.
-    pub rule_or: Vec<u8>,
-    /// Consequent coefficients, n + 1 per output MF.
-    pub cons: Vec<f32>,
-    /// AND is min (else prod).
-    pub and_min: bool,
-    /// OR is max (else probor).
-    pub or_max: bool,
-    /// Weighted sum (else weighted average).
-    pub wtsum: bool,
-    /// No-rule-fires output.
-    pub default_output: f32,
-}
-
-/// A lookup table.
-#[derive(Debug, Clone, PartialEq)]
-pub struct LutTable {
-    /// Points per input.
-    pub size: Vec<u16>,
-    /// Values, first input slowest.
-    pub values: Vec<f32>,
 }
 
 /// What the generated code computes.

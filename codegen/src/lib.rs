@@ -12,6 +12,7 @@
 //! training, quadcopters or the core's types: it is handed a [`SystemSpec`] and a
 //! reference evaluator.
 
+#![forbid(unsafe_code)]
 #![warn(missing_docs)]
 
 mod c;
@@ -19,9 +20,11 @@ pub mod emit;
 pub mod lut;
 pub mod measure;
 pub mod names;
+pub mod package;
 pub mod rt;
 mod rust;
 pub mod spec;
+pub mod tables;
 mod view;
 
 pub use emit::{ControllerSpec, EmitModel};
@@ -123,8 +126,10 @@ pub fn generate(
     names::check_name(&opts.name)?;
     let (mut model, table_size) = emit::EmitModel::build(fis, reference, opts)?;
     let (max_abs_error, probe_points) = match &model.kind {
-        emit::EmitKind::Eval(_) => measure::eval_error(reference, &model, opts.lang),
-        emit::EmitKind::Lut(_) => measure::lut_error(reference, &model),
+        emit::EmitKind::Eval(t) => {
+            measure::eval_error(reference, t, &model.lo, &model.hi, opts.lang)
+        }
+        emit::EmitKind::Lut(t) => measure::lut_error_of(reference, t, &model.lo, &model.hi),
     };
     model.header = emit::header_lines(
         fis,

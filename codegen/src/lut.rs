@@ -1,7 +1,7 @@
 //! Lookup tables: building the grid from the core's f64 evaluation, and choosing its size.
 
-use crate::emit::LutTable;
 use crate::spec::{Reference, SystemSpec as Fis};
+use crate::tables::LutTable;
 use crate::CodegenError;
 
 /// Largest table this generator writes (entries).

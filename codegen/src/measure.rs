@@ -7,9 +7,9 @@
 //!   for about 200,000 points; seeded uniform points when the grid has more cells than
 //!   that), the largest interpolation error, reported with a 10 % margin.
 
-use crate::emit::{EmitKind, EmitModel, LutTable};
 use crate::rt;
 use crate::spec::Reference;
+use crate::tables::{EvalTables, LutTable};
 use crate::Lang;
 
 const EVAL_PROBES: f64 = 20_000.0;
@@ -23,24 +23,27 @@ fn axis(lo: f32, hi: f32, k: usize, count: usize) -> f32 {
     (v as f32).clamp(lo, hi)
 }
 
-/// (max |error|, probe count) of the eval variant.
-pub fn eval_error(reference: Reference, m: &EmitModel, lang: Lang) -> (f64, usize) {
-    let EmitKind::Eval(t) = &m.kind else {
-        unreachable!("eval tables")
-    };
-    let n = m.n_inputs();
+/// (max |error|, probe count) of the eval variant with input ranges [lo, hi].
+pub fn eval_error(
+    reference: Reference,
+    t: &EvalTables,
+    lo: &[f32],
+    hi: &[f32],
+    lang: Lang,
+) -> (f64, usize) {
+    let n = lo.len();
     let per = (EVAL_PROBES.powf(1.0 / n as f64).floor() as usize).clamp(2, 201);
     let total = per.pow(n as u32);
     let (mut x, mut mu) = (vec![0.0f32; n], vec![0.0f32; t.mf_kind.len()]);
     let mut inp = vec![0.0f32; n];
     let mut inp64 = vec![0.0f64; n];
-    let approx = rt::approx::fis_tables(t, &m.lo, &m.hi);
-    let libm = rt::libm::fis_tables(t, &m.lo, &m.hi);
+    let approx = rt::approx::fis_tables(t, lo, hi);
+    let libm = rt::libm::fis_tables(t, lo, hi);
     let mut worst = 0.0f64;
     for idx in 0..total {
         let mut rest = idx;
         for i in (0..n).rev() {
-            inp[i] = axis(m.lo[i], m.hi[i], rest % per, per);
+            inp[i] = axis(lo[i], hi[i], rest % per, per);
             inp64[i] = inp[i] as f64;
             rest /= per;
         }
@@ -109,12 +112,4 @@ pub fn lut_error_of(reference: Reference, t: &LutTable, lo: &[f32], hi: &[f32]) 
         }
     }
     (worst * 1.1, count)
-}
-
-/// (bound, probe count) of the lut variant.
-pub fn lut_error(reference: Reference, m: &EmitModel) -> (f64, usize) {
-    let EmitKind::Lut(t) = &m.kind else {
-        unreachable!("lut table")
-    };
-    lut_error_of(reference, t, &m.lo, &m.hi)
 }

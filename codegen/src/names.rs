@@ -130,3 +130,36 @@ pub fn check_name(name: &str) -> Result<(), CodegenError> {
     }
     Ok(())
 }
+
+/// `text` made a C identifier: other characters become `_`; a leading digit, a leading
+/// `_` or an empty result gets the prefix `anfis_`; a keyword gets the suffix `_`; the
+/// result is cut to 48 characters. [`check_name`] accepts every result.
+pub fn c_identifier(text: &str) -> String {
+    let mut s: String = text
+        .chars()
+        .map(|c| if c.is_ascii_alphanumeric() || c == '_' { c } else { '_' })
+        .collect();
+    if s.is_empty() || s.starts_with(|c: char| c.is_ascii_digit() || c == '_') {
+        s.insert_str(0, "anfis_");
+    }
+    s.truncate(47);
+    if KEYWORDS.contains(&s.as_str()) {
+        s.push('_');
+    }
+    s
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn identifiers_made_from_any_text_are_accepted() {
+        for t in ["altitude", "", "1x", "_x", "x */ int y; /*", "fn", "a\nb", "ünïcode", &"z".repeat(80)] {
+            let id = c_identifier(t);
+            assert!(check_name(&id).is_ok(), "{t:?} → {id:?}");
+        }
+        assert_eq!(c_identifier("altitude"), "altitude");
+        assert_eq!(c_identifier("my model"), "my_model");
+    }
+}

@@ -4,13 +4,13 @@
 
 #![allow(missing_docs, dead_code)]
 
-/// Builds a runtime's table view over [`crate::emit::EvalTables`]; each runtime module
+/// Builds a runtime's table view over [`crate::tables::EvalTables`]; each runtime module
 /// has its own (identically shaped) `Fis` type.
 macro_rules! fis_tables_fn {
     () => {
         /// Builds tables from owned vectors.
         pub(crate) fn fis_tables<'a>(
-            t: &'a crate::emit::EvalTables,
+            t: &'a crate::tables::EvalTables,
             lo: &'a [f32],
             hi: &'a [f32],
         ) -> FisTables<'a> {
@@ -64,6 +64,25 @@ pub mod approx {
         rt_eval_lut(t, inputs, cell, frac)
     }
 
+    /// The value of the shipped runtime's `MF_<name>` constant (for the test that holds
+    /// the runtime to [`crate::Family`]'s codes).
+    pub fn family_constant(name: &str) -> Option<u8> {
+        Some(match name {
+            "GBELL" => MF_GBELL,
+            "GAUSS" => MF_GAUSS,
+            "GAUSS2" => MF_GAUSS2,
+            "TRI" => MF_TRI,
+            "TRAP" => MF_TRAP,
+            "SIG" => MF_SIG,
+            "DSIG" => MF_DSIG,
+            "PSIG" => MF_PSIG,
+            "PI" => MF_PI,
+            "S" => MF_S,
+            "Z" => MF_Z,
+            _ => return None,
+        })
+    }
+
     /// The shipped exp (for tests of its error bound).
     pub fn exp(x: f32) -> f32 {
         rt_exp(x)
@@ -83,7 +102,7 @@ pub mod approx {
 
     /// Builds a table view.
     pub(crate) fn lut_tables<'a>(
-        t: &'a crate::emit::LutTable,
+        t: &'a crate::tables::LutTable,
         lo: &'a [f32],
         hi: &'a [f32],
     ) -> LutTables<'a> {

@@ -2,37 +2,77 @@
 //! families, parameter order and rule encoding) and, separately, a reference evaluator.
 //! The generator depends on no other crate of the workspace.
 
-/// Membership-function family, with MATLAB's parameter order.
+/// Membership-function family, with MATLAB's parameter order. The discriminant is the
+/// family code the generated tables hold; the C runtime names them `<NAME>_MF_<FAMILY>`
+/// and the Rust runtime `MF_<FAMILY>` (a test holds both to these values).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[repr(u8)]
 pub enum Family {
     /// gbellmf [a b c].
-    GBell,
+    GBell = 0,
     /// gaussmf [σ c].
-    Gauss,
+    Gauss = 1,
     /// gauss2mf [σ₁ c₁ σ₂ c₂].
-    Gauss2,
+    Gauss2 = 2,
     /// trimf [a b c].
-    Tri,
+    Tri = 3,
     /// trapmf [a b c d].
-    Trap,
+    Trap = 4,
     /// sigmf [a c].
-    Sig,
+    Sig = 5,
     /// dsigmf [a₁ c₁ a₂ c₂].
-    DSig,
+    DSig = 6,
     /// psigmf [a₁ c₁ a₂ c₂].
-    PSig,
+    PSig = 7,
     /// pimf [a b c d].
-    Pi,
+    Pi = 8,
     /// smf [a b].
-    S,
+    S = 9,
     /// zmf [a b].
-    Z,
+    Z = 10,
 }
 
 impl Family {
+    /// Every family, in code order.
+    pub const ALL: [Family; 11] = [
+        Family::GBell,
+        Family::Gauss,
+        Family::Gauss2,
+        Family::Tri,
+        Family::Trap,
+        Family::Sig,
+        Family::DSig,
+        Family::PSig,
+        Family::Pi,
+        Family::S,
+        Family::Z,
+    ];
+
     /// The runtime's family code.
     pub fn code(self) -> u8 {
         self as u8
+    }
+
+    /// The family with this code.
+    pub fn from_code(code: u8) -> Option<Family> {
+        Family::ALL.get(code as usize).copied()
+    }
+
+    /// The constant's name in the runtimes (`GBELL`, …).
+    pub fn constant(self) -> &'static str {
+        match self {
+            Family::GBell => "GBELL",
+            Family::Gauss => "GAUSS",
+            Family::Gauss2 => "GAUSS2",
+            Family::Tri => "TRI",
+            Family::Trap => "TRAP",
+            Family::Sig => "SIG",
+            Family::DSig => "DSIG",
+            Family::PSig => "PSIG",
+            Family::Pi => "PI",
+            Family::S => "S",
+            Family::Z => "Z",
+        }
     }
 }
 

@@ -55,6 +55,8 @@ pub struct View {
     pub values: Vec<String>,
     pub runtime: String,
     pub ctrl: Option<CtrlView>,
+    /// (constant name, code) of every MF family, for the C runtime's enum.
+    pub families: Vec<(&'static str, u8)>,
 }
 
 fn rows<T>(items: &[T], per: usize, fmt: impl Fn(&T) -> String) -> Vec<String> {
@@ -114,6 +116,10 @@ pub fn build(e: &EmitModel, syn: &Syntax, runtime: String) -> View {
             u_max: f(c.u_max),
             zero_init: c.zero_init,
         }),
+        families: crate::spec::Family::ALL
+            .iter()
+            .map(|f| (f.constant(), f.code()))
+            .collect(),
     };
     match &e.kind {
         EmitKind::Eval(t) => {

@@ -99,7 +99,7 @@ fn asymmetric_non_square_tables_are_not_transposed() {
     assert_eq!(t.values[6], f(&[0.0, 20.0]) as f32);
     assert_eq!(t.values[7], f(&[0.5, -5.0]) as f32);
     assert_eq!(t.values[20], f(&[1.0, 20.0]) as f32);
-    let (bound, probes) = measure::lut_error(&mut |x: &[f64]| f(x), &model);
+    let (bound, probes) = measure::lut_error_of(&mut |x: &[f64]| f(x), t, &model.lo, &model.hi);
     assert!(probes > 1000);
     assert!(bound < 1e-5, "a plane interpolates exactly; bound {bound}");
 }
@@ -186,4 +186,17 @@ fn float_literals_round_trip() {
             "{s} is not a float literal"
         );
     }
+}
+
+#[test]
+fn family_codes_are_the_runtimes_constants() {
+    for f in Family::ALL {
+        assert_eq!(Family::from_code(f.code()), Some(f));
+        assert_eq!(
+            approx::family_constant(f.constant()),
+            Some(f.code()),
+            "{f:?}"
+        );
+    }
+    assert_eq!(Family::from_code(11), None);
 }

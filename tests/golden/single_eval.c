@@ -84,13 +84,27 @@ static float single_eval_zmf(float a, float b, float x)
     return (a >= b) ? ((x <= (a + b) * 0.5f) ? 1.0f : 0.0f) : 1.0f - single_eval_smf(a, b, x);
 }
 
-/* Family codes: 0 gbell, 1 gauss, 2 gauss2, 3 tri, 4 trap, 5 sig, 6 dsig, 7 psig, 8 pi, 9 s, 10 z.
- * Breakpoint rules follow MATLAB's Fuzzy Logic Toolbox evaluator. */
+/* Family codes (anfis_codegen::Family). */
+enum {
+    SINGLE_EVAL_MF_GBELL = 0,
+    SINGLE_EVAL_MF_GAUSS = 1,
+    SINGLE_EVAL_MF_GAUSS2 = 2,
+    SINGLE_EVAL_MF_TRI = 3,
+    SINGLE_EVAL_MF_TRAP = 4,
+    SINGLE_EVAL_MF_SIG = 5,
+    SINGLE_EVAL_MF_DSIG = 6,
+    SINGLE_EVAL_MF_PSIG = 7,
+    SINGLE_EVAL_MF_PI = 8,
+    SINGLE_EVAL_MF_S = 9,
+    SINGLE_EVAL_MF_Z = 10,
+};
+
+/* Breakpoint rules follow MATLAB's Fuzzy Logic Toolbox evaluator. */
 static float single_eval_mf(unsigned char kind, const float *p, float x)
 {
     float t, t2, l, r, y1, y2, v;
     switch (kind) {
-    case 0:
+    case SINGLE_EVAL_MF_GBELL:
         t = (x - p[2]) / p[0];
         t2 = t * t;
         if (!(t2 > 0.0f)) {
@@ -100,13 +114,13 @@ static float single_eval_mf(unsigned char kind, const float *p, float x)
             return 1.0f / (1.0f + t2 * t2);
         }
         return 1.0f / (1.0f + powf(t2, p[1]));
-    case 1:
+    case SINGLE_EVAL_MF_GAUSS:
         return single_eval_gauss(p[0], p[1], x);
-    case 2:
+    case SINGLE_EVAL_MF_GAUSS2:
         l = (x >= p[1]) ? 1.0f : single_eval_gauss(p[0], p[1], x);
         r = (x <= p[3]) ? 1.0f : single_eval_gauss(p[2], p[3], x);
         return l * r;
-    case 3:
+    case SINGLE_EVAL_MF_TRI:
         if (!(p[0] < p[1]) && !(p[1] < p[2])) {
             return (!(x < p[0]) && !(x > p[0])) ? 1.0f : 0.0f;
         }
@@ -120,7 +134,7 @@ static float single_eval_mf(unsigned char kind, const float *p, float x)
         y2 = (p[2] - x) / (p[2] - p[1]);
         v = (y1 < y2) ? y1 : y2;
         return (v > 0.0f) ? v : 0.0f;
-    case 4:
+    case SINGLE_EVAL_MF_TRAP:
         if (p[1] <= x) {
             y1 = 1.0f;
         } else if (x < p[0] || !(p[0] < p[1])) {
@@ -136,18 +150,20 @@ static float single_eval_mf(unsigned char kind, const float *p, float x)
             y2 = (p[3] - x) / (p[3] - p[2]);
         }
         return (y1 < y2) ? y1 : y2;
-    case 5:
+    case SINGLE_EVAL_MF_SIG:
         return single_eval_sig(p[0], p[1], x);
-    case 6:
+    case SINGLE_EVAL_MF_DSIG:
         return fabsf(single_eval_sig(p[0], p[1], x) - single_eval_sig(p[2], p[3], x));
-    case 7:
+    case SINGLE_EVAL_MF_PSIG:
         return single_eval_sig(p[0], p[1], x) * single_eval_sig(p[2], p[3], x);
-    case 8:
+    case SINGLE_EVAL_MF_PI:
         return single_eval_smf(p[0], p[1], x) * single_eval_zmf(p[2], p[3], x);
-    case 9:
+    case SINGLE_EVAL_MF_S:
         return single_eval_smf(p[0], p[1], x);
-    default:
+    case SINGLE_EVAL_MF_Z:
         return single_eval_zmf(p[0], p[1], x);
+    default: /* no code the generator writes */
+        return 0.0f;
     }
 }
 

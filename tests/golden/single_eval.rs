@@ -209,10 +209,22 @@ fn rt_zmf(a: f32, b: f32, x: f32) -> f32 {
     }
 }
 
-// Family codes: 0 gbell, 1 gauss, 2 gauss2, 3 tri, 4 trap, 5 sig, 6 dsig, 7 psig, 8 pi, 9 s, 10 z.
+// Family codes (anfis_codegen::Family).
+const MF_GBELL: u8 = 0;
+const MF_GAUSS: u8 = 1;
+const MF_GAUSS2: u8 = 2;
+const MF_TRI: u8 = 3;
+const MF_TRAP: u8 = 4;
+const MF_SIG: u8 = 5;
+const MF_DSIG: u8 = 6;
+const MF_PSIG: u8 = 7;
+const MF_PI: u8 = 8;
+const MF_S: u8 = 9;
+const MF_Z: u8 = 10;
+
 fn rt_mf(kind: u8, p: &[f32; 4], x: f32) -> f32 {
     match kind {
-        0 => {
+        MF_GBELL => {
             let t = (x - p[2]) / p[0];
             let t2 = t * t;
             if t2 == 0.0 {
@@ -229,13 +241,13 @@ fn rt_mf(kind: u8, p: &[f32; 4], x: f32) -> f32 {
                 1.0 / (1.0 + rt_pow(t2, p[1]))
             }
         }
-        1 => rt_gauss(p[0], p[1], x),
-        2 => {
+        MF_GAUSS => rt_gauss(p[0], p[1], x),
+        MF_GAUSS2 => {
             let l = if x >= p[1] { 1.0 } else { rt_gauss(p[0], p[1], x) };
             let r = if x <= p[3] { 1.0 } else { rt_gauss(p[2], p[3], x) };
             l * r
         }
-        3 => {
+        MF_TRI => {
             let (a, b, c) = (p[0], p[1], p[2]);
             if a == b && b == c {
                 if x == a {
@@ -266,7 +278,7 @@ fn rt_mf(kind: u8, p: &[f32; 4], x: f32) -> f32 {
                 }
             }
         }
-        4 => {
+        MF_TRAP => {
             let (a, b, c, d) = (p[0], p[1], p[2], p[3]);
             let y1 = if b <= x {
                 1.0
@@ -288,8 +300,8 @@ fn rt_mf(kind: u8, p: &[f32; 4], x: f32) -> f32 {
                 y2
             }
         }
-        5 => rt_sig(p[0], p[1], x),
-        6 => {
+        MF_SIG => rt_sig(p[0], p[1], x),
+        MF_DSIG => {
             let v = rt_sig(p[0], p[1], x) - rt_sig(p[2], p[3], x);
             if v < 0.0 {
                 -v
@@ -297,10 +309,12 @@ fn rt_mf(kind: u8, p: &[f32; 4], x: f32) -> f32 {
                 v
             }
         }
-        7 => rt_sig(p[0], p[1], x) * rt_sig(p[2], p[3], x),
-        8 => rt_smf(p[0], p[1], x) * rt_zmf(p[2], p[3], x),
-        9 => rt_smf(p[0], p[1], x),
-        _ => rt_zmf(p[0], p[1], x),
+        MF_PSIG => rt_sig(p[0], p[1], x) * rt_sig(p[2], p[3], x),
+        MF_PI => rt_smf(p[0], p[1], x) * rt_zmf(p[2], p[3], x),
+        MF_S => rt_smf(p[0], p[1], x),
+        MF_Z => rt_zmf(p[0], p[1], x),
+        // No code the generator writes.
+        _ => 0.0,
     }
 }
 

@@ -6,6 +6,12 @@ use std::process::{Command, Output};
 
 use anfis::fis::{Evaluator, Fis};
 
+/// Whether this is a CI run (`CI=true`, as .ci/run sets it): there, a test whose
+/// toolchain .ci/run installs fails when the toolchain is missing instead of skipping.
+pub fn on_ci() -> bool {
+    std::env::var("CI").is_ok_and(|v| v == "true" || v == "1")
+}
+
 /// The workspace root.
 pub fn root() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("..")

@@ -11,8 +11,9 @@
 //! and Ts = 0.01 s) rather than the continuous filter's 1: part of the difference between
 //! this discrete controller and the thesis's continuous Simulink one.
 //!
-//! This is the only implementation of ė: datasets, the PD and ANFIS controllers and the
-//! generated firmware all compute it this way.
+//! This is the simulator's only implementation of ė: datasets, the PD and ANFIS
+//! controllers compute it here; the generated firmware re-implements the same update in
+//! single precision (anfis-codegen), and a test holds the two together.
 
 use serde::{Deserialize, Serialize};
 
@@ -28,6 +29,40 @@ pub enum FilterInit {
     Error,
     /// x_f(0) = 0: ė(0) = N·e(0), Simulink's default initial condition.
     Zero,
+}
+
+/// How a controller computes ė: the filter every flight of a dataset used, recorded in
+/// the model's provenance so the closed loop and the firmware compute ė the same way.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct FilterSettings {
+    /// Filter coefficient N [1/s].
+    pub n: f64,
+    /// Controller sample time [s].
+    pub sample_time: f64,
+    /// Initial filter state.
+    #[serde(rename = "filter_init")]
+    pub init: FilterInit,
+}
+
+impl FilterSettings {
+    /// Checks N > 0 and Ts > 0 (finite); errors name the field.
+    pub fn check(&self) -> crate::Result<()> {
+        for (name, v) in [("n", self.n), ("sample_time", self.sample_time)] {
+            if !(v.is_finite() && v > 0.0) {
+                return Err(crate::Error::at(
+                    name,
+                    format!("must be a finite number > 0, got {v}"),
+                ));
+            }
+        }
+        Ok(())
+    }
+
+    /// Four filters (z, φ, θ, ψ) with these settings, holding `setpoint`.
+    pub fn signals(&self, setpoint: [f64; 4]) -> ErrorSignals {
+        ErrorSignals::new([self.n; 4], self.sample_time, self.init, setpoint)
+    }
 }
 
 /// One filtered differentiator.

@@ -4,5 +4,5 @@
 pub mod filter;
 pub mod pd;
 
-pub use filter::{DerivativeFilter, ErrorSignals, FilterInit, THESIS_N};
+pub use filter::{DerivativeFilter, ErrorSignals, FilterInit, FilterSettings, THESIS_N};
 pub use pd::{PdController, PdGains, PdSet};

@@ -48,7 +48,7 @@ impl PdGains {
             let ok = v.is_finite() && if strict { v > 0.0 } else { v >= 0.0 };
             if !ok {
                 let bound = if strict { "> 0" } else { ">= 0" };
-                return Err(Error::flag(
+                return Err(Error::at(
                     format!("{what}.{name}"),
                     format!("must be a finite number {bound}, got {v}"),
                 ));

@@ -80,10 +80,10 @@ impl LoopSpec {
                 n,
             } => {
                 if !(settling_time > 0.0 && settling_time.is_finite()) {
-                    return Err(Error::flag("settling_time", "must be a finite number > 0"));
+                    return Err(Error::at("settling_time", "must be a finite number > 0"));
                 }
                 if !(overshoot_pct > 0.0 && overshoot_pct < 100.0) {
-                    return Err(Error::flag(
+                    return Err(Error::at(
                         "overshoot_pct",
                         "must be between 0 and 100 (exclusive)",
                     ));
@@ -94,16 +94,16 @@ impl LoopSpec {
             }
         };
         if !(wn > 0.0 && wn.is_finite()) {
-            return Err(Error::flag("wn", "must be a finite number > 0"));
+            return Err(Error::at("wn", "must be a finite number > 0"));
         }
         if !(zeta > 0.0 && zeta.is_finite()) {
-            return Err(Error::flag("zeta", "must be a finite number > 0"));
+            return Err(Error::at("zeta", "must be a finite number > 0"));
         }
         if !(n > 0.0 && n.is_finite()) {
-            return Err(Error::flag("n", "must be a finite number > 0"));
+            return Err(Error::at("n", "must be a finite number > 0"));
         }
         if n <= 2.0 * zeta * wn {
-            return Err(Error::flag(
+            return Err(Error::at(
                 "n",
                 format!(
                     "filter coefficient N = {n} must exceed 2ζωn = {}",
@@ -169,17 +169,17 @@ pub struct LoopReport {
 }
 
 /// Analyses the filtered PD on the double integrator b/s².
-pub fn analyse_loop(b: f64, g: &PdGains) -> LoopReport {
+pub fn analyse_loop(b: f64, g: &PdGains) -> Result<LoopReport> {
     let (kp, kd, n) = (g.kp, g.kd, g.n);
     // C(s) = ((Kp + Kd N) s + Kp N)/(s + N); G(s) = b/s².
     let cnum = [kp + kd * n, kp * n];
     let ol_num: Vec<f64> = cnum.iter().map(|c| b * c).collect();
     let ol_den = vec![1.0, n, 0.0, 0.0];
     let cl_den = poly::add(&ol_den, &ol_num);
-    let poles = poly::roots(&cl_den);
+    let poles = poly::roots(&cl_den)?;
     let stable = poles.iter().all(|p| p.re < 0.0);
     let info = if stable {
-        tf_step_info(&ol_num, &cl_den)
+        tf_step_info(&ol_num, &cl_den)?
     } else {
         StepInfo {
             rise_time: f64::NAN,
@@ -190,7 +190,7 @@ pub fn analyse_loop(b: f64, g: &PdGains) -> LoopReport {
             final_value: f64::NAN,
         }
     };
-    LoopReport {
+    Ok(LoopReport {
         kp,
         kd,
         n,
@@ -210,7 +210,7 @@ pub fn analyse_loop(b: f64, g: &PdGains) -> LoopReport {
         overshoot_pct: info.overshoot_pct,
         peak: info.peak,
         peak_time: info.peak_time,
-    }
+    })
 }
 
 /// Per-axis design request: the thesis gains, given gains, or a spec to design for.
@@ -284,7 +284,7 @@ pub fn design(plant: &Plant, gains: &PdSet, choices: &[LoopChoice; 4]) -> Result
                 place_poles(b[k], spec).map_err(|e| prefix_field(e, crate::AXES[k]))?
             }
         };
-        reports.push(analyse_loop(b[k], &g));
+        reports.push(analyse_loop(b[k], &g)?);
     }
     let mut it = reports.into_iter();
     let mut next = || it.next().expect("four loops");
@@ -303,13 +303,7 @@ pub fn design(plant: &Plant, gains: &PdSet, choices: &[LoopChoice; 4]) -> Result
 }
 
 fn prefix_field(e: Error, axis: &str) -> Error {
-    match e {
-        Error::Input {
-            origin: crate::error::Origin::Flag(f),
-            message,
-        } => Error::flag(format!("{axis}.{f}"), message),
-        other => other,
-    }
+    e.within(axis)
 }
 
 #[cfg(test)]
@@ -328,7 +322,7 @@ mod tests {
             },
         )
         .unwrap();
-        let r = analyse_loop(b, &g);
+        let r = analyse_loop(b, &g).unwrap();
         let want_re = -0.8 * 1.2;
         let want_im = 1.2 * (1.0f64 - 0.64).sqrt();
         assert!(

@@ -183,8 +183,8 @@ pub fn step_info(y: &[f64], dt: f64, final_value: f64) -> StepInfo {
 
 /// `stepinfo` of the transfer function num/den, sampled finely over a horizon long
 /// enough for the slowest pole to decay.
-pub fn tf_step_info(num: &[f64], den: &[f64]) -> StepInfo {
-    let poles = poly::roots(den);
+pub fn tf_step_info(num: &[f64], den: &[f64]) -> crate::Result<StepInfo> {
+    let poles = poly::roots(den)?;
     let slowest = poles
         .iter()
         .map(|p| -p.re)
@@ -199,7 +199,7 @@ pub fn tf_step_info(num: &[f64], den: &[f64]) -> StepInfo {
     let dt = horizon / steps as f64;
     let y = step_response(num, den, dt, steps);
     let final_value = poly::eval(num, 0.0) / poly::eval(den, 0.0);
-    step_info(&y, dt, final_value)
+    Ok(step_info(&y, dt, final_value))
 }
 
 #[cfg(test)]
@@ -214,7 +214,7 @@ mod tests {
         // reads the peak off its sample grid (0.5987 s); the continuous response's true
         // peak, from the partial-fraction solution, is 1.687246 at 0.60794 s, which is
         // what we report (overshoot 26.5435 %): within 2e-4 and 0.014 % of MATLAB's.
-        let s = tf_step_info(&[8.0, 18.0, 32.0], &[1.0, 6.0, 14.0, 24.0]);
+        let s = tf_step_info(&[8.0, 18.0, 32.0], &[1.0, 6.0, 14.0, 24.0]).unwrap();
         assert!((s.rise_time - 0.2087).abs() < 1e-4, "{s:?}");
         assert!((s.settling_time - 3.4972).abs() < 1e-4, "{s:?}");
         assert!((s.peak - 1.687_246_2).abs() < 1e-6, "{s:?}");
@@ -226,7 +226,7 @@ mod tests {
     #[test]
     fn first_order_exact() {
         // 1/(s+1): rise time ln 9 = 2.1972, settling −ln 0.02 = 3.9120, no overshoot.
-        let s = tf_step_info(&[1.0], &[1.0, 1.0]);
+        let s = tf_step_info(&[1.0], &[1.0, 1.0]).unwrap();
         assert!((s.rise_time - 9f64.ln()).abs() < 1e-4, "{s:?}");
         assert!((s.settling_time + 0.02f64.ln()).abs() < 1e-4, "{s:?}");
         assert_eq!(s.overshoot_pct, 0.0);

@@ -21,42 +21,45 @@
 
 use serde::{Deserialize, Serialize};
 
-/// A membership-function family.
+/// A membership-function family. The discriminants are the family codes the generated
+/// firmware's tables use (`anfis_codegen::Family` has the same values; a test of the
+/// bridge in `anfis-study` checks every family through both runtimes).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[repr(u8)]
 pub enum MfKind {
     /// Generalized bell, [a b c].
     #[serde(rename = "gbellmf")]
-    GBell,
+    GBell = 0,
     /// Gaussian, [σ c].
     #[serde(rename = "gaussmf")]
-    Gauss,
+    Gauss = 1,
     /// Two-sided Gaussian, [σ₁ c₁ σ₂ c₂].
     #[serde(rename = "gauss2mf")]
-    Gauss2,
+    Gauss2 = 2,
     /// Triangle, [a b c].
     #[serde(rename = "trimf")]
-    Tri,
+    Tri = 3,
     /// Trapezoid, [a b c d].
     #[serde(rename = "trapmf")]
-    Trap,
+    Trap = 4,
     /// Sigmoid, [a c].
     #[serde(rename = "sigmf")]
-    Sig,
+    Sig = 5,
     /// Difference of sigmoids, [a₁ c₁ a₂ c₂].
     #[serde(rename = "dsigmf")]
-    DSig,
+    DSig = 6,
     /// Product of sigmoids, [a₁ c₁ a₂ c₂].
     #[serde(rename = "psigmf")]
-    PSig,
+    PSig = 7,
     /// Pi-shaped, [a b c d].
     #[serde(rename = "pimf")]
-    Pi,
+    Pi = 8,
     /// S-shaped, [a b].
     #[serde(rename = "smf")]
-    S,
+    S = 9,
     /// Z-shaped, [a b].
     #[serde(rename = "zmf")]
-    Z,
+    Z = 10,
 }
 
 impl MfKind {

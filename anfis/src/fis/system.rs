@@ -192,7 +192,7 @@ impl Fis {
     pub fn validate(&self) -> Result<()> {
         let n = self.inputs.len();
         if n == 0 {
-            return Err(Error::flag("inputs", "a system needs at least one input"));
+            return Err(Error::at("inputs", "a system needs at least one input"));
         }
         for (i, inp) in self.inputs.iter().enumerate() {
             let at = format!("input {} (`{}`)", i + 1, inp.name);
@@ -200,38 +200,35 @@ impl Fis {
                 && inp.range[1].is_finite()
                 && inp.range[0] <= inp.range[1])
             {
-                return Err(Error::flag(at, "range must be finite with lo <= hi"));
+                return Err(Error::at(at, "range must be finite with lo <= hi"));
             }
             for (j, m) in inp.mfs.iter().enumerate() {
                 if let Some(why) = m.mf.invalid() {
-                    return Err(Error::flag(
-                        format!("{at} MF {} (`{}`)", j + 1, m.name),
-                        why,
-                    ));
+                    return Err(Error::at(format!("{at} MF {} (`{}`)", j + 1, m.name), why));
                 }
             }
         }
         let o = &self.output;
         if !(o.range[0].is_finite() && o.range[1].is_finite() && o.range[0] <= o.range[1]) {
-            return Err(Error::flag("output", "range must be finite with lo <= hi"));
+            return Err(Error::at("output", "range must be finite with lo <= hi"));
         }
         for (j, m) in o.mfs.iter().enumerate() {
             let at = format!("output MF {} (`{}`)", j + 1, m.name);
             match &m.consequent {
                 Consequent::Linear(p) if p.len() != n + 1 => {
-                    return Err(Error::flag(at, format!("linear consequent needs {} parameters (one per input and a constant), got {}", n + 1, p.len())))
+                    return Err(Error::at(at, format!("linear consequent needs {} parameters (one per input and a constant), got {}", n + 1, p.len())))
                 }
                 Consequent::Linear(p) if p.iter().any(|v| !v.is_finite()) => {
-                    return Err(Error::flag(at, "parameters must be finite"))
+                    return Err(Error::at(at, "parameters must be finite"))
                 }
-                Consequent::Constant(c) if !c.is_finite() => return Err(Error::flag(at, "parameter must be finite")),
+                Consequent::Constant(c) if !c.is_finite() => return Err(Error::at(at, "parameter must be finite")),
                 _ => {}
             }
         }
         for (r, rule) in self.rules.iter().enumerate() {
             let at = format!("rule {}", r + 1);
             if rule.antecedent.len() != n {
-                return Err(Error::flag(
+                return Err(Error::at(
                     at,
                     format!(
                         "needs {n} antecedent indices, got {}",
@@ -241,7 +238,7 @@ impl Fis {
             }
             for (i, &a) in rule.antecedent.iter().enumerate() {
                 if a.unsigned_abs() as usize > self.inputs[i].mfs.len() {
-                    return Err(Error::flag(
+                    return Err(Error::at(
                         at,
                         format!(
                             "input {} MF index {a} out of range 0..={}",
@@ -252,7 +249,7 @@ impl Fis {
                 }
             }
             if rule.consequent > o.mfs.len() {
-                return Err(Error::flag(
+                return Err(Error::at(
                     at,
                     format!(
                         "output MF index {} out of range 0..={}",
@@ -262,7 +259,7 @@ impl Fis {
                 ));
             }
             if !(0.0..=1.0).contains(&rule.weight) {
-                return Err(Error::flag(
+                return Err(Error::at(
                     at,
                     format!("weight {} must be in [0, 1]", rule.weight),
                 ));
@@ -289,6 +286,21 @@ impl Fis {
     /// Evaluates one input vector (allocates scratch; use [`Evaluator`] in loops).
     pub fn eval(&self, x: &[f64]) -> f64 {
         Evaluator::new(self).eval(x)
+    }
+
+    /// The firmware's input rule, applied in place: each input clamped to its range, a
+    /// NaN input replaced by its range's midpoint. The generated code applies exactly this
+    /// (in single precision) before evaluating, and every controller that stands for the
+    /// firmware in the loop applies it too; plain [`Fis::eval`] does not, as in MATLAB.
+    pub fn firmware_inputs(&self, x: &mut [f64]) {
+        for (v, i) in x.iter_mut().zip(&self.inputs) {
+            let [lo, hi] = i.range;
+            *v = if v.is_nan() {
+                0.5 * (lo + hi)
+            } else {
+                v.clamp(lo, hi)
+            };
+        }
     }
 }
 

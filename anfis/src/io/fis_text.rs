@@ -349,7 +349,7 @@ pub fn parse(path: &Path, text: &str) -> Result<Fis> {
     )
     .map_err(|e| match e {
         Error::Input {
-            origin: crate::error::Origin::Flag(f),
+            origin: crate::error::Origin::Field(f),
             message,
         } => Error::file(path, None, format!("{f}: {message}")),
         other => other,

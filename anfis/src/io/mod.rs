@@ -21,14 +21,14 @@ pub fn read_model(path: &Path) -> Result<model::Model> {
     if is_fis {
         return Ok(model::Model {
             fis: fis_text::read(path)?,
-            provenance: serde_json::Value::Null,
+            provenance: None,
         });
     }
     let text = std::fs::read_to_string(path).map_err(|e| crate::Error::io(path, e))?;
     if text.trim_start().starts_with('[') {
         return Ok(model::Model {
             fis: fis_text::parse(path, &text)?,
-            provenance: serde_json::Value::Null,
+            provenance: None,
         });
     }
     model::parse(path, &text)

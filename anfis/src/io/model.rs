@@ -9,17 +9,22 @@
 //!  "rules": [{"antecedent": [1, 1], "consequent": 1, "weight": 1.0, "connective": "and"}],
 //!  "provenance": {…}}
 //! ```
-//! `provenance` is free-form (training data SHA-256, options, per-epoch errors).
+//! `provenance` ([`Provenance`]) records how a trained model was made: the data's
+//! SHA-256, the options, per-epoch errors, and the derivative-filter settings of the
+//! flights the data came from. It is typed and strict; models made elsewhere (an imported
+//! `.fis`, a hand-written JSON) have none.
 
 use std::path::Path;
 
 use serde::{Deserialize, Serialize};
 
+use crate::control::FilterSettings;
 use crate::error::{Error, Result};
 use crate::fis::{
     AndMethod, Connective, Consequent, Defuzz, Fis, Input, InputMf, Mf, MfKind, OrMethod, Output,
     OutputMf, Rule,
 };
+use crate::train::{EpochRecord, Select, TrainOptions};
 
 /// The format tag.
 pub const FORMAT: &str = "anfis-model";
@@ -93,17 +98,83 @@ fn sum() -> String {
     "sum".into()
 }
 
+/// A data file a model was trained or validated on.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct DataRef {
+    /// File name (not the path: the same data gives the same model wherever it lives).
+    pub file: String,
+    /// Data rows.
+    pub rows: usize,
+    /// SHA-256 of the file's bytes (hex).
+    pub sha256: String,
+}
+
+/// How a trained model was made. Written with its keys sorted.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Provenance {
+    /// `anfis`.
+    pub tool: String,
+    /// The training tool's version.
+    pub version: String,
+    /// The training data.
+    pub data: DataRef,
+    /// The validation (checking) data, if any.
+    pub validation: Option<DataRef>,
+    /// The file training started from instead of a grid partition, if any.
+    pub init_model: Option<String>,
+    /// The derivative filter of the flights the data came from (`None` when the data was
+    /// not written by `anfis collect`, or its variants used different filters).
+    pub controller: Option<FilterSettings>,
+    /// MFs per input.
+    pub mfs: Vec<usize>,
+    /// MF family per input (MATLAB names).
+    pub mf_types: Vec<String>,
+    /// Training options.
+    pub options: TrainOptions,
+    /// Per-epoch figures.
+    pub epochs: Vec<EpochRecord>,
+    /// Epoch of the saved system.
+    pub best_epoch: usize,
+    /// Its training RMSE.
+    pub best_train_rmse: f64,
+    /// Its validation RMSE.
+    pub best_validation_rmse: Option<f64>,
+    /// What selected it.
+    pub selected_by: Select,
+}
+
 /// A model with its provenance.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Model {
     /// The system.
     pub fis: Fis,
-    /// Free-form provenance (null when absent).
-    pub provenance: serde_json::Value,
+    /// How it was trained (`None` for systems made elsewhere).
+    pub provenance: Option<Provenance>,
+}
+
+impl Model {
+    /// The derivative-filter settings a controller around this model must use — the one
+    /// place they are read, with the one error when they are missing. `path` names the
+    /// model in the message.
+    pub fn filter_settings(&self, path: &Path) -> Result<FilterSettings> {
+        let settings = self.provenance.as_ref().and_then(|p| p.controller);
+        let Some(f) = settings else {
+            return Err(Error::field(
+                path,
+                "provenance.controller",
+                "missing: the model was not trained on `anfis collect` data flown with one derivative filter, so the filter coefficient N and the sample time its controller needs are unknown",
+            ));
+        };
+        f.check()
+            .map_err(|e| e.within("provenance.controller").in_file(path))?;
+        Ok(f)
+    }
 }
 
 /// Serializes a model to pretty JSON (floats in shortest round-trip form).
-pub fn to_json(fis: &Fis, provenance: &serde_json::Value) -> String {
+pub fn to_json(fis: &Fis, provenance: Option<&Provenance>) -> String {
     let var_in = |i: &Input| VarJson {
         name: i.name.clone(),
         range: i.range,
@@ -155,7 +226,10 @@ pub fn to_json(fis: &Fis, provenance: &serde_json::Value) -> String {
                 },
             })
             .collect(),
-        provenance: provenance.clone(),
+        // Through a `Value` so the provenance's keys come out sorted.
+        provenance: provenance.map_or(serde_json::Value::Null, |p| {
+            serde_json::to_value(p).expect("provenance serializes")
+        }),
     };
     let mut s = serde_json::to_string_pretty(&m).expect("model serializes");
     s.push('\n');
@@ -378,8 +452,12 @@ pub fn parse(path: &Path, text: &str) -> Result<Model> {
         defuzz,
     )
     .map_err(|e| e.in_file(path))?;
-    Ok(Model {
-        fis,
-        provenance: m.provenance,
-    })
+    let provenance = match m.provenance {
+        serde_json::Value::Null => None,
+        v => Some(
+            serde_json::from_value::<Provenance>(v)
+                .map_err(|e| Error::field(path, "provenance", e.to_string()))?,
+        ),
+    };
+    Ok(Model { fis, provenance })
 }

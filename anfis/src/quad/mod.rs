@@ -2,12 +2,14 @@
 //! and the fixed-step simulator. It knows nothing about fuzzy logic or training.
 
 pub mod dynamics;
+pub mod init;
 pub mod openloop;
 pub mod params;
 pub mod sim;
 
 pub use dynamics::{idx, NX};
+pub use init::InitialCondition;
 pub use params::{NoiseParams, Plant, PlantParams};
 pub use sim::{
-    initial_state, simulate, Actuation, Command, Controller, Flight, Measurement, Row, SimConfig,
+    simulate, Actuation, Command, Controller, Flight, Measurement, Row, SimConfig, THESIS_DURATION,
 };

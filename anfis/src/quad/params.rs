@@ -113,7 +113,7 @@ impl PlantParams {
         ];
         for (name, v) in positive {
             if !(v.is_finite() && v > 0.0) {
-                return Err(Error::flag(
+                return Err(Error::at(
                     name,
                     format!("must be a finite number > 0, got {v}"),
                 ));
@@ -126,14 +126,14 @@ impl PlantParams {
         ];
         for (name, v) in nonneg {
             if !(v.is_finite() && v >= 0.0) {
-                return Err(Error::flag(
+                return Err(Error::at(
                     name,
                     format!("must be a finite number >= 0, got {v}"),
                 ));
             }
         }
         if !(self.pwm_min.is_finite() && self.pwm_max.is_finite() && self.pwm_min < self.pwm_max) {
-            return Err(Error::flag(
+            return Err(Error::at(
                 "pwm_max",
                 format!(
                     "PWM limits must be finite with pwm_min < pwm_max, got {} and {}",
@@ -143,7 +143,7 @@ impl PlantParams {
         }
         let hover = (self.mass * self.gravity / (4.0 * self.thrust_coeff)).sqrt();
         if self.omega_max_rpm <= hover {
-            return Err(Error::flag(
+            return Err(Error::at(
                 "omega_max_rpm",
                 format!(
                     "must exceed the hover speed {hover:.1} rpm, got {}",

@@ -13,6 +13,10 @@ use crate::error::{Error, Result};
 /// The thesis's controller sample time [s] ("a sample time of 0.01 seconds").
 pub const THESIS_SAMPLE_TIME: f64 = 0.01;
 
+/// The thesis's closed-loop flight length [s] ("the simulation progress at a sample time
+/// of 0.01 seconds to a total of 20 seconds"): every verification flight lasts this long.
+pub const THESIS_DURATION: f64 = 20.0;
+
 /// Default RK4 sub-steps per control period (h = 5 ms). The inputs are held over each
 /// period, so RK4 is already converged: the test `substep_convergence` (tests/plant.rs)
 /// shows halving h changes z and the Euler angles of the 20 s thesis flights by < 1e-6
@@ -89,7 +93,7 @@ impl Default for SimConfig {
         SimConfig {
             sample_time: THESIS_SAMPLE_TIME,
             substeps: DEFAULT_SUBSTEPS,
-            duration: 20.0,
+            duration: THESIS_DURATION,
         }
     }
 }
@@ -98,17 +102,17 @@ impl SimConfig {
     /// Checks that the settings describe a runnable flight.
     pub fn check(&self) -> Result<()> {
         if !(self.sample_time.is_finite() && self.sample_time > 0.0) {
-            return Err(Error::flag("sample_time", "must be a finite number > 0"));
+            return Err(Error::at("sample_time", "must be a finite number > 0"));
         }
         if !(self.duration.is_finite() && self.duration > 0.0) {
-            return Err(Error::flag("duration", "must be a finite number > 0"));
+            return Err(Error::at("duration", "must be a finite number > 0"));
         }
         if self.substeps == 0 || self.substeps > 10_000 {
-            return Err(Error::flag("substeps", "must be between 1 and 10000"));
+            return Err(Error::at("substeps", "must be between 1 and 10000"));
         }
         // A flight keeps every row in memory (about 260 bytes each): 1e7 rows ≈ 2.6 GB.
         if self.duration / self.sample_time > 1.0e7 {
-            return Err(Error::flag(
+            return Err(Error::at(
                 "duration",
                 "more than 1e7 control periods in one flight",
             ));
@@ -188,56 +192,40 @@ fn actuate(plant: &Plant, a: &Actuation) -> ([f64; 4], [f64; 4], bool) {
     (pwm, cmd, sat)
 }
 
+/// One classic Runge–Kutta step of length h for ẋ = f(x) (inputs held over the step):
+/// x + h/6·(k₁ + 2k₂ + 2k₃ + k₄). The simulator's only integrator: the rigid body alone,
+/// or the rigid body with the motor lag appended to the state.
 #[inline]
-fn axpy<const N: usize>(x: &[f64; N], h: f64, k: &[f64; N]) -> [f64; N] {
-    let mut out = *x;
-    for i in 0..N {
-        out[i] += h * k[i];
-    }
-    out
+pub fn rk4<const N: usize>(x: &[f64; N], h: f64, f: impl Fn(&[f64; N]) -> [f64; N]) -> [f64; N] {
+    let axpy = |k: &[f64; N], a: f64| -> [f64; N] { std::array::from_fn(|i| x[i] + a * k[i]) };
+    let k1 = f(x);
+    let k2 = f(&axpy(&k1, 0.5 * h));
+    let k3 = f(&axpy(&k2, 0.5 * h));
+    let k4 = f(&axpy(&k3, h));
+    std::array::from_fn(|i| x[i] + h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]))
 }
 
-/// One RK4 step of length h with constant thrust and torques.
-#[inline]
-fn rk4_const(plant: &Plant, s: &[f64; NX], ft: &[f64; 4], h: f64) -> [f64; NX] {
-    let k1 = derivative(plant, s, ft);
-    let k2 = derivative(plant, &axpy(s, 0.5 * h, &k1), ft);
-    let k3 = derivative(plant, &axpy(s, 0.5 * h, &k2), ft);
-    let k4 = derivative(plant, &axpy(s, h, &k3), ft);
-    let mut out = *s;
-    for i in 0..NX {
-        out[i] += h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
-    }
-    out
+/// Rigid body (12 states) followed by the four motor speeds (first-order lag
+/// ω̇ = (ω_cmd − ω)/τ): the state the lagged simulation integrates.
+const NL: usize = NX + 4;
+
+fn with_lag(s: &[f64; NX], w: &[f64; 4]) -> [f64; NL] {
+    std::array::from_fn(|i| if i < NX { s[i] } else { w[i - NX] })
 }
 
-/// Rigid body plus first-order motor lag ω̇ = (ω_cmd − ω)/τ, integrated together.
-fn rk4_lag(
-    plant: &Plant,
-    s: &[f64; NX],
-    w: &[f64; 4],
-    w_cmd: &[f64; 4],
-    h: f64,
-) -> ([f64; NX], [f64; 4]) {
+fn lag_derivative(plant: &Plant, x: &[f64; NL], w_cmd: &[f64; 4]) -> [f64; NL] {
+    let s: [f64; NX] = std::array::from_fn(|i| x[i]);
+    let w: [f64; 4] = std::array::from_fn(|k| x[NX + k]);
+    let ft = thrust_torques(plant, &w.map(|v| v * v));
+    let ds = derivative(plant, &s, &ft);
     let tau = plant.motor_time_constant;
-    let f = |s: &[f64; NX], w: &[f64; 4]| {
-        let ft = thrust_torques(plant, &w.map(|v| v * v));
-        let dw: [f64; 4] = std::array::from_fn(|k| (w_cmd[k] - w[k]) / tau);
-        (derivative(plant, s, &ft), dw)
-    };
-    let (k1, l1) = f(s, w);
-    let (k2, l2) = f(&axpy(s, 0.5 * h, &k1), &axpy(w, 0.5 * h, &l1));
-    let (k3, l3) = f(&axpy(s, 0.5 * h, &k2), &axpy(w, 0.5 * h, &l2));
-    let (k4, l4) = f(&axpy(s, h, &k3), &axpy(w, h, &l3));
-    let mut so = *s;
-    for i in 0..NX {
-        so[i] += h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
-    }
-    let mut wo = *w;
-    for i in 0..4 {
-        wo[i] += h / 6.0 * (l1[i] + 2.0 * l2[i] + 2.0 * l3[i] + l4[i]);
-    }
-    (so, wo)
+    std::array::from_fn(|i| {
+        if i < NX {
+            ds[i]
+        } else {
+            (w_cmd[i - NX] - w[i - NX]) / tau
+        }
+    })
 }
 
 /// Why a state is outside the model's domain, if it is.
@@ -309,7 +297,7 @@ pub fn simulate(
     let mut rows = Vec::with_capacity(periods + 1);
     let mut saturated = 0usize;
     if let Some(reason) = runaway(&s) {
-        return Err(Error::flag(
+        return Err(Error::at(
             "init",
             format!("initial state invalid: {reason}"),
         ));
@@ -351,15 +339,16 @@ pub fn simulate(
         }
         saturated += sat as usize;
         if lag {
-            let mut w = w_now;
+            let mut x = with_lag(&s, &w_now);
             for _ in 0..cfg.substeps {
-                (s, w) = rk4_lag(plant, &s, &w, &w_cmd, h);
+                x = rk4(&x, h, |x| lag_derivative(plant, x, &w_cmd));
             }
-            omega = Some(w);
+            s = std::array::from_fn(|i| x[i]);
+            omega = Some(std::array::from_fn(|k| x[NX + k]));
         } else {
             let ft = thrust_torques(plant, &w_cmd.map(|v| v * v));
             for _ in 0..cfg.substeps {
-                s = rk4_const(plant, &s, &ft, h);
+                s = rk4(&s, h, |s| derivative(plant, s, &ft));
             }
         }
         if let Some(reason) = runaway(&s) {
@@ -372,14 +361,4 @@ pub fn simulate(
         saturated_s: saturated as f64 * cfg.sample_time,
         diverged,
     })
-}
-
-/// Builds a state vector from the controlled quantities (z, φ, θ, ψ) [m, rad], rest zero.
-pub fn initial_state(z: f64, phi: f64, theta: f64, psi: f64) -> [f64; NX] {
-    let mut s = [0.0; NX];
-    s[idx::Z] = z;
-    s[idx::PHI] = phi;
-    s[idx::THETA] = theta;
-    s[idx::PSI] = psi;
-    s
 }

@@ -181,7 +181,8 @@ pub struct SweepConfig {
 }
 
 /// A variant with its resolved gains.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct Variant {
     /// Name.
     pub name: String,
@@ -207,12 +208,12 @@ pub struct Sweep {
 fn check_dist(d: &Dist, name: &str) -> Result<usize> {
     let field = format!("init.{name}");
     match d {
-        Dist::Fixed(v) if !v.is_finite() => Err(Error::flag(field, "must be finite")),
+        Dist::Fixed(v) if !v.is_finite() => Err(Error::at(field, "must be finite")),
         Dist::Range { range: [lo, hi] } if !(lo.is_finite() && hi.is_finite() && lo <= hi) => {
-            Err(Error::flag(field, "range must be finite with lo <= hi"))
+            Err(Error::at(field, "range must be finite with lo <= hi"))
         }
         Dist::Grid { grid } if grid.is_empty() || grid.iter().any(|v| !v.is_finite()) => Err(
-            Error::flag(field, "grid must be a non-empty list of finite numbers"),
+            Error::at(field, "grid must be a non-empty list of finite numbers"),
         ),
         Dist::Grid { grid } => Ok(grid.len()),
         _ => Ok(1),
@@ -243,7 +244,7 @@ impl VariantSpec {
     fn resolve(&self, plant: &Plant, index: usize) -> Result<Variant> {
         let field = |s: &str| format!("variants[{index}].{s}");
         if self.gains.is_some() && self.design.is_some() {
-            return Err(Error::flag(
+            return Err(Error::at(
                 field("design"),
                 "give either `gains` or `design`, not both",
             ));
@@ -262,13 +263,8 @@ impl VariantSpec {
             let set = merge(d.z, d.attitude, [d.phi, d.theta, d.psi]);
             for k in 0..4 {
                 if let Some(spec) = set[k] {
-                    loops[k] = place_poles(b[k], &spec).map_err(|e| match e {
-                        Error::Input {
-                            origin: crate::error::Origin::Flag(f),
-                            message,
-                        } => Error::flag(field(&format!("design.{}.{f}", crate::AXES[k])), message),
-                        other => other,
-                    })?;
+                    loops[k] = place_poles(b[k], &spec)
+                        .map_err(|e| e.within(&field(&format!("design.{}", crate::AXES[k]))))?;
                 }
             }
         }
@@ -278,13 +274,7 @@ impl VariantSpec {
             theta: loops[2],
             psi: loops[3],
         };
-        gains.check().map_err(|e| match e {
-            Error::Input {
-                origin: crate::error::Origin::Flag(f),
-                message,
-            } => Error::flag(field(&format!("gains.{f}")), message),
-            other => other,
-        })?;
+        gains.check().map_err(|e| e.within(&field("gains")))?;
         Ok(Variant {
             name: self.name.clone(),
             gains,
@@ -315,7 +305,7 @@ impl SweepConfig {
         };
         sim.check()?;
         if self.record_every == 0 {
-            return Err(Error::flag("record_every", "must be at least 1"));
+            return Err(Error::at("record_every", "must be at least 1"));
         }
         let mut grid = 1usize;
         for (name, d) in self.init.components() {
@@ -323,7 +313,7 @@ impl SweepConfig {
         }
         let flights = self.flights.unwrap_or(grid);
         if flights == 0 || flights > 1_000_000 {
-            return Err(Error::flag("flights", "must be between 1 and 1000000"));
+            return Err(Error::at("flights", "must be between 1 and 1000000"));
         }
         let specs = if self.variants.is_empty() {
             vec![VariantSpec {
@@ -337,7 +327,7 @@ impl SweepConfig {
         let mut variants = Vec::with_capacity(specs.len());
         for (i, v) in specs.iter().enumerate() {
             if variants.iter().any(|w: &Variant| w.name == v.name) {
-                return Err(Error::flag(
+                return Err(Error::at(
                     format!("variants[{i}].name"),
                     format!("duplicate name `{}`", v.name),
                 ));
@@ -347,20 +337,20 @@ impl SweepConfig {
         // Every flight of the sweep is held in memory until selection (≈ 260 bytes a row).
         let rows = (flights as f64) * (variants.len() as f64) * (sim.periods() as f64 + 1.0);
         if rows > 2.0e7 {
-            return Err(Error::flag(
+            return Err(Error::at(
                 "flights",
                 format!("{flights} flights × {} variants × {} rows each is more than the 2e7 rows a sweep holds", variants.len(), sim.periods() + 1),
             ));
         }
         if let Some(s) = &self.selection {
             if s.itae_weights.iter().any(|w| !(w.is_finite() && *w >= 0.0)) {
-                return Err(Error::flag(
+                return Err(Error::at(
                     "selection.itae_weights",
                     "must be finite numbers >= 0",
                 ));
             }
             if !(s.effort_weight.is_finite() && s.effort_weight >= 0.0) {
-                return Err(Error::flag(
+                return Err(Error::at(
                     "selection.effort_weight",
                     "must be a finite number >= 0",
                 ));
@@ -368,7 +358,7 @@ impl SweepConfig {
             if s.max_saturated_s
                 .is_some_and(|m| !(m.is_finite() && m >= 0.0))
             {
-                return Err(Error::flag("selection.max_saturated_s", "must be >= 0"));
+                return Err(Error::at("selection.max_saturated_s", "must be >= 0"));
             }
         }
         Ok(Sweep {

@@ -3,7 +3,9 @@
 //! fuzzy logic or training.
 
 pub mod config;
+pub mod manifest;
 pub mod run;
 
 pub use config::{Sweep, SweepConfig};
-pub use run::{collect, initial_conditions, write_outputs, Collected, InitCond};
+pub use manifest::Manifest;
+pub use run::{collect, initial_conditions, write_outputs, Collected};

@@ -6,55 +6,19 @@ use std::path::Path;
 
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 use super::config::{Dist, Sweep};
+use super::manifest::Manifest;
 use crate::control::PdController;
 use crate::error::{Error, Result};
 use crate::metrics::{control_effort, flight_metrics};
-use crate::quad::{idx, simulate, Flight, NX};
-
-/// One initial condition, in the units of the config (m, deg, m/s, deg/s).
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
-pub struct InitCond {
-    /// z₀ [m].
-    pub z: f64,
-    /// φ₀ [deg].
-    pub phi_deg: f64,
-    /// θ₀ [deg].
-    pub theta_deg: f64,
-    /// ψ₀ [deg].
-    pub psi_deg: f64,
-    /// ż₀ [m/s].
-    pub vz: f64,
-    /// p₀ [deg/s].
-    pub p_deg_s: f64,
-    /// q₀ [deg/s].
-    pub q_deg_s: f64,
-    /// r₀ [deg/s].
-    pub r_deg_s: f64,
-}
-
-impl InitCond {
-    /// The plant state (SI units, radians).
-    pub fn state(&self) -> [f64; NX] {
-        let mut s = [0.0; NX];
-        s[idx::Z] = self.z;
-        s[idx::PHI] = self.phi_deg.to_radians();
-        s[idx::THETA] = self.theta_deg.to_radians();
-        s[idx::PSI] = self.psi_deg.to_radians();
-        s[idx::VZ] = self.vz;
-        s[idx::P] = self.p_deg_s.to_radians();
-        s[idx::Q] = self.q_deg_s.to_radians();
-        s[idx::R] = self.r_deg_s.to_radians();
-        s
-    }
-}
+use crate::quad::{simulate, Flight, InitialCondition};
 
 /// Draws the sweep's initial conditions: grid components take the i-th element of the
 /// grid product (cycling, last component fastest), range components are uniform draws
 /// from a ChaCha8 generator seeded with the config's seed, in component order per flight.
-pub fn initial_conditions(sweep: &Sweep) -> Vec<InitCond> {
+pub fn initial_conditions(sweep: &Sweep) -> Vec<InitialCondition> {
     let comps = sweep.raw.init.components();
     let sizes: Vec<usize> = comps
         .iter()
@@ -87,29 +51,31 @@ pub fn initial_conditions(sweep: &Sweep) -> Vec<InitCond> {
                     Dist::Grid { grid } => grid[grid_index[c]],
                 })
                 .collect();
-            InitCond {
+            InitialCondition {
                 z: v[0],
-                phi_deg: v[1],
-                theta_deg: v[2],
-                psi_deg: v[3],
+                phi: v[1],
+                theta: v[2],
+                psi: v[3],
                 vz: v[4],
-                p_deg_s: v[5],
-                q_deg_s: v[6],
-                r_deg_s: v[7],
+                p: v[5],
+                q: v[6],
+                r: v[7],
+                ..InitialCondition::default()
             }
         })
         .collect()
 }
 
 /// The fate of one simulated flight.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct RunRecord {
     /// Initial-condition index.
     pub flight: usize,
     /// Variant name.
     pub variant: String,
     /// Initial condition.
-    pub init: InitCond,
+    pub init: InitialCondition,
     /// Selection cost (ITAE terms + effort), when computed.
     pub cost: f64,
     /// Time at a PWM limit [s].
@@ -117,12 +83,13 @@ pub struct RunRecord {
     /// Whether its rows are in the datasets.
     pub kept: bool,
     /// Why it was not kept.
-    #[serde(skip_serializing_if = "Option::is_none")]
+    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub reason: Option<String>,
 }
 
 /// Counts for the manifest.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct Summary {
     /// Flights simulated (initial conditions × variants).
     pub simulated: usize,
@@ -148,7 +115,7 @@ pub struct Collected {
     pub summary: Summary,
 }
 
-fn fly(sweep: &Sweep, ic: &InitCond, v: usize) -> Result<Flight> {
+fn fly(sweep: &Sweep, ic: &InitialCondition, v: usize) -> Result<Flight> {
     let mut c = PdController::new(
         &sweep.plant,
         &sweep.variants[v].gains,
@@ -293,21 +260,6 @@ fn write_row(out: &mut Vec<u8>, e: f64, de: f64, u: f64) {
     writeln!(out, "{e:?},{de:?},{u:?}").expect("writing to a Vec cannot fail");
 }
 
-/// The manifest written beside the datasets.
-#[derive(Serialize)]
-struct Manifest<'a> {
-    format: &'static str,
-    tool: &'static str,
-    version: &'static str,
-    seed: u64,
-    config: &'a super::config::SweepConfig,
-    variants: &'a [super::config::Variant],
-    plant: &'a crate::quad::PlantParams,
-    summary: &'a Summary,
-    files: serde_json::Value,
-    runs: &'a [RunRecord],
-}
-
 /// Writes DIR/altitude.csv, DIR/attitude.csv and DIR/manifest.json. All three are written
 /// to temporaries first and renamed only when every one is complete.
 pub fn write_outputs(dir: &Path, sweep: &Sweep, c: &Collected) -> Result<()> {
@@ -315,27 +267,10 @@ pub fn write_outputs(dir: &Path, sweep: &Sweep, c: &Collected) -> Result<()> {
         return Err(Error::file(dir, None, "output directory is a file"));
     }
     std::fs::create_dir_all(dir).map_err(|e| Error::io(dir, e))?;
-    let manifest = Manifest {
-        format: "anfis-sweep-manifest",
-        tool: "anfis",
-        version: crate::VERSION,
-        seed: sweep.raw.seed,
-        config: &sweep.raw,
-        variants: &sweep.variants,
-        plant: sweep.plant.params(),
-        summary: &c.summary,
-        files: serde_json::json!({
-            "altitude.csv": {"rows": c.summary.altitude_rows, "columns": ["e", "de", "u"], "u": "U1 [N], including m*g"},
-            "attitude.csv": {"rows": c.summary.attitude_rows, "columns": ["e", "de", "u"], "u": "U2..U4 [N*m], phi, theta and psi pooled"},
-        }),
-        runs: &c.runs,
-    };
-    let mut json =
-        serde_json::to_vec_pretty(&manifest).map_err(|e| Error::Numeric(e.to_string()))?;
-    json.push(b'\n');
+    let json = Manifest::new(sweep, c).to_json();
     crate::io::atomic::write_set(&[
         (dir.join("altitude.csv"), &c.altitude),
         (dir.join("attitude.csv"), &c.attitude),
-        (dir.join("manifest.json"), &json),
+        (dir.join(super::manifest::FILE), json.as_bytes()),
     ])
 }

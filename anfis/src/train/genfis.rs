@@ -17,19 +17,21 @@ use crate::fis::{
 };
 
 /// Consequent order.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 pub enum Order {
     /// Constant consequents.
+    #[serde(rename = "constant")]
     Zero,
     /// Linear consequents (MATLAB's default).
+    #[serde(rename = "linear")]
     First,
 }
 
 /// Initial MF parameters of MATLAB's `genparam` for `kind` on [lo, hi].
 pub fn initial_mfs(kind: MfKind, n: usize, lo: f64, hi: f64) -> Result<Vec<Mf>> {
     if n < 2 {
-        return Err(Error::flag(
-            "--mfs",
+        return Err(Error::at(
+            "mfs",
             "grid partitions need at least 2 MFs per input",
         ));
     }
@@ -73,8 +75,8 @@ pub fn genfis1(data: &Dataset, mfs: &[usize], kinds: &[MfKind], order: Order) ->
     let n = data.n_inputs;
     for k in kinds {
         if matches!(k, MfKind::Sig | MfKind::S | MfKind::Z) {
-            return Err(Error::flag(
-                "--mf-type",
+            return Err(Error::at(
+                "mf_type",
                 format!("{} is open on one side and cannot form a grid partition (MATLAB's genfis1 rejects it too)", k.name()),
             ));
         }
@@ -85,7 +87,7 @@ pub fn genfis1(data: &Dataset, mfs: &[usize], kinds: &[MfKind], order: Order) ->
         let lo = col.iter().copied().fold(f64::INFINITY, f64::min);
         let hi = col.iter().copied().fold(f64::NEG_INFINITY, f64::max);
         if lo == hi {
-            return Err(Error::flag(
+            return Err(Error::at(
                 format!("column `{}`", data.names[i]),
                 format!("is constant ({lo}): an input needs a range to partition"),
             ));

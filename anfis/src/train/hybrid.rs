@@ -18,7 +18,7 @@
 //! Pure back-propagation (MATLAB's method 0) skips the least squares and moves the
 //! premises and consequents together along the normalized gradient.
 
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 use super::lse::{ridge_solve_chunked, Regressors, MATLAB_RIDGE};
 use super::Dataset;
@@ -30,7 +30,7 @@ use crate::par::{for_each_mut, map_chunks, CHUNK};
 pub const MAX_UNKNOWNS: usize = 2_000;
 
 /// Learning method.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum Method {
     /// Least squares + back-propagation (MATLAB's default, method 1).
@@ -40,7 +40,7 @@ pub enum Method {
 }
 
 /// Which epoch's system to keep.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum Select {
     /// Minimum validation RMSE when validation data is given, else minimum training RMSE.
@@ -52,7 +52,8 @@ pub enum Select {
 }
 
 /// Training options; defaults are MATLAB's `anfisOptions` defaults.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct TrainOptions {
     /// Epochs (MATLAB default 10).
     pub epochs: usize,
@@ -74,35 +75,41 @@ pub struct TrainOptions {
 
 impl Default for TrainOptions {
     fn default() -> Self {
-        TrainOptions {
-            epochs: 10,
-            error_goal: 0.0,
-            step_size: 0.01,
-            decrease_rate: 0.9,
-            increase_rate: 1.1,
-            method: Method::Hybrid,
-            ridge: MATLAB_RIDGE,
-            select: Select::Auto,
-        }
+        TrainOptions::MATLAB
     }
 }
 
 impl TrainOptions {
-    /// Checks ranges; errors name the flag.
+    /// MATLAB's `anfisOptions` defaults (Fuzzy Logic Toolbox documentation): 10 epochs,
+    /// error goal 0, initial step size 0.01, decrease rate 0.9, increase rate 1.1, hybrid
+    /// learning; ridge λ = 1e-6 reproduces its RLS started from 1e6·I. The one owner of the
+    /// training defaults: `anfis train`'s flags and `pipeline.json` both start from here.
+    pub const MATLAB: TrainOptions = TrainOptions {
+        epochs: 10,
+        error_goal: 0.0,
+        step_size: 0.01,
+        decrease_rate: 0.9,
+        increase_rate: 1.1,
+        method: Method::Hybrid,
+        ridge: MATLAB_RIDGE,
+        select: Select::Auto,
+    };
+
+    /// Checks ranges; errors name the field (`epochs`, `step_size`, …).
     pub fn check(&self) -> Result<()> {
         if self.epochs == 0 || self.epochs > 1_000_000 {
-            return Err(Error::flag("--epochs", "must be between 1 and 1000000"));
+            return Err(Error::at("epochs", "must be between 1 and 1000000"));
         }
         let checks = [
-            ("--error-goal", self.error_goal, 0.0, false),
-            ("--step-size", self.step_size, 0.0, true),
-            ("--decrease-rate", self.decrease_rate, 0.0, true),
-            ("--increase-rate", self.increase_rate, 0.0, true),
-            ("--ridge", self.ridge, 0.0, false),
+            ("error_goal", self.error_goal, 0.0, false),
+            ("step_size", self.step_size, 0.0, true),
+            ("decrease_rate", self.decrease_rate, 0.0, true),
+            ("increase_rate", self.increase_rate, 0.0, true),
+            ("ridge", self.ridge, 0.0, false),
         ];
         for (flag, v, lo, strict) in checks {
             if !(v.is_finite() && if strict { v > lo } else { v >= lo }) {
-                return Err(Error::flag(
+                return Err(Error::at(
                     flag,
                     format!(
                         "must be a finite number {} {lo}, got {v}",
@@ -116,7 +123,8 @@ impl TrainOptions {
 }
 
 /// One epoch's figures.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct EpochRecord {
     /// 1-based epoch.
     pub epoch: usize,
@@ -161,7 +169,7 @@ struct Layout {
 fn layout(fis: &Fis) -> Result<Layout> {
     let n = fis.n_inputs();
     let bad = |m: &str| {
-        Err(Error::flag(
+        Err(Error::at(
             "model",
             format!("cannot train this system: {m} (MATLAB's anfis has the same restriction)"),
         ))
@@ -630,8 +638,8 @@ pub fn train(
 ) -> Result<TrainResult> {
     opts.check()?;
     if data.n_inputs != init.n_inputs() {
-        return Err(Error::flag(
-            "--data",
+        return Err(Error::at(
+            "data",
             format!(
                 "has {} input columns, the model has {} inputs",
                 data.n_inputs,
@@ -641,8 +649,8 @@ pub fn train(
     }
     if let Some(v) = validation {
         if v.n_inputs != init.n_inputs() {
-            return Err(Error::flag(
-                "--validation",
+            return Err(Error::at(
+                "validation",
                 format!(
                     "has {} input columns, the model has {} inputs",
                     v.n_inputs,
@@ -653,8 +661,8 @@ pub fn train(
     }
     let select = match (opts.select, validation.is_some()) {
         (Select::Validation, false) => {
-            return Err(Error::flag(
-                "--select",
+            return Err(Error::at(
+                "select",
                 "validation selection needs --validation data",
             ))
         }
@@ -667,8 +675,8 @@ pub fn train(
     // P = rules × consequent width: cap P so that stays within memory (2,000 → 32 MB each).
     let unknowns = lay.ante.len() * if lay.linear { lay.n + 1 } else { 1 };
     if unknowns > MAX_UNKNOWNS {
-        return Err(Error::flag(
-            "--mfs",
+        return Err(Error::at(
+            "mfs",
             format!("{} rules give {unknowns} least-squares unknowns; at most {MAX_UNKNOWNS} are trained", lay.ante.len()),
         ));
     }

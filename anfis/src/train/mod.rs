@@ -4,10 +4,14 @@
 
 pub mod genfis;
 pub mod hybrid;
+pub mod job;
 pub mod lse;
+pub mod spec;
 
 pub use genfis::{genfis1, Order};
 pub use hybrid::{sse_gradient, train, EpochRecord, Method, Select, TrainOptions, TrainResult};
+pub use job::{TrainJob, Trained};
+pub use spec::{CheckedTrain, PerInput, TrainSpec};
 
 use crate::error::{Error, Result};
 use crate::io::csvfmt::Table;

@@ -1,0 +1,171 @@
+//! The sweep manifest (`manifest.json` beside the datasets): what was flown, with what
+//! plant and gains, and what was kept. Written and read only here.
+//!
+//! ```text
+//! {"format": "anfis-sweep-manifest", "version": 1, "tool": "anfis", "tool_version": "0.1.0",
+//!  "seed", "config": {…sweep.json…}, "variants": [{"name", "gains"}], "plant": {…},
+//!  "summary": {…}, "files": {"altitude.csv": {"rows", "columns", "u"}, …}, "runs": [{…}]}
+//! ```
+
+use std::collections::BTreeMap;
+use std::path::Path;
+
+use serde::{Deserialize, Serialize};
+
+use super::config::{SweepConfig, Variant};
+use super::run::{Collected, RunRecord, Summary};
+use super::Sweep;
+use crate::control::FilterSettings;
+use crate::error::{Error, Result};
+use crate::quad::PlantParams;
+
+/// The manifest's file name.
+pub const FILE: &str = "manifest.json";
+/// The format tag.
+pub const FORMAT: &str = "anfis-sweep-manifest";
+/// The version this build writes and reads.
+pub const VERSION: u32 = 1;
+
+/// What one dataset file holds.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct FileInfo {
+    /// Data rows.
+    pub rows: usize,
+    /// Column names.
+    pub columns: Vec<String>,
+    /// What the target column is, with its unit.
+    pub u: String,
+}
+
+/// The manifest.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Manifest {
+    /// Always [`FORMAT`].
+    pub format: String,
+    /// Always [`VERSION`].
+    pub version: u32,
+    /// `anfis`.
+    pub tool: String,
+    /// The writing tool's version.
+    pub tool_version: String,
+    /// The sweep's seed.
+    pub seed: u64,
+    /// The configuration as read.
+    pub config: SweepConfig,
+    /// Variants with resolved gains.
+    pub variants: Vec<Variant>,
+    /// The plant flown.
+    pub plant: PlantParams,
+    /// Counts.
+    pub summary: Summary,
+    /// Per dataset file.
+    pub files: BTreeMap<String, FileInfo>,
+    /// Every flight's fate.
+    pub runs: Vec<RunRecord>,
+}
+
+impl Manifest {
+    /// The manifest of a finished sweep.
+    pub fn new(sweep: &Sweep, c: &Collected) -> Manifest {
+        let cols = || vec!["e".to_string(), "de".into(), "u".into()];
+        let mut files = BTreeMap::new();
+        files.insert(
+            "altitude.csv".to_string(),
+            FileInfo {
+                rows: c.summary.altitude_rows,
+                columns: cols(),
+                u: "U1 [N], including m*g".into(),
+            },
+        );
+        files.insert(
+            "attitude.csv".to_string(),
+            FileInfo {
+                rows: c.summary.attitude_rows,
+                columns: cols(),
+                u: "U2..U4 [N*m], phi, theta and psi pooled".into(),
+            },
+        );
+        Manifest {
+            format: FORMAT.into(),
+            version: VERSION,
+            tool: "anfis".into(),
+            tool_version: crate::VERSION.into(),
+            seed: sweep.raw.seed,
+            config: sweep.raw.clone(),
+            variants: sweep.variants.clone(),
+            plant: sweep.plant.params().clone(),
+            summary: c.summary.clone(),
+            files,
+            runs: c.runs.clone(),
+        }
+    }
+
+    /// Pretty JSON with a final newline.
+    pub fn to_json(&self) -> String {
+        let mut s = serde_json::to_string_pretty(self).expect("a manifest serializes");
+        s.push('\n');
+        s
+    }
+
+    /// Reads a manifest; errors name the file and the field.
+    pub fn read(path: &Path) -> Result<Manifest> {
+        let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, e))?;
+        let v: serde_json::Value = serde_json::from_str(&text)
+            .map_err(|e| Error::file(path, Some(e.line()), e.to_string()))?;
+        if v.get("format").and_then(|f| f.as_str()) != Some(FORMAT) {
+            return Err(Error::field(
+                path,
+                "format",
+                format!("expected \"{FORMAT}\""),
+            ));
+        }
+        if v.get("version").and_then(|f| f.as_u64()) != Some(VERSION as u64) {
+            return Err(Error::field(
+                path,
+                "version",
+                format!("this build reads manifest version {VERSION}; re-run `anfis collect`"),
+            ));
+        }
+        serde_json::from_value(v).map_err(|e| Error::file(path, None, e.to_string()))
+    }
+
+    /// The manifest beside a dataset file, if there is one of ours: `None` when the
+    /// directory has no `manifest.json` or one of another format; an error when it is an
+    /// anfis manifest that cannot be read.
+    pub fn beside(data: &Path) -> Result<Option<Manifest>> {
+        let path = data.parent().unwrap_or(Path::new(".")).join(FILE);
+        let Ok(text) = std::fs::read_to_string(&path) else {
+            return Ok(None);
+        };
+        let ours = serde_json::from_str::<serde_json::Value>(&text)
+            .ok()
+            .is_some_and(|v| v.get("format").and_then(|f| f.as_str()) == Some(FORMAT));
+        if !ours {
+            return Ok(None);
+        }
+        Manifest::read(&path).map(Some)
+    }
+
+    /// The derivative-filter settings every flight of the sweep used, so that a model
+    /// trained on its data computes ė the same way in the loop and in firmware; `None`
+    /// when the variants use different filter coefficients (then no single controller
+    /// reproduces the data's ė).
+    pub fn filter_settings(&self) -> Option<FilterSettings> {
+        let ns: Vec<f64> = self
+            .variants
+            .iter()
+            .flat_map(|v| v.gains.loops().map(|g| g.n))
+            .collect();
+        let first = *ns.first()?;
+        if ns.iter().any(|n| *n != first) {
+            return None;
+        }
+        Some(FilterSettings {
+            n: first,
+            sample_time: self.config.sample_time,
+            init: self.config.filter_init,
+        })
+    }
+}

@@ -1,0 +1,147 @@
+//! One training run from files: read the data, build or read the initial system, train,
+//! and write the model with its provenance atomically. What `anfis train` and the
+//! pipeline both execute.
+
+use std::path::Path;
+
+use sha2::{Digest, Sha256};
+
+use super::genfis::genfis1;
+use super::hybrid::{train, EpochRecord, TrainResult};
+use super::spec::CheckedTrain;
+use super::Dataset;
+use crate::error::{Error, Result};
+use crate::fis::Fis;
+use crate::io::model::{to_json, DataRef, Provenance};
+use crate::sweep::Manifest;
+
+/// What to train and where to write it.
+#[derive(Debug, Clone)]
+pub struct TrainJob<'a> {
+    /// Training data CSV.
+    pub data: &'a Path,
+    /// Validation data CSV.
+    pub validation: Option<&'a Path>,
+    /// Start from this system instead of a grid partition.
+    pub init_model: Option<&'a Path>,
+    /// Structure and options.
+    pub spec: CheckedTrain,
+    /// The model's name.
+    pub name: String,
+    /// Where to write the model JSON.
+    pub out: &'a Path,
+}
+
+/// A finished run.
+#[derive(Debug, Clone)]
+pub struct Trained {
+    /// The training outcome (the saved system is `result.fis`).
+    pub result: TrainResult,
+    /// The system training started from.
+    pub initial: Fis,
+    /// What was written into the model file.
+    pub provenance: Provenance,
+}
+
+/// A path's file name: provenance records names and hashes, not machine-specific paths.
+fn file_name(path: &Path) -> String {
+    path.file_name()
+        .map(|f| f.to_string_lossy().into_owned())
+        .unwrap_or_default()
+}
+
+fn data_ref(path: &Path, rows: usize) -> Result<DataRef> {
+    let bytes = std::fs::read(path).map_err(|e| Error::io(path, e))?;
+    Ok(DataRef {
+        file: file_name(path),
+        rows,
+        sha256: format!("{:x}", Sha256::digest(&bytes)),
+    })
+}
+
+/// Runs `job`; `progress` sees every epoch.
+pub fn run(job: &TrainJob, progress: &mut dyn FnMut(&EpochRecord)) -> Result<Trained> {
+    if job.out.is_dir() {
+        return Err(Error::file(
+            job.out,
+            None,
+            "is a directory, expected a model file path",
+        ));
+    }
+    let data = Dataset::read(job.data)?;
+    let validation = job.validation.map(Dataset::read).transpose()?;
+    if let (Some(v), Some(p)) = (&validation, job.validation) {
+        if v.n_inputs != data.n_inputs {
+            return Err(Error::file(
+                p,
+                Some(1),
+                format!(
+                    "has {} input columns, the training data {}",
+                    v.n_inputs, data.n_inputs
+                ),
+            ));
+        }
+    }
+    let spec = &job.spec;
+    if spec.mfs.len() != data.n_inputs && job.init_model.is_none() {
+        return Err(Error::at(
+            "mfs",
+            format!(
+                "gives {} counts for the {} inputs of {}",
+                spec.mfs.len(),
+                data.n_inputs,
+                job.data.display()
+            ),
+        ));
+    }
+    let init = match job.init_model {
+        Some(p) => crate::io::read_fis(p)?,
+        None => {
+            genfis1(&data, &spec.mfs, &spec.kinds, spec.order).map_err(|e| e.in_file(job.data))?
+        }
+    };
+    let controller = Manifest::beside(job.data)?.and_then(|m| m.filter_settings());
+    let mut result = train(
+        init.clone(),
+        &data,
+        validation.as_ref(),
+        &spec.opts,
+        progress,
+    )?;
+    result.fis.name = job.name.clone();
+    let provenance = Provenance {
+        tool: "anfis".into(),
+        version: crate::VERSION.into(),
+        data: data_ref(job.data, data.rows())?,
+        validation: match (job.validation, &validation) {
+            (Some(p), Some(v)) => Some(data_ref(p, v.rows())?),
+            _ => None,
+        },
+        init_model: job.init_model.map(file_name),
+        controller,
+        // What training started from: the grid asked for, or the given system's own MFs.
+        mfs: init.inputs.iter().map(|i| i.mfs.len()).collect(),
+        mf_types: init
+            .inputs
+            .iter()
+            .map(|i| {
+                i.mfs
+                    .first()
+                    .map_or("none", |m| m.mf.kind.name())
+                    .to_string()
+            })
+            .collect(),
+        options: spec.opts.clone(),
+        epochs: result.epochs.clone(),
+        best_epoch: result.best_epoch,
+        best_train_rmse: result.best_train_rmse,
+        best_validation_rmse: result.best_validation_rmse,
+        selected_by: result.selected_by,
+    };
+    crate::io::write_atomic(job.out, to_json(&result.fis, Some(&provenance)).as_bytes())?;
+    Ok(Trained {
+        result,
+        initial: init,
+        provenance,
+    })
+}

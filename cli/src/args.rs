@@ -1,0 +1,401 @@
+//! Raw command-line arguments (clap derive). Nothing here is validated beyond syntax.
+
+use std::path::PathBuf;
+
+use anfis::train::TrainOptions;
+use clap::{Args, Parser, Subcommand, ValueEnum};
+
+/// From quadcopter flight data to neuro-fuzzy (ANFIS) controllers and firmware sources.
+#[derive(Debug, Parser)]
+#[command(name = "anfis", version, about, long_about = None)]
+pub struct Cli {
+    /// The command to run.
+    #[command(subcommand)]
+    pub command: Command,
+}
+
+/// Commands.
+#[derive(Debug, Subcommand)]
+pub enum Command {
+    /// Hover linearization, PD loop analysis and PD design by pole placement.
+    Design(DesignArgs),
+    /// Simulate the quadcopter open-loop, under PD or under the ANFIS models.
+    Simulate(SimulateArgs),
+    /// Sweep PD-controlled flights and write (e, de, u) training datasets.
+    Collect(CollectArgs),
+    /// Train a Sugeno ANFIS model with MATLAB's hybrid rule.
+    Train(TrainArgs),
+    /// Generate standalone C99 or no_std Rust sources for a model.
+    Codegen(CodegenArgs),
+    /// Fly the thesis cases and a random set with PD, ANFIS and the generated code.
+    Verify(VerifyArgs),
+    /// The whole job: collect, train, codegen, verify, report.
+    Pipeline(PipelineArgs),
+    /// Evaluate a model (JSON or MATLAB .fis) on a CSV of inputs.
+    Eval(EvalArgs),
+    /// Convert a model between anfis JSON and MATLAB .fis.
+    Export(ExportArgs),
+    /// Host generated controllers for a verification (internal).
+    #[command(hide = true)]
+    FirmwareHost(HostArgs),
+}
+
+/// `anfis firmware-host` (internal): loads a library of generated controllers and
+/// answers a verification's requests on stdin/stdout.
+#[derive(Debug, Args)]
+pub struct HostArgs {
+    /// The shared library.
+    #[arg(long)]
+    pub lib: PathBuf,
+    /// The altitude set's name.
+    #[arg(long)]
+    pub altitude: String,
+    /// The attitude set's name.
+    #[arg(long)]
+    pub attitude: String,
+}
+
+/// `anfis verify`.
+#[derive(Debug, Args)]
+pub struct VerifyArgs {
+    /// Directory with altitude.json and attitude.json.
+    #[arg(long, default_value = "datasets/models")]
+    pub models: PathBuf,
+    /// Directory with the generated c/ and rust/src/ sets (altitude_eval, altitude_lut, attitude_eval, attitude_lut).
+    #[arg(long, default_value = "generated")]
+    pub generated: PathBuf,
+    /// Sweep configuration whose gain variants compete as fixed-gain PD controllers.
+    #[arg(long, default_value = "datasets/sweep.json")]
+    pub sweep: PathBuf,
+    /// Number of random initial conditions (at most 10000).
+    #[arg(long, default_value_t = 100)]
+    pub random: usize,
+    /// The generated runs to fly.
+    #[arg(long, value_enum, value_delimiter = ',', default_values_t = [FirmwareArg::CEval, FirmwareArg::CLut, FirmwareArg::RustEval, FirmwareArg::RustLut])]
+    pub firmware: Vec<FirmwareArg>,
+    /// Where to build the generated code (default: a temporary directory).
+    #[arg(long)]
+    pub build_dir: Option<PathBuf>,
+    /// Print one JSON object.
+    #[arg(long)]
+    pub json: bool,
+    /// No progress output.
+    #[arg(long)]
+    pub quiet: bool,
+}
+
+/// A generated run `verify` flies.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum FirmwareArg {
+    /// The C eval set.
+    CEval,
+    /// The C lut set.
+    CLut,
+    /// The Rust eval set.
+    RustEval,
+    /// The Rust lut set.
+    RustLut,
+}
+
+/// Target language.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum LangArg {
+    /// C99 (`.h` + `.c`), also valid C++.
+    C,
+    /// A no_std Rust module.
+    Rust,
+}
+
+/// Generated variant.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum VariantArg {
+    /// Evaluate the fuzzy system.
+    Eval,
+    /// Interpolate in a precomputed table.
+    Lut,
+}
+
+/// `anfis codegen`.
+#[derive(Debug, Args)]
+pub struct CodegenArgs {
+    /// Model (anfis JSON or MATLAB .fis).
+    #[arg(long)]
+    pub model: PathBuf,
+    /// Target language.
+    #[arg(long, value_enum)]
+    pub lang: LangArg,
+    /// Direct evaluation or lookup table.
+    #[arg(long, value_enum)]
+    pub variant: VariantArg,
+    /// Base name of files and symbols (default: the model name).
+    #[arg(long)]
+    pub name: Option<String>,
+    /// Table points per input, e.g. 33x33 (lut).
+    #[arg(long, conflicts_with = "lut_error")]
+    pub lut_size: Option<String>,
+    /// The smallest uniform table whose measured error is at most this (lut).
+    #[arg(long)]
+    pub lut_error: Option<f64>,
+    /// Also emit the per-tick controller (two-input e, de models).
+    #[arg(long)]
+    pub controller: bool,
+    /// Derivative-filter coefficient N [1/s] (default: from the model's provenance).
+    #[arg(long)]
+    pub filter_n: Option<f64>,
+    /// Controller sample time [s] (default: from the model's provenance).
+    #[arg(long)]
+    pub sample_time: Option<f64>,
+    /// Added to the model output (default 0: the default altitude model already includes m*g).
+    #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
+    pub feed_forward: f64,
+    /// Output clamp LO,HI (default: the model's output range).
+    #[arg(long, allow_negative_numbers = true)]
+    pub output_limits: Option<String>,
+    /// Filter state after reset.
+    #[arg(long, value_enum)]
+    pub filter_init: Option<FilterInitArg>,
+    /// Output directory.
+    #[arg(long)]
+    pub out_dir: PathBuf,
+    /// Print a JSON summary.
+    #[arg(long)]
+    pub json: bool,
+}
+
+/// `anfis pipeline`.
+#[derive(Debug, Args)]
+pub struct PipelineArgs {
+    /// Pipeline configuration (JSON); paths in it are relative to it.
+    #[arg(long, default_value = "datasets/pipeline.json")]
+    pub config: PathBuf,
+    /// Output directory.
+    #[arg(long)]
+    pub out_dir: PathBuf,
+    /// No progress output.
+    #[arg(long)]
+    pub quiet: bool,
+}
+
+/// Learning method.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum MethodArg {
+    /// Least squares + back-propagation (MATLAB's default).
+    Hybrid,
+    /// Back-propagation only (MATLAB's method 0).
+    Backprop,
+}
+
+/// Model selection.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum SelectArg {
+    /// Minimum training RMSE.
+    Train,
+    /// Minimum validation RMSE.
+    Validation,
+}
+
+/// Consequent order.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum OrderArg {
+    /// First order: p·x + r (MATLAB's default).
+    Linear,
+    /// Zero order: a constant per rule.
+    Constant,
+}
+
+/// `anfis train`.
+#[derive(Debug, Args)]
+pub struct TrainArgs {
+    /// Training data CSV: header row; every column but the last is an input, the last the target.
+    #[arg(long)]
+    pub data: PathBuf,
+    /// Validation (checking) data CSV with the same columns.
+    #[arg(long)]
+    pub validation: Option<PathBuf>,
+    /// MFs per input: one count for all, or one per input (`7,6`) [default: 5, as MATLAB's genfis1].
+    #[arg(long)]
+    pub mfs: Option<String>,
+    /// MF family for all inputs or per input (`gbell`, `gauss`, `gauss2`, `tri`, `trap`, `dsig`, `psig`, `pi`; `mf` suffix optional) [default: gbellmf].
+    #[arg(long)]
+    pub mf_type: Option<String>,
+    /// Start from this system (JSON or .fis) instead of the genfis1 grid partition.
+    #[arg(long, conflicts_with_all = ["mfs", "mf_type"])]
+    pub init_model: Option<PathBuf>,
+    /// Consequent order.
+    #[arg(long, value_enum, default_value = "linear")]
+    pub order: OrderArg,
+    /// Epochs.
+    #[arg(long, default_value_t = TrainOptions::MATLAB.epochs)]
+    pub epochs: usize,
+    /// Stop when the training RMSE reaches this.
+    #[arg(long, default_value_t = TrainOptions::MATLAB.error_goal)]
+    pub error_goal: f64,
+    /// Initial step size.
+    #[arg(long, default_value_t = TrainOptions::MATLAB.step_size)]
+    pub step_size: f64,
+    /// Step-size decrease rate.
+    #[arg(long, default_value_t = TrainOptions::MATLAB.decrease_rate)]
+    pub decrease_rate: f64,
+    /// Step-size increase rate.
+    #[arg(long, default_value_t = TrainOptions::MATLAB.increase_rate)]
+    pub increase_rate: f64,
+    /// Learning method.
+    #[arg(long, value_enum, default_value = "hybrid")]
+    pub method: MethodArg,
+    /// Ridge regularization of the least-squares pass (1e-6 equals MATLAB's RLS).
+    #[arg(long, default_value_t = TrainOptions::MATLAB.ridge)]
+    pub ridge: f64,
+    /// Which epoch's model to save (default: validation when --validation is given, else train).
+    #[arg(long, value_enum)]
+    pub select: Option<SelectArg>,
+    /// Model name (default: the output file's stem).
+    #[arg(long)]
+    pub name: Option<String>,
+    /// Where to write the model JSON.
+    #[arg(long)]
+    pub out: PathBuf,
+    /// Print one JSON object with the per-epoch errors.
+    #[arg(long)]
+    pub json: bool,
+    /// No progress output.
+    #[arg(long)]
+    pub quiet: bool,
+}
+
+/// `anfis eval`.
+#[derive(Debug, Args)]
+pub struct EvalArgs {
+    /// Model (anfis JSON or MATLAB .fis).
+    #[arg(long)]
+    pub model: PathBuf,
+    /// Input CSV: header, one column per model input in model order.
+    #[arg(long)]
+    pub input: PathBuf,
+    /// Output CSV (default: stdout).
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+}
+
+/// Export format.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum FormatArg {
+    /// MATLAB .fis text.
+    Fis,
+    /// anfis model JSON.
+    Json,
+}
+
+/// `anfis export`.
+#[derive(Debug, Args)]
+pub struct ExportArgs {
+    /// Model (anfis JSON or MATLAB .fis).
+    #[arg(long)]
+    pub model: PathBuf,
+    /// Output format.
+    #[arg(long, value_enum)]
+    pub format: FormatArg,
+    /// Output file.
+    #[arg(long)]
+    pub out: PathBuf,
+}
+
+/// `anfis design`.
+#[derive(Debug, Args)]
+pub struct DesignArgs {
+    /// Plant file (JSON or TOML); default: the thesis quadcopter.
+    #[arg(long)]
+    pub plant: Option<PathBuf>,
+    /// Gain file (JSON: {"z": {"kp", "kd", "n"}, "phi": …, "theta": …, "psi": …}); default: the thesis gains.
+    #[arg(long)]
+    pub gains: Option<PathBuf>,
+    /// Design a loop from specs instead: AXIS:wn=W,zeta=Z or AXIS:ts=T,os=P (optional ,n=N);
+    /// AXIS is z, phi, theta, psi or attitude. Repeatable.
+    #[arg(long = "spec", value_name = "AXIS:SPEC")]
+    pub specs: Vec<String>,
+    /// Print one JSON object instead of the human report.
+    #[arg(long)]
+    pub json: bool,
+}
+
+/// Which controller flies.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum ControllerKind {
+    /// The thesis's PD loops (or --gains).
+    Pd,
+    /// The ANFIS altitude and attitude models in --models.
+    Anfis,
+}
+
+/// Derivative-filter initial state.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum FilterInitArg {
+    /// x_f(0) = e(0): no derivative kick.
+    Error,
+    /// x_f(0) = 0: Simulink's default.
+    Zero,
+}
+
+/// `anfis simulate`.
+#[derive(Debug, Args)]
+pub struct SimulateArgs {
+    /// Run the thesis's open-loop signal generator (8 s) instead of a controller.
+    #[arg(long, conflicts_with = "controller")]
+    pub open_loop: bool,
+    /// Controller in the loop.
+    #[arg(long, value_enum)]
+    pub controller: Option<ControllerKind>,
+    /// Initial condition: comma-separated KEY=VALUE with keys x,y,z [m], vx,vy,vz [m/s],
+    /// phi,theta,psi [deg], p,q,r [deg/s]; unnamed components are 0.
+    #[arg(long, default_value = "")]
+    pub init: String,
+    /// Setpoint (z, φ, θ, ψ) as KEY=VALUE (z [m], angles [deg]); default all 0.
+    #[arg(long, default_value = "")]
+    pub setpoint: String,
+    /// Flight duration [s] (default 20; 8 for --open-loop).
+    #[arg(long)]
+    pub duration: Option<f64>,
+    /// Control period [s].
+    #[arg(long, default_value_t = anfis::quad::sim::THESIS_SAMPLE_TIME)]
+    pub sample_time: f64,
+    /// RK4 sub-steps per control period.
+    #[arg(long, default_value_t = anfis::quad::sim::DEFAULT_SUBSTEPS)]
+    pub substeps: usize,
+    /// Plant file (JSON or TOML).
+    #[arg(long)]
+    pub plant: Option<PathBuf>,
+    /// PD gain file (JSON).
+    #[arg(long)]
+    pub gains: Option<PathBuf>,
+    /// Directory with altitude.json and attitude.json (for --controller anfis).
+    #[arg(long, default_value = "datasets/models")]
+    pub models: PathBuf,
+    /// Derivative-filter initial state.
+    #[arg(long, value_enum, default_value = "error")]
+    pub filter_init: FilterInitArg,
+    /// Write the flight log as CSV.
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+    /// Print the flight's metrics as one JSON object.
+    #[arg(long)]
+    pub json: bool,
+}
+
+/// `anfis collect`.
+#[derive(Debug, Args)]
+pub struct CollectArgs {
+    /// Sweep configuration (JSON).
+    #[arg(long)]
+    pub config: PathBuf,
+    /// Output directory for altitude.csv, attitude.csv and manifest.json.
+    #[arg(long)]
+    pub out_dir: PathBuf,
+    /// Worker threads (default: available cores); results do not depend on it.
+    #[arg(long)]
+    pub threads: Option<usize>,
+    /// No progress bar.
+    #[arg(long)]
+    pub quiet: bool,
+    /// Print the summary as one JSON object.
+    #[arg(long)]
+    pub json: bool,
+}

@@ -1,0 +1,140 @@
+//! `anfis codegen`.
+
+use anfis::Error;
+use anfis_codegen::{ControllerSpec, Lang, LutSizing, Options, Variant};
+use anfis_study::firmware::{controller_spec, generate_to};
+
+use crate::args::{CodegenArgs, FilterInitArg, LangArg, VariantArg};
+use anfis_codegen::names::c_identifier;
+
+fn numbers(flag: &str, text: &str, sep: char) -> anfis::Result<Vec<f64>> {
+    text.split(sep)
+        .map(|s| {
+            s.trim()
+                .parse::<f64>()
+                .ok()
+                .filter(|v| v.is_finite())
+                .ok_or_else(|| Error::flag(flag, format!("`{s}` is not a finite number")))
+        })
+        .collect()
+}
+
+/// The controller: the model's provenance (N, sample time, filter init of its data),
+/// each setting overridable by a flag.
+fn controller(a: &CodegenArgs, m: &anfis::io::model::Model) -> anyhow::Result<ControllerSpec> {
+    let from_model = match (a.filter_n, a.sample_time) {
+        (Some(_), Some(_)) => None,
+        _ => Some(
+            controller_spec(m, &a.model)
+                .map_err(|e| anyhow::anyhow!("{e}; give --filter-n and --sample-time"))?,
+        ),
+    };
+    let base = from_model.unwrap_or(ControllerSpec {
+        n: 0.0,
+        sample_time: 0.0,
+        feed_forward: 0.0,
+        limits: m.fis.output.range,
+        zero_init: false,
+    });
+    let limits = match &a.output_limits {
+        Some(t) => {
+            let v = numbers("--output-limits", t, ',')?;
+            if v.len() != 2 {
+                return Err(Error::flag("--output-limits", "expected LO,HI").into());
+            }
+            [v[0], v[1]]
+        }
+        None => base.limits,
+    };
+    Ok(ControllerSpec {
+        n: a.filter_n.unwrap_or(base.n),
+        sample_time: a.sample_time.unwrap_or(base.sample_time),
+        feed_forward: a.feed_forward,
+        limits,
+        zero_init: match a.filter_init {
+            Some(FilterInitArg::Zero) => true,
+            Some(FilterInitArg::Error) => false,
+            None => base.zero_init,
+        },
+    })
+}
+
+/// The checked request.
+fn options(a: &CodegenArgs, m: &anfis::io::model::Model) -> anyhow::Result<Options> {
+    let variant = match a.variant {
+        VariantArg::Eval => {
+            if a.lut_size.is_some() || a.lut_error.is_some() {
+                return Err(Error::flag("--lut-size", "only applies to --variant lut").into());
+            }
+            Variant::Eval
+        }
+        VariantArg::Lut => Variant::Lut(match (&a.lut_size, a.lut_error) {
+            (Some(s), _) => LutSizing::Size(
+                s.split('x')
+                    .map(|v| {
+                        v.trim().parse::<usize>().map_err(|_| {
+                            Error::flag("--lut-size", format!("`{s}` is not like 33x33"))
+                        })
+                    })
+                    .collect::<anfis::Result<Vec<_>>>()?,
+            ),
+            (None, Some(e)) => LutSizing::MaxError(e),
+            (None, None) => LutSizing::Default,
+        }),
+    };
+    let controller_flags = a.filter_n.is_some()
+        || a.sample_time.is_some()
+        || a.output_limits.is_some()
+        || a.filter_init.is_some()
+        || a.feed_forward != 0.0;
+    if !a.controller && controller_flags {
+        return Err(Error::flag(
+            "--controller",
+            "--filter-n, --sample-time, --output-limits, --filter-init and --feed-forward configure the controller; add --controller",
+        )
+        .into());
+    }
+    Ok(Options {
+        lang: match a.lang {
+            LangArg::C => Lang::C,
+            LangArg::Rust => Lang::Rust,
+        },
+        variant,
+        // An explicit --name must already be valid; the model's own name is made one.
+        name: a.name.clone().unwrap_or_else(|| c_identifier(&m.fis.name)),
+        controller: if a.controller {
+            Some(controller(a, m)?)
+        } else {
+            None
+        },
+    })
+}
+
+pub fn run(a: CodegenArgs) -> anyhow::Result<()> {
+    let model = anfis::io::read_model(&a.model)?;
+    let opts = options(&a, &model)?;
+    let (generated, paths) = generate_to(&a.model, &model, &opts, &a.out_dir)?;
+    if a.json {
+        let m4 = match opts.lang {
+            Lang::C => paths
+                .iter()
+                .find(|p| p.extension().is_some_and(|e| e == "c"))
+                .and_then(|c| anfis_native::toolchain::cortex_m4f_size(c, &std::env::temp_dir())),
+            Lang::Rust => None,
+        };
+        let v = serde_json::json!({
+            "files": paths.iter().map(|p| p.display().to_string()).collect::<Vec<_>>(),
+            "lang": match opts.lang { Lang::C => "c", Lang::Rust => "rust" },
+            "variant": match opts.variant { Variant::Eval => "eval", Variant::Lut(_) => "lut" },
+            "name": opts.name,
+            "table_size": generated.table_size,
+            "table_entries": generated.table_size.as_ref().map(|s| s.iter().product::<usize>()),
+            "max_abs_error": generated.max_abs_error,
+            "probe_points": generated.probe_points,
+            "controller": opts.controller.is_some(),
+            "cortex_m4f": m4.map(|s| serde_json::json!({"flash_bytes": s.flash(), "ram_bytes": s.ram(), "text": s.text, "data": s.data, "bss": s.bss})),
+        });
+        println!("{}", serde_json::to_string_pretty(&v)?);
+    }
+    Ok(())
+}

@@ -1,0 +1,37 @@
+//! `anfis collect`.
+
+use anfis::sweep::{collect, write_outputs, SweepConfig};
+
+use crate::args::CollectArgs;
+use crate::progress;
+
+pub fn run(a: CollectArgs) -> anyhow::Result<()> {
+    let sweep = SweepConfig::load(&a.config)?;
+    if a.out_dir.exists() && !a.out_dir.is_dir() {
+        return Err(
+            anfis::Error::file(&a.out_dir, None, "--out-dir is a file, not a directory").into(),
+        );
+    }
+    let threads = a
+        .threads
+        .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
+    let pb = progress::bar(sweep.flights as u64, a.quiet, "collect");
+    let result = collect(&sweep, threads, &|| pb.inc(1))?;
+    pb.finish_and_clear();
+    write_outputs(&a.out_dir, &sweep, &result)?;
+    let s = &result.summary;
+    if a.json {
+        println!("{}", serde_json::to_string_pretty(s)?);
+    } else if !a.quiet {
+        eprintln!(
+            "collect: {} flights simulated, {} kept, {} rejected; altitude.csv {} rows, attitude.csv {} rows in {}",
+            s.simulated,
+            s.kept,
+            s.rejected,
+            s.altitude_rows,
+            s.attitude_rows,
+            a.out_dir.display()
+        );
+    }
+    Ok(())
+}

@@ -1,0 +1,40 @@
+//! `anfis firmware-host` (hidden): the child process that hosts generated controllers
+//! for a verification, and the loader that starts it.
+
+use std::path::PathBuf;
+use std::process::Command;
+
+use anfis_native::NativeLoader;
+
+use crate::args::HostArgs;
+
+pub fn run(a: HostArgs) -> anyhow::Result<()> {
+    let stdin = std::io::stdin();
+    let stdout = std::io::stdout();
+    anfis_native::host::serve(
+        &a.lib,
+        &a.altitude,
+        &a.attitude,
+        &mut stdin.lock(),
+        &mut stdout.lock(),
+    )
+    .map_err(anyhow::Error::msg)
+}
+
+/// A loader that builds in `scratch` and hosts each run in a child `anfis firmware-host`.
+pub fn loader(scratch: PathBuf) -> anyhow::Result<NativeLoader> {
+    let exe = std::env::current_exe()?;
+    Ok(NativeLoader::new(
+        scratch,
+        Box::new(move |lib, alt, att| {
+            let mut c = Command::new(&exe);
+            c.arg("firmware-host").arg("--lib").arg(lib).args([
+                "--altitude",
+                alt,
+                "--attitude",
+                att,
+            ]);
+            c
+        }),
+    ))
+}

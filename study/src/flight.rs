@@ -1,0 +1,54 @@
+//! Flying a case and measuring it.
+
+use anfis::metrics::{flight_metrics, FlightMetrics};
+use anfis::quad::{idx, simulate, Controller, Flight, Plant, SimConfig};
+
+use crate::cases::Case;
+
+/// One controller's flight of one case.
+#[derive(Debug, Clone)]
+pub struct Run {
+    /// The flight (rows up to divergence, if any).
+    pub flight: Flight,
+    /// Its metrics.
+    pub metrics: FlightMetrics,
+}
+
+impl Run {
+    /// Why the flight stopped early, if it did.
+    pub fn diverged(&self) -> Option<&str> {
+        self.flight.diverged.as_ref().map(|(_, why)| why.as_str())
+    }
+}
+
+/// Flies `c` from the case's initial condition to setpoint 0.
+pub fn fly(
+    plant: &Plant,
+    cfg: &SimConfig,
+    case: &Case,
+    c: &mut dyn Controller,
+) -> anfis::Result<Run> {
+    let flight = simulate(plant, cfg, &case.init.state(), c)?;
+    let metrics = flight_metrics(&flight, [0.0; 4], cfg.sample_time);
+    Ok(Run { flight, metrics })
+}
+
+/// The largest deviation over the whole flight of (z [m], φ, θ, ψ [rad]) between two runs;
+/// infinite when one stopped earlier than the other.
+pub fn deviation(a: &Flight, b: &Flight) -> f64 {
+    if a.rows.len() != b.rows.len() {
+        return f64::INFINITY;
+    }
+    a.rows
+        .iter()
+        .zip(&b.rows)
+        .flat_map(|(x, y)| {
+            [idx::Z, idx::PHI, idx::THETA, idx::PSI].map(|i| (x.state[i] - y.state[i]).abs())
+        })
+        .fold(0.0, f64::max)
+}
+
+/// Sum of the four axes' ITAE of a run (z in m·s², angles in rad·s²).
+pub fn total_itae(m: &FlightMetrics) -> f64 {
+    m.axes().iter().map(|a| a.itae).sum()
+}

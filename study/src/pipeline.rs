@@ -1,0 +1,302 @@
+//! `anfis pipeline`: the main job on one config — sweep, train the altitude and attitude
+//! models, generate C and Rust (eval and lut, with controllers), verify in closed loop
+//! with the generated code flying — with everything the report needs as one [`Outcome`].
+//! The whole configuration is checked before the first stage writes anything.
+
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+use anfis::control::PdSet;
+use anfis::design::{design, DesignReport, LoopChoice};
+use anfis::sweep::{collect, write_outputs, Sweep, SweepConfig};
+use anfis::train::{CheckedTrain, TrainJob, TrainSpec, Trained};
+use anfis::Error;
+use anfis_codegen::{LutSizing, Options, Variant};
+use serde::Deserialize;
+
+use crate::cases::RandomSet;
+use crate::firmware::{generate_to, FirmwareLoader, FirmwareRun, Lang};
+use crate::models::ControllerModels;
+use crate::verify::{verify, VerifyConfig, VerifyReport};
+
+/// Verification settings.
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct VerifySection {
+    /// Random initial conditions flown (as `anfis verify --random`).
+    pub random: usize,
+}
+
+impl Default for VerifySection {
+    fn default() -> Self {
+        VerifySection { random: 100 }
+    }
+}
+
+/// The pipeline file (`datasets/pipeline.json`).
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PipelineConfig {
+    /// Sweep configuration, relative to the pipeline file.
+    pub sweep: PathBuf,
+    /// Training of both models.
+    #[serde(default)]
+    pub train: TrainSpec,
+    /// Verification.
+    #[serde(default)]
+    pub verify: VerifySection,
+}
+
+/// A checked pipeline: every stage's settings valid.
+#[derive(Debug, Clone)]
+pub struct CheckedPipeline {
+    /// The sweep file.
+    pub sweep_path: PathBuf,
+    /// The sweep.
+    pub sweep: Sweep,
+    /// Training of both (e, ė) models.
+    pub train: CheckedTrain,
+    /// The random set of the verification.
+    pub random: RandomSet,
+}
+
+impl PipelineConfig {
+    /// Reads and checks a pipeline file and the sweep it names; errors name the file and
+    /// the field (`train.mfs`, `verify.random`).
+    pub fn load(path: &Path) -> anfis::Result<CheckedPipeline> {
+        let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, e))?;
+        let cfg: PipelineConfig = serde_json::from_str(&text)
+            .map_err(|e| Error::file(path, Some(e.line()), e.to_string()))?;
+        let base = path.parent().unwrap_or(Path::new("."));
+        let sweep_path = base.join(&cfg.sweep);
+        let sweep = SweepConfig::load(&sweep_path)?;
+        // Both models map (e, ė) → U.
+        let train = cfg
+            .train
+            .check(2)
+            .map_err(|e| e.within("train").in_file(path))?;
+        let random = RandomSet::new(cfg.verify.random, sweep.raw.seed)
+            .map_err(|e| e.within("verify").in_file(path))?;
+        Ok(CheckedPipeline {
+            sweep_path,
+            sweep,
+            train,
+            random,
+        })
+    }
+}
+
+/// Default lookup-table accuracy, as a fraction of the model's output span.
+pub const LUT_ERROR_FRACTION: f64 = 0.005;
+
+/// The models the pipeline trains: (name, dataset file).
+pub const MODELS: [&str; 2] = ["altitude", "attitude"];
+
+/// A finished stage and its wall time.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Stage {
+    /// Name.
+    pub name: &'static str,
+    /// Wall time [s].
+    pub seconds: f64,
+}
+
+/// A model the pipeline trained.
+#[derive(Debug, Clone)]
+pub struct TrainedModel {
+    /// `altitude` or `attitude`.
+    pub name: &'static str,
+    /// The run.
+    pub trained: Trained,
+}
+
+/// One generated source set.
+#[derive(Debug, Clone, PartialEq)]
+pub struct GeneratedSet {
+    /// `<model>_<variant>`.
+    pub name: String,
+    /// Language.
+    pub lang: Lang,
+    /// Table points per input (lut).
+    pub table_size: Option<Vec<usize>>,
+    /// Largest |generated − core| on the probe set.
+    pub max_abs_error: f64,
+}
+
+/// Everything the report needs.
+#[derive(Debug, Clone)]
+pub struct Outcome {
+    /// Stage wall times.
+    pub stages: Vec<Stage>,
+    /// The sweep's counts.
+    pub collected: anfis::sweep::run::Summary,
+    /// Both models.
+    pub trained: Vec<TrainedModel>,
+    /// The generated sets.
+    pub generated: Vec<GeneratedSet>,
+    /// The closed-loop verification.
+    pub verification: VerifyReport,
+    /// The thesis PD's design figures on the sweep's plant.
+    pub design: DesignReport,
+}
+
+/// Runs every stage into `out_dir` (`datasets/`, `models/`, `generated/`); `log` sees
+/// each finished stage with a one-line detail. Generated code flies through `loader`.
+pub fn run(
+    cfg: &CheckedPipeline,
+    out_dir: &Path,
+    loader: &mut dyn FirmwareLoader,
+    log: &mut dyn FnMut(&Stage, &str),
+) -> crate::Result<Outcome> {
+    if out_dir.exists() && !out_dir.is_dir() {
+        return Err(Error::file(out_dir, None, "--out-dir is a file, not a directory").into());
+    }
+    let sweep = &cfg.sweep;
+    let design = design(&sweep.plant, &PdSet::THESIS, &[LoopChoice::Given; 4])?;
+    let mut stages = Vec::new();
+    let mut finish = |name: &'static str, t: Instant, detail: String, stages: &mut Vec<Stage>| {
+        let s = Stage {
+            name,
+            seconds: t.elapsed().as_secs_f64(),
+        };
+        log(&s, &detail);
+        stages.push(s);
+    };
+
+    let t = Instant::now();
+    let data_dir = out_dir.join("datasets");
+    let threads = std::thread::available_parallelism().map_or(1, |n| n.get());
+    let collected = collect(sweep, threads, &|| {})?;
+    write_outputs(&data_dir, sweep, &collected)?;
+    let s = &collected.summary;
+    finish(
+        "collect",
+        t,
+        format!("{} flights kept of {}", s.kept, s.simulated),
+        &mut stages,
+    );
+
+    let models_dir = out_dir.join("models");
+    std::fs::create_dir_all(&models_dir).map_err(|e| Error::io(&models_dir, e))?;
+    let mut trained = Vec::new();
+    for (name, stage) in MODELS.iter().zip(["train-z", "train-att"]) {
+        let t = Instant::now();
+        let data = data_dir.join(format!("{name}.csv"));
+        let out = models_dir.join(format!("{name}.json"));
+        let job = TrainJob {
+            data: &data,
+            validation: None,
+            init_model: None,
+            spec: cfg.train.clone(),
+            name: name.to_string(),
+            out: &out,
+        };
+        let run = anfis::train::job::run(&job, &mut |_| {})?;
+        let r = &run.result;
+        let detail = format!(
+            "{name}: best epoch {} train RMSE {:.6}",
+            r.best_epoch, r.best_train_rmse
+        );
+        finish(stage, t, detail, &mut stages);
+        trained.push(TrainedModel { name, trained: run });
+    }
+
+    let t = Instant::now();
+    let gen_dir = out_dir.join("generated");
+    let generated = generate_all(&models_dir, &gen_dir)?;
+    finish(
+        "codegen",
+        t,
+        format!("{} source sets in {}", generated.len(), gen_dir.display()),
+        &mut stages,
+    );
+
+    let t = Instant::now();
+    let models = ControllerModels::load(&models_dir)?;
+    let vcfg = VerifyConfig {
+        models: &models,
+        sweep,
+        generated: &gen_dir,
+        random: cfg.random.clone(),
+        firmware: FirmwareRun::ALL.to_vec(),
+    };
+    let verification = verify(&vcfg, loader)?;
+    finish(
+        "verify",
+        t,
+        format!(
+            "{} thesis cases, {} random flights",
+            verification.cases.len(),
+            cfg.random.n
+        ),
+        &mut stages,
+    );
+    Ok(Outcome {
+        stages,
+        collected: collected.summary,
+        trained,
+        generated,
+        verification,
+        design,
+    })
+}
+
+/// Generates C and Rust, eval and lut (tables sized to [`LUT_ERROR_FRACTION`] of the
+/// output span), with controllers, for both models, and the `no_std` crate around the
+/// Rust modules.
+fn generate_all(models_dir: &Path, gen_dir: &Path) -> crate::Result<Vec<GeneratedSet>> {
+    let mut generated = Vec::new();
+    for name in MODELS {
+        let path = models_dir.join(format!("{name}.json"));
+        let model = anfis::io::read_model(&path)?;
+        let controller = crate::firmware::controller_spec(&model, &path)?;
+        let span = model.fis.output.range[1] - model.fis.output.range[0];
+        for lang in [Lang::C, Lang::Rust] {
+            let (cg_lang, dir) = match lang {
+                Lang::C => (anfis_codegen::Lang::C, gen_dir.join("c")),
+                Lang::Rust => (anfis_codegen::Lang::Rust, gen_dir.join("rust/src")),
+            };
+            for (variant, suffix) in [
+                (Variant::Eval, "eval"),
+                (
+                    Variant::Lut(LutSizing::MaxError(LUT_ERROR_FRACTION * span)),
+                    "lut",
+                ),
+            ] {
+                let opts = Options {
+                    lang: cg_lang,
+                    variant,
+                    name: format!("{name}_{suffix}"),
+                    controller: Some(controller.clone()),
+                };
+                let (g, _) = generate_to(&path, &model, &opts, &dir)?;
+                generated.push(GeneratedSet {
+                    name: opts.name,
+                    lang,
+                    table_size: g.table_size,
+                    max_abs_error: g.max_abs_error,
+                });
+            }
+        }
+    }
+    let modules: Vec<String> = generated
+        .iter()
+        .filter(|g| g.lang == Lang::Rust)
+        .map(|g| g.name.clone())
+        .collect();
+    let files =
+        anfis_codegen::package::rust_crate("anfis-generated", &modules).map_err(|source| {
+            crate::Error::Codegen {
+                path: gen_dir.join("rust"),
+                source,
+            }
+        })?;
+    let crate_dir = gen_dir.join("rust");
+    std::fs::create_dir_all(crate_dir.join("src")).map_err(|e| Error::io(&crate_dir, e))?;
+    let set: Vec<(PathBuf, &[u8])> = files
+        .iter()
+        .map(|(f, text)| (crate_dir.join(f), text.as_bytes()))
+        .collect();
+    anfis::io::atomic::write_set(&set)?;
+    Ok(generated)
+}

@@ -1,0 +1,273 @@
+//! `report.md`: the thesis's tables beside ours, what differs and why.
+
+use std::fmt::Write as _;
+
+use anfis::design::THESIS_STEP;
+use anfis::metrics::FlightMetrics;
+
+use crate::cases::THESIS_CASE1;
+use crate::firmware::Lang;
+use crate::flight::total_itae;
+use crate::pipeline::Outcome;
+use crate::verify::Winner;
+
+fn secs(v: f64) -> String {
+    if v.is_finite() {
+        format!("{v:.2} s")
+    } else {
+        "> 20 s (not settled)".into()
+    }
+}
+
+fn opt_secs(v: Option<f64>) -> String {
+    v.map_or_else(|| "> 20 s (not settled)".into(), |v| format!("{v:.2} s"))
+}
+
+fn yes(b: bool) -> &'static str {
+    if b {
+        "yes"
+    } else {
+        "**no**"
+    }
+}
+
+fn num(v: Option<f64>, digits: usize) -> String {
+    v.map_or_else(|| "—".into(), |v| format!("{v:.digits$}"))
+}
+
+fn run_row(name: &str, m: &FlightMetrics) -> String {
+    format!(
+        "| {name} | {} | {} | {} | {} | {:.1} % | {:.3} m | {:.3} | {:.0}–{:.0} | {:.2} s |\n",
+        secs(m.z.settling_time),
+        secs(m.phi.settling_time),
+        secs(m.theta.settling_time),
+        secs(m.psi.settling_time),
+        m.z.overshoot_pct,
+        m.z.max_abs_error,
+        total_itae(m),
+        m.pwm_min,
+        m.pwm_max,
+        m.saturated_s
+    )
+}
+
+/// The stage-time table (kept apart: it is the only part of the report that changes
+/// from run to run).
+pub fn timings(o: &Outcome) -> String {
+    let mut md = String::from("| stage | seconds |\n|---|---|\n");
+    for s in &o.stages {
+        let _ = writeln!(md, "| {} | {:.2} |", s.name, s.seconds);
+    }
+    md
+}
+
+/// The report; with `with_timings` false the stage-time table is left out (what the
+/// golden test compares).
+pub fn render(o: &Outcome, with_timings: bool) -> String {
+    let v = &o.verification;
+    let mut md = String::from("# anfis pipeline report\n\n");
+    md.push_str("One run of `anfis pipeline`: collect → train → codegen → verify. Every figure here is also in `report.json`.\n\n");
+    if with_timings {
+        md.push_str(&timings(o));
+    }
+
+    let c = &v.claims;
+    md.push_str("\n## The thesis's headline claims, measured\n\n");
+    md.push_str("| claim | thesis (MATLAB/Simulink) | this run | met |\n|---|---|---|---|\n");
+    let t1 = THESIS_CASE1;
+    for (label, claim, thesis_an, thesis_pd, red) in [
+        (
+            "Case I altitude settling, ANFIS vs PD",
+            &c.case1_z_settling,
+            t1.anfis_z_settling,
+            t1.pd_z_settling,
+            t1.z_reduction,
+        ),
+        (
+            "Case I φ settling, ANFIS vs PD",
+            &c.case1_phi_settling,
+            t1.anfis_phi_settling,
+            t1.pd_phi_settling,
+            t1.phi_reduction,
+        ),
+    ] {
+        let (measured, met) = match claim {
+            Some(s) => {
+                // A PD that never settles counts as the full flight: the reduction is then a lower bound.
+                let bound = if s.pd_s.is_none() { "≥ " } else { "" };
+                (
+                    format!(
+                        "{} vs {} ({bound}{:.0} % shorter)",
+                        opt_secs(s.anfis_s),
+                        opt_secs(s.pd_s),
+                        100.0 * s.reduction
+                    ),
+                    s.met,
+                )
+            }
+            None => ("not flown".into(), false),
+        };
+        let _ = writeln!(
+            md,
+            "| {label} | {thesis_an} s vs {thesis_pd} s (−{:.0} %) | {measured} | {} |",
+            100.0 * red,
+            yes(met)
+        );
+    }
+    let (measured, met) = match &c.case2_max_abs_ez {
+        Some(x) => (format!("{:.3} m vs {:.3} m", x.anfis, x.pd), x.met),
+        None => ("not flown".into(), false),
+    };
+    let _ = writeln!(md, "| Case II altitude: far less overshoot (max \\|e_z\\|) | \"way less overshoot\" | {measured} | {} |", yes(met));
+    let sat = |k: &str| num(c.anfis_saturated_s.get(k).copied(), 2);
+    let _ = writeln!(md, "| ANFIS within the PWM limits 1000–2000 µs | required | saturated {} s (case-1), {} s (case-2) | {} |", sat("case-1"), sat("case-2"), yes(c.within_pwm_limits));
+    for (label, f) in [("C", &c.c_eval_fidelity), ("Rust", &c.rust_eval_fidelity)] {
+        let Some(f) = f else { continue };
+        let d = f
+            .max_deviation
+            .map_or_else(|| "not flown".into(), |d| format!("max deviation {d:.2e}"));
+        let _ = writeln!(
+            md,
+            "| generated {label} (eval) reproduces the ANFIS flight | — | {d} | {} (≤ {:e}) |",
+            yes(f.met),
+            f.bound
+        );
+    }
+
+    let r = &v.random;
+    let mi = &r.mean_itae;
+    let best = r.best_fixed_variant.as_deref().unwrap_or("-");
+    let _ = writeln!(
+        md,
+        "\n## Held-out random set\n\n{} random initial conditions (seed {}, z ∈ [{}, {}] m, φ ∈ [{}°, {}°], θ ∈ [{}°, {}°], ψ ∈ [{}°, {}°]); mean of the summed ITAE of z, φ, θ, ψ:\n\n| controller | mean ITAE |\n|---|---|\n| thesis PD | {} |\n| best single fixed-gain PD of the sweep (`{best}`) | {} |\n| ANFIS | {} |\n",
+        r.set.n, r.set.seed,
+        r.set.ranges.z_m[0], r.set.ranges.z_m[1], r.set.ranges.phi[0], r.set.ranges.phi[1],
+        r.set.ranges.theta[0], r.set.ranges.theta[1], r.set.ranges.psi[0], r.set.ranges.psi[1],
+        num(mi.pd, 3), num(mi.best_fixed_pd, 3), num(mi.anfis, 3)
+    );
+    let verdict = match r.winner {
+        Winner::Anfis => "the ANFIS controller has a lower mean ITAE than the best single fixed-gain PD".to_string(),
+        Winner::BestFixedPd => format!("the best single fixed-gain PD (`{best}`) beats the ANFIS controller on mean ITAE; the ANFIS controller beats the thesis PD by far, but it imitates a mixture of the sweep's better PD variants and does not surpass the best of them"),
+        Winner::Undecided => "undecided: not every controller completed every flight (see the flights that stopped early below)".to_string(),
+    };
+    let _ = writeln!(md, "**Which wins:** {verdict}.\n");
+
+    md.push_str("## Thesis cases (setpoint 0, 20 s, Ts 0.01 s)\n\n");
+    for case in &v.cases {
+        let i = case.init;
+        let _ = writeln!(
+            md,
+            "### {} — z {} m, φ {}°, θ {}°, ψ {}°\n",
+            case.name, i.z, i.phi, i.theta, i.psi
+        );
+        md.push_str("| run | z settling | φ settling | θ settling | ψ settling | z overshoot | max \\|e_z\\| | ITAE (sum) | PWM | at a limit |\n|---|---|---|---|---|---|---|---|---|---|\n");
+        for (name, m) in &case.runs {
+            md.push_str(&run_row(name, m));
+        }
+        let _ = writeln!(
+            md,
+            "\n![{0} states](plots/{0}-states.svg)\n![{0} motors](plots/{0}-motors.svg)\n",
+            case.name
+        );
+    }
+
+    md.push_str("## Fidelity of each stage\n\nLargest deviation over the whole flight and the three thesis cases of (z [m], φ, θ, ψ [rad]) from the ANFIS (core, f64) flight:\n\n| generated code | max deviation |\n|---|---|\n");
+    for (k, d) in &v.fidelity {
+        let _ = writeln!(
+            md,
+            "| {k} | {} |",
+            d.map_or_else(|| "not run".into(), |d| format!("{d:.3e}"))
+        );
+    }
+
+    md.push_str("\n## PD design figures (linearized loops) beside the thesis's\n\n| loop | kp | kd | rise | settling | overshoot | peak |\n|---|---|---|---|---|---|---|\n");
+    let ts = THESIS_STEP;
+    let _ = writeln!(
+        md,
+        "| thesis (Table \"Step response characteristics\") | | | {} s | {} s | {} % | {} |",
+        ts.rise_time, ts.settling_time, ts.overshoot_pct, ts.peak
+    );
+    for (name, l) in anfis::AXES.iter().zip(o.design.loops.all()) {
+        let _ = writeln!(
+            md,
+            "| {name} | {:.3e} | {:.3e} | {:.3} s | {:.2} s | {:.2} % | {:.4} |",
+            l.kp, l.kd, l.rise_time, l.settling_time, l.overshoot_pct, l.peak
+        );
+    }
+
+    md.push_str("\n## What differs from the thesis, and why\n\n");
+    md.push_str("* **The PD flights settle more slowly than the thesis's.** Our controller is discrete at 0.01 s with the derivative filter discretized exactly; sampled that way its low-frequency derivative gain is N·Ts/(1 − e^(−N·Ts)) ≈ 1.68, so the thesis gains are 68 % more damped than in its continuous Simulink model and the dominant pole is slower. The linearized design figures (table above) match the thesis; the discrete flights do not settle within 20 s.\n");
+    md.push_str("* **x and y drift.** The thesis reports x settling near 16 m; nothing in its equations controls position, so the horizontal velocity left by the initial tilt persists and x keeps growing.\n");
+    md.push_str("* **θ and ψ loops.** The thesis designed every attitude loop with Ixx; the plant uses Iyy and Izz, so θ and ψ have slightly different figures.\n");
+    md.push_str("* **The ANFIS teacher.** The training data come from the sweep's PD variants, keeping per initial condition the one of lowest cost (ITAE + effort); an ANFIS trained only on the thesis PD would imitate that PD.\n");
+    md.push_str("* **Input clamping.** The ANFIS controller in the loop clamps (e, ė) to its models' input ranges, exactly as the generated firmware does.\n");
+
+    let s = &o.collected;
+    let _ = writeln!(md, "\n## Datasets\n\n{} flights simulated, {} kept, {} rejected; altitude.csv {} rows, attitude.csv {} rows.\n\n## Models\n\n| model | epochs | best epoch | train RMSE |\n|---|---|---|---|", s.simulated, s.kept, s.rejected, s.altitude_rows, s.attitude_rows);
+    for t in &o.trained {
+        let r = &t.trained.result;
+        let _ = writeln!(
+            md,
+            "| {} | {} | {} | {:.6} |",
+            t.name,
+            r.epochs.len(),
+            r.best_epoch,
+            r.best_train_rmse
+        );
+    }
+    md.push('\n');
+    for t in &o.trained {
+        let _ = writeln!(
+            md,
+            "![{0} MFs](plots/{0}-mfs.svg)\n![{0} surface](plots/{0}-surface.svg)\n",
+            t.name
+        );
+    }
+    md.push_str("## Generated code\n\n| name | language | table | max abs error vs core |\n|---|---|---|---|\n");
+    for g in &o.generated {
+        let table = g.table_size.as_ref().map_or_else(
+            || "-".into(),
+            |s| {
+                s.iter()
+                    .map(|v| v.to_string())
+                    .collect::<Vec<_>>()
+                    .join("x")
+            },
+        );
+        let lang = if g.lang == Lang::C { "C" } else { "Rust" };
+        let _ = writeln!(
+            md,
+            "| {} | {lang} | {table} | {:.3e} |",
+            g.name, g.max_abs_error
+        );
+    }
+    if !v.divergences.is_empty() {
+        md.push_str("\n## Flights that stopped early\n\n");
+        for f in &v.divergences {
+            let _ = writeln!(md, "* {f}");
+        }
+    }
+    if !v.failures.is_empty() {
+        md.push_str("\n## Runs that could not be done\n\n");
+        for f in &v.failures {
+            let _ = writeln!(md, "* {f}");
+        }
+    }
+    let unmet = v.unmet();
+    md.push_str("\n## Verdict\n\n");
+    if unmet.is_empty() && v.failures.is_empty() {
+        md.push_str("Every claim and fidelity bound above is met.\n");
+    } else {
+        for u in unmet {
+            let _ = writeln!(md, "* not met: {u}");
+        }
+        if !v.failures.is_empty() {
+            let _ = writeln!(
+                md,
+                "* {} run(s) could not be done (listed above); their claims are not verified",
+                v.failures.len()
+            );
+        }
+    }
+    md
+}

@@ -1,0 +1,136 @@
+//! The pipeline report: `OUT/report.md` (tables, the thesis's figures beside ours, what
+//! differs and why), `OUT/report.json` (every figure) and SVG plots in `OUT/plots`.
+//! Rendering is pure: an [`Outcome`] in, the files' contents out.
+
+pub mod markdown;
+pub mod plots;
+pub mod svg;
+pub mod text;
+
+use std::path::{Path, PathBuf};
+
+use anfis::design::{DesignReport, ThesisStep, THESIS_STEP};
+use anfis::sweep::run::Summary;
+use anfis::train::EpochRecord;
+use serde::Serialize;
+
+use crate::cases::{ThesisCase1, THESIS_CASE1};
+use crate::firmware::Lang;
+use crate::pipeline::Outcome;
+use crate::verify::VerifyReport;
+
+/// The report's files.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Report {
+    /// `report.md`.
+    pub markdown: String,
+    /// `report.json`.
+    pub json: String,
+    /// `plots/<name>.svg`.
+    pub plots: Vec<(String, String)>,
+}
+
+#[derive(Serialize)]
+struct StageJson<'a> {
+    name: &'a str,
+    seconds: f64,
+}
+
+#[derive(Serialize)]
+struct ModelJson<'a> {
+    name: &'a str,
+    epochs: &'a [EpochRecord],
+    best_epoch: usize,
+    best_train_rmse: f64,
+}
+
+#[derive(Serialize)]
+struct GeneratedJson<'a> {
+    name: &'a str,
+    lang: &'a str,
+    table_size: &'a Option<Vec<usize>>,
+    max_abs_error: f64,
+}
+
+#[derive(Serialize)]
+struct ThesisJson {
+    step_response: ThesisStep,
+    case1: ThesisCase1,
+}
+
+#[derive(Serialize)]
+struct ReportJson<'a> {
+    stages: Vec<StageJson<'a>>,
+    datasets: &'a Summary,
+    models: Vec<ModelJson<'a>>,
+    generated: Vec<GeneratedJson<'a>>,
+    verify: &'a VerifyReport,
+    design: &'a DesignReport,
+    thesis: ThesisJson,
+}
+
+/// Renders the report of `o`.
+pub fn render(o: &Outcome) -> Report {
+    let json = ReportJson {
+        stages: o
+            .stages
+            .iter()
+            .map(|s| StageJson {
+                name: s.name,
+                seconds: s.seconds,
+            })
+            .collect(),
+        datasets: &o.collected,
+        models: o
+            .trained
+            .iter()
+            .map(|t| ModelJson {
+                name: t.name,
+                epochs: &t.trained.result.epochs,
+                best_epoch: t.trained.result.best_epoch,
+                best_train_rmse: t.trained.result.best_train_rmse,
+            })
+            .collect(),
+        generated: o
+            .generated
+            .iter()
+            .map(|g| GeneratedJson {
+                name: &g.name,
+                lang: match g.lang {
+                    Lang::C => "c",
+                    Lang::Rust => "rust",
+                },
+                table_size: &g.table_size,
+                max_abs_error: g.max_abs_error,
+            })
+            .collect(),
+        verify: &o.verification,
+        design: &o.design,
+        thesis: ThesisJson {
+            step_response: THESIS_STEP,
+            case1: THESIS_CASE1,
+        },
+    };
+    let mut json = serde_json::to_string_pretty(&json).expect("the report serializes");
+    json.push('\n');
+    Report {
+        markdown: markdown::render(o, true),
+        json,
+        plots: plots::all(o),
+    }
+}
+
+/// Writes the report into `out_dir` (`report.md`, `report.json`, `plots/`), all files
+/// replaced together.
+pub fn write(out_dir: &Path, r: &Report) -> anfis::Result<()> {
+    let plots = out_dir.join("plots");
+    std::fs::create_dir_all(&plots).map_err(|e| anfis::Error::io(&plots, e))?;
+    let mut set: Vec<(PathBuf, &[u8])> = r
+        .plots
+        .iter()
+        .map(|(name, svg)| (plots.join(name), svg.as_bytes()))
+        .collect();
+    set.push((out_dir.join("report.md"), r.markdown.as_bytes()));
+    set.push((out_dir.join("report.json"), r.json.as_bytes()));
+    anfis::io::atomic::write_set(&set)
+}

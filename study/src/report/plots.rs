@@ -1,0 +1,159 @@
+//! The report's figures as SVG: each thesis case's states and motor commands, each
+//! model's MFs before and after training and its control surface.
+
+use anfis::fis::{Evaluator, Fis};
+use anfis::quad::idx;
+
+use super::svg::{heatmap, panels, Panel, Series};
+use crate::pipeline::Outcome;
+
+/// Degrees per radian.
+const DEG: f64 = 180.0 / std::f64::consts::PI;
+
+/// (file name, SVG) of every figure.
+pub fn all(o: &Outcome) -> Vec<(String, String)> {
+    let mut out = Vec::new();
+    states(&mut out, o);
+    for t in &o.trained {
+        mfs(&mut out, t.name, &t.trained.initial, &t.trained.result.fis);
+        surface(&mut out, t.name, &t.trained.result.fis);
+    }
+    out
+}
+
+fn states(out: &mut Vec<(String, String)>, o: &Outcome) {
+    for (case, runs) in o.verification.cases.iter().zip(&o.verification.flights) {
+        let axes = [
+            ("z [m]", idx::Z, 1.0),
+            ("phi [deg]", idx::PHI, DEG),
+            ("theta [deg]", idx::THETA, DEG),
+            ("psi [deg]", idx::PSI, DEG),
+        ];
+        let ps = axes
+            .iter()
+            .map(|(label, i, scale)| Panel {
+                title: label.split(' ').next().unwrap_or(label).to_string(),
+                x_label: "t [s]".into(),
+                y_label: label.to_string(),
+                series: ["pd", "anfis", "c-eval"]
+                    .iter()
+                    .filter_map(|n| runs.get(*n).map(|r| (n, r)))
+                    .map(|(n, r)| Series {
+                        dashed: *n == "c-eval",
+                        ..Series::line(
+                            *n,
+                            r.flight
+                                .rows
+                                .iter()
+                                .map(|row| (row.t, row.state[*i] * scale))
+                                .collect(),
+                        )
+                    })
+                    .collect(),
+            })
+            .collect::<Vec<_>>();
+        out.push((
+            format!("{}-states.svg", case.name),
+            panels(
+                &format!("{}: z, phi, theta, psi against time", case.name),
+                &ps,
+                2,
+            ),
+        ));
+        let motors = ["pd", "anfis"]
+            .iter()
+            .filter_map(|n| runs.get(*n).map(|r| (n, r)))
+            .map(|(n, r)| Panel {
+                title: format!("{n}: motor commands"),
+                x_label: "t [s]".into(),
+                y_label: "PWM [us]".into(),
+                series: (0..4)
+                    .map(|k| {
+                        Series::line(
+                            format!("motor {}", k + 1),
+                            r.flight
+                                .rows
+                                .iter()
+                                .map(|row| (row.t, row.pwm[k]))
+                                .collect(),
+                        )
+                    })
+                    .collect(),
+            })
+            .collect::<Vec<_>>();
+        out.push((
+            format!("{}-motors.svg", case.name),
+            panels(&format!("{}: motor commands", case.name), &motors, 2),
+        ));
+    }
+}
+
+fn mfs(out: &mut Vec<(String, String)>, name: &str, initial: &Fis, trained: &Fis) {
+    let ps = (0..trained.n_inputs())
+        .map(|i| {
+            let r = trained.inputs[i].range;
+            let xs: Vec<f64> = (0..=300)
+                .map(|k| r[0] + (r[1] - r[0]) * k as f64 / 300.0)
+                .collect();
+            let mut series = Vec::new();
+            for (fis, dashed) in [(initial, true), (trained, false)] {
+                for (j, m) in fis.inputs[i].mfs.iter().enumerate() {
+                    series.push(Series {
+                        dashed,
+                        color: Some(j),
+                        legend: !dashed,
+                        ..Series::line(
+                            format!("MF {}", j + 1),
+                            xs.iter().map(|&x| (x, m.mf.eval(x))).collect(),
+                        )
+                    });
+                }
+            }
+            Panel {
+                title: format!("input {} ({})", i + 1, trained.inputs[i].name),
+                x_label: trained.inputs[i].name.clone(),
+                y_label: "membership".into(),
+                series,
+            }
+        })
+        .collect::<Vec<_>>();
+    out.push((
+        format!("{name}-mfs.svg"),
+        panels(
+            &format!("{name}: membership functions before (dashed) and after training"),
+            &ps,
+            2,
+        ),
+    ));
+}
+
+fn surface(out: &mut Vec<(String, String)>, name: &str, fis: &Fis) {
+    if fis.n_inputs() != 2 {
+        return;
+    }
+    let n = 41;
+    let grid = |k: usize| {
+        let r = fis.inputs[k].range;
+        (0..n)
+            .map(|i| r[0] + (r[1] - r[0]) * i as f64 / (n - 1) as f64)
+            .collect::<Vec<_>>()
+    };
+    let (xs, ys) = (grid(0), grid(1));
+    let mut ev = Evaluator::new(fis);
+    let z: Vec<f64> = ys
+        .iter()
+        .flat_map(|&y| xs.iter().map(move |&x| (x, y)))
+        .map(|(x, y)| ev.eval(&[x, y]))
+        .collect();
+    out.push((
+        format!("{name}-surface.svg"),
+        heatmap(
+            &format!("{name}: control surface {}(e, de)", fis.output.name),
+            &fis.inputs[0].name,
+            &fis.inputs[1].name,
+            &xs,
+            &ys,
+            &z,
+        ),
+    ));
+}

@@ -1,0 +1,97 @@
+//! The report renderer on a fixed outcome: a small pipeline run (tests/data/
+//! pipeline_small.json) whose generated code is stood in for by the core models in single
+//! precision, rendered to markdown without stage timings and compared with
+//! tests/golden/report_small.md.
+
+use std::path::Path;
+
+use anfis::control::ErrorSignals;
+use anfis::fis::Fis;
+use anfis_study::firmware::{AxisSteps, FirmwareLoader, FirmwareRun, Kind};
+use anfis_study::pipeline::{run, PipelineConfig};
+use anfis_study::report::{markdown, render};
+
+use crate::{golden, root, tmpdir};
+
+/// The models of `generated/../models`, evaluated from f32 inputs: what generated eval
+/// code computes, up to its single-precision arithmetic. The lut runs are refused, to
+/// show how the report lists runs that could not be done.
+struct CoreFirmware;
+
+struct CoreSteps {
+    fis: [Fis; 2],
+    signals: ErrorSignals,
+    primed: bool,
+}
+
+impl AxisSteps for CoreSteps {
+    fn reset(&mut self) -> Result<(), String> {
+        self.primed = false;
+        Ok(())
+    }
+
+    fn step(&mut self, sp: [f32; 4], y: [f32; 4]) -> Result<[f32; 4], String> {
+        let y64 = y.map(|v| v as f64);
+        self.signals.setpoint = sp.map(|v| v as f64);
+        // The filter primes on the first step, like the generated controller.
+        if !self.primed {
+            self.signals.reset(y64);
+            self.primed = true;
+        }
+        let (e, de) = self.signals.step(y64);
+        Ok(std::array::from_fn(|k| {
+            let fis = &self.fis[(k > 0) as usize];
+            let mut x = [e[k] as f32 as f64, de[k] as f32 as f64];
+            fis.firmware_inputs(&mut x);
+            let [lo, hi] = fis.output.range;
+            fis.eval(&x).clamp(lo, hi) as f32
+        }))
+    }
+}
+
+impl FirmwareLoader for CoreFirmware {
+    fn load(&mut self, generated: &Path, run: FirmwareRun) -> Result<Box<dyn AxisSteps>, String> {
+        if run.kind == Kind::Lut {
+            return Err("refused by the test loader".into());
+        }
+        let models = generated.join("../models");
+        let read = |n: &str| anfis::io::read_model(&models.join(format!("{n}.json"))).unwrap();
+        let (alt, att) = (read("altitude"), read("attitude"));
+        let f = alt.filter_settings(Path::new("altitude.json")).unwrap();
+        Ok(Box::new(CoreSteps {
+            fis: [alt.fis, att.fis],
+            signals: f.signals([0.0; 4]),
+            primed: false,
+        }))
+    }
+}
+
+#[test]
+fn report_of_a_small_pipeline_matches_its_golden() {
+    let out = tmpdir("report");
+    let cfg = PipelineConfig::load(&root().join("tests/data/pipeline_small.json")).unwrap();
+    let mut stages = Vec::new();
+    let outcome = run(&cfg, &out, &mut CoreFirmware, &mut |s, _| {
+        stages.push(s.name)
+    })
+    .unwrap();
+    assert_eq!(
+        stages,
+        ["collect", "train-z", "train-att", "codegen", "verify"]
+    );
+    let body = markdown::render(&outcome, false);
+    golden("report_small.md", &body);
+    // The full report adds only the stage timings, and lists what could not be run.
+    let full = render(&outcome);
+    assert!(full.markdown.contains("| stage | seconds |"));
+    assert!(!body.contains("| stage | seconds |"));
+    assert_eq!(
+        outcome.verification.failures.len(),
+        2,
+        "{:?}",
+        outcome.verification.failures
+    );
+    assert!(body.contains("c-lut: refused by the test loader"));
+    assert!(full.json.contains("\"fidelity\""));
+    assert!(full.plots.iter().any(|(n, _)| n == "case-1-states.svg"));
+}

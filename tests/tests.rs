@@ -1,0 +1,13 @@
+//! Workspace tests of the `anfis` binary: one test binary, a module per area. They drive
+//! the binary (contracts, bad input, determinism, exit codes), compile and run the
+//! generated code, and check the committed defaults byte for byte.
+#![allow(clippy::needless_range_loop)]
+
+mod cli_core;
+mod cli_flight;
+mod defaults;
+mod exit_codes;
+mod golden;
+mod golden_rust;
+mod support;
+mod verify;
