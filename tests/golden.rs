@@ -300,53 +300,107 @@ fn compiled_c_matches_the_core_on_golden_vectors() {
     }
 }
 
+/// The generated step `c` of `model` against anfis::control::DerivativeFilter with
+/// `derivative` and `init` in f64 (as the simulator computes ė) and the core's model.
+fn check_step(
+    c: &Path,
+    dir: &Path,
+    model: &anfis::io::model::Model,
+    derivative: anfis::control::Derivative,
+    init: anfis::control::FilterInit,
+) {
+    let settings = model.filter_settings(Path::new("model")).unwrap();
+    let (n, ts) = (settings.n, settings.sample_time);
+    let exe = harness(c, dir, true);
+    let fis = &model.fis;
+    let span = fis.output.range[1] - fis.output.range[0];
+    let r = fis.inputs[0].range;
+    let mut filt = anfis::control::DerivativeFilter::new(n, ts, derivative, init);
+    let mut input = String::new();
+    let mut want = Vec::new();
+    for k in 0..400 {
+        let t = k as f64 * ts;
+        let y = (0.5 * (r[0] + r[1]) + 0.4 * (r[1] - r[0]) * (1.3 * t).sin()) as f32;
+        let e = (0.0f32 - y) as f64;
+        if k == 0 {
+            filt.reset(e);
+        }
+        let de = filt.step(e);
+        let u =
+            reference(fis, &[e as f32, de as f32]).clamp(fis.output.range[0], fis.output.range[1]);
+        input.push_str(&format!("0 {y:?}\n"));
+        want.push(u);
+    }
+    let got = run(&exe, &["step"], &input);
+    assert_eq!(got.len(), want.len());
+    let worst = got
+        .iter()
+        .zip(&want)
+        .map(|(g, w)| (g - w).abs())
+        .fold(0.0, f64::max);
+    assert!(
+        worst <= 1e-4 * span,
+        "{} ({derivative:?}, {init:?}): step deviates by {worst}",
+        c.display()
+    );
+}
+
+fn default_model(name: &str) -> anfis::io::model::Model {
+    anfis::io::read_model(
+        &root()
+            .join("datasets/models")
+            .join(format!("{}.json", name.split('_').next().unwrap())),
+    )
+    .unwrap()
+}
+
 #[test]
 fn controller_step_matches_the_simulators_filter() {
-    // x_f ← a·x_f + (1 − a)·e and ė = N·(e − x_f), as anfis::control::DerivativeFilter
-    // computes it in f64 for the simulator; the generated step in f32 must follow it.
+    // The committed generated steps compute ė as their models' data did.
     let dir = tmpdir("cstep");
     for name in ["altitude_eval", "attitude_eval"] {
         let c = root().join("generated/c").join(format!("{name}.c"));
-        let model = anfis::io::read_model(
-            &root()
-                .join("datasets/models")
-                .join(format!("{}.json", name.split('_').next().unwrap())),
-        )
-        .unwrap();
-        let settings = model
-            .filter_settings(std::path::Path::new("model"))
-            .unwrap();
-        let n = settings.n;
-        let ts = settings.sample_time;
-        let exe = harness(&c, &dir, true);
-        let fis = &model.fis;
-        let span = fis.output.range[1] - fis.output.range[0];
-        let r = fis.inputs[0].range;
-        let mut filt =
-            anfis::control::DerivativeFilter::new(n, ts, anfis::control::FilterInit::Error);
-        let mut input = String::new();
-        let mut want = Vec::new();
-        for k in 0..400 {
-            let t = k as f64 * ts;
-            let y = (0.5 * (r[0] + r[1]) + 0.4 * (r[1] - r[0]) * (1.3 * t).sin()) as f32;
-            let e = (0.0f32 - y) as f64;
-            if k == 0 {
-                filt.reset(e);
-            }
-            let de = filt.step(e);
-            let u = reference(fis, &[e as f32, de as f32])
-                .clamp(fis.output.range[0], fis.output.range[1]);
-            input.push_str(&format!("0 {y:?}\n"));
-            want.push(u);
+        let model = default_model(name);
+        let settings = model.filter_settings(Path::new("model")).unwrap();
+        let init = model.loop_init(Path::new("model")).unwrap();
+        check_step(&c, &dir, &model, settings.derivative, init);
+    }
+}
+
+#[test]
+fn every_discretization_of_the_step_matches_the_simulator() {
+    use anfis::control::{Derivative, FilterInit};
+    let dir = tmpdir("cstep-all");
+    let path = root().join("datasets/models/attitude.json");
+    let model = anfis::io::read_model(&path).unwrap();
+    for (d, flag) in Derivative::ALL {
+        for init in [FilterInit::Error, FilterInit::Zero] {
+            let out = dir.join(format!("{flag}-{}", init.name()));
+            let o = anfis(&[
+                "codegen",
+                "--model",
+                path.to_str().unwrap(),
+                "--lang",
+                "c",
+                "--variant",
+                "eval",
+                "--controller",
+                "--derivative",
+                flag,
+                "--filter-init",
+                init.name(),
+                "--name",
+                "step_check",
+                "--out-dir",
+                out.to_str().unwrap(),
+            ]);
+            assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+            let c = out.join("step_check.c");
+            assert!(std::fs::read_to_string(&c)
+                .unwrap()
+                .contains(&format!("filtered ({flag})")));
+            check_step(&c, &out, &model, d, init);
         }
-        let got = run(&exe, &["step"], &input);
-        assert_eq!(got.len(), want.len());
-        let worst = got
-            .iter()
-            .zip(&want)
-            .map(|(g, w)| (g - w).abs())
-            .fold(0.0, f64::max);
-        assert!(worst <= 1e-4 * span, "{name}: step deviates by {worst}");
     }
 }
 

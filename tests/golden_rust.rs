@@ -97,7 +97,12 @@ fn rust_controller_follows_the_filter() {
     let ts = settings.sample_time;
     let fis = &model.fis;
     let mut c = altitude_eval::Controller::new();
-    let mut filt = anfis::control::DerivativeFilter::new(n, ts, anfis::control::FilterInit::Error);
+    let mut filt = anfis::control::DerivativeFilter::new(
+        n,
+        ts,
+        settings.derivative,
+        model.loop_init(std::path::Path::new("model")).unwrap(),
+    );
     let span = fis.output.range[1] - fis.output.range[0];
     let mut worst = 0.0f64;
     for k in 0..300 {

@@ -10,4 +10,5 @@ mod exit_codes;
 mod golden;
 mod golden_rust;
 mod support;
+mod thesis;
 mod verify;

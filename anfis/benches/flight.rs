@@ -2,7 +2,7 @@
 //! seconds at the default settings (Ts 0.01 s, RK4 sub-steps as default). Simulated
 //! seconds per wall second = 20 / (time per iteration).
 
-use anfis::control::{FilterInit, PdController, PdSet};
+use anfis::control::{Filtering, PdController, PdSet};
 use anfis::quad::{simulate, InitialCondition, Plant, SimConfig};
 use criterion::{criterion_group, criterion_main, Criterion, Throughput};
 
@@ -15,13 +15,7 @@ fn thesis_flight(c: &mut Criterion) {
     g.throughput(Throughput::Elements(cfg.duration as u64));
     g.bench_function("thesis_20s", |b| {
         b.iter(|| {
-            let mut pd = PdController::new(
-                &plant,
-                &PdSet::THESIS,
-                cfg.sample_time,
-                FilterInit::Error,
-                [0.0; 4],
-            );
+            let mut pd = PdController::new(&plant, &PdSet::THESIS, &Filtering::THESIS, [0.0; 4]);
             simulate(&plant, &cfg, &init, &mut pd).unwrap()
         })
     });

@@ -23,6 +23,7 @@ pub mod control;
 pub mod design;
 pub mod error;
 pub mod fis;
+pub mod identify;
 pub mod io;
 pub mod metrics;
 pub mod par;

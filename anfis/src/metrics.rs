@@ -131,6 +131,59 @@ pub fn flight_metrics(flight: &Flight, setpoint: [f64; 4], dt: f64) -> FlightMet
     }
 }
 
+/// Smallest growth counted as an excursion, per axis (z [m], φ, θ, ψ [rad]): 5 cm and
+/// half a degree, so that a regulated axis starting at 0 is not flagged for noise-level
+/// motion.
+pub const EXCURSION_FLOOR: [f64; 4] = [
+    0.05,
+    0.5 * std::f64::consts::PI / 180.0,
+    0.5 * std::f64::consts::PI / 180.0,
+    0.5 * std::f64::consts::PI / 180.0,
+];
+
+/// An axis whose error grew beyond where it started.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Excursion {
+    /// Axis index (0 z, 1 φ, 2 θ, 3 ψ).
+    pub axis: usize,
+    /// max |e| [m or rad].
+    pub max_abs_error: f64,
+    /// When it was reached [s].
+    pub t: f64,
+}
+
+/// The axes of a flight regulated to `setpoint` whose |e| grew beyond |e(0)| plus the
+/// 2 % band (2 % of |e(0)|, at least [`EXCURSION_FLOOR`]): the swings a settling time
+/// alone hides (a ψ that starts at 20° and swings to 100° before settling).
+pub fn excursions(flight: &Flight, setpoint: [f64; 4]) -> Vec<Excursion> {
+    let cols = [idx::Z, idx::PHI, idx::THETA, idx::PSI];
+    let mut out = Vec::new();
+    for k in 0..4 {
+        let e = |r: &crate::quad::Row| (setpoint[k] - r.state[cols[k]]).abs();
+        let Some(first) = flight.rows.first() else {
+            continue;
+        };
+        let e0 = e(first);
+        let (t, max) =
+            flight
+                .rows
+                .iter()
+                .map(|r| (r.t, e(r)))
+                .fold(
+                    (0.0, 0.0f64),
+                    |(bt, bm), (t, v)| if v > bm { (t, v) } else { (bt, bm) },
+                );
+        if max > e0 + (0.02 * e0).max(EXCURSION_FLOOR[k]) {
+            out.push(Excursion {
+                axis: k,
+                max_abs_error: max,
+                t,
+            });
+        }
+    }
+    out
+}
+
 /// Control effort ∫ Σᵢ ((pwmᵢ − pwm_hover)/(pwm_max − pwm_min))² dt.
 pub fn control_effort(flight: &Flight, plant: &Plant, dt: f64) -> f64 {
     let hover = plant.pwm_for_rpm(plant.hover_rpm());
@@ -163,6 +216,38 @@ mod tests {
         assert!((m.rise_time - 9f64.ln()).abs() < 2e-3, "{m:?}");
         assert!((m.iae - 1.0).abs() < 2e-3, "{m:?}");
         assert!((m.itae - 1.0).abs() < 2e-3, "{m:?}");
+    }
+
+    #[test]
+    fn excursions_are_growth_beyond_the_start_and_its_band() {
+        use crate::quad::{Flight, Row};
+        let row = |t: f64, z: f64, psi_deg: f64| Row {
+            t,
+            state: {
+                let mut s = [0.0; crate::quad::NX];
+                s[idx::Z] = z;
+                s[idx::PSI] = psi_deg.to_radians();
+                s
+            },
+            omega: [0.0; 4],
+            pwm: [0.0; 4],
+            u: [0.0; 4],
+            e: [0.0; 4],
+            de: [0.0; 4],
+        };
+        let f = Flight {
+            rows: vec![
+                row(0.0, 2.0, 20.0),
+                row(0.1, 1.5, 101.0),
+                row(0.2, 0.03, 0.0),
+            ],
+            saturated_s: 0.0,
+            diverged: None,
+        };
+        let x = excursions(&f, [0.0; 4]);
+        assert_eq!(x.len(), 1, "{x:?}");
+        assert_eq!((x[0].axis, x[0].t), (3, 0.1));
+        assert!((x[0].max_abs_error - 101f64.to_radians()).abs() < 1e-12);
     }
 
     #[test]

@@ -1,6 +1,6 @@
 //! Physics sanity of the thesis quadcopter, sub-step convergence and the PD loop.
 
-use anfis::control::{FilterInit, PdController, PdSet};
+use anfis::control::{Filtering, PdController, PdSet};
 use anfis::quad::dynamics::{derivative, mix, thrust_torques};
 use anfis::quad::sim::{simulate, Actuation, Command, Controller, Measurement, SimConfig};
 use anfis::quad::{idx, Plant, PlantParams, NX};
@@ -124,13 +124,7 @@ fn thesis_flight(substeps: usize, init: [f64; NX]) -> Vec<[f64; NX]> {
         substeps,
         ..SimConfig::default()
     };
-    let mut pd = PdController::new(
-        &plant,
-        &PdSet::THESIS,
-        cfg.sample_time,
-        FilterInit::Error,
-        [0.0; 4],
-    );
+    let mut pd = PdController::new(&plant, &PdSet::THESIS, &Filtering::THESIS, [0.0; 4]);
     simulate(&plant, &cfg, &init, &mut pd)
         .unwrap()
         .rows
@@ -245,7 +239,7 @@ fn noise_is_seeded() {
     .check()
     .unwrap();
     let run = || {
-        let mut pd = PdController::new(&noisy, &PdSet::THESIS, 0.01, FilterInit::Error, [0.0; 4]);
+        let mut pd = PdController::new(&noisy, &PdSet::THESIS, &Filtering::THESIS, [0.0; 4]);
         simulate(
             &noisy,
             &cfg(2.0),

@@ -19,6 +19,8 @@ pub struct Cli {
 pub enum Command {
     /// Hover linearization, PD loop analysis and PD design by pole placement.
     Design(DesignArgs),
+    /// Identify airframe parameters from experiments (the thesis's bifilar pendulum).
+    Identify(IdentifyArgs),
     /// Simulate the quadcopter open-loop, under PD or under the ANFIS models.
     Simulate(SimulateArgs),
     /// Sweep PD-controlled flights and write (e, de, u) training datasets.
@@ -70,6 +72,12 @@ pub struct VerifyArgs {
     /// Number of random initial conditions (at most 10000).
     #[arg(long, default_value_t = 100)]
     pub random: usize,
+    /// Derivative discretization of the thesis PD (default tustin, as the thesis's Simulink).
+    #[arg(long, value_enum)]
+    pub derivative: Option<DerivativeArg>,
+    /// Filter initial state of the thesis PD (default z=error,phi=zero,theta=zero,psi=zero).
+    #[arg(long)]
+    pub filter_init: Option<String>,
     /// The generated runs to fly.
     #[arg(long, value_enum, value_delimiter = ',', default_values_t = [FirmwareArg::CEval, FirmwareArg::CLut, FirmwareArg::RustEval, FirmwareArg::RustLut])]
     pub firmware: Vec<FirmwareArg>,
@@ -134,16 +142,16 @@ pub struct CodegenArgs {
     #[arg(long, conflicts_with = "lut_error")]
     pub lut_size: Option<String>,
     /// The smallest uniform table whose measured error is at most this (lut).
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     pub lut_error: Option<f64>,
     /// Also emit the per-tick controller (two-input e, de models).
     #[arg(long)]
     pub controller: bool,
     /// Derivative-filter coefficient N [1/s] (default: from the model's provenance).
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     pub filter_n: Option<f64>,
     /// Controller sample time [s] (default: from the model's provenance).
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     pub sample_time: Option<f64>,
     /// Added to the model output (default 0: the default altitude model already includes m*g).
     #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
@@ -151,9 +159,12 @@ pub struct CodegenArgs {
     /// Output clamp LO,HI (default: the model's output range).
     #[arg(long, allow_negative_numbers = true)]
     pub output_limits: Option<String>,
-    /// Filter state after reset.
+    /// Filter state after reset (default: the model's provenance).
     #[arg(long, value_enum)]
     pub filter_init: Option<FilterInitArg>,
+    /// Derivative discretization of the step (default: the model's provenance).
+    #[arg(long, value_enum)]
+    pub derivative: Option<DerivativeArg>,
     /// Output directory.
     #[arg(long)]
     pub out_dir: PathBuf,
@@ -228,22 +239,22 @@ pub struct TrainArgs {
     #[arg(long, default_value_t = TrainOptions::MATLAB.epochs)]
     pub epochs: usize,
     /// Stop when the training RMSE reaches this.
-    #[arg(long, default_value_t = TrainOptions::MATLAB.error_goal)]
+    #[arg(long, allow_negative_numbers = true, default_value_t = TrainOptions::MATLAB.error_goal)]
     pub error_goal: f64,
     /// Initial step size.
-    #[arg(long, default_value_t = TrainOptions::MATLAB.step_size)]
+    #[arg(long, allow_negative_numbers = true, default_value_t = TrainOptions::MATLAB.step_size)]
     pub step_size: f64,
     /// Step-size decrease rate.
-    #[arg(long, default_value_t = TrainOptions::MATLAB.decrease_rate)]
+    #[arg(long, allow_negative_numbers = true, default_value_t = TrainOptions::MATLAB.decrease_rate)]
     pub decrease_rate: f64,
     /// Step-size increase rate.
-    #[arg(long, default_value_t = TrainOptions::MATLAB.increase_rate)]
+    #[arg(long, allow_negative_numbers = true, default_value_t = TrainOptions::MATLAB.increase_rate)]
     pub increase_rate: f64,
     /// Learning method.
     #[arg(long, value_enum, default_value = "hybrid")]
     pub method: MethodArg,
     /// Ridge regularization of the least-squares pass (1e-6 equals MATLAB's RLS).
-    #[arg(long, default_value_t = TrainOptions::MATLAB.ridge)]
+    #[arg(long, allow_negative_numbers = true, default_value_t = TrainOptions::MATLAB.ridge)]
     pub ridge: f64,
     /// Which epoch's model to save (default: validation when --validation is given, else train).
     #[arg(long, value_enum)]
@@ -315,6 +326,36 @@ pub struct DesignArgs {
     /// Print one JSON object instead of the human report.
     #[arg(long)]
     pub json: bool,
+    /// Also write the root loci (uncompensated and with the PD) as SVG into this directory.
+    #[arg(long)]
+    pub plots: Option<PathBuf>,
+}
+
+/// `anfis identify`.
+#[derive(Debug, Args)]
+pub struct IdentifyArgs {
+    /// The experiment.
+    #[command(subcommand)]
+    pub what: IdentifyWhat,
+}
+
+/// What to identify.
+#[derive(Debug, Subcommand)]
+pub enum IdentifyWhat {
+    /// Moments of inertia from bifilar-pendulum timings: I = m·g·T²·d²/(16π²·L).
+    Bifilar(BifilarArgs),
+}
+
+/// `anfis identify bifilar`.
+#[derive(Debug, Args)]
+pub struct BifilarArgs {
+    /// Experiment file (JSON: mass, string_length, string_distance, optional g and
+    /// oscillations, timings {x, y, z} [s]); default: the thesis's appendix.
+    #[arg(long)]
+    pub timings: Option<PathBuf>,
+    /// Print one JSON object.
+    #[arg(long)]
+    pub json: bool,
 }
 
 /// Which controller flies.
@@ -324,6 +365,21 @@ pub enum ControllerKind {
     Pd,
     /// The ANFIS altitude and attitude models in --models.
     Anfis,
+}
+
+/// Discretization of the derivative filter N/(1 + N/s).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum DerivativeArg {
+    /// Simulink's trapezoidal form (the default).
+    Tustin,
+    /// Exact zero-order hold, read before the update (this tool's former default).
+    Zoh,
+    /// Simulink's forward-Euler form.
+    ForwardEuler,
+    /// Simulink's backward-Euler form.
+    BackwardEuler,
+    /// No sampling: the PD's filter integrated with the plant (simulate --controller pd only).
+    Continuous,
 }
 
 /// Derivative-filter initial state.
@@ -338,9 +394,13 @@ pub enum FilterInitArg {
 /// `anfis simulate`.
 #[derive(Debug, Args)]
 pub struct SimulateArgs {
-    /// Run the thesis's open-loop signal generator (8 s) instead of a controller.
+    /// Run the thesis's open-loop signal generator instead of a controller.
     #[arg(long, conflicts_with = "controller")]
     pub open_loop: bool,
+    /// Open-loop stage length [s]: 2 (the thesis's printed equations, 8 s) or 0.5 (its
+    /// narrative, 2 s); the flight lasts four stages.
+    #[arg(long, allow_negative_numbers = true, requires = "open_loop")]
+    pub stage_length: Option<f64>,
     /// Controller in the loop.
     #[arg(long, value_enum)]
     pub controller: Option<ControllerKind>,
@@ -351,15 +411,16 @@ pub struct SimulateArgs {
     /// Setpoint (z, φ, θ, ψ) as KEY=VALUE (z [m], angles [deg]); default all 0.
     #[arg(long, default_value = "")]
     pub setpoint: String,
-    /// Flight duration [s] (default 20; 8 for --open-loop).
-    #[arg(long)]
+    /// Flight duration [s] (default 20; four stages for --open-loop).
+    #[arg(long, allow_negative_numbers = true)]
     pub duration: Option<f64>,
     /// Control period [s].
-    #[arg(long, default_value_t = anfis::quad::sim::THESIS_SAMPLE_TIME)]
+    #[arg(long, allow_negative_numbers = true, default_value_t = anfis::quad::sim::THESIS_SAMPLE_TIME)]
     pub sample_time: f64,
-    /// RK4 sub-steps per control period.
-    #[arg(long, default_value_t = anfis::quad::sim::DEFAULT_SUBSTEPS)]
-    pub substeps: usize,
+    /// RK4 sub-steps per control period [default: 2; 20 for --derivative continuous, whose
+    /// filter (time constant 1/N ≈ 9 ms) needs the finer step].
+    #[arg(long)]
+    pub substeps: Option<usize>,
     /// Plant file (JSON or TOML).
     #[arg(long)]
     pub plant: Option<PathBuf>,
@@ -369,9 +430,13 @@ pub struct SimulateArgs {
     /// Directory with altitude.json and attitude.json (for --controller anfis).
     #[arg(long, default_value = "datasets/models")]
     pub models: PathBuf,
-    /// Derivative-filter initial state.
-    #[arg(long, value_enum, default_value = "error")]
-    pub filter_init: FilterInitArg,
+    /// Derivative discretization (default tustin; for --controller anfis, the models').
+    #[arg(long, value_enum)]
+    pub derivative: Option<DerivativeArg>,
+    /// Filter initial state: error, zero, or per loop z=error,phi=zero,theta=zero,psi=zero
+    /// (default: that thesis preset; for --controller anfis, the models').
+    #[arg(long)]
+    pub filter_init: Option<String>,
     /// Write the flight log as CSV.
     #[arg(long)]
     pub out: Option<PathBuf>,

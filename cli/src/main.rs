@@ -20,6 +20,7 @@ fn run() -> anyhow::Result<()> {
     let cli = Cli::parse();
     match cli.command {
         Command::Design(a) => cmd::design::run(a),
+        Command::Identify(a) => cmd::identify::run(a),
         Command::Simulate(a) => cmd::simulate::run(a),
         Command::Collect(a) => cmd::collect::run(a),
         Command::Train(a) => cmd::train::run(a),

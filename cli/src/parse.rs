@@ -2,7 +2,9 @@
 
 use std::path::Path;
 
-use anfis::control::PdSet;
+use anfis::control::{Derivative, LoopInits, PdSet};
+
+use crate::args::DerivativeArg;
 use anfis::design::{LoopChoice, LoopSpec};
 use anfis::quad::{InitialCondition, Plant, PlantParams};
 use anfis::{Error, Result};
@@ -26,8 +28,7 @@ pub fn gains(path: Option<&Path>) -> Result<PdSet> {
         return Ok(PdSet::THESIS);
     };
     let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, e))?;
-    let g: PdSet = serde_json::from_str(&text)
-        .map_err(|e| Error::file(path, Some(e.line()), e.to_string()))?;
+    let g: PdSet = anfis::io::json::from_str(path, &text)?;
     g.check().map_err(|e| e.in_file(path))?;
     Ok(g)
 }
@@ -139,4 +140,20 @@ pub fn specs(values: &[String]) -> Result<[LoopChoice; 4]> {
         }
     }
     Ok(out)
+}
+
+/// `--derivative`; `None` for `continuous`, which only the PD reference flight has.
+pub fn derivative(a: DerivativeArg) -> Option<Derivative> {
+    match a {
+        DerivativeArg::Tustin => Some(Derivative::Tustin),
+        DerivativeArg::Zoh => Some(Derivative::Zoh),
+        DerivativeArg::ForwardEuler => Some(Derivative::ForwardEuler),
+        DerivativeArg::BackwardEuler => Some(Derivative::BackwardEuler),
+        DerivativeArg::Continuous => None,
+    }
+}
+
+/// `--filter-init`: `error`, `zero` or `z=error,phi=zero,…`.
+pub fn filter_init(text: &str) -> Result<LoopInits> {
+    LoopInits::parse(text).map_err(|e| e.as_flag(|_| Some("--filter-init".into())))
 }

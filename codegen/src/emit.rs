@@ -9,15 +9,44 @@ use crate::{lut, CodegenError, Lang, LutSizing, Options, Source, Variant};
 
 type Fis = SystemSpec;
 
+/// How the controller step discretizes the derivative filter N/(1 + N/s), exactly as the
+/// simulator does (anfis::control::filter): ė_k from e_k and the state x_k, then the
+/// state advances.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum DerivativeForm {
+    /// ė = N(e − x)/(1 + N·Ts/2), x ← x + Ts·ė (Simulink's trapezoidal form).
+    Tustin,
+    /// ė = N(e − x), x ← a·x + (1 − a)·e, a = e^(−N·Ts) (exact, read before the update).
+    Zoh,
+    /// ė = N(e − x), x ← x + Ts·ė.
+    ForwardEuler,
+    /// ė = N(e − x)/(1 + N·Ts), x ← x + Ts·ė.
+    BackwardEuler,
+}
+
+impl DerivativeForm {
+    /// The name, as the header states it.
+    pub fn name(self) -> &'static str {
+        match self {
+            DerivativeForm::Tustin => "tustin",
+            DerivativeForm::Zoh => "zoh",
+            DerivativeForm::ForwardEuler => "forward-euler",
+            DerivativeForm::BackwardEuler => "backward-euler",
+        }
+    }
+}
+
 /// The per-tick controller around a two-input (e, ė) model, as the simulator computes it:
-/// e = setpoint − measurement, ė = N·(e − x_f), x_f ← a·x_f + (1 − a)·e with a = e^(−N·Ts),
-/// u = clamp(model(e, ė) + feed_forward, limits).
+/// e = setpoint − measurement, ė by `derivative`, u = clamp(model(e, ė) + feed_forward,
+/// limits).
 #[derive(Debug, Clone, PartialEq)]
 pub struct ControllerSpec {
     /// Filter coefficient N [1/s].
     pub n: f64,
     /// Sample time Ts [s].
     pub sample_time: f64,
+    /// Discretization of the derivative filter.
+    pub derivative: DerivativeForm,
     /// Added to the model output (e.g. m·g when the model was trained on U₁ − mg).
     pub feed_forward: f64,
     /// Output clamp [lo, hi].
@@ -38,12 +67,17 @@ pub enum EmitKind {
 /// Controller constants in single precision.
 #[derive(Debug, Clone, PartialEq)]
 pub struct EmitController {
-    /// N.
-    pub n: f32,
-    /// a = e^(−N·Ts).
+    /// The zero-order-hold form (else x ← x + Ts·ė).
+    pub zoh: bool,
+    /// The gain of ė = gain·(e − x): N for zoh and forward Euler, N/(1 + N·Ts/2) for
+    /// Tustin, N/(1 + N·Ts) for backward Euler.
+    pub gain: f32,
+    /// zoh: a = e^(−N·Ts).
     pub a: f32,
-    /// 1 − a.
+    /// zoh: 1 − a.
     pub one_minus_a: f32,
+    /// Ts.
+    pub ts: f32,
     /// Feed-forward.
     pub feed_forward: f32,
     /// Output lower limit.
@@ -207,11 +241,19 @@ fn controller(fis: &Fis, spec: &ControllerSpec) -> Result<EmitController, Codege
     {
         return Err(opt("--output-limits", "must be finite with lo < hi"));
     }
-    let a = (-spec.n * spec.sample_time).exp();
+    let (n, ts) = (spec.n, spec.sample_time);
+    let a = (-n * ts).exp();
+    let gain = match spec.derivative {
+        DerivativeForm::Zoh | DerivativeForm::ForwardEuler => n,
+        DerivativeForm::Tustin => n * (1.0 / (1.0 + n * ts / 2.0)),
+        DerivativeForm::BackwardEuler => n * (1.0 / (1.0 + n * ts)),
+    };
     Ok(EmitController {
-        n: f32_of(spec.n, "N")?,
+        zoh: spec.derivative == DerivativeForm::Zoh,
+        gain: f32_of(gain, "N")?,
         a: a as f32,
         one_minus_a: (1.0 - a) as f32,
+        ts: f32_of(ts, "sample time")?,
         feed_forward: f32_of(spec.feed_forward, "feed-forward")?,
         u_min: f32_of(spec.limits[0], "output lower limit")?,
         u_max: f32_of(spec.limits[1], "output upper limit")?,
@@ -244,7 +286,15 @@ impl EmitModel {
                 let size = match sizing {
                     LutSizing::Size(s) => lut::check_size(fis, s)?,
                     LutSizing::Default => lut::default_size(fis.n_inputs()),
-                    LutSizing::MaxError(e) => lut::size_for_error(fis, reference, &lo, &hi, *e)?,
+                    LutSizing::MaxError(e) => {
+                        lut::size_for_error(fis, reference, &lo, &hi, *e, None)?
+                    }
+                    LutSizing::Budget {
+                        error,
+                        max_per_input,
+                    } => {
+                        lut::size_for_error(fis, reference, &lo, &hi, *error, Some(*max_per_input))?
+                    }
                 };
                 (
                     EmitKind::Lut(lut::build(fis, reference, &size)?),
@@ -334,7 +384,8 @@ pub fn header_lines(
     ));
     if let Some(c) = &opts.controller {
         h.push(format!(
-            "controller: e = setpoint - measurement, de filtered with N = {:?} 1/s at Ts = {:?} s, feed-forward {:?}, output clamped to [{:?}, {:?}], reset x_f = {}",
+            "controller: e = setpoint - measurement, de filtered ({}) with N = {:?} 1/s at Ts = {:?} s, feed-forward {:?}, output clamped to [{:?}, {:?}], reset x_f = {}",
+            c.derivative.name(),
             c.n,
             c.sample_time,
             c.feed_forward,

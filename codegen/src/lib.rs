@@ -27,7 +27,7 @@ pub mod spec;
 pub mod tables;
 mod view;
 
-pub use emit::{ControllerSpec, EmitModel};
+pub use emit::{ControllerSpec, DerivativeForm, EmitModel};
 pub use spec::{ConsequentSpec, Family, InputSpec, MfSpec, Reference, RuleSpec, SystemSpec};
 
 /// Generator version recorded in every file's header.
@@ -77,6 +77,15 @@ pub enum LutSizing {
     Size(Vec<usize>),
     /// The smallest uniform grid whose measured error is at most this.
     MaxError(f64),
+    /// The smallest uniform grid whose measured error is at most `error`, or, when that
+    /// needs more than `max_per_input` points per input, that many (the file states the
+    /// bound it then has).
+    Budget {
+        /// Target error.
+        error: f64,
+        /// Most points per input.
+        max_per_input: usize,
+    },
     /// 33 points per input for up to two inputs, fewer for more (≤ 65,536 entries).
     Default,
 }

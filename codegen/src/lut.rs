@@ -80,13 +80,15 @@ pub fn build(fis: &Fis, reference: Reference, size: &[usize]) -> Result<LutTable
     })
 }
 
-/// The smallest uniform size whose measured bound is ≤ `target`.
+/// The smallest uniform size whose measured bound is ≤ `target`; with `cap`, at most
+/// `cap` points per input (the cap itself when the target needs more).
 pub fn size_for_error(
     fis: &Fis,
     reference: Reference,
     lo: &[f32],
     hi: &[f32],
     target: f64,
+    cap: Option<usize>,
 ) -> Result<Vec<usize>, CodegenError> {
     if !(target.is_finite() && target > 0.0) {
         return Err(CodegenError::Option {
@@ -96,6 +98,7 @@ pub fn size_for_error(
     }
     let n = fis.n_inputs();
     let max_per = (MAX_ENTRIES as f64).powf(1.0 / n as f64).floor() as usize;
+    let max_per = cap.map_or(max_per, |c| c.clamp(2, max_per.max(2)));
     let mut err_at = |s: usize| -> Result<f64, CodegenError> {
         let t = build(fis, &mut *reference, &vec![s; n])?;
         Ok(crate::measure::lut_error_of(&mut *reference, &t, lo, hi).0)
@@ -111,7 +114,14 @@ pub fn size_for_error(
         bad = s;
         s = (s - 1) * 2 + 1;
     }
+    // The doubling may step over the largest allowed size: try that one too.
+    if ok.is_none() && bad < max_per && err_at(max_per)? <= target {
+        ok = Some(max_per);
+    }
     let Some(mut good) = ok else {
+        if cap.is_some() {
+            return Ok(vec![max_per.max(2); n]);
+        }
         return Err(CodegenError::Unsupported(format!(
             "no table of at most {MAX_ENTRIES} entries reaches --lut-error {target}"
         )));

@@ -137,7 +137,13 @@ pub fn check_name(name: &str) -> Result<(), CodegenError> {
 pub fn c_identifier(text: &str) -> String {
     let mut s: String = text
         .chars()
-        .map(|c| if c.is_ascii_alphanumeric() || c == '_' { c } else { '_' })
+        .map(|c| {
+            if c.is_ascii_alphanumeric() || c == '_' {
+                c
+            } else {
+                '_'
+            }
+        })
         .collect();
     if s.is_empty() || s.starts_with(|c: char| c.is_ascii_digit() || c == '_') {
         s.insert_str(0, "anfis_");
@@ -155,7 +161,17 @@ mod tests {
 
     #[test]
     fn identifiers_made_from_any_text_are_accepted() {
-        for t in ["altitude", "", "1x", "_x", "x */ int y; /*", "fn", "a\nb", "ünïcode", &"z".repeat(80)] {
+        for t in [
+            "altitude",
+            "",
+            "1x",
+            "_x",
+            "x */ int y; /*",
+            "fn",
+            "a\nb",
+            "ünïcode",
+            &"z".repeat(80),
+        ] {
             let id = c_identifier(t);
             assert!(check_name(&id).is_ok(), "{t:?} → {id:?}");
         }

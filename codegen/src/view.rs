@@ -15,9 +15,11 @@ pub struct Syntax {
 
 /// Controller constants as literals.
 pub struct CtrlView {
-    pub n: String,
+    pub zoh: bool,
+    pub gain: String,
     pub a: String,
     pub one_minus_a: String,
+    pub ts: String,
     pub ff: String,
     pub u_min: String,
     pub u_max: String,
@@ -108,9 +110,11 @@ pub fn build(e: &EmitModel, syn: &Syntax, runtime: String) -> View {
         values: vec![],
         runtime,
         ctrl: e.controller.as_ref().map(|c| CtrlView {
-            n: f(c.n),
+            zoh: c.zoh,
+            gain: f(c.gain),
             a: f(c.a),
             one_minus_a: f(c.one_minus_a),
+            ts: f(c.ts),
             ff: f(c.feed_forward),
             u_min: f(c.u_min),
             u_max: f(c.u_max),

@@ -158,6 +158,7 @@ fn controller_needs_two_inputs() {
         controller: Some(ControllerSpec {
             n: 100.0,
             sample_time: 0.01,
+            derivative: DerivativeForm::Tustin,
             feed_forward: 0.0,
             limits: [-1.0, 1.0],
             zero_init: false,

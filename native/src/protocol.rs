@@ -40,7 +40,13 @@ mod tests {
 
     #[test]
     fn f32s_round_trip_bit_for_bit() {
-        let v = [0.1f32, -0.0, f32::NAN, f32::MIN_POSITIVE / 2.0, f32::INFINITY];
+        let v = [
+            0.1f32,
+            -0.0,
+            f32::NAN,
+            f32::MIN_POSITIVE / 2.0,
+            f32::INFINITY,
+        ];
         let mut buf = Vec::new();
         write_f32s(&mut buf, &v).unwrap();
         assert_eq!(buf.len(), 20);

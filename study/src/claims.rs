@@ -16,6 +16,11 @@ use crate::verify::CaseReport;
 /// ANFIS flight it stands for.
 pub const EVAL_FIDELITY_BOUND: f64 = 1e-3;
 
+/// Longest time a flight may spend with a motor at a PWM limit and still count as within
+/// the limits [s] (the thesis's design constraint is a feasible command; the clamp makes
+/// every command feasible, so the time spent clamped is what can be judged).
+pub const MAX_SATURATED_S: f64 = 0.5;
+
 /// A settling-time claim of Case I.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct SettlingClaim {
@@ -63,7 +68,9 @@ pub struct Claims {
     pub case1_phi_settling: Option<SettlingClaim>,
     /// Case II max |e_z|.
     pub case2_max_abs_ez: Option<Comparison>,
-    /// The ANFIS runs of Case I and II stay within the PWM limits.
+    /// The ANFIS runs of Case I and II stay within the PWM limits: the actuator model
+    /// clamps every command to 1000–2000 µs, so "within" means at a limit for at most
+    /// [`MAX_SATURATED_S`].
     pub within_pwm_limits: bool,
     /// Time the ANFIS runs spent at a PWM limit [s], per case.
     pub anfis_saturated_s: BTreeMap<String, f64>,
@@ -120,7 +127,7 @@ impl Claims {
             get("case-2", "anfis"),
         );
         let t = THESIS_CASE1;
-        let within = |m: &FlightMetrics| m.pwm_min >= 1000.0 && m.pwm_max <= 2000.0;
+        let within = |m: &FlightMetrics| m.saturated_s <= MAX_SATURATED_S;
         let mut saturated = BTreeMap::new();
         for (name, m) in [("case-1", an1), ("case-2", an2)] {
             if let Some(m) = m {
@@ -181,7 +188,7 @@ impl Claims {
         }
         check(
             self.within_pwm_limits,
-            "the ANFIS runs leave the PWM limits".into(),
+            format!("the ANFIS runs sit at a PWM limit for more than {MAX_SATURATED_S} s"),
         );
         for (name, c) in [
             ("c-eval", &self.c_eval_fidelity),

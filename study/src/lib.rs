@@ -23,6 +23,7 @@ pub mod flight;
 pub mod models;
 pub mod pipeline;
 pub mod report;
+pub mod thesis;
 pub mod verify;
 
 pub use error::{Error, Result, VerificationFailed};

@@ -65,8 +65,7 @@ impl PipelineConfig {
     /// the field (`train.mfs`, `verify.random`).
     pub fn load(path: &Path) -> anfis::Result<CheckedPipeline> {
         let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, e))?;
-        let cfg: PipelineConfig = serde_json::from_str(&text)
-            .map_err(|e| Error::file(path, Some(e.line()), e.to_string()))?;
+        let cfg: PipelineConfig = anfis::io::json::from_str(path, &text)?;
         let base = path.parent().unwrap_or(Path::new("."));
         let sweep_path = base.join(&cfg.sweep);
         let sweep = SweepConfig::load(&sweep_path)?;
@@ -86,8 +85,14 @@ impl PipelineConfig {
     }
 }
 
-/// Default lookup-table accuracy, as a fraction of the model's output span.
+/// Lookup-table accuracy the pipeline aims for, as a fraction of the model's output span.
 pub const LUT_ERROR_FRACTION: f64 = 0.005;
+
+/// Most table points per input the pipeline generates: 129² f32 entries are 66 KB of
+/// flash. A model whose surface needs more for [`LUT_ERROR_FRACTION`] (the attitude
+/// model, whose ė range holds the derivative kicks of filters starting at 0) gets this
+/// size, and its file states the bound it reaches.
+pub const LUT_MAX_PER_INPUT: usize = 129;
 
 /// The models the pipeline trains: (name, dataset file).
 pub const MODELS: [&str; 2] = ["altitude", "attitude"];
@@ -138,6 +143,8 @@ pub struct Outcome {
     pub verification: VerifyReport,
     /// The thesis PD's design figures on the sweep's plant.
     pub design: DesignReport,
+    /// The open-loop experiment under both readings: (stage length [s], flight).
+    pub open_loop: Vec<(f64, anfis::quad::Flight)>,
 }
 
 /// Runs every stage into `out_dir` (`datasets/`, `models/`, `generated/`); `log` sees
@@ -153,6 +160,7 @@ pub fn run(
     }
     let sweep = &cfg.sweep;
     let design = design(&sweep.plant, &PdSet::THESIS, &[LoopChoice::Given; 4])?;
+    let open_loop = crate::thesis::open_loop_flights(&sweep.plant)?;
     let mut stages = Vec::new();
     let mut finish = |name: &'static str, t: Instant, detail: String, stages: &mut Vec<Stage>| {
         let s = Stage {
@@ -219,6 +227,7 @@ pub fn run(
         generated: &gen_dir,
         random: cfg.random.clone(),
         firmware: FirmwareRun::ALL.to_vec(),
+        thesis_pd: anfis::control::Filtering::THESIS,
     };
     let verification = verify(&vcfg, loader)?;
     finish(
@@ -238,11 +247,13 @@ pub fn run(
         generated,
         verification,
         design,
+        open_loop,
     })
 }
 
 /// Generates C and Rust, eval and lut (tables sized to [`LUT_ERROR_FRACTION`] of the
-/// output span), with controllers, for both models, and the `no_std` crate around the
+/// output span, at most [`LUT_MAX_PER_INPUT`] points per input), with controllers, for
+/// both models, and the `no_std` crate around the
 /// Rust modules.
 fn generate_all(models_dir: &Path, gen_dir: &Path) -> crate::Result<Vec<GeneratedSet>> {
     let mut generated = Vec::new();
@@ -259,7 +270,10 @@ fn generate_all(models_dir: &Path, gen_dir: &Path) -> crate::Result<Vec<Generate
             for (variant, suffix) in [
                 (Variant::Eval, "eval"),
                 (
-                    Variant::Lut(LutSizing::MaxError(LUT_ERROR_FRACTION * span)),
+                    Variant::Lut(LutSizing::Budget {
+                        error: LUT_ERROR_FRACTION * span,
+                        max_per_input: LUT_MAX_PER_INPUT,
+                    }),
                     "lut",
                 ),
             ] {

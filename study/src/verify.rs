@@ -7,7 +7,7 @@
 use std::collections::BTreeMap;
 use std::path::Path;
 
-use anfis::control::{PdController, PdSet};
+use anfis::control::{Filtering, PdController, PdSet};
 use anfis::metrics::FlightMetrics;
 use anfis::quad::{InitialCondition, SimConfig, THESIS_DURATION};
 use anfis::sweep::Sweep;
@@ -19,6 +19,7 @@ use crate::controllers::{AnfisController, StepController};
 use crate::firmware::{FirmwareLoader, FirmwareRun};
 use crate::flight::{deviation, fly, total_itae, Run};
 use crate::models::ControllerModels;
+use crate::thesis::{FidelityRow, Reading};
 
 /// What to verify.
 pub struct VerifyConfig<'a> {
@@ -33,6 +34,9 @@ pub struct VerifyConfig<'a> {
     pub random: RandomSet,
     /// The generated runs to fly.
     pub firmware: Vec<FirmwareRun>,
+    /// How the thesis PD computes ė ([`Filtering::THESIS`] for the thesis's Simulink
+    /// model); its sample time is the models'.
+    pub thesis_pd: Filtering,
 }
 
 /// Metrics of one case, by controller.
@@ -90,6 +94,22 @@ pub struct RandomReport {
     pub winner: Winner,
 }
 
+/// An axis of a run whose error grew beyond where it started (see
+/// [`anfis::metrics::excursions`]).
+#[derive(Debug, Clone, Serialize)]
+pub struct ExcursionRecord {
+    /// Case.
+    pub case: String,
+    /// Controller.
+    pub run: String,
+    /// `z`, `phi`, `theta` or `psi`.
+    pub axis: &'static str,
+    /// max |e| [m or rad].
+    pub max_abs_error: f64,
+    /// When [s].
+    pub t: f64,
+}
+
 /// Everything `verify` measured; `verify --json` prints it.
 #[derive(Debug, Clone, Serialize)]
 pub struct VerifyReport {
@@ -101,8 +121,14 @@ pub struct VerifyReport {
     pub fidelity: BTreeMap<String, Option<f64>>,
     /// The random set.
     pub random: RandomReport,
-    /// The thesis's claims, measured.
+    /// The thesis's headline claims, measured.
     pub claims: Claims,
+    /// Every checkable claim of the thesis against this reproduction.
+    pub thesis_fidelity: Vec<FidelityRow>,
+    /// The thesis PD's figures under each documented reading of its Simulink model.
+    pub readings: Vec<Reading>,
+    /// Axes of the thesis cases' runs whose error grew beyond where it started.
+    pub excursions: Vec<ExcursionRecord>,
     /// Flights that stopped early (a measurement, reported; the ANFIS and generated runs
     /// of the thesis cases also fail the verification).
     pub divergences: Vec<String>,
@@ -128,6 +154,21 @@ impl VerifyReport {
     }
 }
 
+/// How the PDs compute ė: the thesis PD as the thesis simulated it (trapezoidal filter,
+/// the thesis preset), the sweep's variants as they flew for the training data; both at
+/// the flights' sample time.
+fn filterings(cfg: &VerifyConfig, sim: &SimConfig) -> (Filtering, Filtering) {
+    let thesis = Filtering {
+        sample_time: sim.sample_time,
+        ..cfg.thesis_pd
+    };
+    let variants = Filtering {
+        sample_time: sim.sample_time,
+        ..cfg.sweep.filtering
+    };
+    (thesis, variants)
+}
+
 fn sim_config(models: &ControllerModels) -> SimConfig {
     SimConfig {
         sample_time: models.filter.sample_time,
@@ -143,7 +184,9 @@ pub fn verify(cfg: &VerifyConfig, loader: &mut dyn FirmwareLoader) -> anfis::Res
     let plant = &cfg.sweep.plant;
     let sim = sim_config(m);
     let f = m.filter;
-    let pd = |gains: &PdSet| PdController::new(plant, gains, sim.sample_time, f.init, [0.0; 4]);
+    let (thesis, variants) = filterings(cfg, &sim);
+    let thesis_pd = || PdController::new(plant, &PdSet::THESIS, &thesis, [0.0; 4]);
+    let pd = |gains: &PdSet| PdController::new(plant, gains, &variants, [0.0; 4]);
     let anfis = || AnfisController::new(&m.altitude.fis, &m.attitude.fis, f, 0.0, [0.0; 4]);
 
     let mut failures = Vec::new();
@@ -177,11 +220,7 @@ pub fn verify(cfg: &VerifyConfig, loader: &mut dyn FirmwareLoader) -> anfis::Res
             }
             runs.insert(name.to_string(), run);
         };
-        record(
-            "pd",
-            fly(plant, &sim, &case, &mut pd(&PdSet::THESIS))?,
-            None,
-        );
+        record("pd", fly(plant, &sim, &case, &mut thesis_pd())?, None);
         record("anfis", fly(plant, &sim, &case, &mut anfis())?, None);
         for (run, steps) in firmware.iter_mut() {
             let mut c = StepController::new(steps.as_mut(), f.signals([0.0; 4]));
@@ -222,6 +261,20 @@ pub fn verify(cfg: &VerifyConfig, loader: &mut dyn FirmwareLoader) -> anfis::Res
         fidelity.insert("anfis-vs-teacher".into(), Some(worst));
     }
 
+    let mut excursions = Vec::new();
+    for (case, runs) in cases.iter().zip(&flights) {
+        for (name, run) in runs {
+            for x in anfis::metrics::excursions(&run.flight, [0.0; 4]) {
+                excursions.push(ExcursionRecord {
+                    case: case.name.clone(),
+                    run: name.clone(),
+                    axis: anfis::AXES[x.axis],
+                    max_abs_error: x.max_abs_error,
+                    t: x.t,
+                });
+            }
+        }
+    }
     let random = random_set(cfg, &mut divergences)?;
     let claims = Claims::measure(&cases, &fidelity);
     Ok(VerifyReport {
@@ -229,6 +282,9 @@ pub fn verify(cfg: &VerifyConfig, loader: &mut dyn FirmwareLoader) -> anfis::Res
         fidelity,
         random,
         claims,
+        thesis_fidelity: crate::thesis::fidelity(plant, &flights)?,
+        readings: crate::thesis::readings(plant, sim.sample_time)?,
+        excursions,
         divergences,
         failures,
         flights,
@@ -251,7 +307,8 @@ fn random_set(cfg: &VerifyConfig, divergences: &mut Vec<String>) -> anfis::Resul
             .map(|v| format!("variant:{}", v.name)),
     );
     let fly_all = |case: &Case| -> anfis::Result<Vec<Result<f64, String>>> {
-        let pd = |g: &PdSet| PdController::new(plant, g, sim.sample_time, f.init, [0.0; 4]);
+        let (thesis, variants) = filterings(cfg, &sim);
+        let pd = |g: &PdSet, f: &Filtering| PdController::new(plant, g, f, [0.0; 4]);
         let mut out = Vec::with_capacity(names.len());
         let mut push = |r: Run| {
             out.push(match r.diverged() {
@@ -259,11 +316,11 @@ fn random_set(cfg: &VerifyConfig, divergences: &mut Vec<String>) -> anfis::Resul
                 Some(why) => Err(why.to_string()),
             })
         };
-        push(fly(plant, &sim, case, &mut pd(&PdSet::THESIS))?);
+        push(fly(plant, &sim, case, &mut pd(&PdSet::THESIS, &thesis))?);
         let mut a = AnfisController::new(&m.altitude.fis, &m.attitude.fis, f, 0.0, [0.0; 4]);
         push(fly(plant, &sim, case, &mut a)?);
         for v in &cfg.sweep.variants {
-            push(fly(plant, &sim, case, &mut pd(&v.gains))?);
+            push(fly(plant, &sim, case, &mut pd(&v.gains, &variants))?);
         }
         Ok(out)
     };

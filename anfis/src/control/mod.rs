@@ -4,5 +4,8 @@
 pub mod filter;
 pub mod pd;
 
-pub use filter::{DerivativeFilter, ErrorSignals, FilterInit, FilterSettings, THESIS_N};
-pub use pd::{PdController, PdGains, PdSet};
+pub use filter::{
+    Derivative, DerivativeFilter, ErrorSignals, FilterInit, FilterSettings, Filtering, LoopInits,
+    THESIS_N,
+};
+pub use pd::{ContinuousPd, PdController, PdGains, PdSet};

@@ -3,8 +3,9 @@
 
 use serde::{Deserialize, Serialize};
 
-use super::filter::{ErrorSignals, FilterInit, THESIS_N};
+use super::filter::{ErrorSignals, FilterInit, Filtering, LoopInits, THESIS_N};
 use crate::error::{Error, Result};
+use crate::quad::sim::ContinuousController;
 use crate::quad::{Actuation, Command, Controller, Measurement, Plant};
 
 /// Gains of one loop.
@@ -110,18 +111,13 @@ pub struct PdController {
 }
 
 impl PdController {
-    /// A PD controller holding `setpoint` (z, φ, θ, ψ), sampled every `ts` seconds.
-    pub fn new(
-        plant: &Plant,
-        gains: &PdSet,
-        ts: f64,
-        init: FilterInit,
-        setpoint: [f64; 4],
-    ) -> Self {
+    /// A PD controller holding `setpoint` (z, φ, θ, ψ), its derivatives filtered as `f`
+    /// says (each loop with its own N).
+    pub fn new(plant: &Plant, gains: &PdSet, f: &Filtering, setpoint: [f64; 4]) -> Self {
         let loops = gains.loops();
         PdController {
             gains: loops,
-            signals: ErrorSignals::new(loops.map(|g| g.n), ts, init, setpoint),
+            signals: ErrorSignals::new(loops.map(|g| g.n), f, setpoint),
             weight: plant.weight(),
         }
     }
@@ -143,5 +139,47 @@ impl Controller for PdController {
             e,
             de,
         }
+    }
+}
+
+/// The thesis's PD in continuous time, as its Simulink model has it: per loop
+/// u = Kp·e + Kd·ė with ė = N(e − x), ẋ = N(e − x), integrated with the plant
+/// ([`crate::quad::sim::simulate_continuous`]). The reference the discrete realizations
+/// are measured against.
+#[derive(Debug, Clone)]
+pub struct ContinuousPd {
+    gains: [PdGains; 4],
+    init: LoopInits,
+    setpoint: [f64; 4],
+    weight: f64,
+}
+
+impl ContinuousPd {
+    /// The PD holding `setpoint`, each loop's filter starting as `init` says.
+    pub fn new(plant: &Plant, gains: &PdSet, init: LoopInits, setpoint: [f64; 4]) -> Self {
+        ContinuousPd {
+            gains: gains.loops(),
+            init,
+            setpoint,
+            weight: plant.weight(),
+        }
+    }
+}
+
+impl ContinuousController for ContinuousPd {
+    fn initial(&self, y: [f64; 4]) -> [f64; 4] {
+        std::array::from_fn(|k| match self.init.0[k] {
+            FilterInit::Error => self.setpoint[k] - y[k],
+            FilterInit::Zero => 0.0,
+        })
+    }
+
+    fn output(&self, y: [f64; 4], xc: &[f64; 4]) -> ([f64; 4], [f64; 4], [f64; 4], [f64; 4]) {
+        let e: [f64; 4] = std::array::from_fn(|k| self.setpoint[k] - y[k]);
+        let de: [f64; 4] = std::array::from_fn(|k| self.gains[k].n * (e[k] - xc[k]));
+        let mut u: [f64; 4] =
+            std::array::from_fn(|k| self.gains[k].kp * e[k] + self.gains[k].kd * de[k]);
+        u[0] += self.weight;
+        (u, de, e, de)
     }
 }

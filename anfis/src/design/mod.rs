@@ -6,6 +6,7 @@
 //! T(s) = b((Kp + Kd N)s + Kp N) / (s³ + N s² + b(Kp + Kd N) s + b Kp N).
 
 pub mod linearize;
+pub mod locus;
 pub mod poly;
 pub mod step;
 
@@ -15,6 +16,7 @@ use crate::control::{PdGains, PdSet, THESIS_N};
 use crate::error::{Error, Result};
 use crate::quad::Plant;
 pub use linearize::{linearize_hover, Linearization};
+pub use locus::{root_locus, Locus};
 pub use step::{tf_step_info, StepInfo};
 
 /// What to design one loop for.

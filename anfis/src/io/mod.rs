@@ -4,6 +4,7 @@
 pub mod atomic;
 pub mod csvfmt;
 pub mod fis_text;
+pub mod json;
 pub mod model;
 
 pub use atomic::{write_atomic, write_atomic_with};

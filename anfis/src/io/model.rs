@@ -18,7 +18,7 @@ use std::path::Path;
 
 use serde::{Deserialize, Serialize};
 
-use crate::control::FilterSettings;
+use crate::control::{FilterInit, FilterSettings};
 use crate::error::{Error, Result};
 use crate::fis::{
     AndMethod, Connective, Consequent, Defuzz, Fis, Input, InputMf, Mf, MfKind, OrMethod, Output,
@@ -127,6 +127,10 @@ pub struct Provenance {
     /// The derivative filter of the flights the data came from (`None` when the data was
     /// not written by `anfis collect`, or its variants used different filters).
     pub controller: Option<FilterSettings>,
+    /// The control loops the data's rows came from (`z`; `phi`, `theta`, `psi`), when
+    /// the sweep's manifest says.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub loops: Vec<String>,
     /// MFs per input.
     pub mfs: Vec<usize>,
     /// MF family per input (MATLAB names).
@@ -170,6 +174,31 @@ impl Model {
         f.check()
             .map_err(|e| e.within("provenance.controller").in_file(path))?;
         Ok(f)
+    }
+
+    /// The initial filter state of the loops this model controls (all loops when the
+    /// provenance does not name them): one state, or an error when they differ, since a
+    /// generated controller step has one.
+    pub fn loop_init(&self, path: &Path) -> Result<FilterInit> {
+        let f = self.filter_settings(path)?;
+        let loops = self.provenance.as_ref().map_or(&[][..], |p| &p.loops[..]);
+        let inits: Vec<FilterInit> = crate::AXES
+            .iter()
+            .zip(f.init.0)
+            .filter(|(a, _)| loops.is_empty() || loops.iter().any(|l| l == *a))
+            .map(|(_, i)| i)
+            .collect();
+        match inits.as_slice() {
+            [first, rest @ ..] if rest.iter().all(|i| i == first) => Ok(*first),
+            _ => Err(Error::field(
+                path,
+                "provenance.controller.filter_init",
+                format!(
+                    "the loops this model controls start their filters differently ({}); one controller step has one initial state",
+                    f.init.describe()
+                ),
+            )),
+        }
     }
 }
 
@@ -374,8 +403,7 @@ pub fn parse(path: &Path, text: &str) -> Result<Model> {
         }
         None => return Err(Error::field(path, "version", "missing or not an integer")),
     }
-    let m: ModelJson =
-        serde_json::from_value(v).map_err(|e| Error::file(path, None, e.to_string()))?;
+    let m: ModelJson = crate::io::json::from_str(path, text)?;
     if m.kind != "sugeno" {
         return Err(Error::field(
             path,
@@ -454,10 +482,11 @@ pub fn parse(path: &Path, text: &str) -> Result<Model> {
     .map_err(|e| e.in_file(path))?;
     let provenance = match m.provenance {
         serde_json::Value::Null => None,
-        v => Some(
-            serde_json::from_value::<Provenance>(v)
-                .map_err(|e| Error::field(path, "provenance", e.to_string()))?,
-        ),
+        v => Some(crate::io::json::from_value::<Provenance>(
+            path,
+            "provenance",
+            v,
+        )?),
     };
     Ok(Model { fis, provenance })
 }

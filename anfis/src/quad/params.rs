@@ -165,8 +165,7 @@ impl PlantParams {
                 Error::file(path, line, e.message().to_string())
             })?
         } else {
-            serde_json::from_str(&text)
-                .map_err(|e| Error::file(path, Some(e.line()), e.to_string()))?
+            crate::io::json::from_str(path, &text)?
         };
         params.check().map_err(|e| e.in_file(path))
     }

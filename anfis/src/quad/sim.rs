@@ -362,3 +362,102 @@ pub fn simulate(
         diverged,
     })
 }
+
+/// A controller in continuous time: its states integrate with the plant's, and its output
+/// is evaluated at every integration stage (no sample-and-hold). The reference the
+/// discrete realizations are measured against.
+pub trait ContinuousController {
+    /// The controller's states at t = 0 from the first measurement of (z, φ, θ, ψ).
+    fn initial(&self, y: [f64; 4]) -> [f64; 4];
+    /// (U, ẋ_c, e, ė) at measurement y and controller state x_c.
+    fn output(&self, y: [f64; 4], xc: &[f64; 4]) -> ([f64; 4], [f64; 4], [f64; 4], [f64; 4]);
+}
+
+/// Flies a continuous-time controller from `init`: plant and controller states integrated
+/// together by RK4 with `cfg.substeps` steps per `cfg.sample_time`, the actuators (mixer,
+/// PWM clamp) applied at every stage; rows logged every `cfg.sample_time`. Motor lag and
+/// sensor noise are not modelled here (an error names the plant field).
+pub fn simulate_continuous(
+    plant: &Plant,
+    cfg: &SimConfig,
+    init: &[f64; NX],
+    controller: &dyn ContinuousController,
+) -> Result<Flight> {
+    cfg.check()?;
+    if plant.motor_time_constant > 0.0 {
+        return Err(Error::at(
+            "motor_time_constant",
+            "the continuous-time reference models no motor lag",
+        ));
+    }
+    if plant.noise.z > 0.0 || plant.noise.angle > 0.0 {
+        return Err(Error::at(
+            "noise",
+            "the continuous-time reference models no sensor noise",
+        ));
+    }
+    if let Some(reason) = runaway(init) {
+        return Err(Error::at(
+            "init",
+            format!("initial state invalid: {reason}"),
+        ));
+    }
+    const NA: usize = NX + 4;
+    let controlled = |s: &[f64; NA]| [s[idx::Z], s[idx::PHI], s[idx::THETA], s[idx::PSI]];
+    let split = |x: &[f64; NA]| -> [f64; 4] { std::array::from_fn(|k| x[NX + k]) };
+    let rhs = |x: &[f64; NA]| -> [f64; NA] {
+        let (u, dxc, _, _) = controller.output(controlled(x), &split(x));
+        let (_, w, _) = actuate(plant, &Actuation::Forces(u));
+        let ft = thrust_torques(plant, &w.map(|v| v * v));
+        let s: [f64; NX] = std::array::from_fn(|i| x[i]);
+        let ds = derivative(plant, &s, &ft);
+        std::array::from_fn(|i| if i < NX { ds[i] } else { dxc[i - NX] })
+    };
+    let xc0 = controller.initial([
+        init[idx::Z],
+        init[idx::PHI],
+        init[idx::THETA],
+        init[idx::PSI],
+    ]);
+    let mut x: [f64; NA] = std::array::from_fn(|i| if i < NX { init[i] } else { xc0[i - NX] });
+    let periods = cfg.periods();
+    let h = cfg.sample_time / cfg.substeps as f64;
+    let mut rows = Vec::with_capacity(periods + 1);
+    let (mut saturated, mut diverged) = (0usize, None);
+    for k in 0..=periods {
+        let t = k as f64 * cfg.sample_time;
+        let (u, _, e, de) = controller.output(controlled(&x), &split(&x));
+        if !(u.iter().chain(&e).chain(&de).all(|v| v.is_finite())) {
+            diverged = Some((t, "controller output is not finite".to_string()));
+            break;
+        }
+        let (pwm, w, sat) = actuate(plant, &Actuation::Forces(u));
+        rows.push(Row {
+            t,
+            state: std::array::from_fn(|i| x[i]),
+            omega: w,
+            pwm,
+            u,
+            e,
+            de,
+        });
+        if k == periods {
+            break;
+        }
+        // Saturation is sampled at the period's start, as for the sampled controllers.
+        saturated += sat as usize;
+        for _ in 0..cfg.substeps {
+            x = rk4(&x, h, rhs);
+        }
+        let s: [f64; NX] = std::array::from_fn(|i| x[i]);
+        if let Some(reason) = runaway(&s) {
+            diverged = Some((t + cfg.sample_time, reason));
+            break;
+        }
+    }
+    Ok(Flight {
+        rows,
+        saturated_s: saturated as f64 * cfg.sample_time,
+        diverged,
+    })
+}

@@ -4,7 +4,7 @@ use std::path::{Path, PathBuf};
 
 use serde::{Deserialize, Serialize};
 
-use crate::control::{FilterInit, PdGains, PdSet};
+use crate::control::{Derivative, Filtering, LoopInits, PdGains, PdSet};
 use crate::design::{linearize_hover, place_poles, LoopSpec};
 use crate::error::{Error, Result};
 use crate::quad::{Plant, PlantParams, SimConfig};
@@ -164,9 +164,13 @@ pub struct SweepConfig {
     /// Keep every n-th control tick as a dataset row (default 1: all).
     #[serde(default = "one")]
     pub record_every: usize,
-    /// Derivative-filter initial state.
+    /// Discretization of the PD loops' derivative filter (default `tustin`).
     #[serde(default)]
-    pub filter_init: FilterInit,
+    pub derivative: Derivative,
+    /// Initial filter state, one for every loop or per loop (default: the thesis preset,
+    /// z = error, φ/θ/ψ = zero).
+    #[serde(default)]
+    pub filter_init: LoopInits,
     /// Initial-condition distribution.
     pub init: InitSpec,
     /// Gain variants (default: the thesis gains only).
@@ -193,6 +197,8 @@ pub struct Variant {
 /// A checked sweep: every value in range, variants resolved to gains.
 #[derive(Debug, Clone)]
 pub struct Sweep {
+    /// How every flight's PD computes ė.
+    pub filtering: Filtering,
     /// The configuration as read (echoed into the manifest).
     pub raw: SweepConfig,
     /// The plant.
@@ -286,8 +292,7 @@ impl SweepConfig {
     /// Reads and checks a sweep file; errors name the file and the field.
     pub fn load(path: &Path) -> Result<Sweep> {
         let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, e))?;
-        let raw: SweepConfig = serde_json::from_str(&text)
-            .map_err(|e| Error::file(path, Some(e.line()), e.to_string()))?;
+        let raw: SweepConfig = crate::io::json::from_str(path, &text)?;
         let base = path.parent().unwrap_or(Path::new("."));
         raw.check(base).map_err(|e| e.in_file(path))
     }
@@ -362,6 +367,11 @@ impl SweepConfig {
             }
         }
         Ok(Sweep {
+            filtering: Filtering {
+                sample_time: self.sample_time,
+                derivative: self.derivative,
+                init: self.filter_init,
+            },
             raw: self,
             plant,
             sim,

@@ -36,6 +36,8 @@ pub struct FileInfo {
     pub columns: Vec<String>,
     /// What the target column is, with its unit.
     pub u: String,
+    /// The loops whose rows it holds (`z`; `phi`, `theta`, `psi`).
+    pub loops: Vec<String>,
 }
 
 /// The manifest.
@@ -77,6 +79,7 @@ impl Manifest {
                 rows: c.summary.altitude_rows,
                 columns: cols(),
                 u: "U1 [N], including m*g".into(),
+                loops: vec!["z".into()],
             },
         );
         files.insert(
@@ -85,6 +88,7 @@ impl Manifest {
                 rows: c.summary.attitude_rows,
                 columns: cols(),
                 u: "U2..U4 [N*m], phi, theta and psi pooled".into(),
+                loops: vec!["phi".into(), "theta".into(), "psi".into()],
             },
         );
         Manifest {
@@ -128,7 +132,7 @@ impl Manifest {
                 format!("this build reads manifest version {VERSION}; re-run `anfis collect`"),
             ));
         }
-        serde_json::from_value(v).map_err(|e| Error::file(path, None, e.to_string()))
+        crate::io::json::from_str(path, &text)
     }
 
     /// The manifest beside a dataset file, if there is one of ours: `None` when the
@@ -148,6 +152,15 @@ impl Manifest {
         Manifest::read(&path).map(Some)
     }
 
+    /// The loops whose rows the dataset file `file` holds (empty for a file it does not
+    /// list).
+    pub fn loops_of(&self, file: &str) -> Vec<String> {
+        self.files
+            .get(file)
+            .map(|f| f.loops.clone())
+            .unwrap_or_default()
+    }
+
     /// The derivative-filter settings every flight of the sweep used, so that a model
     /// trained on its data computes ė the same way in the loop and in firmware; `None`
     /// when the variants use different filter coefficients (then no single controller
@@ -165,6 +178,7 @@ impl Manifest {
         Some(FilterSettings {
             n: first,
             sample_time: self.config.sample_time,
+            derivative: self.config.derivative,
             init: self.config.filter_init,
         })
     }

@@ -119,8 +119,7 @@ fn fly(sweep: &Sweep, ic: &InitialCondition, v: usize) -> Result<Flight> {
     let mut c = PdController::new(
         &sweep.plant,
         &sweep.variants[v].gains,
-        sweep.sim.sample_time,
-        sweep.raw.filter_init,
+        &sweep.filtering,
         [0.0; 4],
     );
     simulate(&sweep.plant, &sweep.sim, &ic.state(), &mut c)

@@ -100,7 +100,9 @@ pub fn run(job: &TrainJob, progress: &mut dyn FnMut(&EpochRecord)) -> Result<Tra
             genfis1(&data, &spec.mfs, &spec.kinds, spec.order).map_err(|e| e.in_file(job.data))?
         }
     };
-    let controller = Manifest::beside(job.data)?.and_then(|m| m.filter_settings());
+    let manifest = Manifest::beside(job.data)?;
+    let controller = manifest.as_ref().and_then(|m| m.filter_settings());
+    let loops = manifest.map_or_else(Vec::new, |m| m.loops_of(&file_name(job.data)));
     let mut result = train(
         init.clone(),
         &data,
@@ -119,6 +121,7 @@ pub fn run(job: &TrainJob, progress: &mut dyn FnMut(&EpochRecord)) -> Result<Tra
         },
         init_model: job.init_model.map(file_name),
         controller,
+        loops,
         // What training started from: the grid asked for, or the given system's own MFs.
         mfs: init.inputs.iter().map(|i| i.mfs.len()).collect(),
         mf_types: init

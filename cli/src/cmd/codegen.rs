@@ -1,10 +1,11 @@
 //! `anfis codegen`.
 
 use anfis::Error;
-use anfis_codegen::{ControllerSpec, Lang, LutSizing, Options, Variant};
-use anfis_study::firmware::{controller_spec, generate_to};
+use anfis_codegen::{ControllerSpec, DerivativeForm, Lang, LutSizing, Options, Variant};
+use anfis_study::firmware::{controller_spec, derivative_form, generate_to};
 
 use crate::args::{CodegenArgs, FilterInitArg, LangArg, VariantArg};
+use crate::parse;
 use anfis_codegen::names::c_identifier;
 
 fn numbers(flag: &str, text: &str, sep: char) -> anfis::Result<Vec<f64>> {
@@ -32,6 +33,7 @@ fn controller(a: &CodegenArgs, m: &anfis::io::model::Model) -> anyhow::Result<Co
     let base = from_model.unwrap_or(ControllerSpec {
         n: 0.0,
         sample_time: 0.0,
+        derivative: DerivativeForm::Tustin,
         feed_forward: 0.0,
         limits: m.fis.output.range,
         zero_init: false,
@@ -46,9 +48,19 @@ fn controller(a: &CodegenArgs, m: &anfis::io::model::Model) -> anyhow::Result<Co
         }
         None => base.limits,
     };
+    let derivative = match a.derivative {
+        Some(d) => derivative_form(parse::derivative(d).ok_or_else(|| {
+            Error::flag(
+                "--derivative",
+                "continuous cannot be sampled by a controller step",
+            )
+        })?),
+        None => base.derivative,
+    };
     Ok(ControllerSpec {
         n: a.filter_n.unwrap_or(base.n),
         sample_time: a.sample_time.unwrap_or(base.sample_time),
+        derivative,
         feed_forward: a.feed_forward,
         limits,
         zero_init: match a.filter_init {
@@ -83,6 +95,7 @@ fn options(a: &CodegenArgs, m: &anfis::io::model::Model) -> anyhow::Result<Optio
         }),
     };
     let controller_flags = a.filter_n.is_some()
+        || a.derivative.is_some()
         || a.sample_time.is_some()
         || a.output_limits.is_some()
         || a.filter_init.is_some()
@@ -90,7 +103,7 @@ fn options(a: &CodegenArgs, m: &anfis::io::model::Model) -> anyhow::Result<Optio
     if !a.controller && controller_flags {
         return Err(Error::flag(
             "--controller",
-            "--filter-n, --sample-time, --output-limits, --filter-init and --feed-forward configure the controller; add --controller",
+            "--filter-n, --sample-time, --derivative, --output-limits, --filter-init and --feed-forward configure the controller; add --controller",
         )
         .into());
     }

@@ -6,6 +6,7 @@ pub mod design;
 pub mod eval;
 pub mod export;
 pub mod host;
+pub mod identify;
 pub mod pipeline;
 pub mod simulate;
 pub mod train;

@@ -2,27 +2,25 @@
 
 use std::io::Write;
 
-use anfis::control::{FilterInit, PdController};
+use anfis::control::{ContinuousPd, Filtering, LoopInits, PdController};
 use anfis::metrics::flight_metrics;
-use anfis::quad::openloop::{SignalGenerator, OPEN_LOOP_DURATION};
-use anfis::quad::{simulate, Controller, Flight, SimConfig, THESIS_DURATION};
+use anfis::quad::openloop::{SignalGenerator, THESIS_STAGE_LENGTH};
+use anfis::quad::sim::simulate_continuous;
+use anfis::quad::{simulate, Flight, SimConfig, THESIS_DURATION};
 use anfis::{Error, AXES};
 use anfis_study::controllers::AnfisController;
 use anfis_study::models::ControllerModels;
 
-use crate::args::{ControllerKind, FilterInitArg, SimulateArgs};
+use crate::args::{ControllerKind, DerivativeArg, SimulateArgs};
 use crate::parse;
 
 /// The CSV header; the first 17 columns are fixed by the issue tracker's contract.
 pub const HEADER: &str =
     "t,x,y,z,vx,vy,vz,phi,theta,psi,p,q,r,w1,w2,w3,w4,pwm1,pwm2,pwm3,pwm4,u1,u2,u3,u4";
 
-pub fn filter_init(a: FilterInitArg) -> FilterInit {
-    match a {
-        FilterInitArg::Error => FilterInit::Error,
-        FilterInitArg::Zero => FilterInit::Zero,
-    }
-}
+/// Sub-steps of the continuous-time reference: at 20 (h = 0.5 ms) it is converged on the
+/// thesis cases (40 more change z by < 1e-3 m).
+const CONTINUOUS_SUBSTEPS: usize = 20;
 
 pub fn run(a: SimulateArgs) -> anyhow::Result<()> {
     let plant = parse::plant(a.plant.as_deref())?;
@@ -31,45 +29,80 @@ pub fn run(a: SimulateArgs) -> anyhow::Result<()> {
     if !a.open_loop && a.controller.is_none() {
         return Err(Error::flag("--controller", "give --controller pd or --open-loop").into());
     }
+    let stage_length = a.stage_length.unwrap_or(THESIS_STAGE_LENGTH);
+    if !(stage_length.is_finite() && stage_length > 0.0) {
+        return Err(Error::flag("--stage-length", "must be a finite number > 0").into());
+    }
     let duration = a.duration.unwrap_or(if a.open_loop {
-        OPEN_LOOP_DURATION
+        4.0 * stage_length
     } else {
         THESIS_DURATION
     });
+    let continuous = a.derivative == Some(DerivativeArg::Continuous);
     let cfg = SimConfig {
         sample_time: a.sample_time,
-        substeps: a.substeps,
+        substeps: a.substeps.unwrap_or(if continuous {
+            CONTINUOUS_SUBSTEPS
+        } else {
+            anfis::quad::sim::DEFAULT_SUBSTEPS
+        }),
         duration,
     };
     cfg.check().map_err(|e| e.as_flag(parse::flag_of))?;
+    let init_flag = a
+        .filter_init
+        .as_deref()
+        .map(parse::filter_init)
+        .transpose()?;
+    let continuous = a.derivative == Some(DerivativeArg::Continuous);
+    let derivative = a.derivative.and_then(parse::derivative);
+    if a.open_loop && (a.derivative.is_some() || init_flag.is_some()) {
+        return Err(Error::flag("--derivative", "--open-loop has no controller to filter").into());
+    }
     let models = if a.controller == Some(ControllerKind::Anfis) {
+        if continuous {
+            return Err(Error::flag(
+                "--derivative",
+                "continuous is the PD's reference flight; an ANFIS controller is sampled",
+            )
+            .into());
+        }
         Some(ControllerModels::load(&a.models)?)
     } else {
         None
     };
-    let mut controller: Box<dyn Controller> = if a.open_loop {
-        Box::new(SignalGenerator {
+    let filtering = Filtering {
+        sample_time: a.sample_time,
+        derivative: derivative.unwrap_or_default(),
+        init: init_flag.unwrap_or(LoopInits::THESIS),
+    };
+    let flight = if a.open_loop {
+        let mut g = SignalGenerator {
             hover_rpm: plant.hover_rpm(),
-        })
+            stage_length,
+        };
+        simulate(&plant, &cfg, &init, &mut g)?
     } else if let Some(m) = &models {
-        Box::new(AnfisController::new(
-            &m.altitude.fis,
-            &m.attitude.fis,
-            m.filter,
-            0.0,
-            setpoint,
-        ))
+        // The models' filter unless a flag overrides part of it.
+        let mut f = m.filter;
+        f.derivative = derivative.unwrap_or(f.derivative);
+        f.init = init_flag.unwrap_or(f.init);
+        f.sample_time = a.sample_time;
+        let mut c = AnfisController::new(&m.altitude.fis, &m.attitude.fis, f, 0.0, setpoint);
+        simulate(&plant, &cfg, &init, &mut c)?
     } else {
         let gains = parse::gains(a.gains.as_deref())?;
-        Box::new(PdController::new(
-            &plant,
-            &gains,
-            a.sample_time,
-            filter_init(a.filter_init),
-            setpoint,
-        ))
+        if continuous {
+            let c = ContinuousPd::new(&plant, &gains, filtering.init, setpoint);
+            simulate_continuous(&plant, &cfg, &init, &c).map_err(|e| match a.plant.as_deref() {
+                Some(p) => e.in_file(p),
+                None => e,
+            })?
+        } else {
+            let mut c = PdController::new(&plant, &gains, &filtering, setpoint);
+            simulate(&plant, &cfg, &init, &mut c)?
+        }
     };
-    let flight = simulate(&plant, &cfg, &init, controller.as_mut())?;
     if let Some(out) = &a.out {
         anfis::io::write_atomic_with(out, |w| write_csv(w, &flight))?;
     }

@@ -1,5 +1,6 @@
 //! `anfis verify`.
 
+use anfis::control::{Filtering, LoopInits};
 use anfis::sweep::SweepConfig;
 use anfis::Error;
 use anfis_study::cases::RandomSet;
@@ -9,7 +10,7 @@ use anfis_study::verify::{verify, VerifyConfig, VerifyReport};
 use anfis_study::VerificationFailed;
 
 use crate::args::{FirmwareArg, VerifyArgs};
-use crate::parse::flag_of;
+use crate::parse::{self, flag_of};
 
 fn run_of(f: FirmwareArg) -> FirmwareRun {
     let [c_eval, c_lut, rust_eval, rust_lut] = FirmwareRun::ALL;
@@ -33,11 +34,30 @@ pub fn run(a: VerifyArgs) -> anyhow::Result<()> {
         eprintln!("verify: building the generated C and Rust and flying them…");
     }
     let mut loader = super::host::loader(scratch.clone())?;
+    let thesis_pd = Filtering {
+        derivative: match a.derivative {
+            Some(d) => parse::derivative(d).ok_or_else(|| {
+                Error::flag(
+                    "--derivative",
+                    "continuous is not a sampled controller; verify flies sampled ones",
+                )
+            })?,
+            None => Filtering::THESIS.derivative,
+        },
+        init: a
+            .filter_init
+            .as_deref()
+            .map(parse::filter_init)
+            .transpose()?
+            .unwrap_or(LoopInits::THESIS),
+        ..Filtering::THESIS
+    };
     let cfg = VerifyConfig {
         models: &models,
         sweep: &sweep,
         generated: &a.generated,
         random,
+        thesis_pd,
         firmware: a.firmware.iter().map(|f| run_of(*f)).collect(),
     };
     let report = verify(&cfg, &mut loader);

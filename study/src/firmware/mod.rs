@@ -8,7 +8,7 @@ pub mod write;
 use std::path::Path;
 
 pub use bridge::{generate, spec};
-pub use write::{controller_spec, generate_to, source_of};
+pub use write::{controller_spec, derivative_form, generate_to, source_of};
 
 /// Per-axis step functions with their own state, e.g. the generated `<name>_step`
 /// running in another process: U(z, φ, θ, ψ) from the setpoints and measurements.

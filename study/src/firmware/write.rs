@@ -3,7 +3,7 @@
 
 use std::path::{Path, PathBuf};
 
-use anfis::control::FilterInit;
+use anfis::control::{Derivative, FilterInit};
 use anfis::io::model::Model;
 use anfis_codegen::{ControllerSpec, Generated, Options, Source};
 use sha2::{Digest, Sha256};
@@ -30,10 +30,21 @@ pub fn controller_spec(model: &Model, path: &Path) -> Result<ControllerSpec> {
     Ok(ControllerSpec {
         n: f.n,
         sample_time: f.sample_time,
+        derivative: derivative_form(f.derivative),
         feed_forward: 0.0,
         limits: model.fis.output.range,
-        zero_init: f.init == FilterInit::Zero,
+        zero_init: model.loop_init(path)? == FilterInit::Zero,
     })
+}
+
+/// The generator's form of a discretization (the same equations).
+pub fn derivative_form(d: Derivative) -> anfis_codegen::DerivativeForm {
+    match d {
+        Derivative::Tustin => anfis_codegen::DerivativeForm::Tustin,
+        Derivative::Zoh => anfis_codegen::DerivativeForm::Zoh,
+        Derivative::ForwardEuler => anfis_codegen::DerivativeForm::ForwardEuler,
+        Derivative::BackwardEuler => anfis_codegen::DerivativeForm::BackwardEuler,
+    }
 }
 
 /// Generates the set for `model` (read from `path`) and writes it into `out_dir` as a

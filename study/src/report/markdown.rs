@@ -35,6 +35,34 @@ fn num(v: Option<f64>, digits: usize) -> String {
     v.map_or_else(|| "—".into(), |v| format!("{v:.digits$}"))
 }
 
+/// A number with up to five significant digits, no trailing zeros.
+fn short(v: f64) -> String {
+    if v == 0.0 {
+        return "0".into();
+    }
+    if v.abs() >= 1e-3 && v.abs() < 1e5 {
+        let digits = (4 - v.abs().log10().floor() as i32).max(0) as usize;
+        let s = format!("{v:.digits$}");
+        if s.contains('.') {
+            s.trim_end_matches('0').trim_end_matches('.').to_string()
+        } else {
+            s
+        }
+    } else {
+        format!("{v:.3e}")
+    }
+}
+
+fn figure(f: &crate::thesis::Figure, unit: &str) -> String {
+    match f {
+        crate::thesis::Figure::Number(v) if v.is_finite() => {
+            format!("{} {unit}", short(*v)).trim_end().to_string()
+        }
+        crate::thesis::Figure::Number(_) => "not settled / none".into(),
+        crate::thesis::Figure::Text(t) => t.replace('|', "\\|"),
+    }
+}
+
 fn run_row(name: &str, m: &FlightMetrics) -> String {
     format!(
         "| {name} | {} | {} | {} | {} | {:.1} % | {:.3} m | {:.3} | {:.0}–{:.0} | {:.2} s |\n",
@@ -120,7 +148,7 @@ pub fn render(o: &Outcome, with_timings: bool) -> String {
     };
     let _ = writeln!(md, "| Case II altitude: far less overshoot (max \\|e_z\\|) | \"way less overshoot\" | {measured} | {} |", yes(met));
     let sat = |k: &str| num(c.anfis_saturated_s.get(k).copied(), 2);
-    let _ = writeln!(md, "| ANFIS within the PWM limits 1000–2000 µs | required | saturated {} s (case-1), {} s (case-2) | {} |", sat("case-1"), sat("case-2"), yes(c.within_pwm_limits));
+    let _ = writeln!(md, "| ANFIS within the PWM limits 1000–2000 µs (at a limit ≤ 0.5 s) | required | saturated {} s (case-1), {} s (case-2) | {} |", sat("case-1"), sat("case-2"), yes(c.within_pwm_limits));
     for (label, f) in [("C", &c.c_eval_fidelity), ("Rust", &c.rust_eval_fidelity)] {
         let Some(f) = f else { continue };
         let d = f
@@ -131,6 +159,48 @@ pub fn render(o: &Outcome, with_timings: bool) -> String {
             "| generated {label} (eval) reproduces the ANFIS flight | — | {d} | {} (≤ {:e}) |",
             yes(f.met),
             f.bound
+        );
+    }
+
+    md.push_str("\n## The thesis, claim by claim\n\nEvery checkable claim of the thesis against this run (`thesis_fidelity` in report.json). Printed values must match to their printed digits; values the text gives as \"about\" or that come off a figure have the looser tolerance shown.\n\n| section | claim | thesis | measured | tolerance | met |\n|---|---|---|---|---|---|\n");
+    for r in &v.thesis_fidelity {
+        let _ = writeln!(
+            md,
+            "| {} | {} | {} | {} | {} | {} |",
+            r.section,
+            r.claim.replace('|', "\\|"),
+            figure(&r.thesis, &r.unit),
+            figure(&r.measured, &r.unit),
+            r.tolerance
+                .map_or_else(|| "—".into(), |t| format!("± {} {}", short(t), r.unit)),
+            yes(r.met)
+        );
+    }
+    let unmet: Vec<_> = v.thesis_fidelity.iter().filter(|r| !r.met).collect();
+    let _ = writeln!(
+        md,
+        "\n{} of {} claims met. Why the others are not:\n",
+        v.thesis_fidelity.len() - unmet.len(),
+        v.thesis_fidelity.len()
+    );
+    for r in unmet {
+        let _ = writeln!(md, "* *{}* — {}", r.claim, r.why.as_deref().unwrap_or(""));
+    }
+    md.push_str("\n### The thesis PD under each reading of its Simulink model\n\n| reading (derivative, filter initial states) | 15°: x(20 s) | y(20 s) | slowest attitude settling | peak rpm | Case I: z settling | φ settling | ψ peak | Case II: max \\|e_z\\| |\n|---|---|---|---|---|---|---|---|---|\n");
+    md.push_str("| the thesis | ≈ 16 m | ≈ −10 m | ≈ 12 s | ≈ 8000 | 14 s | 12 s | 3.7° | \"large overshoot\" |\n");
+    for r in &v.readings {
+        let _ = writeln!(
+            md,
+            "| {} | {:.2} m | {:.2} m | {} | {:.0} | {} | {} | {:.2}° | {:.3} m |",
+            r.name,
+            r.x_20,
+            r.y_20,
+            opt_secs(r.attitude_settling),
+            r.peak_rpm,
+            opt_secs(r.case1_z_settling),
+            opt_secs(r.case1_phi_settling),
+            r.case1_psi_peak_deg,
+            r.case2_max_abs_ez
         );
     }
 
@@ -171,6 +241,22 @@ pub fn render(o: &Outcome, with_timings: bool) -> String {
         );
     }
 
+    if !v.excursions.is_empty() {
+        md.push_str("**Excursions** — axes whose error grew beyond where it started (|e| above |e(0)| plus the 2 % band), which a settling time alone does not show:\n\n| case | run | axis | max \\|e\\| | at |\n|---|---|---|---|---|\n");
+        for x in &v.excursions {
+            let (val, unit) = if x.axis == "z" {
+                (x.max_abs_error, "m")
+            } else {
+                (x.max_abs_error.to_degrees(), "°")
+            };
+            let _ = writeln!(
+                md,
+                "| {} | {} | {} | {val:.3} {unit} | {:.2} s |",
+                x.case, x.run, x.axis, x.t
+            );
+        }
+        md.push('\n');
+    }
     md.push_str("## Fidelity of each stage\n\nLargest deviation over the whole flight and the three thesis cases of (z [m], φ, θ, ψ [rad]) from the ANFIS (core, f64) flight:\n\n| generated code | max deviation |\n|---|---|\n");
     for (k, d) in &v.fidelity {
         let _ = writeln!(
@@ -195,12 +281,15 @@ pub fn render(o: &Outcome, with_timings: bool) -> String {
         );
     }
 
+    md.push_str("\n![root locus of the open loops](plots/root-locus-open.svg)\n![root locus with the PD](plots/root-locus-pd.svg)\n");
+    md.push_str("\n## Open loop, both readings\n\nThe printed equations (2-s stages, sin πt) and the text's 0.5-s stages (sin 4πt); the claim table above compares both with the text.\n\n![open loop, 2-s stages](plots/open-loop-2s.svg)\n![open loop, 0.5-s stages](plots/open-loop-0.5s.svg)\n");
+
     md.push_str("\n## What differs from the thesis, and why\n\n");
-    md.push_str("* **The PD flights settle more slowly than the thesis's.** Our controller is discrete at 0.01 s with the derivative filter discretized exactly; sampled that way its low-frequency derivative gain is N·Ts/(1 − e^(−N·Ts)) ≈ 1.68, so the thesis gains are 68 % more damped than in its continuous Simulink model and the dominant pole is slower. The linearized design figures (table above) match the thesis; the discrete flights do not settle within 20 s.\n");
-    md.push_str("* **x and y drift.** The thesis reports x settling near 16 m; nothing in its equations controls position, so the horizontal velocity left by the initial tilt persists and x keeps growing.\n");
+    md.push_str("* **The PD is the thesis's Simulink PD.** Its derivative filter N/(1 + N/s) is discretized by Simulink's trapezoidal method at 0.01 s (ė_k = N(e_k − x_k)/(1 + N·Ts/2), x_{k+1} = x_k + Ts·ė_k), the attitude filters start at 0 (Simulink's default) and the altitude filter at its error. Under that reading the 15° case's x settles near 16 m and y near −9 m, as the thesis reports; the table of readings above shows the others, including the zero-order hold this project used before (68 % more derivative action, x drifting to 311 m).\n");
+    md.push_str("* **Claims not met** are listed with their reason in the claim table: the thesis is inconsistent in places (Izz from its own bifilar timings, the arm length), some figures are read off its plots at a looser band (z \"≈ 6 s\"), and its ANFIS is trained on its PD while ours learns from the sweep's faster PD variants.\n");
     md.push_str("* **θ and ψ loops.** The thesis designed every attitude loop with Ixx; the plant uses Iyy and Izz, so θ and ψ have slightly different figures.\n");
     md.push_str("* **The ANFIS teacher.** The training data come from the sweep's PD variants, keeping per initial condition the one of lowest cost (ITAE + effort); an ANFIS trained only on the thesis PD would imitate that PD.\n");
-    md.push_str("* **Input clamping.** The ANFIS controller in the loop clamps (e, ė) to its models' input ranges, exactly as the generated firmware does.\n");
+    md.push_str("* **Input clamping.** The ANFIS controller in the loop clamps (e, ė) to its models' input ranges and U to their output ranges, exactly as the generated firmware does.\n");
 
     let s = &o.collected;
     let _ = writeln!(md, "\n## Datasets\n\n{} flights simulated, {} kept, {} rejected; altitude.csv {} rows, attitude.csv {} rows.\n\n## Models\n\n| model | epochs | best epoch | train RMSE |\n|---|---|---|---|", s.simulated, s.kept, s.rejected, s.altitude_rows, s.attitude_rows);

@@ -1,8 +1,10 @@
 //! The report's figures as SVG: each thesis case's states and motor commands, each
 //! model's MFs before and after training and its control surface.
 
+use anfis::control::PdGains;
+use anfis::design::{root_locus, DesignReport};
 use anfis::fis::{Evaluator, Fis};
-use anfis::quad::idx;
+use anfis::quad::{idx, Flight};
 
 use super::svg::{heatmap, panels, Panel, Series};
 use crate::pipeline::Outcome;
@@ -13,6 +15,8 @@ const DEG: f64 = 180.0 / std::f64::consts::PI;
 /// (file name, SVG) of every figure.
 pub fn all(o: &Outcome) -> Vec<(String, String)> {
     let mut out = Vec::new();
+    out.extend(root_loci(&o.design));
+    out.extend(open_loop(&o.open_loop));
     states(&mut out, o);
     for t in &o.trained {
         mfs(&mut out, t.name, &t.trained.initial, &t.trained.result.fis);
@@ -156,4 +160,124 @@ fn surface(out: &mut Vec<(String, String)>, name: &str, fis: &Fis) {
             &z,
         ),
     ));
+}
+
+/// The thesis's two root-locus figures: the uncompensated loops K·b/s² and the loops
+/// with their PD, K from 1e-3 to 1e3 (the designed loop at K = 1 marked by its poles).
+pub fn root_loci(d: &DesignReport) -> Vec<(String, String)> {
+    let mut out = Vec::new();
+    for (file, title, with_pd) in [
+        (
+            "root-locus-open.svg",
+            "Root locus of the open-loop transfer functions K·b/s² (K from 0.001 to 10)",
+            false,
+        ),
+        (
+            "root-locus-pd.svg",
+            "Root locus of the PD-controlled loops K·C(s)·b/s² (K from 0.001 to 10; dots: K = 1)",
+            true,
+        ),
+    ] {
+        // (all poles, the poles within 2/s of the origin).
+        let mut views = [Vec::new(), Vec::new()];
+        for (k, (name, l)) in anfis::AXES.iter().zip(d.loops.all()).enumerate() {
+            let g = PdGains {
+                kp: l.kp,
+                kd: l.kd,
+                n: l.n,
+            };
+            let Ok(locus) = root_locus(l.plant_gain, with_pd.then_some(&g), [-3.0, 1.0], 241)
+            else {
+                continue;
+            };
+            for (v, near) in views.iter_mut().zip([false, true]) {
+                let keep = |p: &[f64; 2]| !near || (p[0].abs() <= 2.0 && p[1].abs() <= 2.0);
+                for (i, br) in locus.branches.iter().enumerate() {
+                    v.push(Series {
+                        color: Some(k),
+                        legend: i == 0,
+                        ..Series::line(
+                            *name,
+                            br.iter()
+                                .filter(|p| keep(p))
+                                .map(|p| (p[0], p[1]))
+                                .collect(),
+                        )
+                    });
+                }
+                if with_pd {
+                    v.push(Series {
+                        color: Some(k),
+                        legend: false,
+                        markers: true,
+                        ..Series::line(
+                            format!("{name} poles"),
+                            locus
+                                .design_poles
+                                .iter()
+                                .filter(|p| keep(p))
+                                .map(|p| (p[0], p[1]))
+                                .collect(),
+                        )
+                    });
+                }
+            }
+        }
+        let [all, near] = views;
+        let panel = |title: &str, series| Panel {
+            title: title.into(),
+            x_label: "real axis [1/s]".into(),
+            y_label: "imaginary axis [1/s]".into(),
+            series,
+        };
+        let ps = [panel("all poles", all), panel("near the origin", near)];
+        out.push((file.to_string(), panels(title, &ps, 2)));
+    }
+    out
+}
+
+/// The open-loop experiment under both readings (x, y, z and the Euler angles).
+pub fn open_loop(flights: &[(f64, Flight)]) -> Vec<(String, String)> {
+    flights
+        .iter()
+        .map(|(stage, f)| {
+            let panel = |title: &str, unit: &str, cols: [(usize, &str); 3], scale: f64| Panel {
+                title: title.into(),
+                x_label: "t [s]".into(),
+                y_label: unit.into(),
+                series: cols
+                    .iter()
+                    .map(|(i, n)| {
+                        Series::line(
+                            *n,
+                            f.rows.iter().map(|r| (r.t, r.state[*i] * scale)).collect(),
+                        )
+                    })
+                    .collect(),
+            };
+            let ps = [
+                panel(
+                    "position",
+                    "[m]",
+                    [(idx::X, "x"), (idx::Y, "y"), (idx::Z, "z")],
+                    1.0,
+                ),
+                panel(
+                    "Euler angles",
+                    "[deg]",
+                    [(idx::PHI, "phi"), (idx::THETA, "theta"), (idx::PSI, "psi")],
+                    DEG,
+                ),
+            ];
+            let name = if *stage == anfis::quad::openloop::THESIS_STAGE_LENGTH {
+                "open-loop-2s.svg"
+            } else {
+                "open-loop-0.5s.svg"
+            };
+            (
+                name.to_string(),
+                panels(&format!("Open loop, {stage} s stages"), &ps, 2),
+            )
+        })
+        .collect()
 }

@@ -23,6 +23,8 @@ pub struct Series {
     pub color: Option<usize>,
     /// Listed in the legend.
     pub legend: bool,
+    /// Drawn as dots at the points instead of a line.
+    pub markers: bool,
 }
 
 impl Series {
@@ -34,6 +36,7 @@ impl Series {
             dashed: false,
             color: None,
             legend: true,
+            markers: false,
         }
     }
 }
@@ -156,12 +159,12 @@ pub fn panels(title: &str, panels: &[Panel], cols: usize) -> String {
         for (j, ser) in p.series.iter().enumerate() {
             let step = (ser.points.len() / 600).max(1);
             let mut d = String::new();
-            for (i, &(x, y)) in ser.points.iter().step_by(step).enumerate() {
+            for &(x, y) in ser.points.iter().step_by(step) {
                 if x.is_finite() && y.is_finite() {
                     let _ = write!(
                         d,
                         "{}{:.1},{:.1}",
-                        if i == 0 { "M" } else { " L" },
+                        if d.is_empty() { "M" } else { " L" },
                         sx(x),
                         sy(y.clamp(y0, y1))
                     );
@@ -173,10 +176,25 @@ pub fn panels(title: &str, panels: &[Panel], cols: usize) -> String {
             } else {
                 ""
             };
-            let _ = writeln!(
-                s,
-                "<path d=\"{d}\" fill=\"none\" stroke=\"{color}\" stroke-width=\"1.4\"{dash}/>"
-            );
+            if ser.markers {
+                for &(x, y) in ser
+                    .points
+                    .iter()
+                    .filter(|(x, y)| x.is_finite() && y.is_finite())
+                {
+                    let _ = writeln!(
+                        s,
+                        "<circle cx=\"{:.1}\" cy=\"{:.1}\" r=\"3\" fill=\"{color}\"/>",
+                        sx(x),
+                        sy(y.clamp(y0, y1))
+                    );
+                }
+            } else {
+                let _ = writeln!(
+                    s,
+                    "<path d=\"{d}\" fill=\"none\" stroke=\"{color}\" stroke-width=\"1.4\"{dash}/>"
+                );
+            }
             if !ser.legend {
                 continue;
             }
