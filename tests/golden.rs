@@ -152,16 +152,14 @@ fn c_files() -> Vec<PathBuf> {
 
 fn model_for(c: &Path) -> anfis::fis::Fis {
     let stem = c.file_stem().unwrap().to_str().unwrap();
-    let path = if stem.starts_with("mixed") || stem.starts_with("single") {
-        root()
+    if stem.starts_with("mixed") || stem.starts_with("single") {
+        let path = root()
             .join("tests/data")
-            .join(format!("{}.fis", stem.split('_').next().unwrap()))
+            .join(format!("{}.fis", stem.split('_').next().unwrap()));
+        anfis::io::read_fis(&path).unwrap()
     } else {
-        root()
-            .join("datasets/models")
-            .join(format!("{}.json", stem.rsplit_once('_').unwrap().0))
-    };
-    anfis::io::read_fis(&path).unwrap()
+        default_set(stem).fis
+    }
 }
 
 fn cc(args: &[&str]) -> std::process::Output {
@@ -300,19 +298,23 @@ fn compiled_c_matches_the_core_on_golden_vectors() {
     }
 }
 
-/// The generated step `c` of `model` against anfis::control::DerivativeFilter with
-/// `derivative` and `init` in f64 (as the simulator computes ė) and the core's model.
+/// The generated step `c` of `set` against anfis::control::DerivativeFilter with
+/// `derivative` and `init` and the core's IntegralState in f64 (as the simulator computes
+/// them) and the core's model.
 fn check_step(
     c: &Path,
     dir: &Path,
-    model: &anfis::io::model::Model,
+    set: &DefaultSet,
     derivative: anfis::control::Derivative,
     init: anfis::control::FilterInit,
 ) {
-    let settings = model.filter_settings(Path::new("model")).unwrap();
+    let settings = set.model.filter_settings(Path::new("model")).unwrap();
     let (n, ts) = (settings.n, settings.sample_time);
     let exe = harness(c, dir, true);
-    let fis = &model.fis;
+    let fis = &set.fis;
+    let mut integral = set
+        .integral
+        .map(|i| anfis::control::IntegralState::new(i, ts));
     let span = fis.output.range[1] - fis.output.range[0];
     let r = fis.inputs[0].range;
     let mut filt = anfis::control::DerivativeFilter::new(n, ts, derivative, init);
@@ -326,8 +328,9 @@ fn check_step(
             filt.reset(e);
         }
         let de = filt.step(e);
-        let u =
-            reference(fis, &[e as f32, de as f32]).clamp(fis.output.range[0], fis.output.range[1]);
+        let ui = integral.as_mut().map_or(0.0, |s| s.step(e));
+        let u = (reference(fis, &[e as f32, de as f32]) + ui)
+            .clamp(fis.output.range[0], fis.output.range[1]);
         input.push_str(&format!("0 {y:?}\n"));
         want.push(u);
     }
@@ -345,25 +348,21 @@ fn check_step(
     );
 }
 
-fn default_model(name: &str) -> anfis::io::model::Model {
-    anfis::io::read_model(
-        &root()
-            .join("datasets/models")
-            .join(format!("{}.json", name.split('_').next().unwrap())),
-    )
-    .unwrap()
-}
-
 #[test]
 fn controller_step_matches_the_simulators_filter() {
-    // The committed generated steps compute ė as their models' data did.
+    // The committed generated steps compute ė (and the integral) as the simulator does.
     let dir = tmpdir("cstep");
-    for name in ["altitude_eval", "attitude_eval"] {
+    for name in [
+        "altitude_eval",
+        "attitude_phi_eval",
+        "attitude_theta_eval",
+        "attitude_psi_eval",
+    ] {
         let c = root().join("generated/c").join(format!("{name}.c"));
-        let model = default_model(name);
-        let settings = model.filter_settings(Path::new("model")).unwrap();
-        let init = model.loop_init(Path::new("model")).unwrap();
-        check_step(&c, &dir, &model, settings.derivative, init);
+        let set = default_set(name);
+        let settings = set.model.filter_settings(Path::new("model")).unwrap();
+        let init = set.model.loop_init(Path::new("model")).unwrap();
+        check_step(&c, &dir, &set, settings.derivative, init);
     }
 }
 
@@ -371,8 +370,10 @@ fn controller_step_matches_the_simulators_filter() {
 fn every_discretization_of_the_step_matches_the_simulator() {
     use anfis::control::{Derivative, FilterInit};
     let dir = tmpdir("cstep-all");
-    let path = root().join("datasets/models/attitude.json");
-    let model = anfis::io::read_model(&path).unwrap();
+    // The altitude model: it carries the tuned integral, which every form must keep.
+    let path = root().join("datasets/models/altitude.json");
+    let set = default_set("altitude");
+    assert!(set.integral.is_some());
     for (d, flag) in Derivative::ALL {
         for init in [FilterInit::Error, FilterInit::Zero] {
             let out = dir.join(format!("{flag}-{}", init.name()));
@@ -399,7 +400,7 @@ fn every_discretization_of_the_step_matches_the_simulator() {
             assert!(std::fs::read_to_string(&c)
                 .unwrap()
                 .contains(&format!("filtered ({flag})")));
-            check_step(&c, &out, &model, d, init);
+            check_step(&c, &out, &set, d, init);
         }
     }
 }

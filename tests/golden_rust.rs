@@ -12,12 +12,28 @@ mod altitude_eval;
 mod altitude_lut;
 #[allow(dead_code)]
 #[rustfmt::skip]
-#[path = "../generated/rust/src/attitude_eval.rs"]
-mod attitude_eval;
+#[path = "../generated/rust/src/attitude_phi_eval.rs"]
+mod attitude_phi_eval;
 #[allow(dead_code)]
 #[rustfmt::skip]
-#[path = "../generated/rust/src/attitude_lut.rs"]
-mod attitude_lut;
+#[path = "../generated/rust/src/attitude_phi_lut.rs"]
+mod attitude_phi_lut;
+#[allow(dead_code)]
+#[rustfmt::skip]
+#[path = "../generated/rust/src/attitude_theta_eval.rs"]
+mod attitude_theta_eval;
+#[allow(dead_code)]
+#[rustfmt::skip]
+#[path = "../generated/rust/src/attitude_theta_lut.rs"]
+mod attitude_theta_lut;
+#[allow(dead_code)]
+#[rustfmt::skip]
+#[path = "../generated/rust/src/attitude_psi_eval.rs"]
+mod attitude_psi_eval;
+#[allow(dead_code)]
+#[rustfmt::skip]
+#[path = "../generated/rust/src/attitude_psi_lut.rs"]
+mod attitude_psi_lut;
 #[allow(dead_code)]
 #[rustfmt::skip]
 #[path = "golden/mixed_eval.rs"]
@@ -37,8 +53,7 @@ mod single_lut;
 
 use crate::support::*;
 
-fn check<const N: usize>(model: &std::path::Path, file: &str, eval: fn(&[f32; N]) -> f32) {
-    let fis = anfis::io::read_fis(model).unwrap();
+fn check<const N: usize>(fis: &anfis::fis::Fis, file: &str, eval: fn(&[f32; N]) -> f32) {
     let text = std::fs::read_to_string(root().join(file)).unwrap();
     let span = fis.output.range[1] - fis.output.range[0];
     let tol = if text.contains("variant: lut") {
@@ -47,55 +62,60 @@ fn check<const N: usize>(model: &std::path::Path, file: &str, eval: fn(&[f32; N]
         1e-5 * span
     };
     let mut worst = 0.0f64;
-    for v in vectors(&fis) {
+    for v in vectors(fis) {
         let x: [f32; N] = v.clone().try_into().unwrap();
         let got = eval(&x) as f64;
         assert!(got.is_finite(), "{file}: non-finite at {v:?}");
-        worst = worst.max((got - reference(&fis, &v)).abs());
+        worst = worst.max((got - reference(fis, &v)).abs());
     }
     assert!(worst <= tol, "{file}: max error {worst} > {tol}");
 }
 
 #[test]
 fn generated_rust_matches_the_core() {
-    let m = |n: &str| root().join("datasets/models").join(n);
-    check(
-        &m("altitude.json"),
-        "generated/rust/src/altitude_eval.rs",
-        altitude_eval::eval,
-    );
-    check(
-        &m("altitude.json"),
-        "generated/rust/src/altitude_lut.rs",
-        altitude_lut::eval,
-    );
-    check(
-        &m("attitude.json"),
-        "generated/rust/src/attitude_eval.rs",
-        attitude_eval::eval,
-    );
-    check(
-        &m("attitude.json"),
-        "generated/rust/src/attitude_lut.rs",
-        attitude_lut::eval,
-    );
-    let mixed = root().join("tests/data/mixed.fis");
+    type Eval = fn(&[f32; 2]) -> f32;
+    let sets: [(&str, Eval); 8] = [
+        ("altitude_eval", altitude_eval::eval),
+        ("altitude_lut", altitude_lut::eval),
+        ("attitude_phi_eval", attitude_phi_eval::eval),
+        ("attitude_phi_lut", attitude_phi_lut::eval),
+        ("attitude_theta_eval", attitude_theta_eval::eval),
+        ("attitude_theta_lut", attitude_theta_lut::eval),
+        ("attitude_psi_eval", attitude_psi_eval::eval),
+        ("attitude_psi_lut", attitude_psi_lut::eval),
+    ];
+    for (stem, eval) in sets {
+        check(
+            &default_set(stem).fis,
+            &format!("generated/rust/src/{stem}.rs"),
+            eval,
+        );
+    }
+    let mixed = anfis::io::read_fis(&root().join("tests/data/mixed.fis")).unwrap();
     check(&mixed, "tests/golden/mixed_eval.rs", mixed_eval::eval);
     check(&mixed, "tests/golden/mixed_lut.rs", mixed_lut::eval);
-    let single = root().join("tests/data/single.fis");
+    let single = anfis::io::read_fis(&root().join("tests/data/single.fis")).unwrap();
     check(&single, "tests/golden/single_eval.rs", single_eval::eval);
     check(&single, "tests/golden/single_lut.rs", single_lut::eval);
 }
 
 #[test]
 fn rust_controller_follows_the_filter() {
-    let model = anfis::io::read_model(&root().join("datasets/models/altitude.json")).unwrap();
+    let set = default_set("altitude_eval");
+    let model = &set.model;
     let settings = model
         .filter_settings(std::path::Path::new("model"))
         .unwrap();
     let n = settings.n;
     let ts = settings.sample_time;
     let fis = &model.fis;
+    let mut integral = set
+        .integral
+        .map(|i| anfis::control::IntegralState::new(i, ts));
+    assert!(
+        integral.is_some(),
+        "the shipped altitude model carries the tuned integral"
+    );
     let mut c = altitude_eval::Controller::new();
     let mut filt = anfis::control::DerivativeFilter::new(
         n,
@@ -112,8 +132,9 @@ fn rust_controller_follows_the_filter() {
             filt.reset(e);
         }
         let de = filt.step(e);
-        let want =
-            reference(fis, &[e as f32, de as f32]).clamp(fis.output.range[0], fis.output.range[1]);
+        let ui = integral.as_mut().map_or(0.0, |s| s.step(e));
+        let want = (reference(fis, &[e as f32, de as f32]) + ui)
+            .clamp(fis.output.range[0], fis.output.range[1]);
         worst = worst.max((c.step(0.0, y) as f64 - want).abs());
     }
     assert!(worst <= 1e-4 * span, "{worst}");

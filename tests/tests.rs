@@ -11,4 +11,5 @@ mod golden;
 mod golden_rust;
 mod support;
 mod thesis;
+mod tune;
 mod verify;

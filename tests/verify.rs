@@ -17,6 +17,8 @@ fn verify_json_contract_and_claims() {
         r.join("datasets/sweep.json").to_str().unwrap(),
         "--random",
         "8",
+        "--robust",
+        "6",
         "--build-dir",
         build.to_str().unwrap(),
         "--json",
@@ -29,7 +31,16 @@ fn verify_json_contract_and_claims() {
     assert_eq!(cases[1]["init"]["phi"], 30.0);
     assert_eq!(cases[2]["init"]["theta"], -60.0);
     for c in cases {
-        for run in ["pd", "anfis", "c-eval", "c-lut", "rust-eval", "rust-lut"] {
+        for run in [
+            "pd",
+            "tuned-pd",
+            "anfis-imitation",
+            "anfis",
+            "c-eval",
+            "c-lut",
+            "rust-eval",
+            "rust-lut",
+        ] {
             let m = &c["runs"][run];
             for axis in ["z", "phi", "theta", "psi"] {
                 for key in [
@@ -63,9 +74,46 @@ fn verify_json_contract_and_claims() {
     assert!(v["fidelity"]["c-eval"].as_f64().unwrap() <= 1e-3);
     assert!(v["fidelity"]["rust-eval"].as_f64().unwrap() <= 1e-3);
     assert_eq!(v["random"]["n"], 8);
-    for k in ["pd", "best-fixed-pd", "anfis"] {
-        assert!(v["random"]["mean_itae"][k].is_number(), "mean_itae.{k}");
+    let controllers = [
+        "pd",
+        "best-fixed-pd",
+        "tuned-pd",
+        "anfis-imitation",
+        "anfis",
+    ];
+    assert_eq!(
+        v["random"]["mean_itae"].as_object().unwrap().len(),
+        controllers.len()
+    );
+    let rb = &v["robust"];
+    assert_eq!(rb["n"], 6);
+    for k in [
+        "mass",
+        "inertia",
+        "thrust_coeff",
+        "motor_time_constant_s",
+        "noise_z_m",
+        "noise_angle_rad",
+    ] {
+        assert!(
+            !rb["perturbations"][k].is_null(),
+            "robust.perturbations.{k}"
+        );
     }
+    for k in controllers {
+        assert!(v["random"]["mean_itae"][k].is_number(), "mean_itae.{k}");
+        let rate = rb["success_rate"][k].as_f64().unwrap();
+        assert!((0.0..=1.0).contains(&rate), "robust.success_rate.{k}");
+        let (mean, worst) = (
+            rb["mean_itae"][k].as_f64().unwrap(),
+            rb["worst_itae"][k].as_f64().unwrap(),
+        );
+        assert!(mean > 0.0 && worst >= mean, "robust.{k}: {mean} {worst}");
+    }
+    // The thesis PD regulates too slowly to settle by 10 s: it fails every robust flight,
+    // and the tuned controllers fly them well enough to succeed on most.
+    assert_eq!(rb["success_rate"]["pd"], 0.0);
+    assert!(rb["success_rate"]["anfis"].as_f64().unwrap() >= 0.5);
     // The thesis's headline claims, measured on the committed defaults.
     let c = &v["claims"];
     assert_eq!(c["case1_z_settling"]["met"], true, "{c}");

@@ -26,6 +26,7 @@ pub mod fis;
 pub mod identify;
 pub mod io;
 pub mod metrics;
+pub mod optim;
 pub mod par;
 pub mod quad;
 pub mod sweep;

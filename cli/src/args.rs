@@ -29,9 +29,11 @@ pub enum Command {
     Train(TrainArgs),
     /// Generate standalone C99 or no_std Rust sources for a model.
     Codegen(CodegenArgs),
+    /// Tune the ANFIS models or a PID in closed loop on perturbed airframes (CMA-ES).
+    Tune(TuneArgs),
     /// Fly the thesis cases and a random set with PD, ANFIS and the generated code.
     Verify(VerifyArgs),
-    /// The whole job: collect, train, codegen, verify, report.
+    /// The whole job: collect, train, tune (when the config names a tuning file), codegen, verify, report.
     Pipeline(PipelineArgs),
     /// Evaluate a model (JSON or MATLAB .fis) on a CSV of inputs.
     Eval(EvalArgs),
@@ -49,21 +51,57 @@ pub struct HostArgs {
     /// The shared library.
     #[arg(long)]
     pub lib: PathBuf,
-    /// The altitude set's name.
+    /// The sets of z, φ, θ, ψ.
+    #[arg(long, value_delimiter = ',')]
+    pub sets: Vec<String>,
+}
+
+/// What `anfis tune` tunes.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum TuneKind {
+    /// The consequents of the models in --models (and U₁'s integral gain).
+    Anfis,
+    /// The gains of the four loops (and z's integral gain).
+    Pd,
+}
+
+/// `anfis tune`.
+#[derive(Debug, Args)]
+pub struct TuneArgs {
+    /// What to tune.
+    #[arg(long, value_enum)]
+    pub controller: TuneKind,
+    /// Directory with altitude.json and attitude.json (the models to tune; for pd, whose
+    /// derivative filter the PID uses).
+    #[arg(long, default_value = "datasets/models")]
+    pub models: PathBuf,
+    /// Tuning configuration (JSON).
+    #[arg(long, default_value = "datasets/tune.json")]
+    pub config: PathBuf,
+    /// Output directory: altitude.json and attitude.json (anfis) or pd-tuned.json (pd),
+    /// and tune-<controller>.json with the run.
     #[arg(long)]
-    pub altitude: String,
-    /// The attitude set's name.
+    pub out_dir: PathBuf,
+    /// Stop after this many wall-clock seconds even if generations remain (the run is then
+    /// reproducible only with the same generation count, which the output records).
+    #[arg(long, allow_negative_numbers = true)]
+    pub budget_s: Option<f64>,
+    /// Print one JSON object.
     #[arg(long)]
-    pub attitude: String,
+    pub json: bool,
+    /// No progress bar.
+    #[arg(long)]
+    pub quiet: bool,
 }
 
 /// `anfis verify`.
 #[derive(Debug, Args)]
 pub struct VerifyArgs {
-    /// Directory with altitude.json and attitude.json.
+    /// Directory with altitude.json and attitude.json (and, when there, the imitation models
+    /// altitude-imitation.json, attitude-imitation.json and the tuned PID pd-tuned.json).
     #[arg(long, default_value = "datasets/models")]
     pub models: PathBuf,
-    /// Directory with the generated c/ and rust/src/ sets (altitude_eval, altitude_lut, attitude_eval, attitude_lut).
+    /// Directory with the generated c/ and rust/src/ sets (altitude_*, attitude_phi_*, attitude_theta_*, attitude_psi_*; eval and lut).
     #[arg(long, default_value = "generated")]
     pub generated: PathBuf,
     /// Sweep configuration whose gain variants compete as fixed-gain PD controllers.
@@ -72,6 +110,10 @@ pub struct VerifyArgs {
     /// Number of random initial conditions (at most 10000).
     #[arg(long, default_value_t = 100)]
     pub random: usize,
+    /// Flights of the robustness set (perturbed airframes, regulation and setpoint steps;
+    /// at most 10000).
+    #[arg(long, default_value_t = 100)]
+    pub robust: usize,
     /// Derivative discretization of the thesis PD (default tustin, as the thesis's Simulink).
     #[arg(long, value_enum)]
     pub derivative: Option<DerivativeArg>,
@@ -90,6 +132,17 @@ pub struct VerifyArgs {
     /// No progress output.
     #[arg(long)]
     pub quiet: bool,
+}
+
+/// An attitude loop.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum AxisArg {
+    /// Roll.
+    Phi = 0,
+    /// Pitch.
+    Theta = 1,
+    /// Yaw.
+    Psi = 2,
 }
 
 /// A generated run `verify` flies.
@@ -162,6 +215,10 @@ pub struct CodegenArgs {
     /// Filter state after reset (default: the model's provenance).
     #[arg(long, value_enum)]
     pub filter_init: Option<FilterInitArg>,
+    /// The attitude loop to generate, for a model whose tuning gave each angle its own
+    /// gains (the model scaled for that loop).
+    #[arg(long, value_enum)]
+    pub axis: Option<AxisArg>,
     /// Derivative discretization of the step (default: the model's provenance).
     #[arg(long, value_enum)]
     pub derivative: Option<DerivativeArg>,
@@ -285,6 +342,10 @@ pub struct EvalArgs {
     /// Output CSV (default: stdout).
     #[arg(long)]
     pub out: Option<PathBuf>,
+    /// The attitude loop whose view of the model to evaluate, for a model whose tuning gave
+    /// each angle its own gains.
+    #[arg(long, value_enum)]
+    pub axis: Option<AxisArg>,
 }
 
 /// Export format.
@@ -308,6 +369,10 @@ pub struct ExportArgs {
     /// Output file.
     #[arg(long)]
     pub out: PathBuf,
+    /// Export the system one attitude loop flies (its tuned gains applied), for a model
+    /// whose tuning gave each angle its own gains; .fis export of such a model needs it.
+    #[arg(long, value_enum)]
+    pub axis: Option<AxisArg>,
 }
 
 /// `anfis design`.

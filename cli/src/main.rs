@@ -28,6 +28,7 @@ fn run() -> anyhow::Result<()> {
         Command::Export(a) => cmd::export::run(a),
         Command::Pipeline(a) => cmd::pipeline::run(a),
         Command::Codegen(a) => cmd::codegen::run(a),
+        Command::Tune(a) => cmd::tune::run(a),
         Command::Verify(a) => cmd::verify::run(a),
         Command::FirmwareHost(a) => cmd::host::run(a),
     }

@@ -53,6 +53,18 @@ pub struct ControllerSpec {
     pub limits: [f64; 2],
     /// Reset sets x_f = 0 (Simulink's default) instead of x_f = e (bumpless).
     pub zero_init: bool,
+    /// Integral action added to the output: u += Ki·s, then s ← clamp(s + Ts·e, ±limit/Ki)
+    /// (as the simulator's `anfis::control::IntegralState`).
+    pub integral: Option<IntegralSpec>,
+}
+
+/// Integral gain and anti-windup limit of the controller step.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct IntegralSpec {
+    /// Ki.
+    pub ki: f64,
+    /// Largest |Ki·s|.
+    pub limit: f64,
 }
 
 /// What the generated code computes.
@@ -86,6 +98,8 @@ pub struct EmitController {
     pub u_max: f32,
     /// Reset to x_f = 0.
     pub zero_init: bool,
+    /// (Ki, bound on s = limit/Ki).
+    pub integral: Option<(f32, f32)>,
 }
 
 /// Everything a backend needs.
@@ -258,6 +272,21 @@ fn controller(fis: &Fis, spec: &ControllerSpec) -> Result<EmitController, Codege
         u_min: f32_of(spec.limits[0], "output lower limit")?,
         u_max: f32_of(spec.limits[1], "output upper limit")?,
         zero_init: spec.zero_init,
+        integral: match spec.integral {
+            None => None,
+            Some(i) => {
+                if !(i.ki.is_finite() && i.ki > 0.0 && i.limit.is_finite() && i.limit > 0.0) {
+                    return Err(opt(
+                        "integral",
+                        "Ki and its limit must be finite numbers > 0",
+                    ));
+                }
+                Some((
+                    f32_of(i.ki, "Ki")?,
+                    f32_of(i.limit / i.ki, "integral bound")?,
+                ))
+            }
+        },
     })
 }
 
@@ -393,6 +422,12 @@ pub fn header_lines(
             c.limits[1],
             if c.zero_init { "0" } else { "e" }
         ));
+        if let Some(i) = &c.integral {
+            h.push(format!(
+                "integral action: u += Ki*s with Ki = {:?}, s += Ts*e after use, |Ki*s| <= {:?}",
+                i.ki, i.limit
+            ));
+        }
     }
     h
 }

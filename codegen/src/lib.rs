@@ -27,7 +27,7 @@ pub mod spec;
 pub mod tables;
 mod view;
 
-pub use emit::{ControllerSpec, DerivativeForm, EmitModel};
+pub use emit::{ControllerSpec, DerivativeForm, EmitModel, IntegralSpec};
 pub use spec::{ConsequentSpec, Family, InputSpec, MfSpec, Reference, RuleSpec, SystemSpec};
 
 /// Generator version recorded in every file's header.

@@ -24,6 +24,8 @@ pub struct CtrlView {
     pub u_min: String,
     pub u_max: String,
     pub zero_init: bool,
+    /// (Ki, bound) literals.
+    pub integral: Option<(String, String)>,
 }
 
 /// Everything a template prints.
@@ -119,6 +121,7 @@ pub fn build(e: &EmitModel, syn: &Syntax, runtime: String) -> View {
             u_min: f(c.u_min),
             u_max: f(c.u_max),
             zero_init: c.zero_init,
+            integral: c.integral.map(|(k, b)| (f(k), f(b))),
         }),
         families: crate::spec::Family::ALL
             .iter()

@@ -162,10 +162,53 @@ fn controller_needs_two_inputs() {
             feed_forward: 0.0,
             limits: [-1.0, 1.0],
             zero_init: false,
+            integral: None,
         }),
     };
     let e = generate(&spec, &mut |_: &[f64]| 1.0, &src(), &opts).unwrap_err();
     assert!(e.to_string().contains("two-input"), "{e}");
+}
+
+#[test]
+fn integral_action_reaches_both_languages_and_bad_gains_are_refused() {
+    let spec = plane([0.0, 1.0], [0.0, 1.0]);
+    let controller = |ki: f64, limit: f64| ControllerSpec {
+        n: 100.0,
+        sample_time: 0.01,
+        derivative: DerivativeForm::Tustin,
+        feed_forward: 0.0,
+        limits: [-1.0, 1.0],
+        zero_init: false,
+        integral: Some(IntegralSpec { ki, limit }),
+    };
+    for lang in [Lang::C, Lang::Rust] {
+        let opts = Options {
+            lang,
+            variant: Variant::Eval,
+            name: "pi".into(),
+            controller: Some(controller(2.5, 0.5)),
+        };
+        let g = generate(&spec, &mut |x: &[f64]| x[0] + x[1], &src(), &opts).unwrap();
+        let text: String = g.files.iter().map(|(_, c)| c.as_str()).collect();
+        // Ki and the state bound limit/Ki = 0.2 appear as round-tripping literals.
+        assert!(text.contains("2.5"), "{lang:?}: no Ki");
+        assert!(text.contains("0.2"), "{lang:?}: no bound");
+        assert!(text.contains("xi"), "{lang:?}: no integral state");
+        for (ki, limit) in [
+            (0.0, 1.0),
+            (-1.0, 1.0),
+            (1.0, 0.0),
+            (f64::NAN, 1.0),
+            (1.0, f64::INFINITY),
+        ] {
+            let bad = Options {
+                controller: Some(controller(ki, limit)),
+                ..opts.clone()
+            };
+            let e = generate(&spec, &mut |x: &[f64]| x[0], &src(), &bad).unwrap_err();
+            assert!(e.to_string().contains("integral"), "{ki} {limit}: {e}");
+        }
+    }
 }
 
 #[test]

@@ -1,5 +1,5 @@
 //! The child side: a process that loads one library of generated controllers and answers
-//! [`crate::protocol`] requests on stdin/stdout — altitude on axis 0, attitude on 1–3.
+//! [`crate::protocol`] requests on stdin/stdout, one set per loop (z, φ, θ, ψ).
 
 use std::io::{Read, Write};
 use std::path::Path;
@@ -11,21 +11,20 @@ fn fresh(c: &Controllers) -> Result<[Instance<'_>; 4], String> {
     Ok([
         c.instance(0)?,
         c.instance(1)?,
-        c.instance(1)?,
-        c.instance(1)?,
+        c.instance(2)?,
+        c.instance(3)?,
     ])
 }
 
-/// Serves requests for the altitude set `alt` and attitude set `att` of the library at
-/// `lib` until the input ends.
+/// Serves requests for the sets `sets` (z, φ, θ, ψ) of the library at `lib` until the
+/// input ends.
 pub fn serve(
     lib: &Path,
-    alt: &str,
-    att: &str,
+    sets: &[String; 4],
     input: &mut dyn Read,
     output: &mut dyn Write,
 ) -> Result<(), String> {
-    let controllers = Controllers::load(lib, &[alt.to_string(), att.to_string()])?;
+    let controllers = Controllers::load(lib, sets)?;
     let mut axes = fresh(&controllers)?;
     let io = |e: std::io::Error| format!("host pipe: {e}");
     let mut op = [0u8; 1];

@@ -9,8 +9,8 @@ use anfis_study::firmware::{AxisSteps, FirmwareLoader, FirmwareRun, Lang};
 
 use crate::proxy::Hosted;
 
-/// Makes the command that hosts (library, altitude set, attitude set).
-pub type HostCommand = Box<dyn Fn(&Path, &str, &str) -> Command>;
+/// Makes the command that hosts (library, the sets of z, φ, θ, ψ).
+pub type HostCommand = Box<dyn Fn(&Path, &[String; 4]) -> Command>;
 
 /// Builds generated sets into `scratch` and flies them in host processes.
 pub struct NativeLoader {
@@ -35,7 +35,7 @@ impl NativeLoader {
         if let Some(r) = self.built.get(&key) {
             return r.clone();
         }
-        // Every set of the language in one library: eval and lut of both models.
+        // Every set of the language in one library: eval and lut of every loop.
         let sets: Vec<String> = FirmwareRun::ALL
             .iter()
             .filter(|r| r.lang == lang)
@@ -53,8 +53,7 @@ impl NativeLoader {
 impl FirmwareLoader for NativeLoader {
     fn load(&mut self, generated: &Path, run: FirmwareRun) -> Result<Box<dyn AxisSteps>, String> {
         let lib = self.library(generated, run.lang)?;
-        let [alt, att] = run.sets();
-        let cmd = (self.host)(&lib, &alt, &att);
+        let cmd = (self.host)(&lib, &run.sets());
         Ok(Box::new(Hosted::spawn(cmd, run.name().to_string())?))
     }
 }

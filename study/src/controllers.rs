@@ -1,7 +1,7 @@
 //! Controllers the study flies besides the core's PD: the ANFIS models (thesis chapter
 //! "Advanced Stabilization Controller") and generated firmware behind [`AxisSteps`].
 
-use anfis::control::{ErrorSignals, FilterSettings};
+use anfis::control::{ErrorSignals, FilterSettings, Integral, IntegralState};
 use anfis::fis::{Evaluator, Fis};
 use anfis::quad::{Actuation, Command, Controller, Measurement};
 
@@ -9,62 +9,69 @@ use crate::firmware::AxisSteps;
 
 /// The ANFIS controller in the loop: the altitude model gives U₁ from (e_z, ė_z); the
 /// attitude model gives U₂, U₃, U₄ from each angle's (e, ė) — the thesis shares one
-/// attitude controller. ė comes from the same derivative filter as the PD loops, with the
-/// settings the models' training data was flown with. Inputs go through the firmware's
-/// input rule ([`Fis::firmware_inputs`]) and each output is clamped to its model's output
-/// range, exactly as the generated controller step does: the deployed controller must be
-/// the one that was verified.
+/// attitude controller; tuning may give each angle its own input and output gains, which
+/// [`crate::models::ControllerModels`] bakes into one scaled copy of the model per axis.
+/// ė comes from the same derivative filter as the PD loops, with the settings the models'
+/// training data was flown with. Inputs go through the firmware's input rule
+/// ([`Fis::firmware_inputs`]) and each output is clamped to its model's output range,
+/// exactly as the generated controller step does: the deployed controller must be the one
+/// that was verified.
 pub struct AnfisController<'a> {
-    alt: Evaluator<'a>,
-    att: Evaluator<'a>,
-    alt_fis: &'a Fis,
-    att_fis: &'a Fis,
+    models: [&'a Fis; 4],
+    evaluators: [Evaluator<'a>; 4],
     signals: ErrorSignals,
     feed_forward: f64,
+    z_integral: Option<IntegralState>,
 }
 
 impl<'a> AnfisController<'a> {
-    /// A controller from two two-input (e, ė) models (checked by
+    /// A controller from one two-input (e, ė) model per axis (z, φ, θ, ψ; checked by
     /// [`crate::models::ControllerModels`]); `feed_forward` is added to U₁ (0 when the
     /// altitude model was trained on U₁ including m·g, as `anfis collect` writes it).
     pub fn new(
-        alt: &'a Fis,
-        att: &'a Fis,
+        models: [&'a Fis; 4],
         filter: FilterSettings,
         feed_forward: f64,
         setpoint: [f64; 4],
     ) -> Self {
         AnfisController {
-            alt: Evaluator::new(alt),
-            att: Evaluator::new(att),
-            alt_fis: alt,
-            att_fis: att,
+            models,
+            evaluators: models.map(Evaluator::new),
             signals: filter.signals(setpoint),
             feed_forward,
+            z_integral: None,
         }
+    }
+
+    /// Adds integral action to U₁ (the tuned structure: U₁ = model(e, ė) + Ki·∫e, as the
+    /// tuned PID's z loop), sampled at the filter's rate.
+    pub fn with_z_integral(mut self, i: Option<Integral>, sample_time: f64) -> Self {
+        self.z_integral = i.map(|i| IntegralState::new(i, sample_time));
+        self
     }
 }
 
 impl Controller for AnfisController<'_> {
     fn reset(&mut self, m: &Measurement) {
         self.signals.reset(m.controlled());
+        if let Some(i) = &mut self.z_integral {
+            i.reset();
+        }
     }
 
     fn step(&mut self, m: &Measurement) -> Command {
         let (e, de) = self.signals.step(m.controlled());
-        let input = |fis: &Fis, k: usize| {
+        let integral = self.z_integral.as_mut().map_or(0.0, |i| i.step(e[0]));
+        let u: [f64; 4] = std::array::from_fn(|k| {
+            let fis = self.models[k];
             let mut x = [e[k], de[k]];
             fis.firmware_inputs(&mut x);
-            x
-        };
-        let clamp = |fis: &Fis, u: f64| u.clamp(fis.output.range[0], fis.output.range[1]);
-        let (alt, att) = (self.alt_fis, self.att_fis);
-        let u = [
-            clamp(alt, self.alt.eval(&input(alt, 0)) + self.feed_forward),
-            clamp(att, self.att.eval(&input(att, 1))),
-            clamp(att, self.att.eval(&input(att, 2))),
-            clamp(att, self.att.eval(&input(att, 3))),
-        ];
+            let mut u = self.evaluators[k].eval(&x);
+            if k == 0 {
+                u += self.feed_forward + integral;
+            }
+            u.clamp(fis.output.range[0], fis.output.range[1])
+        });
         Command {
             actuation: Actuation::Forces(u),
             e,

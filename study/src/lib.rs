@@ -16,6 +16,7 @@
 
 pub mod cases;
 pub mod claims;
+pub mod contenders;
 pub mod controllers;
 pub mod error;
 pub mod firmware;
@@ -23,7 +24,10 @@ pub mod flight;
 pub mod models;
 pub mod pipeline;
 pub mod report;
+pub mod sets;
+pub mod surface;
 pub mod thesis;
+pub mod tune;
 pub mod verify;
 
 pub use error::{Error, Result, VerificationFailed};

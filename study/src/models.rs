@@ -4,9 +4,17 @@
 
 use std::path::{Path, PathBuf};
 
-use anfis::control::FilterSettings;
+use anfis::control::{FilterSettings, Integral};
+use anfis::fis::Fis;
 use anfis::io::model::Model;
 use anfis::Error;
+
+/// The shipped models' file names.
+pub const SHIPPED: [&str; 2] = ["altitude.json", "attitude.json"];
+/// The imitation models' file names, beside tuned ones.
+pub const IMITATION: [&str; 2] = ["altitude-imitation.json", "attitude-imitation.json"];
+/// The tuned PID's gains file.
+pub const TUNED_PD: &str = "pd-tuned.json";
 
 /// The two models and the filter their data was flown with.
 #[derive(Debug, Clone)]
@@ -19,12 +27,48 @@ pub struct ControllerModels {
     pub paths: [PathBuf; 2],
     /// The derivative filter both were trained under.
     pub filter: FilterSettings,
+    /// Integral action on U₁ that tuning added to the altitude model, if any.
+    pub z_integral: Option<Integral>,
+    /// The attitude model as each of φ, θ, ψ flies it (its per-axis gains applied, when
+    /// tuning gave it some; else three copies).
+    pub axes: [Fis; 3],
 }
 
 impl ControllerModels {
+    /// The ANFIS controller of these models holding `setpoint`, with their tuned structure.
+    pub fn controller(&self, setpoint: [f64; 4]) -> crate::controllers::AnfisController<'_> {
+        crate::controllers::AnfisController::new(
+            [
+                &self.altitude.fis,
+                &self.axes[0],
+                &self.axes[1],
+                &self.axes[2],
+            ],
+            self.filter,
+            0.0,
+            setpoint,
+        )
+        .with_z_integral(self.z_integral, self.filter.sample_time)
+    }
+
     /// Reads and checks DIR/altitude.json and DIR/attitude.json.
     pub fn load(dir: &Path) -> anfis::Result<ControllerModels> {
-        let paths = [dir.join("altitude.json"), dir.join("attitude.json")];
+        ControllerModels::load_named(dir, SHIPPED)
+    }
+
+    /// The imitation models beside the shipped ones (DIR/altitude-imitation.json and
+    /// DIR/attitude-imitation.json), when both are there.
+    pub fn load_imitation(dir: &Path) -> anfis::Result<Option<ControllerModels>> {
+        if IMITATION.iter().all(|f| dir.join(f).is_file()) {
+            ControllerModels::load_named(dir, IMITATION).map(Some)
+        } else {
+            Ok(None)
+        }
+    }
+
+    /// Reads and checks DIR/names[0] (altitude) and DIR/names[1] (attitude).
+    pub fn load_named(dir: &Path, names: [&str; 2]) -> anfis::Result<ControllerModels> {
+        let paths = [dir.join(names[0]), dir.join(names[1])];
         let altitude = anfis::io::read_model(&paths[0])?;
         let attitude = anfis::io::read_model(&paths[1])?;
         ControllerModels::new(altitude, attitude, paths)
@@ -78,11 +122,46 @@ impl ControllerModels {
                 ),
             ));
         }
+        let z_integral = altitude.provenance.as_ref().and_then(|p| p.integral);
+        if attitude
+            .provenance
+            .as_ref()
+            .is_some_and(|p| p.integral.is_some())
+        {
+            return Err(Error::field(
+                &paths[1],
+                "provenance.integral",
+                "the attitude loops have no integral action in this structure (only U₁ does)",
+            ));
+        }
+        if altitude
+            .provenance
+            .as_ref()
+            .is_some_and(|p| p.axis_gains.is_some())
+        {
+            return Err(Error::field(
+                &paths[0],
+                "provenance.axis_gains",
+                "the altitude model controls one loop; per-axis gains belong to the attitude model",
+            ));
+        }
+        let axes = match attitude.provenance.as_ref().and_then(|p| p.axis_gains) {
+            Some(g) => g
+                .apply(&attitude.fis)
+                .map_err(|e| e.within("provenance.axis_gains").in_file(&paths[1]))?,
+            None => [
+                attitude.fis.clone(),
+                attitude.fis.clone(),
+                attitude.fis.clone(),
+            ],
+        };
         Ok(ControllerModels {
             altitude,
             attitude,
             paths,
             filter,
+            z_integral,
+            axes,
         })
     }
 }

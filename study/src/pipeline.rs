@@ -8,6 +8,7 @@ use std::time::Instant;
 
 use anfis::control::PdSet;
 use anfis::design::{design, DesignReport, LoopChoice};
+use anfis::fis::Fis;
 use anfis::sweep::{collect, write_outputs, Sweep, SweepConfig};
 use anfis::train::{CheckedTrain, TrainJob, TrainSpec, Trained};
 use anfis::Error;
@@ -15,8 +16,13 @@ use anfis_codegen::{LutSizing, Options, Variant};
 use serde::Deserialize;
 
 use crate::cases::RandomSet;
-use crate::firmware::{generate_to, FirmwareLoader, FirmwareRun, Lang};
-use crate::models::ControllerModels;
+use crate::firmware::{
+    axis_model, controller_spec_for, generate_fis_to, FirmwareLoader, FirmwareRun, Lang, LOOP_SETS,
+};
+use crate::models::{ControllerModels, IMITATION, SHIPPED};
+use crate::tune::{
+    tune_anfis, tune_pd, write_anfis, write_pd, CheckedTune, TuneConfig, TunedAnfis, TunedPd,
+};
 use crate::verify::{verify, VerifyConfig, VerifyReport};
 
 /// Verification settings.
@@ -45,6 +51,10 @@ pub struct PipelineConfig {
     /// Verification.
     #[serde(default)]
     pub verify: VerifySection,
+    /// Closed-loop tuning configuration, relative to the pipeline file (absent: the
+    /// trained models ship as they are and no PID is tuned).
+    #[serde(default)]
+    pub tune: Option<PathBuf>,
 }
 
 /// A checked pipeline: every stage's settings valid.
@@ -58,6 +68,8 @@ pub struct CheckedPipeline {
     pub train: CheckedTrain,
     /// The random set of the verification.
     pub random: RandomSet,
+    /// Tuning, when configured.
+    pub tune: Option<CheckedTune>,
 }
 
 impl PipelineConfig {
@@ -76,11 +88,17 @@ impl PipelineConfig {
             .map_err(|e| e.within("train").in_file(path))?;
         let random = RandomSet::new(cfg.verify.random, sweep.raw.seed)
             .map_err(|e| e.within("verify").in_file(path))?;
+        let tune = cfg
+            .tune
+            .as_ref()
+            .map(|t| TuneConfig::load(&base.join(t), &sweep.plant))
+            .transpose()?;
         Ok(CheckedPipeline {
             sweep_path,
             sweep,
             train,
             random,
+            tune,
         })
     }
 }
@@ -145,6 +163,19 @@ pub struct Outcome {
     pub design: DesignReport,
     /// The open-loop experiment under both readings: (stage length [s], flight).
     pub open_loop: Vec<(f64, anfis::quad::Flight)>,
+    /// The tuning runs, when tuning ran.
+    pub tuning: Option<Tuning>,
+}
+
+/// What closed-loop tuning produced.
+#[derive(Debug, Clone)]
+pub struct Tuning {
+    /// The tuned PID.
+    pub pd: TunedPd,
+    /// The tuned ANFIS models.
+    pub anfis: TunedAnfis,
+    /// The models before tuning (the imitation models).
+    pub imitation: [Fis; 2],
 }
 
 /// Runs every stage into `out_dir` (`datasets/`, `models/`, `generated/`); `log` sees
@@ -186,11 +217,21 @@ pub fn run(
 
     let models_dir = out_dir.join("models");
     std::fs::create_dir_all(&models_dir).map_err(|e| Error::io(&models_dir, e))?;
+    // With tuning, the trained (imitation) models sit beside the tuned ones that ship.
+    let trained_names = if cfg.tune.is_some() {
+        IMITATION
+    } else {
+        SHIPPED
+    };
     let mut trained = Vec::new();
-    for (name, stage) in MODELS.iter().zip(["train-z", "train-att"]) {
+    for ((name, stage), file) in MODELS
+        .iter()
+        .zip(["train-z", "train-att"])
+        .zip(trained_names)
+    {
         let t = Instant::now();
         let data = data_dir.join(format!("{name}.csv"));
-        let out = models_dir.join(format!("{name}.json"));
+        let out = models_dir.join(file);
         let job = TrainJob {
             data: &data,
             validation: None,
@@ -209,6 +250,45 @@ pub fn run(
         trained.push(TrainedModel { name, trained: run });
     }
 
+    let mut tuning = None;
+    if let Some(tc) = &cfg.tune {
+        let imitation = ControllerModels::load_named(&models_dir, IMITATION)?;
+        let t = Instant::now();
+        let pd = tune_pd(
+            tc,
+            &sweep.plant,
+            &imitation.filter.filtering(),
+            None,
+            &mut |_| {},
+        )?;
+        write_pd(&models_dir, &pd, tc)?;
+        let detail = format!(
+            "PID: mean cost {:.4} → {:.4} in {} generations",
+            pd.run.start_cost,
+            pd.run.best_cost,
+            pd.run.curve.len()
+        );
+        finish("tune-pd", t, detail, &mut stages);
+        let t = Instant::now();
+        let an = tune_anfis(tc, &sweep.plant, &imitation, None, &mut |_| {})?;
+        write_anfis(&models_dir, SHIPPED, &imitation, &an, tc)?;
+        let detail = format!(
+            "ANFIS: mean cost {:.4} → {:.4} in {} generations",
+            an.run.start_cost,
+            an.run.best_cost,
+            an.run.curve.len()
+        );
+        finish("tune-anfis", t, detail, &mut stages);
+        tuning = Some(Tuning {
+            pd,
+            anfis: an,
+            imitation: [
+                imitation.altitude.fis.clone(),
+                imitation.attitude.fis.clone(),
+            ],
+        });
+    }
+
     let t = Instant::now();
     let gen_dir = out_dir.join("generated");
     let generated = generate_all(&models_dir, &gen_dir)?;
@@ -221,6 +301,7 @@ pub fn run(
 
     let t = Instant::now();
     let models = ControllerModels::load(&models_dir)?;
+    let imitation = ControllerModels::load_imitation(&models_dir)?;
     let vcfg = VerifyConfig {
         models: &models,
         sweep,
@@ -228,6 +309,9 @@ pub fn run(
         random: cfg.random.clone(),
         firmware: FirmwareRun::ALL.to_vec(),
         thesis_pd: anfis::control::Filtering::THESIS,
+        imitation: imitation.as_ref(),
+        tuned_pd: tuning.as_ref().map(|t| t.pd.gains),
+        robust: crate::verify::RobustSpec::default(),
     };
     let verification = verify(&vcfg, loader)?;
     finish(
@@ -248,6 +332,7 @@ pub fn run(
         verification,
         design,
         open_loop,
+        tuning,
     })
 }
 
@@ -257,33 +342,44 @@ pub fn run(
 /// Rust modules.
 fn generate_all(models_dir: &Path, gen_dir: &Path) -> crate::Result<Vec<GeneratedSet>> {
     let mut generated = Vec::new();
-    for name in MODELS {
-        let path = models_dir.join(format!("{name}.json"));
+    // (model file, set name, the loop it flies: None for z, Some(k) for φ, θ, ψ).
+    let sets = [
+        ("altitude", LOOP_SETS[0], None),
+        ("attitude", LOOP_SETS[1], Some(0)),
+        ("attitude", LOOP_SETS[2], Some(1)),
+        ("attitude", LOOP_SETS[3], Some(2)),
+    ];
+    for (model_name, set, axis) in sets {
+        let path = models_dir.join(format!("{model_name}.json"));
         let model = anfis::io::read_model(&path)?;
-        let controller = crate::firmware::controller_spec(&model, &path)?;
-        let span = model.fis.output.range[1] - model.fis.output.range[0];
+        let fis = axis_model(&model, &path, axis)?;
+        let controller = controller_spec_for(&model, &path, axis)?;
+        let span = fis.output.range[1] - fis.output.range[0];
+        // The table is the same for both languages: size it once.
+        let mut lut_size: Option<Vec<usize>> = None;
         for lang in [Lang::C, Lang::Rust] {
             let (cg_lang, dir) = match lang {
                 Lang::C => (anfis_codegen::Lang::C, gen_dir.join("c")),
                 Lang::Rust => (anfis_codegen::Lang::Rust, gen_dir.join("rust/src")),
             };
-            for (variant, suffix) in [
-                (Variant::Eval, "eval"),
-                (
-                    Variant::Lut(LutSizing::Budget {
-                        error: LUT_ERROR_FRACTION * span,
-                        max_per_input: LUT_MAX_PER_INPUT,
-                    }),
-                    "lut",
-                ),
-            ] {
+            let sizing = match &lut_size {
+                Some(s) => LutSizing::Size(s.clone()),
+                None => LutSizing::Budget {
+                    error: LUT_ERROR_FRACTION * span,
+                    max_per_input: LUT_MAX_PER_INPUT,
+                },
+            };
+            for (variant, suffix) in [(Variant::Eval, "eval"), (Variant::Lut(sizing), "lut")] {
                 let opts = Options {
                     lang: cg_lang,
                     variant,
-                    name: format!("{name}_{suffix}"),
+                    name: format!("{set}_{suffix}"),
                     controller: Some(controller.clone()),
                 };
-                let (g, _) = generate_to(&path, &model, &opts, &dir)?;
+                let (g, _) = generate_fis_to(&path, &fis, &opts, &dir)?;
+                if g.table_size.is_some() {
+                    lut_size = g.table_size.clone();
+                }
                 generated.push(GeneratedSet {
                     name: opts.name,
                     lang,

@@ -13,12 +13,14 @@ use anfis::quad::{InitialCondition, SimConfig, THESIS_DURATION};
 use anfis::sweep::Sweep;
 use serde::Serialize;
 
-use crate::cases::{thesis_cases, Case, RandomSet};
+use crate::cases::{thesis_cases, RandomSet};
 use crate::claims::Claims;
-use crate::controllers::{AnfisController, StepController};
+use crate::contenders::{figures, fly_set, Contender, SetFigures};
+use crate::controllers::StepController;
 use crate::firmware::{FirmwareLoader, FirmwareRun};
-use crate::flight::{deviation, fly, total_itae, Run};
+use crate::flight::{deviation, fly, Run};
 use crate::models::ControllerModels;
+use crate::sets::{SetFlight, SetSpec};
 use crate::thesis::{FidelityRow, Reading};
 
 /// What to verify.
@@ -37,7 +39,119 @@ pub struct VerifyConfig<'a> {
     /// How the thesis PD computes ė ([`Filtering::THESIS`] for the thesis's Simulink
     /// model); its sample time is the models'.
     pub thesis_pd: Filtering,
+    /// The ANFIS models before tuning, when the shipped ones are tuned.
+    pub imitation: Option<&'a ControllerModels>,
+    /// The tuned PID (it computes ė as the models do).
+    pub tuned_pd: Option<PdSet>,
+    /// The robustness set: its size and what it is drawn from.
+    pub robust: RobustSpec,
 }
+
+/// The robustness set.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct RobustSpec {
+    /// Flights.
+    pub n: usize,
+    /// What they are drawn from.
+    pub spec: SetSpec,
+}
+
+impl Default for RobustSpec {
+    /// 100 flights: a third of them setpoint steps, every one on its own airframe.
+    fn default() -> Self {
+        RobustSpec {
+            n: 100,
+            spec: SetSpec::default(),
+        }
+    }
+}
+
+/// One figure per compared controller (`null` when it was not flown: no tuned PID, no
+/// imitation models).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct PerController<T> {
+    /// The thesis PD.
+    pub pd: Option<T>,
+    /// The best single fixed-gain PD of the sweep.
+    #[serde(rename = "best-fixed-pd")]
+    pub best_fixed_pd: Option<T>,
+    /// The tuned PID.
+    #[serde(rename = "tuned-pd")]
+    pub tuned_pd: Option<T>,
+    /// The ANFIS models before tuning.
+    #[serde(rename = "anfis-imitation")]
+    pub anfis_imitation: Option<T>,
+    /// The shipped ANFIS models.
+    pub anfis: Option<T>,
+}
+
+impl<T: Copy> PerController<T> {
+    fn from_fn(f: impl Fn(&str) -> Option<T>) -> Self {
+        PerController {
+            pd: f("pd"),
+            best_fixed_pd: f("best-fixed-pd"),
+            tuned_pd: f("tuned-pd"),
+            anfis_imitation: f("anfis-imitation"),
+            anfis: f("anfis"),
+        }
+    }
+
+    /// (name, value) pairs in report order.
+    pub fn entries(&self) -> [(&'static str, Option<T>); 5] {
+        [
+            ("pd", self.pd),
+            ("best-fixed-pd", self.best_fixed_pd),
+            ("tuned-pd", self.tuned_pd),
+            ("anfis-imitation", self.anfis_imitation),
+            ("anfis", self.anfis),
+        ]
+    }
+}
+
+/// The robustness set's results.
+#[derive(Debug, Clone, Serialize)]
+pub struct RobustReport {
+    /// Flights.
+    pub n: usize,
+    /// The generator's seed (the sweep's, mixed with [`crate::sets::ROBUST_SALT`]).
+    pub seed: u64,
+    /// What the airframes (`perturbations`), initial conditions (`init`) and setpoint
+    /// steps (`steps`) are drawn from; flattened into the JSON object.
+    #[serde(flatten)]
+    pub set: SetSpec,
+    /// Share of flights flown successfully: 20 s without divergence, every axis inside its
+    /// 2 % band from 10 s on, at most 0.5 s at a PWM limit.
+    pub success_rate: PerController<f64>,
+    /// Mean summed ITAE of the flights that did not diverge.
+    pub mean_itae: PerController<f64>,
+    /// The largest.
+    pub worst_itae: PerController<f64>,
+    /// Flights that diverged.
+    pub diverged: PerController<usize>,
+}
+
+/// The tuning goal: on the random and robustness sets the shipped ANFIS's mean ITAE at
+/// most 0.8 × the tuned PID's, its robust success rate at least the tuned PID's and at
+/// least 99 %. Reported, not a verification failure: it is this project's target, not a
+/// claim of the thesis.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Goal {
+    /// mean ITAE(anfis) / mean ITAE(tuned-pd) on the random set.
+    pub random_itae_ratio: Option<f64>,
+    /// The same on the robustness set.
+    pub robust_itae_ratio: Option<f64>,
+    /// The ANFIS's robust success rate.
+    pub anfis_success_rate: Option<f64>,
+    /// The tuned PID's.
+    pub tuned_pd_success_rate: Option<f64>,
+    /// Every part met.
+    pub met: bool,
+}
+
+/// Largest ITAE ratio the goal allows.
+pub const GOAL_RATIO: f64 = 0.8;
+/// Smallest robust success rate the goal allows.
+pub const GOAL_SUCCESS: f64 = 0.99;
 
 /// Metrics of one case, by controller.
 #[derive(Debug, Clone, Serialize)]
@@ -51,19 +165,6 @@ pub struct CaseReport {
     /// Controllers whose flight stopped early, with the reason.
     #[serde(skip_serializing_if = "BTreeMap::is_empty")]
     pub diverged: BTreeMap<String, String>,
-}
-
-/// Mean summed ITAE on the random set, per controller (`null` when a controller did not
-/// complete every flight).
-#[derive(Debug, Clone, Serialize)]
-pub struct MeanItae {
-    /// The thesis PD.
-    pub pd: Option<f64>,
-    /// The best single fixed-gain PD of the sweep.
-    #[serde(rename = "best-fixed-pd")]
-    pub best_fixed_pd: Option<f64>,
-    /// The ANFIS models.
-    pub anfis: Option<f64>,
 }
 
 /// Which controller has the lower mean ITAE on the random set.
@@ -85,7 +186,7 @@ pub struct RandomReport {
     #[serde(flatten)]
     pub set: RandomSet,
     /// Mean ITAE per controller.
-    pub mean_itae: MeanItae,
+    pub mean_itae: PerController<f64>,
     /// The sweep variant with the lowest mean ITAE.
     pub best_fixed_variant: Option<String>,
     /// Mean ITAE of every variant that completed the set.
@@ -121,6 +222,10 @@ pub struct VerifyReport {
     pub fidelity: BTreeMap<String, Option<f64>>,
     /// The random set.
     pub random: RandomReport,
+    /// The robustness set.
+    pub robust: RobustReport,
+    /// The tuning goal.
+    pub goal: Goal,
     /// The thesis's headline claims, measured.
     pub claims: Claims,
     /// Every checkable claim of the thesis against this reproduction.
@@ -145,7 +250,8 @@ impl VerifyReport {
         let mut out = self.claims.unmet();
         for c in &self.cases {
             for (run, why) in &c.diverged {
-                if run != "pd" {
+                // The baselines' flights are measurements; ours must not stop early.
+                if !matches!(run.as_str(), "pd" | "tuned-pd" | "anfis-imitation") {
                     out.push(format!("{} / {run} stopped early: {why}", c.name));
                 }
             }
@@ -187,7 +293,7 @@ pub fn verify(cfg: &VerifyConfig, loader: &mut dyn FirmwareLoader) -> anfis::Res
     let (thesis, variants) = filterings(cfg, &sim);
     let thesis_pd = || PdController::new(plant, &PdSet::THESIS, &thesis, [0.0; 4]);
     let pd = |gains: &PdSet| PdController::new(plant, gains, &variants, [0.0; 4]);
-    let anfis = || AnfisController::new(&m.altitude.fis, &m.attitude.fis, f, 0.0, [0.0; 4]);
+    let anfis = || m.controller([0.0; 4]);
 
     let mut failures = Vec::new();
     let mut firmware = Vec::new();
@@ -222,6 +328,12 @@ pub fn verify(cfg: &VerifyConfig, loader: &mut dyn FirmwareLoader) -> anfis::Res
         };
         record("pd", fly(plant, &sim, &case, &mut thesis_pd())?, None);
         record("anfis", fly(plant, &sim, &case, &mut anfis())?, None);
+        for (name, c) in contenders(cfg, &sim) {
+            if matches!(name, "tuned-pd" | "anfis-imitation") {
+                let mut ctl = c.controller(plant, [0.0; 4]);
+                record(name, fly(plant, &sim, &case, ctl.as_mut())?, None);
+            }
+        }
         for (run, steps) in firmware.iter_mut() {
             let mut c = StepController::new(steps.as_mut(), f.signals([0.0; 4]));
             let flown = fly(plant, &sim, &case, &mut c)?;
@@ -275,12 +387,16 @@ pub fn verify(cfg: &VerifyConfig, loader: &mut dyn FirmwareLoader) -> anfis::Res
             }
         }
     }
-    let random = random_set(cfg, &mut divergences)?;
+    let (random, best_fixed) = random_set(cfg, &mut divergences)?;
+    let robust = robust_set(cfg, best_fixed)?;
+    let goal = goal(&random, &robust);
     let claims = Claims::measure(&cases, &fidelity);
     Ok(VerifyReport {
         cases,
         fidelity,
         random,
+        robust,
+        goal,
         claims,
         thesis_fidelity: crate::thesis::fidelity(plant, &flights)?,
         readings: crate::thesis::readings(plant, sim.sample_time)?,
@@ -291,46 +407,79 @@ pub fn verify(cfg: &VerifyConfig, loader: &mut dyn FirmwareLoader) -> anfis::Res
     })
 }
 
-/// The summed ITAE of every controller on every random case (in parallel, the result
-/// independent of the thread count); flights that stop early have none.
-fn random_set(cfg: &VerifyConfig, divergences: &mut Vec<String>) -> anfis::Result<RandomReport> {
-    let m = cfg.models;
+/// The contenders other than the sweep's variants, by name, as this verification has them.
+fn contenders<'a>(cfg: &'a VerifyConfig, sim: &SimConfig) -> Vec<(&'static str, Contender<'a>)> {
+    let (thesis, _) = filterings(cfg, sim);
+    let mut out = vec![(
+        "pd",
+        Contender::Pd {
+            gains: PdSet::THESIS,
+            filtering: thesis,
+        },
+    )];
+    if let Some(g) = cfg.tuned_pd {
+        out.push((
+            "tuned-pd",
+            Contender::Pd {
+                gains: g,
+                filtering: Filtering {
+                    sample_time: sim.sample_time,
+                    ..cfg.models.filter.filtering()
+                },
+            },
+        ));
+    }
+    if let Some(m) = cfg.imitation {
+        out.push(("anfis-imitation", Contender::Anfis(m)));
+    }
+    out.push(("anfis", Contender::Anfis(cfg.models)));
+    out
+}
+
+/// The random set (nominal airframe, regulation from random initial conditions): every
+/// contender and every sweep variant, in parallel (the result does not depend on the
+/// thread count). Returns the report and the best variant's gains.
+fn random_set(
+    cfg: &VerifyConfig,
+    divergences: &mut Vec<String>,
+) -> anfis::Result<(RandomReport, Option<PdSet>)> {
     let plant = &cfg.sweep.plant;
-    let sim = sim_config(m);
-    let f = m.filter;
-    let set = cfg.random.cases();
-    let mut names = vec!["pd".to_string(), "anfis".to_string()];
-    names.extend(
-        cfg.sweep
-            .variants
-            .iter()
-            .map(|v| format!("variant:{}", v.name)),
-    );
-    let fly_all = |case: &Case| -> anfis::Result<Vec<Result<f64, String>>> {
-        let (thesis, variants) = filterings(cfg, &sim);
-        let pd = |g: &PdSet, f: &Filtering| PdController::new(plant, g, f, [0.0; 4]);
-        let mut out = Vec::with_capacity(names.len());
-        let mut push = |r: Run| {
-            out.push(match r.diverged() {
-                None => Ok(total_itae(&r.metrics)),
-                Some(why) => Err(why.to_string()),
-            })
-        };
-        push(fly(plant, &sim, case, &mut pd(&PdSet::THESIS, &thesis))?);
-        let mut a = AnfisController::new(&m.altitude.fis, &m.attitude.fis, f, 0.0, [0.0; 4]);
-        push(fly(plant, &sim, case, &mut a)?);
-        for v in &cfg.sweep.variants {
-            push(fly(plant, &sim, case, &mut pd(&v.gains, &variants))?);
-        }
-        Ok(out)
-    };
-    let results = anfis::par::map_chunks(set.len(), 1, |k, _| fly_all(&set[k]));
+    let sim = sim_config(cfg.models);
+    let (_, variant_filter) = filterings(cfg, &sim);
+    let mut named: Vec<(String, Contender)> = contenders(cfg, &sim)
+        .into_iter()
+        .map(|(n, c)| (n.to_string(), c))
+        .collect();
+    for v in &cfg.sweep.variants {
+        named.push((
+            format!("variant:{}", v.name),
+            Contender::Pd {
+                gains: v.gains,
+                filtering: variant_filter,
+            },
+        ));
+    }
+    let names: Vec<&str> = named.iter().map(|(n, _)| n.as_str()).collect();
+    let set: Vec<SetFlight> = cfg
+        .random
+        .cases()
+        .into_iter()
+        .map(|c| SetFlight {
+            name: c.name,
+            init: c.init,
+            setpoint: [0.0; 4],
+            perturbation: anfis::quad::Perturbation::NONE,
+        })
+        .collect();
+    let refs: Vec<&Contender> = named.iter().map(|(_, c)| c).collect();
+    let outcomes = fly_set(plant, &sim, &set, &refs)?;
     let mut itae: BTreeMap<&str, Vec<f64>> = BTreeMap::new();
-    for (case, r) in set.iter().zip(results) {
-        for (name, v) in names.iter().zip(r?) {
-            match v {
-                Ok(x) => itae.entry(name).or_default().push(x),
-                Err(why) => divergences.push(format!("{} / {name}: {why}", case.name)),
+    for (&name, runs) in names.iter().zip(&outcomes) {
+        for (case, o) in set.iter().zip(runs) {
+            if o.diverged {
+                divergences.push(format!("{} / {name}: diverged", case.name));
+            } else {
+                itae.entry(name).or_default().push(o.itae);
             }
         }
     }
@@ -349,21 +498,82 @@ fn random_set(cfg: &VerifyConfig, divergences: &mut Vec<String>) -> anfis::Resul
         .iter()
         .min_by(|a, b| a.1.total_cmp(b.1))
         .map(|(k, v)| (k.clone(), *v));
-    let mean_itae = MeanItae {
-        pd: mean("pd"),
-        best_fixed_pd: best.as_ref().map(|b| b.1),
-        anfis: mean("anfis"),
-    };
+    let best_gains = best
+        .as_ref()
+        .and_then(|(n, _)| cfg.sweep.variants.iter().find(|v| &v.name == n))
+        .map(|v| v.gains);
+    let mean_itae = PerController::from_fn(|n| match n {
+        "best-fixed-pd" => best.as_ref().map(|b| b.1),
+        n => mean(n),
+    });
     let winner = match (mean_itae.anfis, mean_itae.best_fixed_pd) {
         (Some(a), Some(b)) if a < b => Winner::Anfis,
         (Some(_), Some(_)) => Winner::BestFixedPd,
         _ => Winner::Undecided,
     };
-    Ok(RandomReport {
-        set: cfg.random.clone(),
-        mean_itae,
-        best_fixed_variant: best.map(|b| b.0),
-        variants_mean_itae,
-        winner,
+    Ok((
+        RandomReport {
+            set: cfg.random.clone(),
+            mean_itae,
+            best_fixed_variant: best.map(|b| b.0),
+            variants_mean_itae,
+            winner,
+        },
+        best_gains,
+    ))
+}
+
+/// The robustness set: the five controllers on perturbed airframes, regulation and
+/// setpoint steps.
+fn robust_set(cfg: &VerifyConfig, best_fixed: Option<PdSet>) -> anfis::Result<RobustReport> {
+    let plant = &cfg.sweep.plant;
+    let sim = sim_config(cfg.models);
+    let (_, variant_filter) = filterings(cfg, &sim);
+    let mut named = contenders(cfg, &sim);
+    if let Some(g) = best_fixed {
+        named.push((
+            "best-fixed-pd",
+            Contender::Pd {
+                gains: g,
+                filtering: variant_filter,
+            },
+        ));
+    }
+    let seed = cfg.sweep.raw.seed ^ crate::sets::ROBUST_SALT;
+    let set = cfg.robust.spec.draw("robust", cfg.robust.n, seed);
+    let refs: Vec<&Contender> = named.iter().map(|(_, c)| c).collect();
+    let outcomes = fly_set(plant, &sim, &set, &refs)?;
+    let figs: BTreeMap<&str, SetFigures> = named
+        .iter()
+        .zip(&outcomes)
+        .map(|((n, _), o)| (*n, figures(o)))
+        .collect();
+    Ok(RobustReport {
+        n: set.len(),
+        seed,
+        set: cfg.robust.spec.clone(),
+        success_rate: PerController::from_fn(|n| figs.get(n).map(|f| f.success_rate)),
+        mean_itae: PerController::from_fn(|n| figs.get(n).and_then(|f| f.mean_itae)),
+        worst_itae: PerController::from_fn(|n| figs.get(n).and_then(|f| f.worst_itae)),
+        diverged: PerController::from_fn(|n| figs.get(n).map(|f| f.diverged)),
     })
+}
+
+/// The tuning goal, measured.
+fn goal(random: &RandomReport, robust: &RobustReport) -> Goal {
+    let ratio = |a: Option<f64>, b: Option<f64>| Some(a? / b?).filter(|r| r.is_finite());
+    let g = Goal {
+        random_itae_ratio: ratio(random.mean_itae.anfis, random.mean_itae.tuned_pd),
+        robust_itae_ratio: ratio(robust.mean_itae.anfis, robust.mean_itae.tuned_pd),
+        anfis_success_rate: robust.success_rate.anfis,
+        tuned_pd_success_rate: robust.success_rate.tuned_pd,
+        met: false,
+    };
+    let met = g.random_itae_ratio.is_some_and(|r| r <= GOAL_RATIO)
+        && g.robust_itae_ratio.is_some_and(|r| r <= GOAL_RATIO)
+        && match (g.anfis_success_rate, g.tuned_pd_success_rate) {
+            (Some(a), Some(p)) => a >= p && a >= GOAL_SUCCESS,
+            _ => false,
+        };
+    Goal { met, ..g }
 }

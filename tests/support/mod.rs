@@ -102,3 +102,36 @@ pub fn stated_bound(text: &str) -> f64 {
     let after = line.split("evaluation:").nth(1).unwrap();
     after.split_whitespace().next().unwrap().parse().unwrap()
 }
+
+/// A committed generated set of the defaults (`altitude_eval`, `attitude_phi_lut`, …)
+/// and what it evaluates.
+pub struct DefaultSet {
+    /// The model file it was generated from (datasets/models/altitude.json or attitude.json).
+    pub model: anfis::io::model::Model,
+    /// The system it evaluates: the model, or the attitude model as its axis flies it.
+    pub fis: Fis,
+    /// The integral its controller step adds, if any.
+    pub integral: Option<anfis::control::Integral>,
+}
+
+/// The default set named by a generated file's stem.
+pub fn default_set(stem: &str) -> DefaultSet {
+    let mut parts = stem.split('_');
+    let name = parts.next().unwrap();
+    let model =
+        anfis::io::read_model(&root().join(format!("datasets/models/{name}.json"))).unwrap();
+    let prov = model.provenance.as_ref();
+    let axis = parts
+        .next()
+        .and_then(|p| anfis::AXES[1..].iter().position(|a| *a == p));
+    let fis = match (axis, prov.and_then(|p| p.axis_gains)) {
+        (Some(k), Some(g)) => g.apply(&model.fis).unwrap()[k].clone(),
+        _ => model.fis.clone(),
+    };
+    let integral = prov.and_then(|p| p.integral);
+    DefaultSet {
+        model,
+        fis,
+        integral,
+    }
+}

@@ -4,6 +4,7 @@
 use serde::{Deserialize, Serialize};
 
 use super::filter::{ErrorSignals, FilterInit, Filtering, LoopInits, THESIS_N};
+use super::integral::{Integral, IntegralState};
 use crate::error::{Error, Result};
 use crate::quad::sim::ContinuousController;
 use crate::quad::{Actuation, Command, Controller, Measurement, Plant};
@@ -19,6 +20,9 @@ pub struct PdGains {
     /// Filter coefficient N [1/s].
     #[serde(default = "thesis_n")]
     pub n: f64,
+    /// Integral action (none in the thesis's PD).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub integral: Option<Integral>,
 }
 
 fn thesis_n() -> f64 {
@@ -31,12 +35,14 @@ impl PdGains {
         kp: 0.189,
         kd: 0.878,
         n: THESIS_N,
+        integral: None,
     };
     /// Thesis attitude gains (φ, θ, ψ share them): Kp 3.08e-3, Kd 1.43e-2, N 114.286.
     pub const THESIS_ATTITUDE: PdGains = PdGains {
         kp: 3.08e-3,
         kd: 1.43e-2,
         n: THESIS_N,
+        integral: None,
     };
 
     /// Checks the gains: finite, Kp, Kd ≥ 0, N > 0.
@@ -54,6 +60,10 @@ impl PdGains {
                     format!("must be a finite number {bound}, got {v}"),
                 ));
             }
+        }
+        if let Some(i) = &self.integral {
+            i.check()
+                .map_err(|e| e.within(&format!("{what}.integral")))?;
         }
         Ok(())
     }
@@ -102,11 +112,14 @@ impl PdSet {
     }
 }
 
-/// The thesis's PD controller in the loop.
+/// The thesis's PD controller in the loop (a PID on the loops whose gains have integral
+/// action). U₁ adds the m·g feed-forward of the plant it is built for — the nominal one,
+/// whatever airframe it then flies.
 #[derive(Debug, Clone)]
 pub struct PdController {
     gains: [PdGains; 4],
     signals: ErrorSignals,
+    integrals: [Option<IntegralState>; 4],
     weight: f64,
 }
 
@@ -118,6 +131,7 @@ impl PdController {
         PdController {
             gains: loops,
             signals: ErrorSignals::new(loops.map(|g| g.n), f, setpoint),
+            integrals: loops.map(|g| g.integral.map(|i| IntegralState::new(i, f.sample_time))),
             weight: plant.weight(),
         }
     }
@@ -126,6 +140,9 @@ impl PdController {
 impl Controller for PdController {
     fn reset(&mut self, m: &Measurement) {
         self.signals.reset(m.controlled());
+        for i in self.integrals.iter_mut().flatten() {
+            i.reset();
+        }
     }
 
     #[inline]
@@ -133,6 +150,11 @@ impl Controller for PdController {
         let (e, de) = self.signals.step(m.controlled());
         let mut u: [f64; 4] =
             std::array::from_fn(|k| self.gains[k].kp * e[k] + self.gains[k].kd * de[k]);
+        for (k, i) in self.integrals.iter_mut().enumerate() {
+            if let Some(i) = i {
+                u[k] += i.step(e[k]);
+            }
+        }
         u[0] += self.weight;
         Command {
             actuation: Actuation::Forces(u),

@@ -127,7 +127,12 @@ pub fn place_poles(b: f64, spec: &LoopSpec) -> Result<PdGains> {
     let c = n - 2.0 * zeta * wn;
     let kp = c * wn * wn / (b * n);
     let kd = (2.0 * zeta * wn * c + wn * wn - b * kp) / (b * n);
-    Ok(PdGains { kp, kd, n })
+    Ok(PdGains {
+        kp,
+        kd,
+        n,
+        integral: None,
+    })
 }
 
 /// A transfer function num/den, coefficients highest power first.
@@ -263,6 +268,7 @@ impl Loops {
             kp: l.kp,
             kd: l.kd,
             n: l.n,
+            integral: None,
         };
         PdSet {
             z: g(&self.z),

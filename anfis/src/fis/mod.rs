@@ -3,6 +3,7 @@
 //! verification all go through.
 
 pub mod mf;
+mod scale;
 pub mod system;
 
 pub use mf::{Mf, MfKind};

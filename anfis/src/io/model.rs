@@ -18,7 +18,7 @@ use std::path::Path;
 
 use serde::{Deserialize, Serialize};
 
-use crate::control::{FilterInit, FilterSettings};
+use crate::control::{FilterInit, FilterSettings, Integral};
 use crate::error::{Error, Result};
 use crate::fis::{
     AndMethod, Connective, Consequent, Defuzz, Fis, Input, InputMf, Mf, MfKind, OrMethod, Output,
@@ -147,6 +147,75 @@ pub struct Provenance {
     pub best_validation_rmse: Option<f64>,
     /// What selected it.
     pub selected_by: Select,
+    /// Integral action added to this model's output by closed-loop tuning (U = model +
+    /// Ki·∫e); the controller in the loop and the generated step apply it.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub integral: Option<Integral>,
+    /// Per-axis gains closed-loop tuning gave a model shared by several loops (the
+    /// attitude model), when it did.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub axis_gains: Option<AxisGains>,
+    /// How closed-loop tuning changed the trained model, when it did.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub tuning: Option<TuningRecord>,
+}
+
+/// Input and output gains of one loop on a shared model: that loop flies
+/// U₀ + G·(f(kₑ·e, k_ė·ė) − U₀) ([`Fis::scaled`]).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct AxisScale {
+    /// G.
+    pub output_gain: f64,
+    /// (kₑ, k_ė).
+    pub input_gains: [f64; 2],
+}
+
+/// The attitude model's gains per angle, about its hover output U₀.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct AxisGains {
+    /// U₀ = f(0, 0) of the shared model.
+    pub level: f64,
+    /// Roll.
+    pub phi: AxisScale,
+    /// Pitch.
+    pub theta: AxisScale,
+    /// Yaw.
+    pub psi: AxisScale,
+}
+
+impl AxisGains {
+    /// The three loops' gains (φ, θ, ψ).
+    pub fn axes(&self) -> [AxisScale; 3] {
+        [self.phi, self.theta, self.psi]
+    }
+
+    /// The shared model as each loop flies it.
+    pub fn apply(&self, fis: &Fis) -> Result<[Fis; 3]> {
+        let one = |s: &AxisScale| fis.scaled(s.output_gain, &s.input_gains, self.level);
+        Ok([one(&self.phi)?, one(&self.theta)?, one(&self.psi)?])
+    }
+}
+
+/// A closed-loop tuning run (`anfis tune`): what it tuned, on which flights, how far it got.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct TuningRecord {
+    /// The parameters tuned (`consequents`, `z_integral`, …).
+    pub tuned: Vec<String>,
+    /// The tuning configuration's seed.
+    pub seed: u64,
+    /// Flights in the tuning set.
+    pub flights: usize,
+    /// Generations run.
+    pub generations: usize,
+    /// Mean cost of the start point on the tuning set.
+    pub start_cost: f64,
+    /// Mean cost of the result.
+    pub best_cost: f64,
+    /// Best cost so far after each generation.
+    pub best_cost_per_generation: Vec<f64>,
 }
 
 /// A model with its provenance.

@@ -5,11 +5,13 @@ pub mod dynamics;
 pub mod init;
 pub mod openloop;
 pub mod params;
+pub mod perturb;
 pub mod sim;
 
 pub use dynamics::{idx, NX};
 pub use init::InitialCondition;
 pub use params::{NoiseParams, Plant, PlantParams};
+pub use perturb::{Perturbation, PerturbationRanges};
 pub use sim::{
     simulate, Actuation, Command, Controller, Flight, Measurement, Row, SimConfig, THESIS_DURATION,
 };

@@ -247,7 +247,8 @@ fn merge<T: Copy>(z: Option<T>, att: Option<T>, each: [Option<T>; 3]) -> [Option
 }
 
 impl VariantSpec {
-    fn resolve(&self, plant: &Plant, index: usize) -> Result<Variant> {
+    /// The variant's gains on `plant`; `index` names it in errors (`variants[index]`).
+    pub fn resolve(&self, plant: &Plant, index: usize) -> Result<Variant> {
         let field = |s: &str| format!("variants[{index}].{s}");
         if self.gains.is_some() && self.design.is_some() {
             return Err(Error::at(

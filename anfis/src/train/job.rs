@@ -140,6 +140,9 @@ pub fn run(job: &TrainJob, progress: &mut dyn FnMut(&EpochRecord)) -> Result<Tra
         best_train_rmse: result.best_train_rmse,
         best_validation_rmse: result.best_validation_rmse,
         selected_by: result.selected_by,
+        integral: None,
+        axis_gains: None,
+        tuning: None,
     };
     crate::io::write_atomic(job.out, to_json(&result.fis, Some(&provenance)).as_bytes())?;
     Ok(Trained {

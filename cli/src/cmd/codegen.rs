@@ -2,7 +2,7 @@
 
 use anfis::Error;
 use anfis_codegen::{ControllerSpec, DerivativeForm, Lang, LutSizing, Options, Variant};
-use anfis_study::firmware::{controller_spec, derivative_form, generate_to};
+use anfis_study::firmware::{axis_model, controller_spec_for, derivative_form, generate_fis_to};
 
 use crate::args::{CodegenArgs, FilterInitArg, LangArg, VariantArg};
 use crate::parse;
@@ -22,11 +22,16 @@ fn numbers(flag: &str, text: &str, sep: char) -> anfis::Result<Vec<f64>> {
 
 /// The controller: the model's provenance (N, sample time, filter init of its data),
 /// each setting overridable by a flag.
+/// `--axis`: 0 φ, 1 θ, 2 ψ.
+fn axis(a: &CodegenArgs) -> Option<usize> {
+    a.axis.map(|x| x as usize)
+}
+
 fn controller(a: &CodegenArgs, m: &anfis::io::model::Model) -> anyhow::Result<ControllerSpec> {
     let from_model = match (a.filter_n, a.sample_time) {
         (Some(_), Some(_)) => None,
         _ => Some(
-            controller_spec(m, &a.model)
+            controller_spec_for(m, &a.model, axis(a))
                 .map_err(|e| anyhow::anyhow!("{e}; give --filter-n and --sample-time"))?,
         ),
     };
@@ -34,6 +39,7 @@ fn controller(a: &CodegenArgs, m: &anfis::io::model::Model) -> anyhow::Result<Co
         n: 0.0,
         sample_time: 0.0,
         derivative: DerivativeForm::Tustin,
+        integral: None,
         feed_forward: 0.0,
         limits: m.fis.output.range,
         zero_init: false,
@@ -58,6 +64,7 @@ fn controller(a: &CodegenArgs, m: &anfis::io::model::Model) -> anyhow::Result<Co
         None => base.derivative,
     };
     Ok(ControllerSpec {
+        integral: base.integral,
         n: a.filter_n.unwrap_or(base.n),
         sample_time: a.sample_time.unwrap_or(base.sample_time),
         derivative,
@@ -114,7 +121,11 @@ fn options(a: &CodegenArgs, m: &anfis::io::model::Model) -> anyhow::Result<Optio
         },
         variant,
         // An explicit --name must already be valid; the model's own name is made one.
-        name: a.name.clone().unwrap_or_else(|| c_identifier(&m.fis.name)),
+        name: a.name.clone().unwrap_or_else(|| {
+            c_identifier(
+                &axis_model(m, &a.model, axis(a)).map_or_else(|_| m.fis.name.clone(), |f| f.name),
+            )
+        }),
         controller: if a.controller {
             Some(controller(a, m)?)
         } else {
@@ -126,7 +137,8 @@ fn options(a: &CodegenArgs, m: &anfis::io::model::Model) -> anyhow::Result<Optio
 pub fn run(a: CodegenArgs) -> anyhow::Result<()> {
     let model = anfis::io::read_model(&a.model)?;
     let opts = options(&a, &model)?;
-    let (generated, paths) = generate_to(&a.model, &model, &opts, &a.out_dir)?;
+    let fis = axis_model(&model, &a.model, axis(&a))?;
+    let (generated, paths) = generate_fis_to(&a.model, &fis, &opts, &a.out_dir)?;
     if a.json {
         let m4 = match opts.lang {
             Lang::C => paths

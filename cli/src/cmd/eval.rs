@@ -9,7 +9,8 @@ use anfis::Error;
 use crate::args::EvalArgs;
 
 pub fn run(a: EvalArgs) -> anyhow::Result<()> {
-    let fis = anfis::io::read_fis(&a.model)?;
+    let model = anfis::io::read_model(&a.model)?;
+    let fis = anfis_study::firmware::axis_model(&model, &a.model, a.axis.map(|x| x as usize))?;
     let table = read_table(&a.input)?;
     if table.cols() != fis.n_inputs() {
         return Err(Error::file(

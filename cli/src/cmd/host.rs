@@ -11,14 +11,13 @@ use crate::args::HostArgs;
 pub fn run(a: HostArgs) -> anyhow::Result<()> {
     let stdin = std::io::stdin();
     let stdout = std::io::stdout();
-    anfis_native::host::serve(
-        &a.lib,
-        &a.altitude,
-        &a.attitude,
-        &mut stdin.lock(),
-        &mut stdout.lock(),
-    )
-    .map_err(anyhow::Error::msg)
+    let sets: [String; 4] = a
+        .sets
+        .clone()
+        .try_into()
+        .map_err(|_| anyhow::anyhow!("--sets names four sets (z, phi, theta, psi)"))?;
+    anfis_native::host::serve(&a.lib, &sets, &mut stdin.lock(), &mut stdout.lock())
+        .map_err(anyhow::Error::msg)
 }
 
 /// A loader that builds in `scratch` and hosts each run in a child `anfis firmware-host`.
@@ -26,14 +25,13 @@ pub fn loader(scratch: PathBuf) -> anyhow::Result<NativeLoader> {
     let exe = std::env::current_exe()?;
     Ok(NativeLoader::new(
         scratch,
-        Box::new(move |lib, alt, att| {
+        Box::new(move |lib, sets| {
             let mut c = Command::new(&exe);
-            c.arg("firmware-host").arg("--lib").arg(lib).args([
-                "--altitude",
-                alt,
-                "--attitude",
-                att,
-            ]);
+            c.arg("firmware-host")
+                .arg("--lib")
+                .arg(lib)
+                .arg("--sets")
+                .arg(sets.join(","));
             c
         }),
     ))

@@ -10,4 +10,5 @@ pub mod identify;
 pub mod pipeline;
 pub mod simulate;
 pub mod train;
+pub mod tune;
 pub mod verify;

@@ -88,7 +88,13 @@ pub fn run(a: SimulateArgs) -> anyhow::Result<()> {
         f.derivative = derivative.unwrap_or(f.derivative);
         f.init = init_flag.unwrap_or(f.init);
         f.sample_time = a.sample_time;
-        let mut c = AnfisController::new(&m.altitude.fis, &m.attitude.fis, f, 0.0, setpoint);
+        let mut c = AnfisController::new(
+            [&m.altitude.fis, &m.axes[0], &m.axes[1], &m.axes[2]],
+            f,
+            0.0,
+            setpoint,
+        )
+        .with_z_integral(m.z_integral, f.sample_time);
         simulate(&plant, &cfg, &init, &mut c)?
     } else {
         let gains = parse::gains(a.gains.as_deref())?;

@@ -52,12 +52,32 @@ pub fn run(a: VerifyArgs) -> anyhow::Result<()> {
             .unwrap_or(LoopInits::THESIS),
         ..Filtering::THESIS
     };
+    let imitation = ControllerModels::load_imitation(&a.models)?;
+    let tuned_path = a.models.join(anfis_study::models::TUNED_PD);
+    let tuned_pd = if tuned_path.is_file() {
+        Some(crate::parse::gains(Some(&tuned_path))?)
+    } else {
+        None
+    };
+    if a.robust > anfis_study::cases::MAX_RANDOM {
+        return Err(Error::flag(
+            "--robust",
+            format!("at most {} flights", anfis_study::cases::MAX_RANDOM),
+        )
+        .into());
+    }
     let cfg = VerifyConfig {
         models: &models,
         sweep: &sweep,
         generated: &a.generated,
         random,
         thesis_pd,
+        imitation: imitation.as_ref(),
+        tuned_pd,
+        robust: anfis_study::verify::RobustSpec {
+            n: a.robust,
+            ..Default::default()
+        },
         firmware: a.firmware.iter().map(|f| run_of(*f)).collect(),
     };
     let report = verify(&cfg, &mut loader);

@@ -4,5 +4,9 @@
 
 pub mod altitude_eval;
 pub mod altitude_lut;
-pub mod attitude_eval;
-pub mod attitude_lut;
+pub mod attitude_phi_eval;
+pub mod attitude_phi_lut;
+pub mod attitude_theta_eval;
+pub mod attitude_theta_lut;
+pub mod attitude_psi_eval;
+pub mod attitude_psi_lut;

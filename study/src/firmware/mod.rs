@@ -8,7 +8,10 @@ pub mod write;
 use std::path::Path;
 
 pub use bridge::{generate, spec};
-pub use write::{controller_spec, derivative_form, generate_to, source_of};
+pub use write::{
+    axis_model, controller_spec, controller_spec_for, derivative_form, generate_fis_to,
+    generate_to, source_of,
+};
 
 /// Per-axis step functions with their own state, e.g. the generated `<name>_step`
 /// running in another process: U(z, φ, θ, ψ) from the setpoints and measurements.
@@ -37,8 +40,10 @@ pub enum Kind {
     Lut,
 }
 
-/// One generated controller pair that can fly: altitude and attitude of one language and
-/// variant, e.g. `c-eval` = `generated/c/altitude_eval.c` + `attitude_eval.c`.
+/// One generated controller set that can fly: one set per loop of one language and
+/// variant, e.g. `c-eval` = `generated/c/altitude_eval.c` (z), `attitude_phi_eval.c`,
+/// `attitude_theta_eval.c`, `attitude_psi_eval.c` (each angle's copy of the attitude
+/// model, scaled by its tuned gains).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
 pub struct FirmwareRun {
     /// Language.
@@ -79,14 +84,14 @@ impl FirmwareRun {
         }
     }
 
-    /// The generated set names it flies: (`altitude_<suffix>`, `attitude_<suffix>`).
-    pub fn sets(self) -> [String; 2] {
-        [
-            format!("altitude_{}", self.suffix()),
-            format!("attitude_{}", self.suffix()),
-        ]
+    /// The generated set names it flies, for z, φ, θ, ψ.
+    pub fn sets(self) -> [String; 4] {
+        LOOP_SETS.map(|m| format!("{m}_{}", self.suffix()))
     }
 }
+
+/// The generated controller of each loop (z, φ, θ, ψ), before the variant suffix.
+pub const LOOP_SETS: [&str; 4] = ["altitude", "attitude_phi", "attitude_theta", "attitude_psi"];
 
 /// Where the generated sets of a directory laid out as `generated/` live: `c/<set>.c`
 /// (with its header) and `rust/src/<set>.rs`.

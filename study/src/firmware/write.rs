@@ -26,15 +26,58 @@ pub fn source_of(path: &Path) -> Result<Source> {
 /// time and initial state), no feed-forward, clamped to the model's output range. The
 /// one error when the settings are missing comes from [`Model::filter_settings`].
 pub fn controller_spec(model: &Model, path: &Path) -> Result<ControllerSpec> {
+    controller_spec_for(model, path, None)
+}
+
+/// [`controller_spec`] for the loop `axis` flies of a model shared by several loops (its
+/// output range scaled as that loop's model is).
+pub fn controller_spec_for(
+    model: &Model,
+    path: &Path,
+    axis: Option<usize>,
+) -> Result<ControllerSpec> {
     let f = model.filter_settings(path)?;
+    let fis = axis_model(model, path, axis)?;
     Ok(ControllerSpec {
         n: f.n,
         sample_time: f.sample_time,
         derivative: derivative_form(f.derivative),
         feed_forward: 0.0,
-        limits: model.fis.output.range,
+        limits: fis.output.range,
         zero_init: model.loop_init(path)? == FilterInit::Zero,
+        integral: model.provenance.as_ref().and_then(|p| p.integral).map(|i| {
+            anfis_codegen::IntegralSpec {
+                ki: i.ki,
+                limit: i.limit,
+            }
+        }),
     })
+}
+
+/// The system a loop flies: the model itself, or, for a model whose tuning gave each
+/// attitude loop its own gains, the model scaled for loop `axis` (0 φ, 1 θ, 2 ψ). A model
+/// with per-axis gains needs an axis: no loop flies it unscaled.
+pub fn axis_model(model: &Model, path: &Path, axis: Option<usize>) -> Result<anfis::fis::Fis> {
+    let gains = model.provenance.as_ref().and_then(|p| p.axis_gains);
+    match (gains, axis) {
+        (None, _) => Ok(model.fis.clone()),
+        (Some(_), None) => Err(anfis::Error::field(
+            path,
+            "provenance.axis_gains",
+            "tuning gave each attitude loop its own gains; choose the loop (--axis phi, theta or psi)",
+        )
+        .into()),
+        (Some(g), Some(k)) => {
+            let mut fis = g
+                .apply(&model.fis)
+                .map_err(|e| e.within("provenance.axis_gains").in_file(path))?
+                .into_iter()
+                .nth(k)
+                .ok_or_else(|| anfis::Error::flag("--axis", "must be phi, theta or psi"))?;
+            fis.name = format!("{}_{}", model.fis.name, anfis::AXES[k + 1]);
+            Ok(fis)
+        }
+    }
 }
 
 /// The generator's form of a discretization (the same equations).
@@ -55,15 +98,25 @@ pub fn generate_to(
     opts: &Options,
     out_dir: &Path,
 ) -> Result<(Generated, Vec<PathBuf>)> {
+    generate_fis_to(path, &model.fis, opts, out_dir)
+}
+
+/// [`generate_to`] for a system derived from the model file at `path` (a loop's scaled
+/// copy, [`axis_model`]).
+pub fn generate_fis_to(
+    path: &Path,
+    fis: &anfis::fis::Fis,
+    opts: &Options,
+    out_dir: &Path,
+) -> Result<(Generated, Vec<PathBuf>)> {
     if out_dir.exists() && !out_dir.is_dir() {
         return Err(anfis::Error::file(out_dir, None, "is a file, not a directory").into());
     }
     let src = source_of(path)?;
-    let generated =
-        super::bridge::generate(&model.fis, &src, opts).map_err(|source| Error::Codegen {
-            path: path.to_path_buf(),
-            source,
-        })?;
+    let generated = super::bridge::generate(fis, &src, opts).map_err(|source| Error::Codegen {
+        path: path.to_path_buf(),
+        source,
+    })?;
     std::fs::create_dir_all(out_dir).map_err(|e| anfis::Error::io(out_dir, e))?;
     let files: Vec<(PathBuf, &[u8])> = generated
         .files

@@ -20,7 +20,49 @@ pub fn all(o: &Outcome) -> Vec<(String, String)> {
     states(&mut out, o);
     for t in &o.trained {
         mfs(&mut out, t.name, &t.trained.initial, &t.trained.result.fis);
-        surface(&mut out, t.name, &t.trained.result.fis);
+    }
+    match &o.tuning {
+        Some(t) => {
+            surface(&mut out, "altitude-imitation", &t.imitation[0]);
+            surface(&mut out, "attitude-imitation", &t.imitation[1]);
+            surface(&mut out, "altitude", &t.anfis.altitude);
+            surface(&mut out, "attitude", &t.anfis.attitude);
+            let panel = Panel {
+                title: "best mean cost on the tuning set".into(),
+                x_label: "generation".into(),
+                y_label: "mean cost".into(),
+                series: vec![
+                    Series::line(
+                        "tuned PID",
+                        t.pd.run
+                            .curve
+                            .iter()
+                            .enumerate()
+                            .map(|(g, c)| ((g + 1) as f64, *c))
+                            .collect(),
+                    ),
+                    Series::line(
+                        "tuned ANFIS",
+                        t.anfis
+                            .run
+                            .curve
+                            .iter()
+                            .enumerate()
+                            .map(|(g, c)| ((g + 1) as f64, *c))
+                            .collect(),
+                    ),
+                ],
+            };
+            out.push((
+                "tuning.svg".into(),
+                panels("Closed-loop tuning (CMA-ES)", &[panel], 1),
+            ));
+        }
+        None => {
+            for t in &o.trained {
+                surface(&mut out, t.name, &t.trained.result.fis);
+            }
+        }
     }
     out
 }
@@ -185,6 +227,7 @@ pub fn root_loci(d: &DesignReport) -> Vec<(String, String)> {
                 kp: l.kp,
                 kd: l.kd,
                 n: l.n,
+                integral: None,
             };
             let Ok(locus) = root_locus(l.plant_gain, with_pd.then_some(&g), [-3.0, 1.0], 241)
             else {

@@ -1,0 +1,77 @@
+//! `anfis tune`.
+
+use anfis::control::Filtering;
+use anfis::quad::Plant;
+use anfis_study::models::ControllerModels;
+use anfis_study::tune::{self, TuneConfig};
+
+use crate::args::{TuneArgs, TuneKind};
+use crate::progress;
+
+pub fn run(a: TuneArgs) -> anyhow::Result<()> {
+    if a.budget_s.is_some_and(|b| !(b.is_finite() && b > 0.0)) {
+        return Err(anfis::Error::flag("--budget-s", "must be a number of seconds > 0").into());
+    }
+    let plant = Plant::default();
+    let cfg = TuneConfig::load(&a.config, &plant)?;
+    let models = match (a.controller, ControllerModels::load(&a.models)) {
+        (_, Ok(m)) => Some(m),
+        (TuneKind::Pd, Err(_)) => None,
+        (TuneKind::Anfis, Err(e)) => return Err(e.into()),
+    };
+    let generations = match a.controller {
+        TuneKind::Anfis => {
+            cfg.raw.anfis_scale_search.generations + cfg.raw.anfis_search.generations
+        }
+        TuneKind::Pd => cfg.raw.pd_search.generations,
+    };
+    let pb = progress::bar(generations as u64, a.quiet || a.json, "tune");
+    let mut report = |p: &tune::Progress| {
+        pb.set_length(p.generations as u64);
+        pb.set_position(p.generation as u64);
+        pb.set_message(format!("best cost {:.4} σ {:.3}", p.best, p.sigma));
+    };
+    let (run, files) = match (a.controller, &models) {
+        (TuneKind::Anfis, Some(m)) => {
+            let t = tune::tune_anfis(&cfg, &plant, m, a.budget_s, &mut report)?;
+            tune::write_anfis(&a.out_dir, ["altitude.json", "attitude.json"], m, &t, &cfg)?;
+            (
+                t.run,
+                vec!["altitude.json", "attitude.json", "tune-anfis.json"],
+            )
+        }
+        (TuneKind::Pd, m) => {
+            // The PID computes ė as the models' data did, or as the thesis's Simulink PD.
+            let filtering = m
+                .as_ref()
+                .map_or(Filtering::THESIS, |m| m.filter.filtering());
+            let t = tune::tune_pd(&cfg, &plant, &filtering, a.budget_s, &mut report)?;
+            tune::write_pd(&a.out_dir, &t, &cfg)?;
+            (t.run, vec!["pd-tuned.json", "tune-pd.json"])
+        }
+        (TuneKind::Anfis, None) => unreachable!("loaded above"),
+    };
+    pb.finish_and_clear();
+    if a.json {
+        let v = serde_json::json!({
+            "files": files.iter().map(|f| a.out_dir.join(f).display().to_string()).collect::<Vec<_>>(),
+            "generations": run.curve.len(),
+            "stop": run.stop,
+            "start_cost": run.start_cost,
+            "best_cost": run.best_cost,
+            "flights_flown": run.flights_flown,
+        });
+        println!("{}", serde_json::to_string_pretty(&v)?);
+    } else if !a.quiet {
+        eprintln!(
+            "tune: {} generations ({:?}), mean cost {:.4} → {:.4} on {} flights; wrote {}",
+            run.curve.len(),
+            run.stop,
+            run.start_cost,
+            run.best_cost,
+            cfg.set.len(),
+            a.out_dir.display()
+        );
+    }
+    Ok(())
+}
