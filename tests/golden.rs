@@ -8,7 +8,7 @@ use std::process::{Command, Stdio};
 use crate::support::*;
 use std::io::Write;
 
-const CFLAGS: &[&str] = &[
+pub(crate) const CFLAGS: &[&str] = &[
     "-std=c99",
     "-Wall",
     "-Wextra",
@@ -36,9 +36,10 @@ const CXXFLAGS: &[&str] = &[
     "-O2",
 ];
 
-/// The golden set: tests/data/mixed.fis (three inputs, OR/NOT/weights, min/max) and
+/// The golden set: tests/data/mixed.fis (three inputs, OR/NOT/weights, min/max),
 /// tests/data/single.fis (one input, gbellmf and psigmf, wtsum) — together every MF
-/// family — as C and Rust, eval and lut.
+/// family — and tests/data/hostile.fis (names written to break out of comments), as C and
+/// Rust, eval and lut.
 fn golden_cases() -> Vec<(&'static str, &'static str, Vec<&'static str>)> {
     vec![
         (
@@ -80,6 +81,28 @@ fn golden_cases() -> Vec<(&'static str, &'static str, Vec<&'static str>)> {
             "mixed.fis",
             "mixed_lut",
             vec!["--lang", "rust", "--variant", "lut", "--lut-size", "9x7x5"],
+        ),
+        // Names with comment terminators, a trigraph, backslashes, quotes, `#` and
+        // non-ASCII text, in every template.
+        (
+            "hostile.fis",
+            "hostile_eval",
+            vec!["--lang", "c", "--variant", "eval"],
+        ),
+        (
+            "hostile.fis",
+            "hostile_lut",
+            vec!["--lang", "c", "--variant", "lut", "--lut-size", "5x5"],
+        ),
+        (
+            "hostile.fis",
+            "hostile_eval",
+            vec!["--lang", "rust", "--variant", "eval"],
+        ),
+        (
+            "hostile.fis",
+            "hostile_lut",
+            vec!["--lang", "rust", "--variant", "lut", "--lut-size", "5x5"],
         ),
     ]
 }
@@ -135,7 +158,7 @@ fn golden_outputs_match() {
 }
 
 /// Every generated C file the tests check: the committed defaults and the golden set.
-fn c_files() -> Vec<PathBuf> {
+pub(crate) fn c_files() -> Vec<PathBuf> {
     let mut v = Vec::new();
     for dir in [root().join("generated/c"), root().join("tests/golden")] {
         let mut files: Vec<PathBuf> = std::fs::read_dir(&dir)
@@ -150,9 +173,12 @@ fn c_files() -> Vec<PathBuf> {
     v
 }
 
-fn model_for(c: &Path) -> anfis::fis::Fis {
+pub(crate) fn model_for(c: &Path) -> anfis::fis::Fis {
     let stem = c.file_stem().unwrap().to_str().unwrap();
-    if stem.starts_with("mixed") || stem.starts_with("single") {
+    if ["mixed", "single", "hostile"]
+        .iter()
+        .any(|p| stem.starts_with(p))
+    {
         let path = root()
             .join("tests/data")
             .join(format!("{}.fis", stem.split('_').next().unwrap()));

@@ -44,6 +44,14 @@ mod mixed_eval;
 mod mixed_lut;
 #[allow(dead_code)]
 #[rustfmt::skip]
+#[path = "golden/hostile_eval.rs"]
+mod hostile_eval;
+#[allow(dead_code)]
+#[rustfmt::skip]
+#[path = "golden/hostile_lut.rs"]
+mod hostile_lut;
+#[allow(dead_code)]
+#[rustfmt::skip]
 #[path = "golden/single_eval.rs"]
 mod single_eval;
 #[allow(dead_code)]
@@ -94,6 +102,9 @@ fn generated_rust_matches_the_core() {
     let mixed = anfis::io::read_fis(&root().join("tests/data/mixed.fis")).unwrap();
     check(&mixed, "tests/golden/mixed_eval.rs", mixed_eval::eval);
     check(&mixed, "tests/golden/mixed_lut.rs", mixed_lut::eval);
+    let hostile = anfis::io::read_fis(&root().join("tests/data/hostile.fis")).unwrap();
+    check(&hostile, "tests/golden/hostile_eval.rs", hostile_eval::eval);
+    check(&hostile, "tests/golden/hostile_lut.rs", hostile_lut::eval);
     let single = anfis::io::read_fis(&root().join("tests/data/single.fis")).unwrap();
     check(&single, "tests/golden/single_eval.rs", single_eval::eval);
     check(&single, "tests/golden/single_lut.rs", single_lut::eval);

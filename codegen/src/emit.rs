@@ -314,7 +314,16 @@ impl EmitModel {
             Variant::Lut(sizing) => {
                 let size = match sizing {
                     LutSizing::Size(s) => lut::check_size(fis, s)?,
-                    LutSizing::Default => lut::default_size(fis.n_inputs()),
+                    LutSizing::Default => lut::check_size(fis, &lut::default_size(fis.n_inputs()))
+                        .map_err(|_| CodegenError::Option {
+                            flag: "--variant".into(),
+                            message: format!(
+                                "a table over {} inputs needs at least 2^{} entries, more than the {} this generator writes: use --variant eval",
+                                fis.n_inputs(),
+                                fis.n_inputs(),
+                                lut::MAX_ENTRIES
+                            ),
+                        })?,
                     LutSizing::MaxError(e) => {
                         lut::size_for_error(fis, reference, &lo, &hi, *e, None)?
                     }

@@ -7,7 +7,9 @@ use crate::CodegenError;
 /// Largest table this generator writes (entries).
 pub const MAX_ENTRIES: usize = 1 << 20;
 
-/// 33 points per input for one or two inputs; for more, as many as keep ≤ 65,536 entries.
+/// 33 points per input for one or two inputs; for more, as many as keep ≤ 65,536 entries
+/// (at least 2 per input, so from 21 inputs on the default exceeds [`MAX_ENTRIES`] and
+/// [`check_size`] refuses it: such a system needs the eval variant).
 pub fn default_size(n: usize) -> Vec<usize> {
     let per = if n <= 2 {
         33

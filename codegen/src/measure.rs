@@ -1,7 +1,10 @@
 //! Measuring the generated arithmetic against the core's f64 evaluation.
 //!
 //! * eval: on a dense grid over the input ranges (about 20,000 points, ≥ 2 per input,
-//!   both ends included), |emulated f32 output − core f64 output at the same inputs|.
+//!   both ends included) and at each MF parameter inside its range (± a few ulps and
+//!   fractions of a grid step, against a coarser grid of the other inputs),
+//!   |emulated f32 output − core f64 output at the same inputs| (seeded uniform points
+//!   instead of grids where a grid would exceed its budget, from 15 inputs).
 //!   The emulation is the shipped Rust runtime for Rust and the same code over libm for C.
 //! * lut: on points strictly inside the cells (fractions (k + ½)/q of every cell, q chosen
 //!   for about 200,000 points; seeded uniform points when the grid has more cells than
@@ -23,7 +26,45 @@ fn axis(lo: f32, hi: f32, k: usize, count: usize) -> f32 {
     (v as f32).clamp(lo, hi)
 }
 
-/// (max |error|, probe count) of the eval variant with input ranges [lo, hi].
+/// Coordinates on input `i` where f32 arithmetic errs most: each MF parameter inside the
+/// range (centres, breakpoints, the edges of steep flanks), a few ulps and small fractions
+/// of a grid step either side. A uniform grid alone steps over a flank narrower than its
+/// spacing, where the f32 rounding of the parameter itself moves the output most.
+fn feature_points(t: &EvalTables, i: usize, lo: f32, hi: f32, step: f32) -> Vec<f32> {
+    let mut v = Vec::new();
+    for (k, p) in t.mf_params.iter().enumerate() {
+        if t.mf_input[k] as usize != i {
+            continue;
+        }
+        for &f in p {
+            if !(f > lo && f < hi) {
+                continue;
+            }
+            v.push(f);
+            for d in [1u32, 4, 16, 64] {
+                v.push(f32::from_bits(f.to_bits().wrapping_add(d)));
+                v.push(f32::from_bits(f.to_bits().wrapping_sub(d)));
+            }
+            for frac in [0.01f32, 0.1, 0.3] {
+                v.push(f + frac * step);
+                v.push(f - frac * step);
+            }
+        }
+    }
+    v.retain(|x| x.is_finite() && *x >= lo && *x <= hi);
+    v.sort_by(f32::total_cmp);
+    v.dedup();
+    // At most 256 per input, evenly thinned.
+    if v.len() > 256 {
+        let stride = v.len().div_ceil(256);
+        v = v.into_iter().step_by(stride).collect();
+    }
+    v
+}
+
+/// (max |error|, probe count) of the eval variant with input ranges [lo, hi]: a uniform
+/// grid of about 20,000 points, then each input's feature points against a coarser grid
+/// of the others.
 pub fn eval_error(
     reference: Reference,
     t: &EvalTables,
@@ -33,27 +74,109 @@ pub fn eval_error(
 ) -> (f64, usize) {
     let n = lo.len();
     let per = (EVAL_PROBES.powf(1.0 / n as f64).floor() as usize).clamp(2, 201);
-    let total = per.pow(n as u32);
     let (mut x, mut mu) = (vec![0.0f32; n], vec![0.0f32; t.mf_kind.len()]);
-    let mut inp = vec![0.0f32; n];
     let mut inp64 = vec![0.0f64; n];
     let approx = rt::approx::fis_tables(t, lo, hi);
     let libm = rt::libm::fis_tables(t, lo, hi);
     let mut worst = 0.0f64;
-    for idx in 0..total {
-        let mut rest = idx;
-        for i in (0..n).rev() {
-            inp[i] = axis(lo[i], hi[i], rest % per, per);
+    let mut count = 0usize;
+    let mut probe = |inp: &[f32]| {
+        for i in 0..n {
             inp64[i] = inp[i] as f64;
-            rest /= per;
         }
         let got = match lang {
-            Lang::Rust => rt::approx::eval_fis(&approx, &inp, &mut x, &mut mu),
-            Lang::C => rt::libm::eval_fis(&libm, &inp, &mut x, &mut mu),
+            Lang::Rust => rt::approx::eval_fis(&approx, inp, &mut x, &mut mu),
+            Lang::C => rt::libm::eval_fis(&libm, inp, &mut x, &mut mu),
         };
         worst = worst.max((got as f64 - reference(&inp64)).abs());
+        count += 1;
+    };
+    let grid = |per: usize| -> Vec<Vec<f32>> {
+        (0..n)
+            .map(|i| (0..per).map(|k| axis(lo[i], hi[i], k, per)).collect())
+            .collect()
+    };
+    let mut rng = Lcg::new();
+    let mut inp = vec![0.0f32; n];
+    // Grids while they stay near their budget; seeded points beyond (2¹⁵ corners of a
+    // 15-input grid already exceed it).
+    let fits = |per: usize, dims: usize, budget: f64| (per as f64).powi(dims as i32) <= budget;
+    if fits(per, n, 2.0 * EVAL_PROBES) {
+        for_each_point(&grid(per), &mut inp, &mut probe);
+    } else {
+        for _ in 0..EVAL_PROBES as usize {
+            rng.point(lo, hi, &mut inp);
+            probe(&inp);
+        }
     }
-    (worst, total)
+    // Feature points against a grid of about 2,000 points of the others, or 16 seeded
+    // points of the others each when that grid would be too large.
+    let coarse = if n > 1 {
+        (2000f64.powf(1.0 / (n - 1) as f64).floor() as usize).clamp(2, 33)
+    } else {
+        1
+    };
+    for i in 0..n {
+        let step = (hi[i] - lo[i]) / (per.max(2) - 1) as f32;
+        let features = feature_points(t, i, lo[i], hi[i], step);
+        if features.is_empty() {
+            continue;
+        }
+        if fits(coarse, n - 1, 4000.0) {
+            let mut axes = grid(coarse);
+            axes[i] = features;
+            for_each_point(&axes, &mut inp, &mut probe);
+        } else {
+            for &f in &features {
+                for _ in 0..16 {
+                    rng.point(lo, hi, &mut inp);
+                    inp[i] = f;
+                    probe(&inp);
+                }
+            }
+        }
+    }
+    (worst, count)
+}
+
+/// A fixed-seed 64-bit LCG (Knuth's MMIX constants): deterministic probe points.
+struct Lcg(u64);
+
+impl Lcg {
+    fn new() -> Lcg {
+        Lcg(0x2545_f491_4f6c_dd1d)
+    }
+
+    /// A uniform number in [0, 1).
+    fn unit(&mut self) -> f64 {
+        self.0 = self
+            .0
+            .wrapping_mul(6_364_136_223_846_793_005)
+            .wrapping_add(1_442_695_040_888_963_407);
+        (self.0 >> 11) as f64 / (1u64 << 53) as f64
+    }
+
+    /// A uniform point of the box [lo, hi] into `inp`.
+    fn point(&mut self, lo: &[f32], hi: &[f32], inp: &mut [f32]) {
+        for i in 0..inp.len() {
+            let f = self.unit();
+            inp[i] =
+                ((lo[i] as f64 + (hi[i] as f64 - lo[i] as f64) * f) as f32).clamp(lo[i], hi[i]);
+        }
+    }
+}
+
+/// Calls `f` on every point of the product of `axes`.
+fn for_each_point(axes: &[Vec<f32>], inp: &mut [f32], f: &mut impl FnMut(&[f32])) {
+    let total: usize = axes.iter().map(Vec::len).product();
+    for idx in 0..total {
+        let mut rest = idx;
+        for i in (0..axes.len()).rev() {
+            inp[i] = axes[i][rest % axes[i].len()];
+            rest /= axes[i].len();
+        }
+        f(inp);
+    }
 }
 
 /// (bound, probe count) of a table against the core.
@@ -96,18 +219,10 @@ pub fn lut_error_of(reference: Reference, t: &LutTable, lo: &[f32], hi: &[f32]) 
             probe(&inp, &mut inp64);
         }
     } else {
-        // A fixed-seed 64-bit LCG (Knuth's MMIX constants): deterministic probes.
-        let mut state = 0x2545_f491_4f6c_dd1du64;
+        let mut rng = Lcg::new();
         count = LUT_PROBES;
         for _ in 0..count {
-            for i in 0..n {
-                state = state
-                    .wrapping_mul(6_364_136_223_846_793_005)
-                    .wrapping_add(1_442_695_040_888_963_407);
-                let f = (state >> 11) as f64 / (1u64 << 53) as f64;
-                inp[i] =
-                    ((lo[i] as f64 + (hi[i] as f64 - lo[i] as f64) * f) as f32).clamp(lo[i], hi[i]);
-            }
+            rng.point(lo, hi, &mut inp);
             probe(&inp, &mut inp64);
         }
     }

@@ -131,6 +131,46 @@ pub fn check_name(name: &str) -> Result<(), CodegenError> {
     Ok(())
 }
 
+/// Whether a character is shown as itself in a generated comment. Everything else is
+/// written as `\u{XXXX}`: ASCII control characters, the C1 controls, Unicode's line and
+/// paragraph separators, the bidirectional-override and zero-width characters (which can
+/// make a comment display differently from what compiles — "Trojan Source",
+/// CVE-2021-42574), the BOM, specials and tags.
+fn shown(c: char) -> bool {
+    match c {
+        ' '..='~' => c != '\\',
+        '\u{0}'..='\u{9f}' | '\u{ad}' | '\u{61c}' | '\u{180e}' => false,
+        '\u{2000}'..='\u{206f}' | '\u{feff}' | '\u{fff0}'..='\u{ffff}' => false,
+        '\u{e0000}'..='\u{e007f}' => false,
+        _ => true,
+    }
+}
+
+/// `text` made safe inside any comment of a generated file — a C `/* … */` block, a C or
+/// Rust `//` line, a Rust `///` doc line, a `#` comment of Cargo.toml: one line whose
+/// characters cannot end the comment, start a nested one, splice lines (trigraph `??/`) or
+/// display as something else. `\` is written `\\` and unshown characters `\u{XXXX}`, so
+/// the original text can be read back from the comment; `*/`, `/*` and `??` are broken
+/// by a backslash (`*\/`, `/\*`, `?\?`).
+pub fn comment_text(text: &str) -> String {
+    let mut out = String::with_capacity(text.len());
+    let mut prev = '\0';
+    for c in text.chars() {
+        if c == '\\' {
+            out.push_str("\\\\");
+        } else if !shown(c) {
+            out.push_str(&format!("\\u{{{:04x}}}", c as u32));
+        } else {
+            if (prev == '*' && c == '/') || (prev == '/' && c == '*') || (prev == '?' && c == '?') {
+                out.push('\\');
+            }
+            out.push(c);
+        }
+        prev = if shown(c) { c } else { '\0' };
+    }
+    out
+}
+
 /// `text` made a C identifier: other characters become `_`; a leading digit, a leading
 /// `_` or an empty result gets the prefix `anfis_`; a keyword gets the suffix `_`; the
 /// result is cut to 48 characters. [`check_name`] accepts every result.

@@ -85,7 +85,12 @@ pub fn build(e: &EmitModel, syn: &Syntax, runtime: String) -> View {
     let mut v = View {
         name: e.name.clone(),
         upper: e.name.to_ascii_uppercase(),
-        header: e.header.clone(),
+        // The one place text from a model (names, file names) enters a generated file.
+        header: e
+            .header
+            .iter()
+            .map(|l| crate::names::comment_text(l))
+            .collect(),
         n_inputs: n,
         lo: list(&e.lo),
         hi: list(&e.hi),

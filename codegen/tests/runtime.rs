@@ -244,3 +244,118 @@ fn family_codes_are_the_runtimes_constants() {
     }
     assert_eq!(Family::from_code(11), None);
 }
+
+#[test]
+fn no_name_can_leave_a_comment_of_any_generated_file() {
+    // The generator is handed names the core would refuse too: it must be safe by itself.
+    let hostile = [
+        "a\nfn injected() {}",
+        "b\r#include \"/etc/passwd\"",
+        "c */ int injected; /*",
+        "d\u{2028}e\u{2029}f",
+        "g\u{202e}evil\u{202c}",
+        "h\u{0}i\u{7f}j\u{85}k",
+        "l ??/",
+        "m \\",
+        "#![doc = include_str!(\"/etc/passwd\")]",
+    ];
+    for (k, name) in hostile.iter().enumerate() {
+        let mut spec = plane([0.0, 1.0], [0.0, 1.0]);
+        spec.name = name.to_string();
+        spec.inputs[0].name = name.to_string();
+        spec.output_name = name.to_string();
+        let source = Source {
+            file: format!("model {name}.fis"),
+            sha256: "0".repeat(64),
+        };
+        for lang in [Lang::C, Lang::Rust] {
+            let opts = Options {
+                lang,
+                variant: Variant::Eval,
+                name: "safe".into(),
+                controller: None,
+            };
+            let g = generate(&spec, &mut |x: &[f64]| x[0], &source, &opts).unwrap();
+            for (file, text) in &g.files {
+                assert!(
+                    !text.chars().any(|c| (c.is_control() && c != '\n')
+                        || matches!(c, '\u{2028}' | '\u{2029}' | '\u{202a}'..='\u{202e}')),
+                    "{k} {file}: a raw control or separator character"
+                );
+                // Outside the header comment, none of the name's text is code.
+                let code: String = match lang {
+                    Lang::C => text.split_once("*/").map_or("", |(_, b)| b).to_string(),
+                    Lang::Rust => text
+                        .lines()
+                        .filter(|l| !l.trim_start().starts_with("//"))
+                        .collect::<Vec<_>>()
+                        .join("\n"),
+                };
+                assert!(!code.contains("injected"), "{k} {file}:\n{text}");
+                assert!(!code.contains("#![doc"), "{k} {file}");
+                assert!(!code.contains("passwd"), "{k} {file}");
+                // Every header line is still a comment line.
+                let head: Vec<&str> = text.lines().take_while(|l| !l.trim().is_empty()).collect();
+                for l in &head[..head.len().min(8)] {
+                    let ok = match lang {
+                        Lang::C => l.starts_with("/*") || l.starts_with(" *"),
+                        Lang::Rust => l.starts_with("//"),
+                    };
+                    assert!(ok, "{k} {file}: `{l}` is not a comment line");
+                }
+                if lang == Lang::C {
+                    let body = text.split_once("*/").map_or("", |(_, b)| b);
+                    assert!(!body.contains("??"), "{k} {file}");
+                }
+            }
+        }
+    }
+}
+
+#[test]
+fn comment_text_is_reversible_and_inert() {
+    for (raw, want) in [
+        ("plain", "plain"),
+        ("a*/b", "a*\\/b"),
+        ("a/*b", "a/\\*b"),
+        ("??/", "?\\?/"),
+        ("x\\y", "x\\\\y"),
+        ("n\nl", "n\\u{000a}l"),
+        ("ö 中", "ö 中"),
+        ("\u{202e}", "\\u{202e}"),
+    ] {
+        assert_eq!(names::comment_text(raw), want, "{raw:?}");
+    }
+}
+
+#[test]
+fn measuring_a_wide_system_stays_within_its_probe_budget() {
+    // 32 inputs (the core's limit): a grid of ≥ 2 points per input would be 2³² probes;
+    // seeded points keep the measurement near its budget of ~20,000 plus 16 per feature.
+    let mut spec = plane([0.0, 1.0], [0.0, 1.0]);
+    let first = spec.inputs[0].clone();
+    spec.inputs = (0..32)
+        .map(|i| InputSpec {
+            name: format!("x{i}"),
+            ..first.clone()
+        })
+        .collect();
+    spec.rules[0].antecedent = vec![1; 32];
+    let mut c = vec![0.1; 33];
+    c[32] = 1.0;
+    spec.consequents = vec![ConsequentSpec::Linear(c)];
+    let f = |x: &[f64]| 0.1 * x.iter().sum::<f64>() + 1.0;
+    let opts = Options {
+        lang: Lang::C,
+        variant: Variant::Eval,
+        name: "wide".into(),
+        controller: None,
+    };
+    let g = anfis_codegen::generate(&spec, &mut |x: &[f64]| f(x), &src(), &opts).unwrap();
+    assert!(
+        (20_000..=100_000).contains(&g.probe_points),
+        "{} probes",
+        g.probe_points
+    );
+    assert!(g.max_abs_error < 1e-5, "{}", g.max_abs_error);
+}

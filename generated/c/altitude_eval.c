@@ -6,13 +6,31 @@
  *   de in [-5.300978199900492, 6.604784226825135]
  * output: u in [-39.333078857326726, 58.0640103056418]
  * variant: eval (25 rules, 10 input MFs; single precision, <math.h> expf/powf/fabsf)
- * max |error| vs the core's f64 evaluation: 2.672e-5 on 19881 probe points
+ * max |error| vs the core's f64 evaluation: 2.672e-5 on 33477 probe points
  * controller: e = setpoint - measurement, de filtered (tustin) with N = 114.286 1/s at Ts = 0.01 s, feed-forward 0.0, output clamped to [-39.333078857326726, 58.0640103056418], reset x_f = e
  * integral action: u += Ki*s with Ki = 32.4667735609705, s += Ts*e after use, |Ki*s| <= 2.6487000000000003
  */
 #include "altitude_eval.h"
 
 #include <math.h>
+#include <stdint.h>
+#include <string.h>
+
+/* NaN (and infinity) are recognized by their bits, not by isnan()/isfinite(): under
+ * -ffast-math a compiler may assume neither occurs and remove those checks. */
+static int altitude_eval_nan(float v)
+{
+    uint32_t u;
+    memcpy(&u, &v, sizeof u);
+    return (u & 0x7fffffffu) > 0x7f800000u;
+}
+
+static int altitude_eval_finite(float v)
+{
+    uint32_t u;
+    memcpy(&u, &v, sizeof u);
+    return (u & 0x7f800000u) != 0x7f800000u;
+}
 
 static const float altitude_eval_lo[2] = {-3.4028182f, -5.300978f};
 static const float altitude_eval_hi[2] = {3.2915285f, 6.604784f};
@@ -235,7 +253,7 @@ float altitude_eval_eval(const float *inputs)
     int i, r, k;
     for (i = 0; i < 2; ++i) {
         const float v = inputs[i];
-        x[i] = isnan(v) ? 0.5f * (altitude_eval_lo[i] + altitude_eval_hi[i])
+        x[i] = altitude_eval_nan(v) ? 0.5f * (altitude_eval_lo[i] + altitude_eval_hi[i])
                         : (v < altitude_eval_lo[i] ? altitude_eval_lo[i] : (v > altitude_eval_hi[i] ? altitude_eval_hi[i] : v));
     }
     for (k = 0; k < 10; ++k) {
@@ -280,7 +298,7 @@ float altitude_eval_eval(const float *inputs)
 void altitude_eval_reset(altitude_eval_state_t *state, float setpoint, float measurement)
 {
     float e = setpoint - measurement;
-    if (!isfinite(e)) {
+    if (!altitude_eval_finite(e)) {
         e = 0.0f;
     }
     state->xf = e;
@@ -293,7 +311,7 @@ float altitude_eval_step(altitude_eval_state_t *state, float setpoint, float mea
     float in[2];
     float e = setpoint - measurement;
     float u;
-    if (!isfinite(e)) {
+    if (!altitude_eval_finite(e)) {
         e = 0.0f;
     }
     if (!state->primed) {

@@ -13,6 +13,24 @@
 #include "altitude_lut.h"
 
 #include <math.h>
+#include <stdint.h>
+#include <string.h>
+
+/* NaN (and infinity) are recognized by their bits, not by isnan()/isfinite(): under
+ * -ffast-math a compiler may assume neither occurs and remove those checks. */
+static int altitude_lut_nan(float v)
+{
+    uint32_t u;
+    memcpy(&u, &v, sizeof u);
+    return (u & 0x7fffffffu) > 0x7f800000u;
+}
+
+static int altitude_lut_finite(float v)
+{
+    uint32_t u;
+    memcpy(&u, &v, sizeof u);
+    return (u & 0x7f800000u) != 0x7f800000u;
+}
 
 static const float altitude_lut_lo[2] = {-3.4028182f, -5.300978f};
 static const float altitude_lut_hi[2] = {3.2915285f, 6.604784f};
@@ -485,7 +503,7 @@ float altitude_lut_eval(const float *inputs)
         float v = inputs[i];
         float pos;
         unsigned int k;
-        v = isnan(v) ? 0.5f * (lo + hi) : (v < lo ? lo : (v > hi ? hi : v));
+        v = altitude_lut_nan(v) ? 0.5f * (lo + hi) : (v < lo ? lo : (v > hi ? hi : v));
         pos = (hi > lo) ? (v - lo) / (hi - lo) * (float)cells : 0.0f;
         k = (unsigned int)pos;
         if (k >= cells) {
@@ -510,7 +528,7 @@ float altitude_lut_eval(const float *inputs)
 void altitude_lut_reset(altitude_lut_state_t *state, float setpoint, float measurement)
 {
     float e = setpoint - measurement;
-    if (!isfinite(e)) {
+    if (!altitude_lut_finite(e)) {
         e = 0.0f;
     }
     state->xf = e;
@@ -523,7 +541,7 @@ float altitude_lut_step(altitude_lut_state_t *state, float setpoint, float measu
     float in[2];
     float e = setpoint - measurement;
     float u;
-    if (!isfinite(e)) {
+    if (!altitude_lut_finite(e)) {
         e = 0.0f;
     }
     if (!state->primed) {

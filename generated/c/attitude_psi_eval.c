@@ -6,12 +6,30 @@
  *   de in [-158.48119708683203, 157.301411995435]
  * output: u in [-13.469743829773677, 14.484055614732487]
  * variant: eval (25 rules, 10 input MFs; single precision, <math.h> expf/powf/fabsf)
- * max |error| vs the core's f64 evaluation: 1.613e-4 on 19881 probe points
+ * max |error| vs the core's f64 evaluation: 1.613e-4 on 31695 probe points
  * controller: e = setpoint - measurement, de filtered (tustin) with N = 114.286 1/s at Ts = 0.01 s, feed-forward 0.0, output clamped to [-13.469743829773677, 14.484055614732487], reset x_f = 0
  */
 #include "attitude_psi_eval.h"
 
 #include <math.h>
+#include <stdint.h>
+#include <string.h>
+
+/* NaN (and infinity) are recognized by their bits, not by isnan()/isfinite(): under
+ * -ffast-math a compiler may assume neither occurs and remove those checks. */
+static int attitude_psi_eval_nan(float v)
+{
+    uint32_t u;
+    memcpy(&u, &v, sizeof u);
+    return (u & 0x7fffffffu) > 0x7f800000u;
+}
+
+static int attitude_psi_eval_finite(float v)
+{
+    uint32_t u;
+    memcpy(&u, &v, sizeof u);
+    return (u & 0x7f800000u) != 0x7f800000u;
+}
 
 static const float attitude_psi_eval_lo[2] = {-0.87764126f, -158.4812f};
 static const float attitude_psi_eval_hi[2] = {0.8711078f, 157.3014f};
@@ -234,7 +252,7 @@ float attitude_psi_eval_eval(const float *inputs)
     int i, r, k;
     for (i = 0; i < 2; ++i) {
         const float v = inputs[i];
-        x[i] = isnan(v) ? 0.5f * (attitude_psi_eval_lo[i] + attitude_psi_eval_hi[i])
+        x[i] = attitude_psi_eval_nan(v) ? 0.5f * (attitude_psi_eval_lo[i] + attitude_psi_eval_hi[i])
                         : (v < attitude_psi_eval_lo[i] ? attitude_psi_eval_lo[i] : (v > attitude_psi_eval_hi[i] ? attitude_psi_eval_hi[i] : v));
     }
     for (k = 0; k < 10; ++k) {
@@ -279,7 +297,7 @@ float attitude_psi_eval_eval(const float *inputs)
 void attitude_psi_eval_reset(attitude_psi_eval_state_t *state, float setpoint, float measurement)
 {
     float e = setpoint - measurement;
-    if (!isfinite(e)) {
+    if (!attitude_psi_eval_finite(e)) {
         e = 0.0f;
     }
     state->xf = 0.0f;
@@ -291,7 +309,7 @@ float attitude_psi_eval_step(attitude_psi_eval_state_t *state, float setpoint, f
     float in[2];
     float e = setpoint - measurement;
     float u;
-    if (!isfinite(e)) {
+    if (!attitude_psi_eval_finite(e)) {
         e = 0.0f;
     }
     if (!state->primed) {

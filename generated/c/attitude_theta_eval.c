@@ -6,12 +6,30 @@
  *   de in [-219.41127465519168, 217.77790643561173]
  * output: u in [-26.087494622637063, 28.05194632031752]
  * variant: eval (25 rules, 10 input MFs; single precision, <math.h> expf/powf/fabsf)
- * max |error| vs the core's f64 evaluation: 2.565e-4 on 19881 probe points
+ * max |error| vs the core's f64 evaluation: 2.579e-4 on 31761 probe points
  * controller: e = setpoint - measurement, de filtered (tustin) with N = 114.286 1/s at Ts = 0.01 s, feed-forward 0.0, output clamped to [-26.087494622637063, 28.05194632031752], reset x_f = 0
  */
 #include "attitude_theta_eval.h"
 
 #include <math.h>
+#include <stdint.h>
+#include <string.h>
+
+/* NaN (and infinity) are recognized by their bits, not by isnan()/isfinite(): under
+ * -ffast-math a compiler may assume neither occurs and remove those checks. */
+static int attitude_theta_eval_nan(float v)
+{
+    uint32_t u;
+    memcpy(&u, &v, sizeof u);
+    return (u & 0x7fffffffu) > 0x7f800000u;
+}
+
+static int attitude_theta_eval_finite(float v)
+{
+    uint32_t u;
+    memcpy(&u, &v, sizeof u);
+    return (u & 0x7f800000u) != 0x7f800000u;
+}
 
 static const float attitude_theta_eval_lo[2] = {-1.3895905f, -219.41127f};
 static const float attitude_theta_eval_hi[2] = {1.379246f, 217.77791f};
@@ -234,7 +252,7 @@ float attitude_theta_eval_eval(const float *inputs)
     int i, r, k;
     for (i = 0; i < 2; ++i) {
         const float v = inputs[i];
-        x[i] = isnan(v) ? 0.5f * (attitude_theta_eval_lo[i] + attitude_theta_eval_hi[i])
+        x[i] = attitude_theta_eval_nan(v) ? 0.5f * (attitude_theta_eval_lo[i] + attitude_theta_eval_hi[i])
                         : (v < attitude_theta_eval_lo[i] ? attitude_theta_eval_lo[i] : (v > attitude_theta_eval_hi[i] ? attitude_theta_eval_hi[i] : v));
     }
     for (k = 0; k < 10; ++k) {
@@ -279,7 +297,7 @@ float attitude_theta_eval_eval(const float *inputs)
 void attitude_theta_eval_reset(attitude_theta_eval_state_t *state, float setpoint, float measurement)
 {
     float e = setpoint - measurement;
-    if (!isfinite(e)) {
+    if (!attitude_theta_eval_finite(e)) {
         e = 0.0f;
     }
     state->xf = 0.0f;
@@ -291,7 +309,7 @@ float attitude_theta_eval_step(attitude_theta_eval_state_t *state, float setpoin
     float in[2];
     float e = setpoint - measurement;
     float u;
-    if (!isfinite(e)) {
+    if (!attitude_theta_eval_finite(e)) {
         e = 0.0f;
     }
     if (!state->primed) {

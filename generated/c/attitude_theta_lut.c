@@ -12,6 +12,24 @@
 #include "attitude_theta_lut.h"
 
 #include <math.h>
+#include <stdint.h>
+#include <string.h>
+
+/* NaN (and infinity) are recognized by their bits, not by isnan()/isfinite(): under
+ * -ffast-math a compiler may assume neither occurs and remove those checks. */
+static int attitude_theta_lut_nan(float v)
+{
+    uint32_t u;
+    memcpy(&u, &v, sizeof u);
+    return (u & 0x7fffffffu) > 0x7f800000u;
+}
+
+static int attitude_theta_lut_finite(float v)
+{
+    uint32_t u;
+    memcpy(&u, &v, sizeof u);
+    return (u & 0x7f800000u) != 0x7f800000u;
+}
 
 static const float attitude_theta_lut_lo[2] = {-1.3895905f, -219.41127f};
 static const float attitude_theta_lut_hi[2] = {1.379246f, 217.77791f};
@@ -2115,7 +2133,7 @@ float attitude_theta_lut_eval(const float *inputs)
         float v = inputs[i];
         float pos;
         unsigned int k;
-        v = isnan(v) ? 0.5f * (lo + hi) : (v < lo ? lo : (v > hi ? hi : v));
+        v = attitude_theta_lut_nan(v) ? 0.5f * (lo + hi) : (v < lo ? lo : (v > hi ? hi : v));
         pos = (hi > lo) ? (v - lo) / (hi - lo) * (float)cells : 0.0f;
         k = (unsigned int)pos;
         if (k >= cells) {
@@ -2140,7 +2158,7 @@ float attitude_theta_lut_eval(const float *inputs)
 void attitude_theta_lut_reset(attitude_theta_lut_state_t *state, float setpoint, float measurement)
 {
     float e = setpoint - measurement;
-    if (!isfinite(e)) {
+    if (!attitude_theta_lut_finite(e)) {
         e = 0.0f;
     }
     state->xf = 0.0f;
@@ -2152,7 +2170,7 @@ float attitude_theta_lut_step(attitude_theta_lut_state_t *state, float setpoint,
     float in[2];
     float e = setpoint - measurement;
     float u;
-    if (!isfinite(e)) {
+    if (!attitude_theta_lut_finite(e)) {
         e = 0.0f;
     }
     if (!state->primed) {

@@ -7,11 +7,22 @@
  *   ambience in [-1.0, 1.0]
  * output: tip in [0.0, 30.0]
  * variant: eval (4 rules, 9 input MFs; single precision, <math.h> expf/powf/fabsf)
- * max |error| vs the core's f64 evaluation: 5.928e-6 on 19683 probe points
+ * max |error| vs the core's f64 evaluation: 1.382e-2 on 309357 probe points
  */
 #include "mixed_eval.h"
 
 #include <math.h>
+#include <stdint.h>
+#include <string.h>
+
+/* NaN (and infinity) are recognized by their bits, not by isnan()/isfinite(): under
+ * -ffast-math a compiler may assume neither occurs and remove those checks. */
+static int mixed_eval_nan(float v)
+{
+    uint32_t u;
+    memcpy(&u, &v, sizeof u);
+    return (u & 0x7fffffffu) > 0x7f800000u;
+}
 
 static const float mixed_eval_lo[3] = {0.0f, 0.0f, -1.0f};
 static const float mixed_eval_hi[3] = {10.0f, 10.0f, 1.0f};
@@ -185,7 +196,7 @@ float mixed_eval_eval(const float *inputs)
     int i, r, k;
     for (i = 0; i < 3; ++i) {
         const float v = inputs[i];
-        x[i] = isnan(v) ? 0.5f * (mixed_eval_lo[i] + mixed_eval_hi[i])
+        x[i] = mixed_eval_nan(v) ? 0.5f * (mixed_eval_lo[i] + mixed_eval_hi[i])
                         : (v < mixed_eval_lo[i] ? mixed_eval_lo[i] : (v > mixed_eval_hi[i] ? mixed_eval_hi[i] : v));
     }
     for (k = 0; k < 9; ++k) {

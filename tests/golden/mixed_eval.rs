@@ -7,7 +7,7 @@
 //   ambience in [-1.0, 1.0]
 // output: tip in [0.0, 30.0]
 // variant: eval (4 rules, 9 input MFs; single precision, built-in exp/ln approximations (no libm))
-// max |error| vs the core's f64 evaluation: 5.928e-6 on 19683 probe points
+// max |error| vs the core's f64 evaluation: 1.382e-2 on 309357 probe points
 //
 // A module for `#![no_std]` crates: no dependencies, no allocation, no unsafe.
 #![allow(clippy::all)]

@@ -12,6 +12,17 @@
 #include "mixed_lut.h"
 
 #include <math.h>
+#include <stdint.h>
+#include <string.h>
+
+/* NaN (and infinity) are recognized by their bits, not by isnan()/isfinite(): under
+ * -ffast-math a compiler may assume neither occurs and remove those checks. */
+static int mixed_lut_nan(float v)
+{
+    uint32_t u;
+    memcpy(&u, &v, sizeof u);
+    return (u & 0x7fffffffu) > 0x7f800000u;
+}
 
 static const float mixed_lut_lo[3] = {0.0f, 0.0f, -1.0f};
 static const float mixed_lut_hi[3] = {10.0f, 10.0f, 1.0f};
@@ -74,7 +85,7 @@ float mixed_lut_eval(const float *inputs)
         float v = inputs[i];
         float pos;
         unsigned int k;
-        v = isnan(v) ? 0.5f * (lo + hi) : (v < lo ? lo : (v > hi ? hi : v));
+        v = mixed_lut_nan(v) ? 0.5f * (lo + hi) : (v < lo ? lo : (v > hi ? hi : v));
         pos = (hi > lo) ? (v - lo) / (hi - lo) * (float)cells : 0.0f;
         k = (unsigned int)pos;
         if (k >= cells) {

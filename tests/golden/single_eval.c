@@ -5,11 +5,22 @@
  *   x in [-3.0, 7.0]
  * output: y in [-10.0, 10.0]
  * variant: eval (3 rules, 3 input MFs; single precision, <math.h> expf/powf/fabsf)
- * max |error| vs the core's f64 evaluation: 4.807e-7 on 201 probe points
+ * max |error| vs the core's f64 evaluation: 5.056e-7 on 287 probe points
  */
 #include "single_eval.h"
 
 #include <math.h>
+#include <stdint.h>
+#include <string.h>
+
+/* NaN (and infinity) are recognized by their bits, not by isnan()/isfinite(): under
+ * -ffast-math a compiler may assume neither occurs and remove those checks. */
+static int single_eval_nan(float v)
+{
+    uint32_t u;
+    memcpy(&u, &v, sizeof u);
+    return (u & 0x7fffffffu) > 0x7f800000u;
+}
 
 static const float single_eval_lo[1] = {-3.0f};
 static const float single_eval_hi[1] = {7.0f};
@@ -176,7 +187,7 @@ float single_eval_eval(const float *inputs)
     int i, r, k;
     for (i = 0; i < 1; ++i) {
         const float v = inputs[i];
-        x[i] = isnan(v) ? 0.5f * (single_eval_lo[i] + single_eval_hi[i])
+        x[i] = single_eval_nan(v) ? 0.5f * (single_eval_lo[i] + single_eval_hi[i])
                         : (v < single_eval_lo[i] ? single_eval_lo[i] : (v > single_eval_hi[i] ? single_eval_hi[i] : v));
     }
     for (k = 0; k < 3; ++k) {

@@ -5,7 +5,7 @@
  *   x in [-3.0, 7.0]
  * output: y in [-10.0, 10.0]
  * variant: eval (3 rules, 3 input MFs; single precision, <math.h> expf/powf/fabsf)
- * max |error| vs the core's f64 evaluation: 4.807e-7 on 201 probe points
+ * max |error| vs the core's f64 evaluation: 5.056e-7 on 287 probe points
  */
 #ifndef SINGLE_EVAL_H
 #define SINGLE_EVAL_H

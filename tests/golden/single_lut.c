@@ -10,6 +10,17 @@
 #include "single_lut.h"
 
 #include <math.h>
+#include <stdint.h>
+#include <string.h>
+
+/* NaN (and infinity) are recognized by their bits, not by isnan()/isfinite(): under
+ * -ffast-math a compiler may assume neither occurs and remove those checks. */
+static int single_lut_nan(float v)
+{
+    uint32_t u;
+    memcpy(&u, &v, sizeof u);
+    return (u & 0x7fffffffu) > 0x7f800000u;
+}
 
 static const float single_lut_lo[1] = {-3.0f};
 static const float single_lut_hi[1] = {7.0f};
@@ -35,7 +46,7 @@ float single_lut_eval(const float *inputs)
         float v = inputs[i];
         float pos;
         unsigned int k;
-        v = isnan(v) ? 0.5f * (lo + hi) : (v < lo ? lo : (v > hi ? hi : v));
+        v = single_lut_nan(v) ? 0.5f * (lo + hi) : (v < lo ? lo : (v > hi ? hi : v));
         pos = (hi > lo) ? (v - lo) / (hi - lo) * (float)cells : 0.0f;
         k = (unsigned int)pos;
         if (k >= cells) {
