@@ -3,6 +3,7 @@
 //! generated code, and check the committed defaults byte for byte.
 #![allow(clippy::needless_range_loop)]
 
+mod bad_input;
 mod cli_core;
 mod cli_flight;
 mod defaults;

@@ -58,12 +58,14 @@ pub enum Error {
         message: String,
     },
     /// Reading or writing a file failed.
-    #[error("{}: {source}", path.display())]
+    // Not a `#[source]`: the message already holds the OS error, and a source would make
+    // an error chain print it twice.
+    #[error("{}: {error}", path.display())]
     Io {
         /// The file involved.
         path: PathBuf,
         /// The operating-system error.
-        source: std::io::Error,
+        error: std::io::Error,
     },
     /// A simulated flight left the model's domain (non-finite state or runaway angle).
     #[error("flight diverged at t = {t:.2} s: {reason}")]
@@ -81,6 +83,52 @@ pub enum Error {
 /// Shorthand result type.
 pub type Result<T, E = Error> = std::result::Result<T, E>;
 
+/// Whether `c` may appear as itself in a message or a name: not a control character,
+/// a bidirectional override or isolate, a line or paragraph separator, or a zero-width
+/// character (each can make printed text say something it does not).
+pub fn is_shown(c: char) -> bool {
+    !(c.is_control()
+        || matches!(c, '\u{2028}' | '\u{2029}' | '\u{202a}'..='\u{202e}' | '\u{2066}'..='\u{2069}' | '\u{200b}'..='\u{200f}' | '\u{061c}' | '\u{feff}'))
+}
+
+/// `s` with every character that is not [`is_shown`] (but `keep`) written `\u{XXXX}`,
+/// cut at `max_bytes` with `…`.
+fn escaped(s: &str, max_bytes: usize, keep: &[char]) -> String {
+    let mut out = String::new();
+    for c in s.chars() {
+        if out.len() >= max_bytes {
+            out.push('…');
+            break;
+        }
+        if is_shown(c) || keep.contains(&c) {
+            out.push(c);
+        } else {
+            out.push_str(&format!("\\u{{{:04x}}}", c as u32));
+        }
+    }
+    out
+}
+
+/// At most 60 characters of `s`, unprintable ones escaped, for quoting user text in a
+/// message (a 100 MB cell is not echoed whole, a newline or a bidi override not shown).
+pub fn clip(s: &str) -> String {
+    const N: usize = 60;
+    match s.char_indices().nth(N) {
+        None => escaped(s, usize::MAX, &[]),
+        Some((i, _)) => format!("{}…", escaped(&s[..i], usize::MAX, &[])),
+    }
+}
+
+/// A message or field cut to about 400 bytes with unprintable characters (but line
+/// breaks) escaped: the backstop behind [`clip`] for any site that quotes user text whole.
+pub(crate) fn bounded(s: String) -> String {
+    if s.len() <= 400 && s.chars().all(|c| is_shown(c) || c == '\n') {
+        s
+    } else {
+        escaped(&s, 400, &['\n'])
+    }
+}
+
 impl Error {
     /// An input error in a file, with an optional line.
     pub fn file(path: &Path, line: Option<usize>, message: impl Into<String>) -> Self {
@@ -90,7 +138,7 @@ impl Error {
                 line,
                 field: None,
             },
-            message: message.into(),
+            message: bounded(message.into()),
         }
     }
 
@@ -100,9 +148,9 @@ impl Error {
             origin: Origin::File {
                 path: path.to_path_buf(),
                 line: None,
-                field: Some(field.into()),
+                field: Some(bounded(field.into())),
             },
-            message: message.into(),
+            message: bounded(message.into()),
         }
     }
 
@@ -110,24 +158,24 @@ impl Error {
     /// [`Error::in_file`], or to a flag with [`Error::as_flag`]).
     pub fn at(field: impl Into<String>, message: impl Into<String>) -> Self {
         Error::Input {
-            origin: Origin::Field(field.into()),
-            message: message.into(),
+            origin: Origin::Field(bounded(field.into())),
+            message: bounded(message.into()),
         }
     }
 
     /// An input error in a command-line flag.
     pub fn flag(flag: impl Into<String>, message: impl Into<String>) -> Self {
         Error::Input {
-            origin: Origin::Flag(flag.into()),
-            message: message.into(),
+            origin: Origin::Flag(bounded(flag.into())),
+            message: bounded(message.into()),
         }
     }
 
     /// An I/O error on a path.
-    pub fn io(path: &Path, source: std::io::Error) -> Self {
+    pub fn io(path: &Path, error: std::io::Error) -> Self {
         Error::Io {
             path: path.to_path_buf(),
-            source,
+            error,
         }
     }
 

@@ -92,7 +92,7 @@ impl Bifilar {
 
     /// Reads an experiment file (JSON, fields as [`Bifilar`]); errors name the field.
     pub fn read(path: &Path) -> Result<Bifilar> {
-        let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, e))?;
+        let text = crate::io::read_text(path)?;
         let b: Bifilar = crate::io::json::from_str(path, &text)?;
         b.check().map_err(|e| e.in_file(path))?;
         Ok(b)

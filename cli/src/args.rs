@@ -201,26 +201,31 @@ pub struct CodegenArgs {
     #[arg(long)]
     pub controller: bool,
     /// Derivative-filter coefficient N [1/s] (default: from the model's provenance).
-    #[arg(long, allow_negative_numbers = true)]
+    #[arg(long, allow_negative_numbers = true, requires = "controller")]
     pub filter_n: Option<f64>,
     /// Controller sample time [s] (default: from the model's provenance).
-    #[arg(long, allow_negative_numbers = true)]
+    #[arg(long, allow_negative_numbers = true, requires = "controller")]
     pub sample_time: Option<f64>,
     /// Added to the model output (default 0: the default altitude model already includes m*g).
-    #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
+    #[arg(
+        long,
+        default_value_t = 0.0,
+        allow_negative_numbers = true,
+        requires = "controller"
+    )]
     pub feed_forward: f64,
     /// Output clamp LO,HI (default: the model's output range).
-    #[arg(long, allow_negative_numbers = true)]
+    #[arg(long, allow_negative_numbers = true, requires = "controller")]
     pub output_limits: Option<String>,
     /// Filter state after reset (default: the model's provenance).
-    #[arg(long, value_enum)]
+    #[arg(long, value_enum, requires = "controller")]
     pub filter_init: Option<FilterInitArg>,
     /// The attitude loop to generate, for a model whose tuning gave each angle its own
     /// gains (the model scaled for that loop).
     #[arg(long, value_enum)]
     pub axis: Option<AxisArg>,
     /// Derivative discretization of the step (default: the model's provenance).
-    #[arg(long, value_enum)]
+    #[arg(long, value_enum, requires = "controller")]
     pub derivative: Option<DerivativeArg>,
     /// Output directory.
     #[arg(long)]

@@ -7,6 +7,7 @@
 
 mod args;
 mod cmd;
+mod out;
 mod parse;
 mod progress;
 
@@ -35,10 +36,18 @@ fn run() -> anyhow::Result<()> {
 }
 
 fn main() -> ExitCode {
+    // On Ctrl-C or SIGTERM: remove the temporaries in flight (destinations are only ever
+    // replaced by rename, so they are untouched) and exit as the shell expects (128 + 2).
+    let _ = ctrlc::set_handler(|| {
+        anfis::io::atomic::remove_temporaries();
+        out::note("anfis: interrupted; temporaries removed");
+        std::process::exit(130);
+    });
     match run() {
         Ok(()) => ExitCode::SUCCESS,
+        Err(err) if out::is_broken_pipe(&err) => ExitCode::SUCCESS,
         Err(err) => {
-            eprintln!("anfis: error: {err:#}");
+            out::note(&format!("anfis: error: {err:#}"));
             if err
                 .downcast_ref::<anfis_study::VerificationFailed>()
                 .is_some()

@@ -27,7 +27,7 @@ pub fn gains(path: Option<&Path>) -> Result<PdSet> {
     let Some(path) = path else {
         return Ok(PdSet::THESIS);
     };
-    let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, e))?;
+    let text = anfis::io::read_text(path)?;
     let g: PdSet = anfis::io::json::from_str(path, &text)?;
     g.check().map_err(|e| e.in_file(path))?;
     Ok(g)

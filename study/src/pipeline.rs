@@ -76,11 +76,18 @@ impl PipelineConfig {
     /// Reads and checks a pipeline file and the sweep it names; errors name the file and
     /// the field (`train.mfs`, `verify.random`).
     pub fn load(path: &Path) -> anfis::Result<CheckedPipeline> {
-        let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, e))?;
+        let text = anfis::io::read_text(path)?;
         let cfg: PipelineConfig = anfis::io::json::from_str(path, &text)?;
         let base = path.parent().unwrap_or(Path::new("."));
         let sweep_path = base.join(&cfg.sweep);
-        let sweep = SweepConfig::load(&sweep_path)?;
+        // A file that cannot be read at all is reported as the field that names it.
+        let named = |field: &'static str| {
+            move |e: anfis::Error| match e {
+                anfis::Error::Io { .. } => anfis::Error::field(path, field, e.to_string()),
+                other => other,
+            }
+        };
+        let sweep = SweepConfig::load(&sweep_path).map_err(named("sweep"))?;
         // Both models map (e, ė) → U.
         let train = cfg
             .train
@@ -92,7 +99,8 @@ impl PipelineConfig {
             .tune
             .as_ref()
             .map(|t| TuneConfig::load(&base.join(t), &sweep.plant))
-            .transpose()?;
+            .transpose()
+            .map_err(named("tune"))?;
         Ok(CheckedPipeline {
             sweep_path,
             sweep,

@@ -898,6 +898,7 @@ pub fn tuned_models(
         anfis::io::model::Model {
             fis: fis.clone(),
             provenance,
+            warnings: Vec::new(),
         }
     };
     [

@@ -70,6 +70,11 @@ fn thesis_n() -> f64 {
     THESIS_N
 }
 
+/// ωn a design may ask for [rad/s].
+pub const WN_RANGE: (f64, f64) = (1e-3, 1e3);
+/// ζ a design may ask for.
+pub const ZETA_RANGE: (f64, f64) = (1e-3, 100.0);
+
 impl LoopSpec {
     /// (ωn, ζ, N) for the spec. From settling time and overshoot the standard second-order
     /// relations are used: ζ = −ln(OS)/√(π² + ln²(OS)), ωn = 4/(ζ·Ts) (2 % criterion).
@@ -95,20 +100,34 @@ impl LoopSpec {
                 (4.0 / (zeta * settling_time), zeta, n)
             }
         };
-        if !(wn > 0.0 && wn.is_finite()) {
-            return Err(Error::at("wn", "must be a finite number > 0"));
+        // Bounds a quadcopter loop can have: outside them the gains come out 0, subnormal
+        // or unboundedly large, and every figure of the design is meaningless.
+        if !(WN_RANGE.0..=WN_RANGE.1).contains(&wn) {
+            return Err(Error::at(
+                "wn",
+                format!(
+                    "ωn = {wn:.4e} rad/s is outside [{:e}, {:e}]",
+                    WN_RANGE.0, WN_RANGE.1
+                ),
+            ));
         }
-        if !(zeta > 0.0 && zeta.is_finite()) {
-            return Err(Error::at("zeta", "must be a finite number > 0"));
+        if !(ZETA_RANGE.0..=ZETA_RANGE.1).contains(&zeta) {
+            return Err(Error::at(
+                "zeta",
+                format!(
+                    "ζ = {zeta:.4e} is outside [{:e}, {:e}]",
+                    ZETA_RANGE.0, ZETA_RANGE.1
+                ),
+            ));
         }
-        if !(n > 0.0 && n.is_finite()) {
-            return Err(Error::at("n", "must be a finite number > 0"));
+        if !(n > 0.0 && n.is_finite() && n <= 1e6) {
+            return Err(Error::at("n", "must be a number in (0, 1e6] 1/s"));
         }
         if n <= 2.0 * zeta * wn {
             return Err(Error::at(
                 "n",
                 format!(
-                    "filter coefficient N = {n} must exceed 2ζωn = {}",
+                    "filter coefficient N = {n} must exceed 2ζωn = {:.6e}",
                     2.0 * zeta * wn
                 ),
             ));

@@ -7,6 +7,7 @@ mod scale;
 pub mod system;
 
 pub use mf::{Mf, MfKind};
+pub use system::{check_label, MAX_INPUTS, MAX_MFS, MAX_NAME_CHARS, MAX_RULES};
 pub use system::{
     AndMethod, Connective, Consequent, Defuzz, Evaluator, Fis, Input, InputMf, OrMethod, Output,
     OutputMf, Rule,

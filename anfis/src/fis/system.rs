@@ -163,6 +163,39 @@ pub struct Fis {
     pub defuzz: Defuzz,
 }
 
+/// Most inputs a system may have (a grid partition of 32 inputs already has 2³² rules).
+pub const MAX_INPUTS: usize = 32;
+/// Most MFs of one input or of the output.
+pub const MAX_MFS: usize = 1024;
+/// Most rules of a system.
+pub const MAX_RULES: usize = 1 << 20;
+/// Longest name, in characters.
+pub const MAX_NAME_CHARS: usize = 256;
+
+/// Checks that a name is one line of printable text: names reach generated sources,
+/// `.fis` files and messages, and a newline, a control character or a bidirectional
+/// override there could end a comment or make text display as something it is not.
+pub fn check_label(at: &str, name: &str) -> Result<()> {
+    if name.chars().count() > MAX_NAME_CHARS {
+        return Err(Error::at(
+            at,
+            format!("is longer than {MAX_NAME_CHARS} characters"),
+        ));
+    }
+    let bad = name.chars().find(|&c| !crate::error::is_shown(c));
+    if let Some(c) = bad {
+        return Err(Error::at(
+            at,
+            format!(
+                "`{}` contains U+{:04X}, which is not printable text: names must be one line of printable characters",
+                crate::error::clip(name),
+                c as u32
+            ),
+        ));
+    }
+    Ok(())
+}
+
 impl Fis {
     /// Checks and builds a system; errors name the offending part (`input 2 MF 3`, `rule 7`).
     #[allow(clippy::too_many_arguments)]
@@ -194,8 +227,58 @@ impl Fis {
         if n == 0 {
             return Err(Error::at("inputs", "a system needs at least one input"));
         }
+        if n > MAX_INPUTS {
+            return Err(Error::at(
+                "inputs",
+                format!("{n} inputs: at most {MAX_INPUTS} are supported"),
+            ));
+        }
+        if self.rules.is_empty() {
+            return Err(Error::at(
+                "rules",
+                "a system needs at least one rule (with none it outputs a constant)",
+            ));
+        }
+        if self.rules.len() > MAX_RULES {
+            return Err(Error::at(
+                "rules",
+                format!(
+                    "{} rules: at most {MAX_RULES} are supported",
+                    self.rules.len()
+                ),
+            ));
+        }
+        check_label("name", &self.name)?;
+        check_label("output name", &self.output.name)?;
         for (i, inp) in self.inputs.iter().enumerate() {
-            let at = format!("input {} (`{}`)", i + 1, inp.name);
+            check_label(&format!("input {} name", i + 1), &inp.name)?;
+            if inp.mfs.len() > MAX_MFS {
+                return Err(Error::at(
+                    format!("input {}", i + 1),
+                    format!(
+                        "{} MFs: at most {MAX_MFS} per input are supported",
+                        inp.mfs.len()
+                    ),
+                ));
+            }
+            for (j, m) in inp.mfs.iter().enumerate() {
+                check_label(&format!("input {} MF {} name", i + 1, j + 1), &m.name)?;
+            }
+        }
+        if self.output.mfs.len() > MAX_MFS {
+            return Err(Error::at(
+                "output",
+                format!(
+                    "{} MFs: at most {MAX_MFS} are supported",
+                    self.output.mfs.len()
+                ),
+            ));
+        }
+        for (j, m) in self.output.mfs.iter().enumerate() {
+            check_label(&format!("output MF {} name", j + 1), &m.name)?;
+        }
+        for (i, inp) in self.inputs.iter().enumerate() {
+            let at = format!("input {} (`{}`)", i + 1, crate::error::clip(&inp.name));
             if !(inp.range[0].is_finite()
                 && inp.range[1].is_finite()
                 && inp.range[0] <= inp.range[1])
@@ -204,7 +287,10 @@ impl Fis {
             }
             for (j, m) in inp.mfs.iter().enumerate() {
                 if let Some(why) = m.mf.invalid() {
-                    return Err(Error::at(format!("{at} MF {} (`{}`)", j + 1, m.name), why));
+                    return Err(Error::at(
+                        format!("{at} MF {} (`{}`)", j + 1, crate::error::clip(&m.name)),
+                        why,
+                    ));
                 }
             }
         }
@@ -213,7 +299,7 @@ impl Fis {
             return Err(Error::at("output", "range must be finite with lo <= hi"));
         }
         for (j, m) in o.mfs.iter().enumerate() {
-            let at = format!("output MF {} (`{}`)", j + 1, m.name);
+            let at = format!("output MF {} (`{}`)", j + 1, crate::error::clip(&m.name));
             match &m.consequent {
                 Consequent::Linear(p) if p.len() != n + 1 => {
                     return Err(Error::at(at, format!("linear consequent needs {} parameters (one per input and a constant), got {}", n + 1, p.len())))

@@ -4,6 +4,7 @@
 use std::path::Path;
 
 use crate::error::{Error, Result};
+use crate::io::fis_text::clip;
 
 /// A numeric table read from CSV.
 #[derive(Debug, Clone, PartialEq)]
@@ -42,7 +43,7 @@ impl Table {
 /// Reads a CSV file whose first row is a header and every other row holds finite numbers.
 /// Errors name the file and the 1-based line.
 pub fn read_table(path: &Path) -> Result<Table> {
-    let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, e))?;
+    let text = crate::io::read_text(path)?;
     parse_table(path, &text)
 }
 
@@ -75,6 +76,7 @@ pub fn parse_table(path: &Path, text: &str) -> Result<Table> {
     if header.is_empty() || header.iter().all(|h| h.is_empty()) {
         return Err(Error::file(path, Some(1), "empty header row"));
     }
+    check_header(path, &header)?;
     let mut values = Vec::new();
     for rec in rdr.records() {
         let rec = rec.map_err(|e| {
@@ -101,20 +103,63 @@ pub fn parse_table(path: &Path, text: &str) -> Result<Table> {
                 Error::file(
                     path,
                     line,
-                    format!("column `{}`: `{field}` is not a number", header[j]),
+                    format!(
+                        "column `{}`: `{}` is not a number",
+                        clip(&header[j]),
+                        clip(field)
+                    ),
                 )
             })?;
             if !v.is_finite() {
                 return Err(Error::file(
                     path,
                     line,
-                    format!("column `{}`: value {field} is not finite", header[j]),
+                    format!(
+                        "column `{}`: value {} is not finite",
+                        clip(&header[j]),
+                        clip(field)
+                    ),
                 ));
             }
             values.push(v);
         }
     }
     Ok(Table { header, values })
+}
+
+/// The header's names become input names: each must be a name (one line of printable
+/// text), given once; a header of numbers is a data row, not a header.
+fn check_header(path: &Path, header: &[String]) -> Result<()> {
+    if header.iter().all(|h| h.parse::<f64>().is_ok()) {
+        return Err(Error::file(
+            path,
+            Some(1),
+            "the first row holds only numbers: the file needs a header row naming its columns (e.g. `e,de,u`)",
+        ));
+    }
+    for (j, h) in header.iter().enumerate() {
+        if h.is_empty() {
+            return Err(Error::file(
+                path,
+                Some(1),
+                format!("column {} has no name", j + 1),
+            ));
+        }
+        crate::fis::check_label(&format!("column {}", j + 1), h).map_err(|e| e.in_file(path))?;
+        if let Some(k) = header[..j].iter().position(|g| g == h) {
+            return Err(Error::file(
+                path,
+                Some(1),
+                format!(
+                    "column `{}` appears twice (columns {} and {})",
+                    clip(h),
+                    k + 1,
+                    j + 1
+                ),
+            ));
+        }
+    }
+    Ok(())
 }
 
 /// Formats a float so that parsing it gives back the same f64 (Rust's shortest form).

@@ -22,34 +22,82 @@ struct Section {
     body: Vec<(usize, String)>,
 }
 
-fn unquote(v: &str) -> String {
+/// A `'quoted'` value (or a bare word, as older files write methods): the text between
+/// the quotes, which may not itself hold a quote (the format has no escape for one).
+fn quoted(path: &Path, line: usize, v: &str) -> Result<String> {
     let v = v.trim();
-    v.strip_prefix('\'')
-        .and_then(|s| s.strip_suffix('\''))
-        .unwrap_or(v)
-        .to_string()
+    let Some(rest) = v.strip_prefix('\'') else {
+        if v.contains('\'') {
+            return Err(Error::file(path, Some(line), "a quote inside an unquoted value (a name cannot hold a quote: the .fis format has no escape for one)"));
+        }
+        return Ok(v.to_string());
+    };
+    match rest.find('\'') {
+        Some(end) if end + 1 == rest.len() => Ok(rest[..end].to_string()),
+        Some(_) => Err(Error::file(path, Some(line), "text after the closing quote (a name cannot hold a quote: the .fis format has no escape for one)")),
+        None => Err(Error::file(path, Some(line), "unterminated quote")),
+    }
 }
+
+/// Splits `'name':'type',[params]` (quotes may hold `:` and `,`).
+fn mf_parts(path: &Path, line: usize, v: &str) -> Result<(String, String, String)> {
+    let bad = || {
+        Error::file(
+            path,
+            Some(line),
+            format!("expected 'name':'type',[params], got `{}`", clip(v)),
+        )
+    };
+    let take = |s: &str| -> Result<(String, usize)> {
+        let s = s.trim_start();
+        let lead = s.len();
+        let r = s.strip_prefix('\'').ok_or_else(bad)?;
+        let end = r
+            .find('\'')
+            .ok_or_else(|| Error::file(path, Some(line), "unterminated quote"))?;
+        Ok((r[..end].to_string(), lead - (r.len() - end - 1)))
+    };
+    let (name, used) = take(v)?;
+    let rest = v.trim_start()[used..]
+        .trim_start()
+        .strip_prefix(':')
+        .ok_or_else(bad)?;
+    let (ty, used) = take(rest)?;
+    let rest = rest.trim_start()[used..]
+        .trim_start()
+        .strip_prefix(',')
+        .ok_or_else(bad)?;
+    Ok((name, ty, rest.to_string()))
+}
+
+pub(crate) use crate::error::clip;
 
 fn numbers(path: &Path, line: usize, text: &str) -> Result<Vec<f64>> {
     let t = text.trim();
     let inner = t
         .strip_prefix('[')
         .and_then(|s| s.strip_suffix(']'))
-        .ok_or_else(|| Error::file(path, Some(line), format!("expected [numbers], got `{t}`")))?;
+        .ok_or_else(|| {
+            Error::file(
+                path,
+                Some(line),
+                format!("expected [numbers], got `{}`", clip(t)),
+            )
+        })?;
     inner
         .split(|c: char| c.is_whitespace() || c == ',')
         .filter(|s| !s.is_empty())
         .map(|s| {
-            let v: f64 = s
-                .parse()
-                .map_err(|_| Error::file(path, Some(line), format!("`{s}` is not a number")))?;
+            let v: f64 = s.parse().map_err(|_| {
+                Error::file(path, Some(line), format!("`{}` is not a number", clip(s)))
+            })?;
             if v.is_finite() {
                 Ok(v)
             } else {
                 Err(Error::file(
                     path,
                     Some(line),
-                    format!("`{s}` is not finite"),
+                    format!("`{}` is not finite", clip(s)),
                 ))
             }
         })
@@ -58,12 +106,18 @@ fn numbers(path: &Path, line: usize, text: &str) -> Result<Vec<f64>> {
 
 /// Reads a .fis file.
 pub fn read(path: &Path) -> Result<Fis> {
-    let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, e))?;
+    let text = crate::io::read_text(path)?;
     parse(path, &text)
 }
 
 /// Parses .fis text; `path` is for messages.
 pub fn parse(path: &Path, text: &str) -> Result<Fis> {
+    parse_with_warnings(path, text).map(|(f, _)| f)
+}
+
+/// Parses .fis text, with a warning for each setting read but not applied (a Sugeno
+/// system's `ImpMethod`/`AggMethod` other than prod/sum, which MATLAB ignores too).
+pub fn parse_with_warnings(path: &Path, text: &str) -> Result<(Fis, Vec<String>)> {
     let mut sections: BTreeMap<String, Section> = BTreeMap::new();
     let mut current: Option<String> = None;
     for (k, raw) in text.lines().enumerate() {
@@ -106,11 +160,24 @@ pub fn parse(path: &Path, text: &str) -> Result<Fis> {
             continue;
         }
         let (key, value) = l.split_once('=').ok_or_else(|| {
-            Error::file(path, Some(line), format!("expected Key=Value, got `{l}`"))
+            Error::file(
+                path,
+                Some(line),
+                format!("expected Key=Value, got `{}`", clip(l)),
+            )
         })?;
         let key = key.trim();
         if let Some(j) = key.strip_prefix("MF").and_then(|n| n.parse::<usize>().ok()) {
             sec.mfs.push((line, j, value.trim().to_string()));
+        } else if let Some((first, _)) = sec.keys.get(key) {
+            return Err(Error::file(
+                path,
+                Some(line),
+                format!(
+                    "[{name}] {} appears twice (first on line {first})",
+                    clip(key)
+                ),
+            ));
         } else {
             sec.keys
                 .insert(key.to_string(), (line, value.trim().to_string()));
@@ -130,24 +197,42 @@ pub fn parse(path: &Path, text: &str) -> Result<Fis> {
     };
     let count = |s: &Section, sname: &str, key: &str| -> Result<usize> {
         let (line, v) = get(s, sname, key)?;
-        v.trim()
-            .parse::<usize>()
-            .map_err(|_| Error::file(path, Some(line), format!("{key}=`{v}` is not a count")))
+        v.trim().parse::<usize>().map_err(|_| {
+            Error::file(
+                path,
+                Some(line),
+                format!("{key}=`{}` is not a count", clip(&v)),
+            )
+        })
+    };
+    let text_of = |s: &Section, key: &str| -> Result<Option<String>> {
+        s.keys
+            .get(key)
+            .map(|(l, v)| quoted(path, *l, v))
+            .transpose()
     };
     let (tline, ty) = get(sys, "System", "Type")?;
-    if unquote(&ty) != "sugeno" {
+    if quoted(path, tline, &ty)? != "sugeno" {
         return Err(Error::file(
             path,
             Some(tline),
             format!("Type={ty}: only Sugeno systems are supported"),
         ));
     }
-    let name = sys
-        .keys
-        .get("Name")
-        .map(|(_, v)| unquote(v))
-        .unwrap_or_else(|| "fis".into());
+    let name = text_of(sys, "Name")?.unwrap_or_else(|| "fis".into());
     let n_in = count(sys, "System", "NumInputs")?;
+    // Counts are checked against what the file holds before anything is sized by them.
+    let present = (1..)
+        .take_while(|i| sections.contains_key(&format!("Input{i}")))
+        .count();
+    if n_in == 0 || n_in > present {
+        let line = sys.keys.get("NumInputs").map(|(l, _)| *l);
+        return Err(Error::file(
+            path,
+            line,
+            format!("NumInputs={n_in} but the file has sections [Input1]..[Input{present}]"),
+        ));
+    }
     let n_out = count(sys, "System", "NumOutputs")?;
     if n_out != 1 {
         let line = sys.keys.get("NumOutputs").map(|(l, _)| *l);
@@ -158,18 +243,27 @@ pub fn parse(path: &Path, text: &str) -> Result<Fis> {
         ));
     }
     let n_rules = count(sys, "System", "NumRules")?;
-    let method = |key: &str, default: &str| {
-        sys.keys
-            .get(key)
-            .map(|(_, v)| unquote(v))
-            .unwrap_or_else(|| default.into())
+    let method = |key: &str, default: &str| -> Result<String> {
+        Ok(text_of(sys, key)?.unwrap_or_else(|| default.into()))
     };
+    let mut warnings = Vec::new();
+    for (key, applied) in [("ImpMethod", "prod"), ("AggMethod", "sum")] {
+        let v = method(key, applied)?;
+        if v != applied {
+            let line = sys.keys.get(key).map_or(0, |(l, _)| *l);
+            warnings.push(format!(
+                "{}:{line}: {key}='{}' is not applied: MATLAB evaluates Sugeno systems with {applied} whatever it says, and so does anfis",
+                path.display(),
+                clip(&v)
+            ));
+        }
+    }
     let (and, or, defuzz) = parse_methods(
-        &method("AndMethod", "prod"),
-        &method("OrMethod", "probor"),
-        &method("DefuzzMethod", "wtaver"),
-        &method("ImpMethod", "prod"),
-        &method("AggMethod", "sum"),
+        &method("AndMethod", "prod")?,
+        &method("OrMethod", "probor")?,
+        &method("DefuzzMethod", "wtaver")?,
+        &method("ImpMethod", "prod")?,
+        &method("AggMethod", "sum")?,
     )
     .map_err(|(key, msg)| {
         Error::file(
@@ -181,11 +275,7 @@ pub fn parse(path: &Path, text: &str) -> Result<Fis> {
 
     let var = |sname: &str| -> Result<(String, [f64; 2], &Section)> {
         let s = section(sname)?;
-        let vname = s
-            .keys
-            .get("Name")
-            .map(|(_, v)| unquote(v))
-            .unwrap_or_else(|| sname.to_lowercase());
+        let vname = text_of(s, "Name")?.unwrap_or_else(|| sname.to_lowercase());
         let (rl, rv) = get(s, sname, "Range")?;
         let r = numbers(path, rl, &rv)?;
         if r.len() != 2 || r[0] > r[1] {
@@ -219,21 +309,8 @@ pub fn parse(path: &Path, text: &str) -> Result<Fis> {
     };
     // 'name':'type',[params]
     let split_mf = |line: usize, v: &str| -> Result<(String, String, Vec<f64>)> {
-        let (head, params) = v.split_once(',').ok_or_else(|| {
-            Error::file(
-                path,
-                Some(line),
-                format!("expected 'name':'type',[params], got `{v}`"),
-            )
-        })?;
-        let (n, t) = head.split_once(':').ok_or_else(|| {
-            Error::file(
-                path,
-                Some(line),
-                format!("expected 'name':'type', got `{head}`"),
-            )
-        })?;
-        Ok((unquote(n), unquote(t), numbers(path, line, params)?))
+        let (n, t, params) = mf_parts(path, line, v)?;
+        Ok((n, t, numbers(path, line, &params)?))
     };
 
     let mut inputs = Vec::with_capacity(n_in);
@@ -274,7 +351,7 @@ pub fn parse(path: &Path, text: &str) -> Result<Fis> {
     }
     let mut rules = Vec::with_capacity(n_rules);
     for (line, l) in &rs.body {
-        let bad = |m: &str| Error::file(path, Some(*line), format!("rule `{l}`: {m}"));
+        let bad = |m: &str| Error::file(path, Some(*line), format!("rule `{}`: {m}", clip(l)));
         let (ante, rest) = l
             .split_once(',')
             .ok_or_else(|| bad("expected `i1 i2 …, o (w) : c`"))?;
@@ -334,7 +411,7 @@ pub fn parse(path: &Path, text: &str) -> Result<Fis> {
             connective,
         });
     }
-    Fis::new(
+    let fis = Fis::new(
         name,
         inputs,
         Output {
@@ -353,7 +430,8 @@ pub fn parse(path: &Path, text: &str) -> Result<Fis> {
             message,
         } => Error::file(path, None, format!("{f}: {message}")),
         other => other,
-    })
+    })?;
+    Ok((fis, warnings))
 }
 
 fn num(v: f64) -> String {
@@ -364,9 +442,35 @@ fn list(v: &[f64]) -> String {
     v.iter().map(|x| num(*x)).collect::<Vec<_>>().join(" ")
 }
 
+/// Every name of a system with where it is, for the checks a format's syntax needs.
+fn names(fis: &Fis) -> Vec<(String, &str)> {
+    let mut v = vec![("name".to_string(), fis.name.as_str())];
+    for (i, inp) in fis.inputs.iter().enumerate() {
+        v.push((format!("input {} name", i + 1), &inp.name));
+        for (j, m) in inp.mfs.iter().enumerate() {
+            v.push((format!("input {} MF {} name", i + 1, j + 1), &m.name));
+        }
+    }
+    v.push(("output name".into(), &fis.output.name));
+    for (j, m) in fis.output.mfs.iter().enumerate() {
+        v.push((format!("output MF {} name", j + 1), &m.name));
+    }
+    v
+}
+
 /// Writes a system as .fis text that MATLAB's `readfis` (and Octave's fuzzy-logic-toolkit)
-/// load unchanged.
-pub fn to_text(fis: &Fis) -> String {
+/// load unchanged. A name the format cannot hold (a `'`: `.fis` has no escape for one) is
+/// refused, naming it, rather than written into a file that reads back differently.
+pub fn to_text(fis: &Fis) -> Result<String> {
+    fis.validate()?;
+    for (at, n) in names(fis) {
+        if n.contains('\'') {
+            return Err(Error::at(
+                at,
+                format!("{n:?} holds a quote, which a .fis file cannot (the format has no escape for it); rename it or export JSON"),
+            ));
+        }
+    }
     let mut s = String::new();
     let w = &mut s;
     let _ = writeln!(w, "[System]");
@@ -425,5 +529,5 @@ pub fn to_text(fis: &Fis) -> String {
         };
         let _ = writeln!(w, "{ante}, {} ({}) : {c}", r.consequent, num(r.weight));
     }
-    s
+    Ok(s)
 }

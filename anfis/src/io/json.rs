@@ -6,10 +6,83 @@ use std::path::Path;
 
 use serde::de::DeserializeOwned;
 
-use crate::error::{Error, Origin, Result};
+use crate::error::{bounded, Error, Origin, Result};
 
-/// Parses `text` (the contents of `path`) as a `T`.
+/// Walks any JSON value and fails on an object that names a key twice (serde_json keeps
+/// the last silently, and a typed field that appears twice would hide the first).
+struct Unique;
+
+impl<'de> serde::Deserialize<'de> for Unique {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> std::result::Result<Self, D::Error> {
+        d.deserialize_any(UniqueVisitor)
+    }
+}
+
+struct UniqueVisitor;
+
+impl<'de> serde::de::Visitor<'de> for UniqueVisitor {
+    type Value = Unique;
+
+    fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+        f.write_str("any JSON value")
+    }
+    fn visit_bool<E>(self, _: bool) -> std::result::Result<Unique, E> {
+        Ok(Unique)
+    }
+    fn visit_i64<E>(self, _: i64) -> std::result::Result<Unique, E> {
+        Ok(Unique)
+    }
+    fn visit_u64<E>(self, _: u64) -> std::result::Result<Unique, E> {
+        Ok(Unique)
+    }
+    fn visit_f64<E>(self, _: f64) -> std::result::Result<Unique, E> {
+        Ok(Unique)
+    }
+    fn visit_str<E>(self, _: &str) -> std::result::Result<Unique, E> {
+        Ok(Unique)
+    }
+    fn visit_unit<E>(self) -> std::result::Result<Unique, E> {
+        Ok(Unique)
+    }
+    fn visit_seq<A: serde::de::SeqAccess<'de>>(
+        self,
+        mut s: A,
+    ) -> std::result::Result<Unique, A::Error> {
+        while s.next_element::<Unique>()?.is_some() {}
+        Ok(Unique)
+    }
+    fn visit_map<A: serde::de::MapAccess<'de>>(
+        self,
+        mut m: A,
+    ) -> std::result::Result<Unique, A::Error> {
+        let mut seen = std::collections::BTreeSet::new();
+        while let Some(k) = m.next_key::<String>()? {
+            if seen.contains(&k) {
+                return Err(serde::de::Error::custom(format!(
+                    "key `{}` appears twice in one object",
+                    crate::error::clip(&k)
+                )));
+            }
+            m.next_value::<Unique>()?;
+            seen.insert(k);
+        }
+        Ok(Unique)
+    }
+}
+
+/// Fails, naming the line and the object, when any object of `text` repeats a key.
+pub fn check_unique_keys(path: &Path, text: &str) -> Result<()> {
+    from_str_lenient::<Unique>(path, text).map(|_| ())
+}
+
+/// Parses `text` (the contents of `path`) as a `T`; an object that repeats a key is an
+/// error.
 pub fn from_str<T: DeserializeOwned>(path: &Path, text: &str) -> Result<T> {
+    check_unique_keys(path, text)?;
+    from_str_lenient(path, text)
+}
+
+fn from_str_lenient<T: DeserializeOwned>(path: &Path, text: &str) -> Result<T> {
     let de = &mut serde_json::Deserializer::from_str(text);
     let value = serde_path_to_error::deserialize(de).map_err(|e| {
         let field = e.path().to_string();
@@ -19,9 +92,9 @@ pub fn from_str<T: DeserializeOwned>(path: &Path, text: &str) -> Result<T> {
             origin: Origin::File {
                 path: path.to_path_buf(),
                 line: Some(inner.line()).filter(|l| *l > 0),
-                field: (field != "." && !field.is_empty()).then_some(field),
+                field: (field != "." && !field.is_empty()).then(|| bounded(field)),
             },
-            message,
+            message: bounded(message),
         }
     })?;
     Ok(value)
@@ -47,7 +120,7 @@ pub fn from_value<T: DeserializeOwned>(
 
 /// Reads `path` as a `T`.
 pub fn read<T: DeserializeOwned>(path: &Path) -> Result<T> {
-    let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, e))?;
+    let text = crate::io::read_text(path)?;
     from_str(path, &text)
 }
 

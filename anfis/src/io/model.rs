@@ -19,7 +19,7 @@ use std::path::Path;
 use serde::{Deserialize, Serialize};
 
 use crate::control::{FilterInit, FilterSettings, Integral};
-use crate::error::{Error, Result};
+use crate::error::{clip, Error, Result};
 use crate::fis::{
     AndMethod, Connective, Consequent, Defuzz, Fis, Input, InputMf, Mf, MfKind, OrMethod, Output,
     OutputMf, Rule,
@@ -225,6 +225,9 @@ pub struct Model {
     pub fis: Fis,
     /// How it was trained (`None` for systems made elsewhere).
     pub provenance: Option<Provenance>,
+    /// What reading it noticed but did not refuse (settings MATLAB ignores too), one
+    /// message each, for the caller to show.
+    pub warnings: Vec<String>,
 }
 
 impl Model {
@@ -372,7 +375,7 @@ pub fn parse_methods(
         o => {
             return Err((
                 "AndMethod".into(),
-                format!("`{o}` is not supported (prod or min)"),
+                format!("`{}` is not supported (prod or min)", clip(o)),
             ))
         }
     };
@@ -382,7 +385,7 @@ pub fn parse_methods(
         o => {
             return Err((
                 "OrMethod".into(),
-                format!("`{o}` is not supported (probor or max)"),
+                format!("`{}` is not supported (probor or max)", clip(o)),
             ))
         }
     };
@@ -392,17 +395,26 @@ pub fn parse_methods(
         o => {
             return Err((
                 "DefuzzMethod".into(),
-                format!("`{o}` is not a Sugeno defuzzification (wtaver or wtsum)"),
+                format!(
+                    "`{}` is not a Sugeno defuzzification (wtaver or wtsum)",
+                    clip(o)
+                ),
             ))
         }
     };
     // For Sugeno systems MATLAB's evaluation multiplies by the firing strength and sums,
     // whatever these say; accept only the values that describe that.
     if !matches!(imp, "prod" | "min") {
-        return Err(("ImpMethod".into(), format!("`{imp}` is not supported")));
+        return Err((
+            "ImpMethod".into(),
+            format!("`{}` is not supported", clip(imp)),
+        ));
     }
     if !matches!(agg, "sum" | "max" | "probor") {
-        return Err(("AggMethod".into(), format!("`{agg}` is not supported")));
+        return Err((
+            "AggMethod".into(),
+            format!("`{}` is not supported", clip(agg)),
+        ));
     }
     Ok((and, or, d))
 }
@@ -411,7 +423,7 @@ pub fn parse_methods(
 pub fn make_mf(kind: &str, params: &[f64]) -> std::result::Result<Mf, String> {
     let k = MfKind::parse(kind)
         .filter(|k| k.name() == kind)
-        .ok_or_else(|| format!("unknown membership function type `{kind}`"))?;
+        .ok_or_else(|| format!("unknown membership function type `{}`", clip(kind)))?;
     if params.len() != k.n_params() {
         return Err(format!(
             "{} takes {} parameters, got {}",
@@ -439,19 +451,21 @@ pub fn make_consequent(
         "constant" if params.len() == 1 => Ok(Consequent::Constant(params[0])),
         "constant" => Err(format!("constant takes 1 parameter, got {}", params.len())),
         other => Err(format!(
-            "output MF type `{other}` is not a Sugeno consequent (linear or constant)"
+            "output MF type `{}` is not a Sugeno consequent (linear or constant)",
+            clip(other)
         )),
     }
 }
 
 /// Reads a model JSON file.
 pub fn read(path: &Path) -> Result<Model> {
-    let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, e))?;
+    let text = crate::io::read_text(path)?;
     parse(path, &text)
 }
 
 /// Parses model JSON text; `path` is for messages.
 pub fn parse(path: &Path, text: &str) -> Result<Model> {
+    crate::io::json::check_unique_keys(path, text)?;
     let v: serde_json::Value =
         serde_json::from_str(text).map_err(|e| Error::file(path, Some(e.line()), e.to_string()))?;
     if v.get("format").and_then(|f| f.as_str()) != Some(FORMAT) {
@@ -477,7 +491,7 @@ pub fn parse(path: &Path, text: &str) -> Result<Model> {
         return Err(Error::field(
             path,
             "type",
-            format!("`{}`: only Sugeno systems are supported", m.kind),
+            format!("`{}`: only Sugeno systems are supported", clip(&m.kind)),
         ));
     }
     let (and, or, defuzz) = parse_methods(
@@ -524,7 +538,7 @@ pub fn parse(path: &Path, text: &str) -> Result<Model> {
                 return Err(Error::field(
                     path,
                     format!("rules[{r}].connective"),
-                    format!("`{o}` (expected and, or)"),
+                    format!("`{}` (expected and, or)", clip(o)),
                 ))
             }
         };
@@ -557,5 +571,9 @@ pub fn parse(path: &Path, text: &str) -> Result<Model> {
             v,
         )?),
     };
-    Ok(Model { fis, provenance })
+    Ok(Model {
+        fis,
+        provenance,
+        warnings: Vec::new(),
+    })
 }

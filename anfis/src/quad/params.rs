@@ -156,7 +156,7 @@ impl PlantParams {
 
     /// Reads a plant file (JSON, or TOML when the extension is `.toml`); unknown keys are errors.
     pub fn from_file(path: &Path) -> Result<Plant> {
-        let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, e))?;
+        let text = crate::io::read_text(path)?;
         let params: PlantParams = if path.extension().is_some_and(|e| e == "toml") {
             toml::from_str(&text).map_err(|e| {
                 let line = e

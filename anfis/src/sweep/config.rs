@@ -211,8 +211,48 @@ pub struct Sweep {
     pub variants: Vec<Variant>,
 }
 
+/// The values an initial-condition component may take: the state the plant model is
+/// valid in (pitch strictly inside ±89°: the Euler kinematics are singular at ±90°).
+fn bounds(name: &str) -> (f64, f64, bool) {
+    match name {
+        "z" => (-1e4, 1e4, true),
+        "phi_deg" | "psi_deg" => (-180.0, 180.0, true),
+        // The simulator stops a flight at |θ| ≥ 89° (quad::sim::RUNAWAY_PITCH).
+        "theta_deg" => (-89.0, 89.0, false),
+        "vz" => (-1e3, 1e3, true),
+        _ => (-3600.0, 3600.0, true),
+    }
+}
+
 fn check_dist(d: &Dist, name: &str) -> Result<usize> {
     let field = format!("init.{name}");
+    let (lo, hi, closed) = bounds(name);
+    let inside = |v: f64| {
+        if closed {
+            lo <= v && v <= hi
+        } else {
+            lo < v && v < hi
+        }
+    };
+    let values: Vec<f64> = match d {
+        Dist::Fixed(v) => vec![*v],
+        Dist::Range { range } => range.to_vec(),
+        Dist::Grid { grid } => grid.clone(),
+    };
+    if let Some(v) = values.iter().find(|v| v.is_finite() && !inside(**v)) {
+        let (a, b) = if closed { ('[', ']') } else { ('(', ')') };
+        return Err(Error::at(
+            field,
+            format!(
+                "{} is outside {a}{lo}, {hi}{b}, where the plant model holds",
+                if v.abs() < 1e6 {
+                    format!("{v}")
+                } else {
+                    format!("{v:.3e}")
+                }
+            ),
+        ));
+    }
     match d {
         Dist::Fixed(v) if !v.is_finite() => Err(Error::at(field, "must be finite")),
         Dist::Range { range: [lo, hi] } if !(lo.is_finite() && hi.is_finite() && lo <= hi) => {
@@ -292,7 +332,7 @@ impl VariantSpec {
 impl SweepConfig {
     /// Reads and checks a sweep file; errors name the file and the field.
     pub fn load(path: &Path) -> Result<Sweep> {
-        let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, e))?;
+        let text = crate::io::read_text(path)?;
         let raw: SweepConfig = crate::io::json::from_str(path, &text)?;
         let base = path.parent().unwrap_or(Path::new("."));
         raw.check(base).map_err(|e| e.in_file(path))
@@ -301,7 +341,12 @@ impl SweepConfig {
     /// Checks the configuration; `base` resolves a relative plant path.
     pub fn check(self, base: &Path) -> Result<Sweep> {
         let plant = match &self.plant {
-            Some(p) => PlantParams::from_file(&base.join(p))?,
+            Some(p) => PlantParams::from_file(&base.join(p)).map_err(|e| match e {
+                // The plant file's own errors name it; one that cannot be read at all is
+                // reported as the config's `plant` field.
+                Error::Io { .. } => Error::at("plant", e.to_string()),
+                other => other,
+            })?,
             None => Plant::default(),
         };
         let sim = SimConfig {

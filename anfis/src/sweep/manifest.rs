@@ -19,6 +19,11 @@ use crate::control::FilterSettings;
 use crate::error::{Error, Result};
 use crate::quad::PlantParams;
 
+fn sha256(bytes: &[u8]) -> String {
+    use sha2::Digest;
+    format!("{:x}", sha2::Sha256::digest(bytes))
+}
+
 /// The manifest's file name.
 pub const FILE: &str = "manifest.json";
 /// The format tag.
@@ -38,6 +43,10 @@ pub struct FileInfo {
     pub u: String,
     /// The loops whose rows it holds (`z`; `phi`, `theta`, `psi`).
     pub loops: Vec<String>,
+    /// SHA-256 of the file's bytes. The manifest is written after the files, so a file
+    /// that does not match it is from an interrupted or different collect; readers check.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub sha256: Option<String>,
 }
 
 /// The manifest.
@@ -80,6 +89,7 @@ impl Manifest {
                 columns: cols(),
                 u: "U1 [N], including m*g".into(),
                 loops: vec!["z".into()],
+                sha256: Some(sha256(&c.altitude)),
             },
         );
         files.insert(
@@ -89,6 +99,7 @@ impl Manifest {
                 columns: cols(),
                 u: "U2..U4 [N*m], phi, theta and psi pooled".into(),
                 loops: vec!["phi".into(), "theta".into(), "psi".into()],
+                sha256: Some(sha256(&c.attitude)),
             },
         );
         Manifest {
@@ -115,7 +126,8 @@ impl Manifest {
 
     /// Reads a manifest; errors name the file and the field.
     pub fn read(path: &Path) -> Result<Manifest> {
-        let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, e))?;
+        let text = crate::io::read_text(path)?;
+        crate::io::json::check_unique_keys(path, &text)?;
         let v: serde_json::Value = serde_json::from_str(&text)
             .map_err(|e| Error::file(path, Some(e.line()), e.to_string()))?;
         if v.get("format").and_then(|f| f.as_str()) != Some(FORMAT) {
@@ -150,6 +162,19 @@ impl Manifest {
             return Ok(None);
         }
         Manifest::read(&path).map(Some)
+    }
+
+    /// Checks that the dataset file `file` (its bytes `bytes`, at `path`) is the one this
+    /// manifest describes, when the manifest lists it with a hash.
+    pub fn check_file(&self, path: &Path, file: &str, bytes: &[u8]) -> Result<()> {
+        match self.files.get(file).and_then(|f| f.sha256.as_deref()) {
+            Some(want) if want != sha256(bytes) => Err(Error::file(
+                path,
+                None,
+                format!("does not match the {FILE} beside it (SHA-256 differs): the datasets are from an interrupted or a different `anfis collect`; run it again"),
+            )),
+            _ => Ok(()),
+        }
     }
 
     /// The loops whose rows the dataset file `file` holds (empty for a file it does not

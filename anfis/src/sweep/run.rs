@@ -260,7 +260,9 @@ fn write_row(out: &mut Vec<u8>, e: f64, de: f64, u: f64) {
 }
 
 /// Writes DIR/altitude.csv, DIR/attitude.csv and DIR/manifest.json. All three are written
-/// to temporaries first and renamed only when every one is complete.
+/// to temporaries first and renamed only when every one is complete, the manifest last:
+/// it holds each dataset's SHA-256, so an interrupted rename leaves a set that training
+/// refuses rather than mixes.
 pub fn write_outputs(dir: &Path, sweep: &Sweep, c: &Collected) -> Result<()> {
     if dir.exists() && !dir.is_dir() {
         return Err(Error::file(dir, None, "output directory is a file"));

@@ -51,7 +51,7 @@ fn file_name(path: &Path) -> String {
 }
 
 fn data_ref(path: &Path, rows: usize) -> Result<DataRef> {
-    let bytes = std::fs::read(path).map_err(|e| Error::io(path, e))?;
+    let bytes = crate::io::read_bytes(path)?;
     Ok(DataRef {
         file: file_name(path),
         rows,
@@ -101,6 +101,13 @@ pub fn run(job: &TrainJob, progress: &mut dyn FnMut(&EpochRecord)) -> Result<Tra
         }
     };
     let manifest = Manifest::beside(job.data)?;
+    if let Some(m) = &manifest {
+        m.check_file(
+            job.data,
+            &file_name(job.data),
+            &crate::io::read_bytes(job.data)?,
+        )?;
+    }
     let controller = manifest.as_ref().and_then(|m| m.filter_settings());
     let loops = manifest.map_or_else(Vec::new, |m| m.loops_of(&file_name(job.data)));
     let mut result = train(
@@ -109,7 +116,16 @@ pub fn run(job: &TrainJob, progress: &mut dyn FnMut(&EpochRecord)) -> Result<Tra
         validation.as_ref(),
         &spec.opts,
         progress,
-    )?;
+    )
+    .map_err(|e| match e {
+        // A numerical failure here comes from the data: say which file, and what to look at.
+        Error::Numeric(m) => Error::file(
+            job.data,
+            None,
+            format!("training failed: {m} (look for constant or duplicated columns, or values of extreme magnitude)"),
+        ),
+        other => other,
+    })?;
     result.fis.name = job.name.clone();
     let provenance = Provenance {
         tool: "anfis".into(),

@@ -135,7 +135,7 @@ fn options(a: &CodegenArgs, m: &anfis::io::model::Model) -> anyhow::Result<Optio
 }
 
 pub fn run(a: CodegenArgs) -> anyhow::Result<()> {
-    let model = anfis::io::read_model(&a.model)?;
+    let model = super::read_model(&a.model)?;
     let opts = options(&a, &model)?;
     let fis = axis_model(&model, &a.model, axis(&a))?;
     let (generated, paths) = generate_fis_to(&a.model, &fis, &opts, &a.out_dir)?;
@@ -159,7 +159,7 @@ pub fn run(a: CodegenArgs) -> anyhow::Result<()> {
             "controller": opts.controller.is_some(),
             "cortex_m4f": m4.map(|s| serde_json::json!({"flash_bytes": s.flash(), "ram_bytes": s.ram(), "text": s.text, "data": s.data, "bss": s.bss})),
         });
-        println!("{}", serde_json::to_string_pretty(&v)?);
+        crate::out::outln!("{}", serde_json::to_string_pretty(&v)?);
     }
     Ok(())
 }

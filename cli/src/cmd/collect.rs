@@ -21,9 +21,9 @@ pub fn run(a: CollectArgs) -> anyhow::Result<()> {
     write_outputs(&a.out_dir, &sweep, &result)?;
     let s = &result.summary;
     if a.json {
-        println!("{}", serde_json::to_string_pretty(s)?);
+        crate::out::outln!("{}", serde_json::to_string_pretty(s)?);
     } else if !a.quiet {
-        eprintln!(
+        crate::out::noteln!(
             "collect: {} flights simulated, {} kept, {} rejected; altitude.csv {} rows, attitude.csv {} rows in {}",
             s.simulated,
             s.kept,

@@ -25,25 +25,33 @@ pub fn run(a: DesignArgs) -> anyhow::Result<()> {
     if a.json {
         let mut v = serde_json::to_value(&report)?;
         v["thesis_step_response"] = serde_json::to_value(THESIS_STEP)?;
-        println!("{}", serde_json::to_string_pretty(&v)?);
+        crate::out::outln!("{}", serde_json::to_string_pretty(&v)?);
     } else {
-        print_human(&report);
+        print_human(&report)?;
     }
     Ok(())
 }
 
-fn print_human(r: &DesignReport) {
-    println!(
+fn print_human(r: &DesignReport) -> anyhow::Result<()> {
+    crate::out::outln!(
         "hover speed     {:.1} rpm (thesis: 6657.5 rpm), PWM {:.1} us",
-        r.hover_rpm, r.hover_pwm
+        r.hover_rpm,
+        r.hover_pwm
     );
-    println!();
-    println!(
+    crate::out::outln!();
+    crate::out::outln!(
         "{:<6} {:>10} {:>10} {:>9} {:>10} {:>10} {:>10} {:>8}  poles",
-        "loop", "kp", "kd", "n", "rise [s]", "settle [s]", "overshoot", "peak"
+        "loop",
+        "kp",
+        "kd",
+        "n",
+        "rise [s]",
+        "settle [s]",
+        "overshoot",
+        "peak"
     );
     for (name, l) in AXES.iter().zip(r.loops.all()) {
-        println!(
+        crate::out::outln!(
             "{:<6} {:>10.4e} {:>10.4e} {:>9.3} {:>10.3} {:>10.3} {:>9.2}% {:>8.4}  {}",
             name,
             l.kp,
@@ -56,13 +64,14 @@ fn print_human(r: &DesignReport) {
             poles(l)
         );
     }
-    println!();
+    crate::out::outln!();
     let t = THESIS_STEP;
-    println!(
+    crate::out::outln!(
         "thesis (Table \"Step response characteristics\"): rise {} s, settling {} s, overshoot {} %, peak {}",
         t.rise_time, t.settling_time, t.overshoot_pct, t.peak
     );
-    println!("figures: MATLAB stepinfo definitions (10-90 % rise, 2 % settling of the largest error, overshoot vs final value).");
+    crate::out::outln!("figures: MATLAB stepinfo definitions (10-90 % rise, 2 % settling of the largest error, overshoot vs final value).");
+    Ok(())
 }
 
 fn poles(l: &LoopReport) -> String {

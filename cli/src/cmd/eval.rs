@@ -9,29 +9,53 @@ use anfis::Error;
 use crate::args::EvalArgs;
 
 pub fn run(a: EvalArgs) -> anyhow::Result<()> {
-    let model = anfis::io::read_model(&a.model)?;
+    let model = super::read_model(&a.model)?;
     let fis = anfis_study::firmware::axis_model(&model, &a.model, a.axis.map(|x| x as usize))?;
     let table = read_table(&a.input)?;
-    if table.cols() != fis.n_inputs() {
+    // Columns are matched to inputs by name, never by position: a CSV whose columns are
+    // `de,e` must not be read as (e, de).
+    let names: Vec<&str> = fis.inputs.iter().map(|i| i.name.as_str()).collect();
+    let picks: Option<Vec<usize>> = names
+        .iter()
+        .map(|n| table.header.iter().position(|h| h == n))
+        .collect();
+    let Some(picks) = picks else {
+        let missing: Vec<&str> = names
+            .iter()
+            .filter(|n| !table.header.iter().any(|h| h == *n))
+            .copied()
+            .collect();
         return Err(Error::file(
             &a.input,
             Some(1),
             format!(
-                "has {} columns; the model `{}` has {} inputs ({})",
-                table.cols(),
+                "has no column named {} — the model `{}` reads its inputs by name ({}); the header has {}",
+                missing.iter().map(|m| format!("`{m}`")).collect::<Vec<_>>().join(", "),
                 fis.name,
-                fis.n_inputs(),
-                fis.inputs
-                    .iter()
-                    .map(|i| i.name.as_str())
-                    .collect::<Vec<_>>()
-                    .join(", ")
+                names.join(", "),
+                table.header.join(", ")
+            ),
+        )
+        .into());
+    };
+    let cols = table.cols();
+    let values: Vec<f64> = (0..table.rows())
+        .flat_map(|r| picks.iter().map(move |&c| (r, c)))
+        .map(|(r, c)| table.values[r * cols + c])
+        .collect();
+    let mut out = vec![0.0; table.rows()];
+    Evaluator::new(&fis).eval_batch(&values, &mut out);
+    if let Some(r) = out.iter().position(|v| !v.is_finite()) {
+        return Err(Error::file(
+            &a.input,
+            None,
+            format!(
+                "data row {}: the model's output is not a finite number (its consequents overflow double precision there); nothing was written",
+                r + 1
             ),
         )
         .into());
     }
-    let mut out = vec![0.0; table.rows()];
-    Evaluator::new(&fis).eval_batch(&table.values, &mut out);
     let write = |w: &mut dyn Write| -> std::io::Result<()> {
         writeln!(w, "{}", fis.output.name)?;
         for v in &out {

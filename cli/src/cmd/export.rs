@@ -6,7 +6,7 @@ use anfis_study::firmware::axis_model;
 use crate::args::{ExportArgs, FormatArg};
 
 pub fn run(a: ExportArgs) -> anyhow::Result<()> {
-    let m = anfis::io::read_model(&a.model)?;
+    let m = super::read_model(&a.model)?;
     let axis = a.axis.map(|x| x as usize);
     let text = match (a.format, axis) {
         // Lossless: the shared model with its per-axis gains, as read.
@@ -20,7 +20,9 @@ pub fn run(a: ExportArgs) -> anyhow::Result<()> {
             }
             model::to_json(&fis, prov.as_ref())
         }
-        (FormatArg::Fis, _) => fis_text::to_text(&axis_model(&m, &a.model, axis)?),
+        (FormatArg::Fis, _) => {
+            fis_text::to_text(&axis_model(&m, &a.model, axis)?).map_err(|e| e.in_file(&a.model))?
+        }
     };
     anfis::io::write_atomic(&a.out, text.as_bytes())?;
     Ok(())

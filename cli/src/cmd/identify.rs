@@ -33,16 +33,21 @@ pub fn run(a: IdentifyArgs) -> anyhow::Result<()> {
             })
             .collect();
         let v = serde_json::json!({"experiment": exp, "inertias": axes});
-        println!("{}", serde_json::to_string_pretty(&v)?);
+        crate::out::outln!("{}", serde_json::to_string_pretty(&v)?);
         return Ok(());
     }
-    println!("I = m·g·T²·d²/(16π²·L), m = {} kg, g = {} m/s², L = {} m, d = {} m, {} oscillations per timing", exp.mass, exp.g, exp.string_length, exp.string_distance, exp.oscillations);
-    println!(
+    crate::out::outln!("I = m·g·T²·d²/(16π²·L), m = {} kg, g = {} m/s², L = {} m, d = {} m, {} oscillations per timing", exp.mass, exp.g, exp.string_length, exp.string_distance, exp.oscillations);
+    crate::out::outln!(
         "{:<5} {:>12} {:>10} {:>14} {:>22} {:>9}",
-        "axis", "mean timing", "period", "I [kg·m²]", "thesis parameter table", "differs"
+        "axis",
+        "mean timing",
+        "period",
+        "I [kg·m²]",
+        "thesis parameter table",
+        "differs"
     );
     for (n, a, t) in rows {
-        println!(
+        crate::out::outln!(
             "{n:<5} {:>10.3} s {:>8.4} s {:>14.4e} {:>22.4e} {:>+8.1}%",
             a.mean_timing,
             a.period,
@@ -52,7 +57,7 @@ pub fn run(a: IdentifyArgs) -> anyhow::Result<()> {
         );
     }
     if b.timings.is_none() {
-        println!("The thesis is inconsistent: its own timings give an Izz about 37 % above the Izz of its parameter table (which the model uses); Ixx and Iyy agree within 5 %.");
+        crate::out::outln!("The thesis is inconsistent: its own timings give an Izz about 37 % above the Izz of its parameter table (which the model uses); Ixx and Iyy agree within 5 %.");
     }
     Ok(())
 }

@@ -12,12 +12,12 @@ pub fn run(a: PipelineArgs) -> anyhow::Result<()> {
     let quiet = a.quiet;
     let outcome = run_pipeline(&cfg, &a.out_dir, &mut loader, &mut |s, detail| {
         if !quiet {
-            eprintln!("pipeline: {:<9} {:>7.2} s  {detail}", s.name, s.seconds);
+            crate::out::noteln!("pipeline: {:<9} {:>7.2} s  {detail}", s.name, s.seconds);
         }
     })?;
     report::write(&a.out_dir, &report::render(&outcome))?;
     if !a.quiet {
-        eprintln!(
+        crate::out::noteln!(
             "pipeline: report in {}",
             a.out_dir.join("report.md").display()
         );

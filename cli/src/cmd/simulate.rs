@@ -109,7 +109,8 @@ pub fn run(a: SimulateArgs) -> anyhow::Result<()> {
             simulate(&plant, &cfg, &init, &mut c)?
         }
     };
-    if let Some(out) = &a.out {
+    // A diverged flight is a failure: its partial log does not replace an existing one.
+    if let (Some(out), None) = (&a.out, &flight.diverged) {
         anfis::io::write_atomic_with(out, |w| write_csv(w, &flight))?;
     }
     let m = flight_metrics(&flight, setpoint, a.sample_time);
@@ -120,27 +121,35 @@ pub fn run(a: SimulateArgs) -> anyhow::Result<()> {
             Some((t, why)) => serde_json::json!({"t": t, "reason": why}),
             None => serde_json::Value::Null,
         };
-        println!("{}", serde_json::to_string_pretty(&v)?);
+        crate::out::outln!("{}", serde_json::to_string_pretty(&v)?);
     } else {
         let last = flight.rows.last().expect("at least the initial row");
-        println!("simulated {:.2} s in {} rows", last.t, flight.rows.len());
+        crate::out::outln!("simulated {:.2} s in {} rows", last.t, flight.rows.len());
         for (name, axis) in AXES.iter().zip(m.axes()) {
-            println!(
+            crate::out::outln!(
                 "{name:<6} settling {:>7.2} s  overshoot {:>6.2} %  max|e| {:>9.4}  ITAE {:>9.4}",
-                axis.settling_time, axis.overshoot_pct, axis.max_abs_error, axis.itae
+                axis.settling_time,
+                axis.overshoot_pct,
+                axis.max_abs_error,
+                axis.itae
             );
         }
-        println!(
+        crate::out::outln!(
             "PWM {:.1}..{:.1} us, {:.2} s at a limit",
-            m.pwm_min, m.pwm_max, m.saturated_s
+            m.pwm_min,
+            m.pwm_max,
+            m.saturated_s
         );
     }
     if let Some((t, why)) = &flight.diverged {
-        return Err(Error::Diverged {
+        let err = anyhow::Error::new(Error::Diverged {
             t: *t,
             reason: why.clone(),
-        }
-        .into());
+        });
+        return Err(match &a.out {
+            Some(out) => err.context(format!("{}: not written", out.display())),
+            None => err,
+        });
     }
     Ok(())
 }

@@ -110,21 +110,26 @@ pub fn run(a: TrainArgs) -> anyhow::Result<()> {
             "best_validation_rmse": result.best_validation_rmse,
             "model": a.out.display().to_string(),
         });
-        println!("{}", serde_json::to_string_pretty(&v)?);
+        crate::out::outln!("{}", serde_json::to_string_pretty(&v)?);
     } else if !a.quiet {
         for r in &result.epochs {
             match r.validation_rmse {
-                Some(v) => eprintln!(
+                Some(v) => crate::out::noteln!(
                     "{:>5}  train {:.9}  validation {:.9}  step {:.6}",
-                    r.epoch, r.train_rmse, v, r.step_size
+                    r.epoch,
+                    r.train_rmse,
+                    v,
+                    r.step_size
                 ),
-                None => eprintln!(
+                None => crate::out::noteln!(
                     "{:>5}  train {:.9}  step {:.6}",
-                    r.epoch, r.train_rmse, r.step_size
+                    r.epoch,
+                    r.train_rmse,
+                    r.step_size
                 ),
             }
         }
-        eprintln!(
+        crate::out::noteln!(
             "saved epoch {} (train RMSE {:.9}) to {}",
             result.best_epoch,
             result.best_train_rmse,

@@ -61,9 +61,9 @@ pub fn run(a: TuneArgs) -> anyhow::Result<()> {
             "best_cost": run.best_cost,
             "flights_flown": run.flights_flown,
         });
-        println!("{}", serde_json::to_string_pretty(&v)?);
+        crate::out::outln!("{}", serde_json::to_string_pretty(&v)?);
     } else if !a.quiet {
-        eprintln!(
+        crate::out::noteln!(
             "tune: {} generations ({:?}), mean cost {:.4} → {:.4} on {} flights; wrote {}",
             run.curve.len(),
             run.stop,

@@ -28,10 +28,12 @@ pub fn run(a: VerifyArgs) -> anyhow::Result<()> {
     let sweep = SweepConfig::load(&a.sweep)?;
     let random = RandomSet::new(a.random, sweep.raw.seed).map_err(|e| e.as_flag(flag_of))?;
     let scratch = a.build_dir.clone().unwrap_or_else(|| {
-        std::env::temp_dir().join(format!("anfis-verify-{}", std::process::id()))
+        let d = std::env::temp_dir().join(format!("anfis-verify-{}", std::process::id()));
+        anfis::io::atomic::register_temporary(&d);
+        d
     });
     if !(a.quiet || a.json) {
-        eprintln!("verify: building the generated C and Rust and flying them…");
+        crate::out::noteln!("verify: building the generated C and Rust and flying them…");
     }
     let mut loader = super::host::loader(scratch.clone())?;
     let thesis_pd = Filtering {
@@ -83,12 +85,13 @@ pub fn run(a: VerifyArgs) -> anyhow::Result<()> {
     let report = verify(&cfg, &mut loader);
     if a.build_dir.is_none() {
         let _ = std::fs::remove_dir_all(&scratch);
+        anfis::io::atomic::release_temporary(&scratch);
     }
     let report = report?;
     if a.json {
-        println!("{}", serde_json::to_string_pretty(&report)?);
+        crate::out::outln!("{}", serde_json::to_string_pretty(&report)?);
     } else {
-        print!("{}", anfis_study::report::text::summary(&report));
+        crate::out::write(&anfis_study::report::text::summary(&report))?;
     }
     finish(&report)
 }

@@ -12,7 +12,7 @@ use crate::error::{Error, Result};
 
 /// The model file's name and SHA-256, for the generated header.
 pub fn source_of(path: &Path) -> Result<Source> {
-    let bytes = std::fs::read(path).map_err(|e| anfis::Error::io(path, e))?;
+    let bytes = anfis::io::read_bytes(path)?;
     Ok(Source {
         file: path
             .file_name()
