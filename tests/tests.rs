@@ -8,6 +8,7 @@ mod cli_core;
 mod cli_flight;
 mod defaults;
 mod exit_codes;
+mod fuzz;
 mod golden;
 mod golden_rust;
 mod support;
