@@ -6,6 +6,7 @@
 mod bad_input;
 mod cli_core;
 mod cli_flight;
+mod cortex_m;
 mod defaults;
 mod exit_codes;
 mod fuzz;
