@@ -3,6 +3,7 @@
 //! generated code, and check the committed defaults byte for byte.
 #![allow(clippy::needless_range_loop)]
 
+mod ardupilot;
 mod bad_input;
 mod cli_core;
 mod cli_flight;
@@ -12,6 +13,7 @@ mod exit_codes;
 mod fuzz;
 mod golden;
 mod golden_rust;
+mod q15;
 mod support;
 mod thesis;
 mod tune;

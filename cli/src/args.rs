@@ -182,12 +182,25 @@ pub struct CodegenArgs {
     /// Model (anfis JSON or MATLAB .fis).
     #[arg(long)]
     pub model: PathBuf,
-    /// Target language.
+    /// Target language (plain sources; not with --target).
+    #[arg(
+        long,
+        value_enum,
+        required_unless_present = "target",
+        conflicts_with = "target"
+    )]
+    pub lang: Option<LangArg>,
+    /// Direct evaluation or lookup table (with --target: of the evaluators; default eval).
+    #[arg(long, value_enum, required_unless_present = "target")]
+    pub variant: Option<VariantArg>,
+    /// An autopilot integration instead of plain sources: `ardupilot` writes an
+    /// AC_CustomControl backend around the attitude model's three loops.
     #[arg(long, value_enum)]
-    pub lang: LangArg,
-    /// Direct evaluation or lookup table.
-    #[arg(long, value_enum)]
-    pub variant: VariantArg,
+    pub target: Option<TargetArg>,
+    /// Arithmetic of the generated code: f32, or q15 (integer-only fixed point, for cores
+    /// without an FPU; lut only, inputs and output as Q15 codes of their ranges).
+    #[arg(long, value_enum, default_value = "f32")]
+    pub precision: PrecisionArg,
     /// Base name of files and symbols (default: the model name).
     #[arg(long)]
     pub name: Option<String>,
@@ -233,6 +246,22 @@ pub struct CodegenArgs {
     /// Print a JSON summary.
     #[arg(long)]
     pub json: bool,
+}
+
+/// `--target`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum TargetArg {
+    /// ArduPilot's AC_CustomControl backend (C++).
+    Ardupilot,
+}
+
+/// `--precision`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum PrecisionArg {
+    /// Single-precision floating point.
+    F32,
+    /// Q15 fixed point, integer arithmetic only.
+    Q15,
 }
 
 /// `anfis pipeline`.

@@ -311,6 +311,11 @@ impl EmitModel {
             .collect::<Result<Vec<_>, _>>()?;
         let (kind, size) = match &opts.variant {
             Variant::Eval => (EmitKind::Eval(eval_tables(fis)?), None),
+            Variant::LutQ15(_) => {
+                return Err(CodegenError::Unsupported(
+                    "the Q15 table is built by `generate`, not as an f32 emit model".into(),
+                ))
+            }
             Variant::Lut(sizing) => {
                 let size = match sizing {
                     LutSizing::Size(s) => lut::check_size(fis, s)?,
@@ -393,6 +398,7 @@ pub fn header_lines(
         "output: {} in [{:?}, {:?}]",
         fis.output_name, fis.output_range[0], fis.output_range[1]
     ));
+    let q15 = matches!(opts.variant, crate::Variant::LutQ15(_));
     let math = match opts.lang {
         Lang::C => "single precision, <math.h> expf/powf/fabsf",
         Lang::Rust => "single precision, built-in exp/ln approximations (no libm)",
@@ -403,16 +409,28 @@ pub fn header_lines(
             fis.rules.len(),
             fis.n_input_mfs()
         )),
-        Some(s) => h.push(format!(
-            "variant: lut {} multilinear, {} entries (single precision)",
-            s.iter()
+        Some(s) => {
+            let dims = s
+                .iter()
                 .map(|v| v.to_string())
                 .collect::<Vec<_>>()
-                .join("x"),
-            s.iter().product::<usize>()
-        )),
+                .join("x");
+            let entries = s.iter().product::<usize>();
+            if q15 {
+                h.push(format!(
+                    "variant: lut-q15 {dims} multilinear, {entries} entries (Q15 fixed point, integer arithmetic only)"
+                ));
+                h.push("Q15 codes: x_q = round((x - lo)/(hi - lo)*65535) - 32768, saturated, for each input on its range and for the output on its range".to_string());
+            } else {
+                h.push(format!(
+                    "variant: lut {dims} multilinear, {entries} entries (single precision)"
+                ));
+            }
+        }
     }
-    let what = if size.is_some() {
+    let what = if q15 {
+        "error bound, inputs quantized and output dequantized (max on probes off the grid, +10 %)"
+    } else if size.is_some() {
         "interpolation error bound (max on probes off the grid, +10 %)"
     } else {
         "max |error|"

@@ -15,12 +15,14 @@
 #![forbid(unsafe_code)]
 #![warn(missing_docs)]
 
+pub mod autopilot;
 mod c;
 pub mod emit;
 pub mod lut;
 pub mod measure;
 pub mod names;
 pub mod package;
+pub mod q15;
 pub mod rt;
 mod rust;
 pub mod spec;
@@ -68,6 +70,9 @@ pub enum Variant {
     Eval,
     /// Interpolate in a table of the given size per input.
     Lut(LutSizing),
+    /// Interpolate in a Q15 fixed-point table, integer arithmetic only (see [`q15`]); the
+    /// size is chosen as for [`Variant::Lut`].
+    LutQ15(LutSizing),
 }
 
 /// How the table size is chosen.
@@ -133,6 +138,9 @@ pub fn generate(
     opts: &Options,
 ) -> Result<Generated, CodegenError> {
     names::check_name(&opts.name)?;
+    if let Variant::LutQ15(sizing) = &opts.variant {
+        return generate_q15(fis, reference, src, opts, sizing);
+    }
     let (mut model, table_size) = emit::EmitModel::build(fis, reference, opts)?;
     let (max_abs_error, probe_points) = match &model.kind {
         emit::EmitKind::Eval(t) => {
@@ -155,6 +163,41 @@ pub fn generate(
     Ok(Generated {
         files,
         table_size,
+        max_abs_error,
+        probe_points,
+    })
+}
+
+/// Points probed off the grid when measuring a Q15 table.
+const Q15_PROBES: usize = 200_000;
+
+fn generate_q15(
+    fis: &SystemSpec,
+    reference: Reference,
+    src: &Source,
+    opts: &Options,
+    sizing: &LutSizing,
+) -> Result<Generated, CodegenError> {
+    q15::check(fis)?;
+    if opts.controller.is_some() {
+        return Err(CodegenError::Option {
+            flag: "--controller".into(),
+            message: "the q15 variant has no controller step (its inputs are already scaled codes); use --precision f32".into(),
+        });
+    }
+    // The size is chosen as for the f32 table (the Q15 one is then measured on its own).
+    let f32_opts = Options {
+        variant: Variant::Lut(sizing.clone()),
+        ..opts.clone()
+    };
+    let (_, size) = emit::EmitModel::build(fis, reference, &f32_opts)?;
+    let size = size.expect("a lut has a size");
+    let table = q15::build(fis, reference, &size);
+    let (max_abs_error, probe_points) = q15::error(&table, reference, Q15_PROBES);
+    let header = emit::header_lines(fis, src, opts, Some(&size), max_abs_error, probe_points);
+    Ok(Generated {
+        files: q15::render(&table, &opts.name, &header, opts.lang)?,
+        table_size: Some(size),
         max_abs_error,
         probe_points,
     })

@@ -2,7 +2,8 @@
 //! the generated code's arithmetic (core-only exp/ln/pow approximations); [`libm`] is the
 //! same evaluation with the platform's libm, which is what the generated C computes.
 
-#![allow(missing_docs, dead_code)]
+// The runtime mirrors the generated C line by line, index loops included.
+#![allow(missing_docs, dead_code, clippy::needless_range_loop)]
 
 /// Builds a runtime's table view over [`crate::tables::EvalTables`]; each runtime module
 /// has its own (identically shaped) `Fis` type.
@@ -40,6 +41,18 @@ pub const MATH_SRC: &str = include_str!("runtime/math.rs");
 pub const FIS_SRC: &str = include_str!("runtime/fis.rs");
 /// Lookup-table runtime source.
 pub const LUT_SRC: &str = include_str!("runtime/lut.rs");
+/// Q15 lookup-table runtime source.
+pub const Q15_SRC: &str = include_str!("runtime/q15.rs");
+
+/// The generated Q15 arithmetic.
+pub mod q15 {
+    include!("runtime/q15.rs");
+
+    /// Runs the shipped Q15 interpolation.
+    pub fn eval(size: &[u16], values: &[i16], inputs: &[i16]) -> i16 {
+        rt_eval_q15(&Q15 { size, values }, inputs)
+    }
+}
 
 /// The generated Rust arithmetic.
 pub mod approx {

@@ -359,3 +359,41 @@ fn measuring_a_wide_system_stays_within_its_probe_budget() {
     );
     assert!(g.max_abs_error < 1e-5, "{}", g.max_abs_error);
 }
+
+#[test]
+fn q15_codes_round_and_saturate_at_the_range_edges() {
+    use anfis_codegen::q15::{dequantize, eval, node, quantize, Q15Table};
+    // lo and hi are the extreme codes; beyond saturates; half a code rounds away from 0.
+    assert_eq!(quantize(-3.0, -3.0, 7.0), -32768);
+    assert_eq!(quantize(7.0, -3.0, 7.0), 32767);
+    assert_eq!(quantize(1e300, -3.0, 7.0), 32767);
+    assert_eq!(quantize(-1e300, -3.0, 7.0), -32768);
+    assert_eq!(quantize(f64::NAN, 0.0, 1.0), 0); // midpoint: round(32767.5) - 32768
+    assert_eq!(quantize(0.5 / 65535.0, 0.0, 1.0), -32767);
+    assert_eq!(dequantize(-32768, -3.0, 7.0), -3.0);
+    assert_eq!(dequantize(32767, -3.0, 7.0), 7.0);
+    // Nodes: u = k * 65536 / (size - 1), the last clamped to hi.
+    assert_eq!(node(0.0, 1.0, 5, 0), 0.0);
+    assert_eq!(node(0.0, 1.0, 5, 4), 1.0);
+    assert_eq!(node(0.0, 1.0, 5, 2), 32768.0 / 65535.0);
+    // The interpolation returns a node's value on the node and rounds between nodes.
+    let t = Q15Table {
+        size: vec![3, 2],
+        values: vec![-32768, 32767, 0, 100, 32767, -32768],
+        lo: vec![0.0, 0.0],
+        hi: vec![1.0, 1.0],
+        out: [0.0, 1.0],
+    };
+    assert_eq!(eval(&t, &[-32768, -32768]), -32768);
+    // f = 32767/32768 of the way: -32768 + round(65535 * 32767 / 32768) = 32765.
+    assert_eq!(eval(&t, &[-32768, 32767]), 32765);
+    assert_eq!(eval(&t, &[0, -32768]), 0); // u = 32768: node 1 exactly
+    assert_eq!(eval(&t, &[32767, -32768]), 32767 - 1);
+    // Saturation is explicit even though a convex combination cannot leave the codes.
+    for x in [-32768i16, -1, 0, 1, 32767] {
+        for y in [-32768i16, 0, 32767] {
+            let v = eval(&t, &[x, y]) as i32;
+            assert!((-32768..=32767).contains(&v));
+        }
+    }
+}

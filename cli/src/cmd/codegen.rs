@@ -4,7 +4,7 @@ use anfis::Error;
 use anfis_codegen::{ControllerSpec, DerivativeForm, Lang, LutSizing, Options, Variant};
 use anfis_study::firmware::{axis_model, controller_spec_for, derivative_form, generate_fis_to};
 
-use crate::args::{CodegenArgs, FilterInitArg, LangArg, VariantArg};
+use crate::args::{CodegenArgs, FilterInitArg, LangArg, PrecisionArg, TargetArg, VariantArg};
 use crate::parse;
 use anfis_codegen::names::c_identifier;
 
@@ -80,27 +80,40 @@ fn controller(a: &CodegenArgs, m: &anfis::io::model::Model) -> anyhow::Result<Co
 
 /// The checked request.
 fn options(a: &CodegenArgs, m: &anfis::io::model::Model) -> anyhow::Result<Options> {
-    let variant = match a.variant {
+    let variant = match a.variant.unwrap_or(VariantArg::Eval) {
         VariantArg::Eval => {
             if a.lut_size.is_some() || a.lut_error.is_some() {
                 return Err(Error::flag("--lut-size", "only applies to --variant lut").into());
             }
             Variant::Eval
         }
-        VariantArg::Lut => Variant::Lut(match (&a.lut_size, a.lut_error) {
-            (Some(s), _) => LutSizing::Size(
-                s.split('x')
-                    .map(|v| {
-                        v.trim().parse::<usize>().map_err(|_| {
-                            Error::flag("--lut-size", format!("`{s}` is not like 33x33"))
+        VariantArg::Lut => {
+            let sizing = match (&a.lut_size, a.lut_error) {
+                (Some(s), _) => LutSizing::Size(
+                    s.split('x')
+                        .map(|v| {
+                            v.trim().parse::<usize>().map_err(|_| {
+                                Error::flag("--lut-size", format!("`{s}` is not like 33x33"))
+                            })
                         })
-                    })
-                    .collect::<anfis::Result<Vec<_>>>()?,
-            ),
-            (None, Some(e)) => LutSizing::MaxError(e),
-            (None, None) => LutSizing::Default,
-        }),
+                        .collect::<anfis::Result<Vec<_>>>()?,
+                ),
+                (None, Some(e)) => LutSizing::MaxError(e),
+                (None, None) => LutSizing::Default,
+            };
+            match a.precision {
+                PrecisionArg::F32 => Variant::Lut(sizing),
+                PrecisionArg::Q15 => Variant::LutQ15(sizing),
+            }
+        }
     };
+    if a.precision == PrecisionArg::Q15 && variant == Variant::Eval {
+        return Err(Error::flag(
+            "--precision",
+            "q15 is a lookup table (--variant lut): a fixed-point evaluation of exp/pow-based MFs would not be honest to its error bound",
+        )
+        .into());
+    }
     let controller_flags = a.filter_n.is_some()
         || a.derivative.is_some()
         || a.sample_time.is_some()
@@ -116,8 +129,8 @@ fn options(a: &CodegenArgs, m: &anfis::io::model::Model) -> anyhow::Result<Optio
     }
     Ok(Options {
         lang: match a.lang {
-            LangArg::C => Lang::C,
-            LangArg::Rust => Lang::Rust,
+            Some(LangArg::Rust) => Lang::Rust,
+            Some(LangArg::C) | None => Lang::C,
         },
         variant,
         // An explicit --name must already be valid; the model's own name is made one.
@@ -135,8 +148,38 @@ fn options(a: &CodegenArgs, m: &anfis::io::model::Model) -> anyhow::Result<Optio
 }
 
 pub fn run(a: CodegenArgs) -> anyhow::Result<()> {
+    if a.target.is_some()
+        && (a.controller
+            || a.precision == PrecisionArg::Q15
+            || a.axis.is_some()
+            || a.name.is_some())
+    {
+        return Err(Error::flag(
+            "--target",
+            "the ArduPilot backend is made of f32 evaluators of all three attitude loops with its own filter; --controller, --precision q15, --axis and --name do not apply",
+        )
+        .into());
+    }
     let model = super::read_model(&a.model)?;
     let opts = options(&a, &model)?;
+    if let Some(TargetArg::Ardupilot) = a.target {
+        let paths = anfis_study::firmware::autopilot::write_ardupilot(
+            &a.model,
+            &model,
+            opts.variant.clone(),
+            &anfis::quad::Plant::default(),
+            &a.out_dir,
+        )?;
+        if a.json {
+            let v = serde_json::json!({
+                "target": "ardupilot",
+                "files": paths.iter().map(|p| p.display().to_string()).collect::<Vec<_>>(),
+                "variant": match opts.variant { Variant::Eval => "eval", _ => "lut" },
+            });
+            crate::out::outln!("{}", serde_json::to_string_pretty(&v)?);
+        }
+        return Ok(());
+    }
     let fis = axis_model(&model, &a.model, axis(&a))?;
     let (generated, paths) = generate_fis_to(&a.model, &fis, &opts, &a.out_dir)?;
     if a.json {
@@ -150,7 +193,8 @@ pub fn run(a: CodegenArgs) -> anyhow::Result<()> {
         let v = serde_json::json!({
             "files": paths.iter().map(|p| p.display().to_string()).collect::<Vec<_>>(),
             "lang": match opts.lang { Lang::C => "c", Lang::Rust => "rust" },
-            "variant": match opts.variant { Variant::Eval => "eval", Variant::Lut(_) => "lut" },
+            "variant": match opts.variant { Variant::Eval => "eval", Variant::Lut(_) | Variant::LutQ15(_) => "lut" },
+            "precision": match opts.variant { Variant::LutQ15(_) => "q15", _ => "f32" },
             "name": opts.name,
             "table_size": generated.table_size,
             "table_entries": generated.table_size.as_ref().map(|s| s.iter().product::<usize>()),

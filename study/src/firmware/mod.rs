@@ -2,6 +2,7 @@
 //! writing generated sets, and the door through which generated code reaches a flight
 //! ([`FirmwareLoader`], [`AxisSteps`]). The study never builds or loads code itself.
 
+pub mod autopilot;
 pub mod bridge;
 pub mod write;
 
