@@ -15,6 +15,7 @@
 #![warn(missing_docs)]
 
 pub mod compile;
+pub mod cortex_m;
 pub mod host;
 pub mod library;
 pub mod loader;

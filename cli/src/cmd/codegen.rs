@@ -183,13 +183,19 @@ pub fn run(a: CodegenArgs) -> anyhow::Result<()> {
     let fis = axis_model(&model, &a.model, axis(&a))?;
     let (generated, paths) = generate_fis_to(&a.model, &fis, &opts, &a.out_dir)?;
     if a.json {
-        let m4 = match opts.lang {
+        let c_file = match opts.lang {
             Lang::C => paths
                 .iter()
-                .find(|p| p.extension().is_some_and(|e| e == "c"))
-                .and_then(|c| anfis_native::toolchain::cortex_m4f_size(c, &std::env::temp_dir())),
+                .find(|p| p.extension().is_some_and(|e| e == "c")),
             Lang::Rust => None,
         };
+        let m4 =
+            c_file.and_then(|c| anfis_native::toolchain::cortex_m4f_size(c, &std::env::temp_dir()));
+        // Stack and instructions on the emulated M4F, when QEMU is here (the float API).
+        let profile = c_file
+            .filter(|_| !matches!(opts.variant, Variant::LutQ15(_)))
+            .filter(|_| anfis_native::cortex_m::available())
+            .and_then(|c| m4f_profile(c, &fis));
         let v = serde_json::json!({
             "files": paths.iter().map(|p| p.display().to_string()).collect::<Vec<_>>(),
             "lang": match opts.lang { Lang::C => "c", Lang::Rust => "rust" },
@@ -201,9 +207,65 @@ pub fn run(a: CodegenArgs) -> anyhow::Result<()> {
             "max_abs_error": generated.max_abs_error,
             "probe_points": generated.probe_points,
             "controller": opts.controller.is_some(),
-            "cortex_m4f": m4.map(|s| serde_json::json!({"flash_bytes": s.flash(), "ram_bytes": s.ram(), "text": s.text, "data": s.data, "bss": s.bss})),
+            "cortex_m4f": m4.map(|s| serde_json::json!({
+                "flash_bytes": s.flash(),
+                "ram_bytes": s.ram(),
+                "text": s.text,
+                "data": s.data,
+                "bss": s.bss,
+                "stack_bytes": profile.as_ref().and_then(|r| r.stack_bytes),
+                "instructions_per_eval": profile.as_ref().and_then(|r| r.instructions_per_eval),
+                "instructions_counted_by": profile.as_ref().map(|_| anfis_native::cortex_m::INSTRUCTIONS_COUNTED_BY),
+            })),
         });
         crate::out::outln!("{}", serde_json::to_string_pretty(&v)?);
     }
     Ok(())
+}
+
+/// The generated C run on QEMU's Cortex-M4F over a grid of the input ranges (9 points per
+/// input for up to two inputs, 3 for up to four, else the midpoint and each range's ends);
+/// `None` when the build or the run fails (the figures are then left out).
+fn m4f_profile(c: &std::path::Path, fis: &anfis::fis::Fis) -> Option<anfis_native::cortex_m::Run> {
+    let n = fis.n_inputs();
+    let at = |i: usize, k: usize, per: usize| {
+        let r = fis.inputs[i].range;
+        (r[0] + (r[1] - r[0]) * k as f64 / (per - 1) as f64) as f32
+    };
+    let vectors: Vec<Vec<f32>> = if n <= 4 {
+        let per: usize = if n <= 2 { 9 } else { 3 };
+        (0..per.pow(n as u32))
+            .map(|idx| {
+                let mut rest = idx;
+                (0..n)
+                    .map(|i| {
+                        let k = rest % per;
+                        rest /= per;
+                        at(i, k, per)
+                    })
+                    .collect()
+            })
+            .collect()
+    } else {
+        let mid: Vec<f32> = (0..n).map(|i| at(i, 1, 3)).collect();
+        let mut v = vec![mid.clone()];
+        for i in 0..n {
+            for k in [0, 2] {
+                let mut x = mid.clone();
+                x[i] = at(i, k, 3);
+                v.push(x);
+            }
+        }
+        v
+    };
+    let scratch = std::env::temp_dir().join(format!("anfis-m4f-profile-{}", std::process::id()));
+    let run = anfis_native::cortex_m::run_on(
+        &anfis_native::cortex_m::M4F,
+        c,
+        &vectors,
+        &scratch,
+        &["-std=c99"],
+    );
+    let _ = std::fs::remove_dir_all(&scratch);
+    run.ok()
 }
