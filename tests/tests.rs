@@ -13,6 +13,7 @@ mod exit_codes;
 mod fuzz;
 mod golden;
 mod golden_rust;
+mod px4;
 mod q15;
 mod support;
 mod thesis;

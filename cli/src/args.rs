@@ -193,8 +193,8 @@ pub struct CodegenArgs {
     /// Direct evaluation or lookup table (with --target: of the evaluators; default eval).
     #[arg(long, value_enum, required_unless_present = "target")]
     pub variant: Option<VariantArg>,
-    /// An autopilot integration instead of plain sources: `ardupilot` writes an
-    /// AC_CustomControl backend around the attitude model's three loops.
+    /// An autopilot integration instead of plain sources around the attitude model's three
+    /// loops: `ardupilot` (an AC_CustomControl backend) or `px4` (an out-of-tree module).
     #[arg(long, value_enum)]
     pub target: Option<TargetArg>,
     /// Arithmetic of the generated code: f32, or q15 (integer-only fixed point, for cores
@@ -253,6 +253,8 @@ pub struct CodegenArgs {
 pub enum TargetArg {
     /// ArduPilot's AC_CustomControl backend (C++).
     Ardupilot,
+    /// A PX4 out-of-tree module publishing vehicle_torque_setpoint (C++).
+    Px4,
 }
 
 /// `--precision`.

@@ -1,5 +1,6 @@
 //! Autopilot glue around generated evaluators: an ArduPilot `AC_CustomControl` backend
-//! (`AC_CustomControl_Anfis.h/.cpp`) and its README. The glue only lays out what it is
+//! (`AC_CustomControl_Anfis.h/.cpp`) and a PX4 out-of-tree module (`AnfisAttControl`,
+//! `CMakeLists.txt`, `Kconfig`, `module.yaml`), each with its README. The glue only lays out what it is
 //! given — the evaluators' names, the training's derivative filter and the full-scale
 //! torques the caller computes from the airframe; it knows nothing about quadcopters.
 
@@ -17,9 +18,9 @@ pub struct GlueAxis {
     pub evaluator: String,
 }
 
-/// What the ArduPilot backend needs.
+/// What the autopilot glue needs.
 #[derive(Debug, Clone, PartialEq)]
-pub struct ArduPilotSpec {
+pub struct GlueSpec {
     /// Roll, pitch, yaw, in that order.
     pub axes: [GlueAxis; 3],
     /// Derivative-filter coefficient N (1/s) the models were trained with.
@@ -70,6 +71,40 @@ struct Readme<'a> {
     m: &'a View,
 }
 
+#[derive(Template)]
+#[template(path = "px4_module_hpp.tmpl", escape = "none")]
+struct Px4Hpp<'a> {
+    m: &'a View,
+}
+
+#[derive(Template)]
+#[template(path = "px4_module_cpp.tmpl", escape = "none")]
+struct Px4Cpp<'a> {
+    m: &'a View,
+}
+
+#[derive(Template)]
+#[template(path = "px4_cmake.tmpl", escape = "none")]
+struct Px4Cmake<'a> {
+    m: &'a View,
+}
+
+#[derive(Template)]
+#[template(path = "px4_kconfig.tmpl", escape = "none")]
+struct Px4Kconfig;
+
+#[derive(Template)]
+#[template(path = "px4_module_yaml.tmpl", escape = "none")]
+struct Px4Yaml<'a> {
+    m: &'a View,
+}
+
+#[derive(Template)]
+#[template(path = "px4_readme.tmpl", escape = "none")]
+struct Px4Readme<'a> {
+    m: &'a View,
+}
+
 /// A float constant for C++ (`f` suffix; `-fsingle-precision-constant` would make it
 /// single anyway) that round-trips through f32.
 fn cxx_float(v: f64, what: &str) -> Result<String, CodegenError> {
@@ -82,8 +117,36 @@ fn cxx_float(v: f64, what: &str) -> Result<String, CodegenError> {
     Ok(crate::c::cfloat(f))
 }
 
-/// The backend's files: (name, contents).
-pub fn ardupilot(spec: &ArduPilotSpec) -> Result<Vec<(String, String)>, CodegenError> {
+/// The ArduPilot backend's files: (name, contents).
+pub fn ardupilot(spec: &GlueSpec) -> Result<Vec<(String, String)>, CodegenError> {
+    let v = view(spec)?;
+    Ok(vec![
+        (
+            "AC_CustomControl_Anfis.h".into(),
+            BackendH { m: &v }.render()?,
+        ),
+        (
+            "AC_CustomControl_Anfis.cpp".into(),
+            BackendCpp { m: &v }.render()?,
+        ),
+        ("README.md".into(), Readme { m: &v }.render()?),
+    ])
+}
+
+/// The PX4 module's files: (name, contents).
+pub fn px4(spec: &GlueSpec) -> Result<Vec<(String, String)>, CodegenError> {
+    let v = view(spec)?;
+    Ok(vec![
+        ("AnfisAttControl.hpp".into(), Px4Hpp { m: &v }.render()?),
+        ("AnfisAttControl.cpp".into(), Px4Cpp { m: &v }.render()?),
+        ("CMakeLists.txt".into(), Px4Cmake { m: &v }.render()?),
+        ("Kconfig".into(), Px4Kconfig.render()?),
+        ("module.yaml".into(), Px4Yaml { m: &v }.render()?),
+        ("README.md".into(), Px4Readme { m: &v }.render()?),
+    ])
+}
+
+fn view(spec: &GlueSpec) -> Result<View, CodegenError> {
     for a in &spec.axes {
         crate::names::check_name(&a.evaluator)?;
     }
@@ -109,15 +172,5 @@ pub fn ardupilot(spec: &ArduPilotSpec) -> Result<Vec<(String, String)>, CodegenE
         tmax_rp_text: format!("{:.4}", spec.tmax_rp),
         tmax_y_text: format!("{:.4}", spec.tmax_y),
     };
-    Ok(vec![
-        (
-            "AC_CustomControl_Anfis.h".into(),
-            BackendH { m: &v }.render()?,
-        ),
-        (
-            "AC_CustomControl_Anfis.cpp".into(),
-            BackendCpp { m: &v }.render()?,
-        ),
-        ("README.md".into(), Readme { m: &v }.render()?),
-    ])
+    Ok(v)
 }

@@ -156,14 +156,20 @@ pub fn run(a: CodegenArgs) -> anyhow::Result<()> {
     {
         return Err(Error::flag(
             "--target",
-            "the ArduPilot backend is made of f32 evaluators of all three attitude loops with its own filter; --controller, --precision q15, --axis and --name do not apply",
+            "the autopilot glue is made of f32 evaluators of all three attitude loops with its own filter; --controller, --precision q15, --axis and --name do not apply",
         )
         .into());
     }
     let model = super::read_model(&a.model)?;
     let opts = options(&a, &model)?;
-    if let Some(TargetArg::Ardupilot) = a.target {
-        let paths = anfis_study::firmware::autopilot::write_ardupilot(
+    if let Some(target) = a.target {
+        use anfis_study::firmware::autopilot::{write_autopilot, Autopilot};
+        let (autopilot, name) = match target {
+            TargetArg::Ardupilot => (Autopilot::ArduPilot, "ardupilot"),
+            TargetArg::Px4 => (Autopilot::Px4, "px4"),
+        };
+        let paths = write_autopilot(
+            autopilot,
             &a.model,
             &model,
             opts.variant.clone(),
@@ -172,7 +178,7 @@ pub fn run(a: CodegenArgs) -> anyhow::Result<()> {
         )?;
         if a.json {
             let v = serde_json::json!({
-                "target": "ardupilot",
+                "target": name,
                 "files": paths.iter().map(|p| p.display().to_string()).collect::<Vec<_>>(),
                 "variant": match opts.variant { Variant::Eval => "eval", _ => "lut" },
             });

@@ -7,7 +7,7 @@ use std::path::{Path, PathBuf};
 use anfis::control::FilterInit;
 use anfis::io::model::Model;
 use anfis::quad::Plant;
-use anfis_codegen::autopilot::{ArduPilotSpec, GlueAxis};
+use anfis_codegen::autopilot::{GlueAxis, GlueSpec};
 use anfis_codegen::{Lang, Options, Variant};
 
 use super::write::{axis_model, derivative_form, source_of};
@@ -24,11 +24,23 @@ pub fn full_scale_torques(plant: &Plant) -> (f64, f64) {
     )
 }
 
-/// Writes the ArduPilot `AC_CustomControl` backend for the attitude `model` (read from
-/// `path`) into `out_dir`: `AC_CustomControl_Anfis.h/.cpp`, `README.md` and one evaluator
-/// per axis (`anfis_roll`, `anfis_pitch`, `anfis_yaw`, `.h` + `.cpp`). Each axis flies the
-/// model as that loop does (its tuned gains applied); the model must map (e, ė) → torque.
-pub fn write_ardupilot(
+/// An autopilot to write glue for.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Autopilot {
+    /// ArduPilot's `AC_CustomControl` backend.
+    ArduPilot,
+    /// A PX4 out-of-tree module publishing `vehicle_torque_setpoint`.
+    Px4,
+}
+
+/// Writes the glue for `autopilot` around the attitude `model` (read from `path`) into
+/// `out_dir`: one evaluator per axis (`anfis_roll`, `anfis_pitch`, `anfis_yaw`, `.h` +
+/// `.cpp`), each flying the model as that loop does (its tuned gains applied), plus the
+/// ArduPilot backend (`AC_CustomControl_Anfis.h/.cpp`) or the PX4 module
+/// (`AnfisAttControl.hpp/.cpp`, `CMakeLists.txt`, `Kconfig`, `module.yaml`) and a README.
+/// The model must map (e, ė) → torque.
+pub fn write_autopilot(
+    autopilot: Autopilot,
     path: &Path,
     model: &Model,
     variant: Variant,
@@ -39,7 +51,7 @@ pub fn write_ardupilot(
         return Err(anfis::Error::flag(
             "--target",
             format!(
-                "the ArduPilot glue flies a 2-input attitude model (e, de); {} has {} inputs",
+                "the autopilot glue flies a 2-input attitude model (e, de); {} has {} inputs",
                 path.display(),
                 model.fis.n_inputs()
             ),
@@ -79,7 +91,7 @@ pub fn write_ardupilot(
         }
     }
     let (tmax_rp, tmax_y) = full_scale_torques(plant);
-    let spec = ArduPilotSpec {
+    let spec = GlueSpec {
         axes: names.map(|a| GlueAxis {
             axis: a.to_string(),
             evaluator: format!("anfis_{a}"),
@@ -99,7 +111,11 @@ pub fn write_ardupilot(
             format!("model: {}", model.fis.name),
         ],
     };
-    let glue = anfis_codegen::autopilot::ardupilot(&spec).map_err(|source| Error::Codegen {
+    let glue = match autopilot {
+        Autopilot::ArduPilot => anfis_codegen::autopilot::ardupilot(&spec),
+        Autopilot::Px4 => anfis_codegen::autopilot::px4(&spec),
+    }
+    .map_err(|source| Error::Codegen {
         path: path.to_path_buf(),
         source,
     })?;

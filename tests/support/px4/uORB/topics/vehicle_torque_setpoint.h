@@ -1,0 +1,8 @@
+// STAND-IN, NOT PX4 CODE (see tests/support/px4/STANDIN.md): the fields the module uses.
+#pragma once
+#include <stdint.h>
+#include <uORB/Subscription.hpp>
+struct vehicle_torque_setpoint_s {
+	uint64_t timestamp; uint64_t timestamp_sample; float xyz[3];
+};
+extern uORB::Topic orb_standin_vehicle_torque_setpoint;
