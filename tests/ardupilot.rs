@@ -5,14 +5,15 @@
 //! the training's derivative filter at the autopilot's dt, the per-loop model, the
 //! normalization by the full-scale torque, the clamp and the reset on the ground.
 
-use std::io::Write as _;
 use std::path::{Path, PathBuf};
-use std::process::{Command, Stdio};
+use std::process::Command;
 
 use anfis::control::{DerivativeFilter, FilterInit};
 use anfis::fis::Evaluator;
 
-use crate::support::{anfis, root, stated_bound, tmpdir};
+use crate::support::{
+    anfis, check_golden_files, hex_triples, root, run_with_input, stated_bound, tmpdir,
+};
 
 /// ArduPilot's warning flags the issue names, on top of strict warnings.
 const ARDUPILOT_FLAGS: &[&str] = &[
@@ -78,20 +79,7 @@ fn ardupilot_backend_matches_golden_builds_with_its_flags_and_flies_like_the_cor
             "{name} missing from {files:?}"
         );
     }
-    let golden = root().join("tests/golden/ardupilot");
-    for f in &files {
-        let fresh = std::fs::read_to_string(out.join(f)).unwrap();
-        if std::env::var_os("UPDATE_GOLDEN").is_some() {
-            std::fs::create_dir_all(&golden).unwrap();
-            std::fs::write(golden.join(f), &fresh).unwrap();
-        } else {
-            let committed = std::fs::read_to_string(golden.join(f)).unwrap_or_default();
-            assert!(
-                committed == fresh,
-                "tests/golden/ardupilot/{f} differs; rerun with UPDATE_GOLDEN=1 if intended"
-            );
-        }
-    }
+    check_golden_files(&out, &files, "ardupilot");
 
     // Build: the backend, the three evaluators (as C++) and the stand-in driver.
     let standin = root().join("tests/support/ardupilot");
@@ -129,29 +117,10 @@ fn ardupilot_backend_matches_golden_builds_with_its_flags_and_flies_like_the_cor
         .iter()
         .map(|(e, s)| format!("{:?} {:?} {:?} 0.1 -0.2 0.3 {s}\n", e[0], e[1], e[2]))
         .collect();
-    let mut child = Command::new(&exe)
-        .arg(format!("{dt:?}"))
-        .stdin(Stdio::piped())
-        .stdout(Stdio::piped())
-        .spawn()
-        .unwrap();
-    // Written from another thread: the child's output would fill its pipe first.
-    let mut stdin = child.stdin.take().unwrap();
-    let writer = std::thread::spawn(move || stdin.write_all(input.as_bytes()).unwrap());
-    let o = child.wait_with_output().unwrap();
-    writer.join().unwrap();
-    assert!(o.status.success());
-    let got: Vec<[f32; 3]> = String::from_utf8(o.stdout)
-        .unwrap()
-        .lines()
-        .map(|l| {
-            let v: Vec<f32> = l
-                .split_whitespace()
-                .map(|h| f32::from_bits(u32::from_str_radix(h, 16).unwrap()))
-                .collect();
-            [v[0], v[1], v[2]]
-        })
-        .collect();
+    let got = hex_triples(&run_with_input(
+        Command::new(&exe).arg(format!("{dt:?}")),
+        input,
+    ));
     assert_eq!(got.len(), ticks.len());
 
     // The same in f64 through the core.

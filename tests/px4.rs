@@ -4,14 +4,15 @@
 //! uORB samples against the core: the attitude error from the quaternions, the training's
 //! derivative filter at the sample period, the per-loop model, normalization and clamp.
 
-use std::io::Write as _;
 use std::path::PathBuf;
-use std::process::{Command, Stdio};
+use std::process::Command;
 
 use anfis::control::{DerivativeFilter, FilterInit};
 use anfis::fis::Evaluator;
 
-use crate::support::{anfis, root, stated_bound, tmpdir};
+use crate::support::{
+    anfis, check_golden_files, hex_triples, root, run_with_input, stated_bound, tmpdir,
+};
 
 fn model() -> PathBuf {
     root().join("datasets/models/attitude.json")
@@ -77,20 +78,7 @@ fn px4_module_matches_golden_builds_strictly_and_flies_like_the_core() {
             "{name} missing from {files:?}"
         );
     }
-    let golden = root().join("tests/golden/px4");
-    for f in &files {
-        let fresh = std::fs::read_to_string(out.join(f)).unwrap();
-        if std::env::var_os("UPDATE_GOLDEN").is_some() {
-            std::fs::create_dir_all(&golden).unwrap();
-            std::fs::write(golden.join(f), &fresh).unwrap();
-        } else {
-            let committed = std::fs::read_to_string(golden.join(f)).unwrap_or_default();
-            assert!(
-                committed == fresh,
-                "tests/golden/px4/{f} differs; rerun with UPDATE_GOLDEN=1 if intended"
-            );
-        }
-    }
+    check_golden_files(&out, &files, "px4");
     let cmake = std::fs::read_to_string(out.join("CMakeLists.txt")).unwrap();
     assert!(cmake.contains("px4_add_module(") && cmake.contains("MODULE_CONFIG"));
     let yaml = std::fs::read_to_string(out.join("module.yaml")).unwrap();
@@ -168,28 +156,7 @@ fn px4_module_matches_golden_builds_strictly_and_flies_like_the_core() {
             )
         })
         .collect();
-    let mut child = Command::new(&exe)
-        .args(params)
-        .stdin(Stdio::piped())
-        .stdout(Stdio::piped())
-        .spawn()
-        .unwrap();
-    let mut stdin = child.stdin.take().unwrap();
-    let writer = std::thread::spawn(move || stdin.write_all(input.as_bytes()).unwrap());
-    let o = child.wait_with_output().unwrap();
-    writer.join().unwrap();
-    assert!(o.status.success());
-    let got: Vec<[f32; 3]> = String::from_utf8(o.stdout)
-        .unwrap()
-        .lines()
-        .map(|l| {
-            let v: Vec<f32> = l
-                .split_whitespace()
-                .map(|h| f32::from_bits(u32::from_str_radix(h, 16).unwrap()))
-                .collect();
-            [v[0], v[1], v[2]]
-        })
-        .collect();
+    let got = hex_triples(&run_with_input(Command::new(&exe).args(params), input));
     assert_eq!(got.len(), ticks.len(), "one torque setpoint per sample");
 
     let m = anfis::io::model::read(&model()).unwrap();

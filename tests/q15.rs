@@ -3,14 +3,15 @@
 //! proven on dense off-grid points with a quantizer written here from the documented
 //! formula, exact codes at the range edges, and the refusals.
 
-use std::io::Write as _;
 use std::path::{Path, PathBuf};
-use std::process::{Command, Stdio};
+use std::process::Command;
 
 use anfis::fis::Fis;
 
 use crate::golden::CFLAGS;
-use crate::support::{anfis, on_ci, reference, root, stated_bound, tmpdir};
+use crate::support::{
+    anfis, check_golden_files, on_ci, reference, root, run_with_input, stated_bound, tmpdir,
+};
 
 /// (model file, base name, table size) of every golden Q15 system.
 const CASES: [(&str, &str, &str); 3] = [
@@ -56,21 +57,8 @@ fn q15_golden_outputs_match() {
             let j = generate(model, name, size, lang, &dir);
             assert_eq!(j["precision"], "q15");
             assert!(j["max_abs_error"].as_f64().unwrap() > 0.0);
-            for ext in files {
-                let file = format!("{name}{ext}");
-                let fresh = std::fs::read_to_string(dir.join(&file)).unwrap();
-                let golden = golden_dir().join(&file);
-                if std::env::var_os("UPDATE_GOLDEN").is_some() {
-                    std::fs::create_dir_all(golden_dir()).unwrap();
-                    std::fs::write(&golden, &fresh).unwrap();
-                } else {
-                    let committed = std::fs::read_to_string(&golden).unwrap_or_default();
-                    assert!(
-                        committed == fresh,
-                        "tests/golden/q15/{file} differs; rerun with UPDATE_GOLDEN=1 if intended"
-                    );
-                }
-            }
+            let names: Vec<String> = files.iter().map(|ext| format!("{name}{ext}")).collect();
+            check_golden_files(&dir, &names, "q15");
         }
     }
 }
@@ -179,20 +167,7 @@ fn real(q: i16, lo: f64, hi: f64) -> f64 {
 }
 
 fn run_lines(exe: &Path, input: &str) -> Vec<i16> {
-    let mut child = Command::new(exe)
-        .stdin(Stdio::piped())
-        .stdout(Stdio::piped())
-        .spawn()
-        .unwrap();
-    // Written from another thread: the child's output would fill its pipe first.
-    let mut stdin = child.stdin.take().unwrap();
-    let input = input.to_string();
-    let writer = std::thread::spawn(move || stdin.write_all(input.as_bytes()).unwrap());
-    let o = child.wait_with_output().unwrap();
-    writer.join().unwrap();
-    assert!(o.status.success());
-    String::from_utf8(o.stdout)
-        .unwrap()
+    run_with_input(&mut Command::new(exe), input.to_string())
         .lines()
         .map(|l| l.trim().parse().unwrap())
         .collect()

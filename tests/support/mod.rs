@@ -135,3 +135,54 @@ pub fn default_set(stem: &str) -> DefaultSet {
         integral,
     }
 }
+
+/// Compares each of `files` in `fresh_dir` with `tests/golden/<sub>/` byte for byte; with
+/// `UPDATE_GOLDEN=1` rewrites the golden copies instead.
+pub fn check_golden_files(fresh_dir: &Path, files: &[String], sub: &str) {
+    let golden = root().join("tests/golden").join(sub);
+    for f in files {
+        let fresh = std::fs::read_to_string(fresh_dir.join(f)).unwrap();
+        if std::env::var_os("UPDATE_GOLDEN").is_some() {
+            std::fs::create_dir_all(&golden).unwrap();
+            std::fs::write(golden.join(f), &fresh).unwrap();
+        } else {
+            let committed = std::fs::read_to_string(golden.join(f)).unwrap_or_default();
+            assert!(
+                committed == fresh,
+                "tests/golden/{sub}/{f} differs; rerun with UPDATE_GOLDEN=1 if intended"
+            );
+        }
+    }
+}
+
+/// Runs `cmd` with `input` on its stdin and returns its stdout; the input is written from
+/// another thread, so a child whose output fills its pipe first cannot deadlock us.
+pub fn run_with_input(cmd: &mut Command, input: String) -> String {
+    use std::io::Write as _;
+    use std::process::Stdio;
+    let mut child = cmd
+        .stdin(Stdio::piped())
+        .stdout(Stdio::piped())
+        .spawn()
+        .unwrap_or_else(|e| panic!("{cmd:?}: {e}"));
+    let mut stdin = child.stdin.take().unwrap();
+    let writer = std::thread::spawn(move || stdin.write_all(input.as_bytes()).unwrap());
+    let o = child.wait_with_output().unwrap();
+    writer.join().unwrap();
+    assert!(o.status.success(), "{cmd:?} failed: {}", o.status);
+    String::from_utf8(o.stdout).unwrap()
+}
+
+/// Lines of three f32 bit patterns in hex (what the autopilot drivers print).
+pub fn hex_triples(out: &str) -> Vec<[f32; 3]> {
+    out.lines()
+        .map(|l| {
+            let v: Vec<f32> = l
+                .split_whitespace()
+                .map(|h| f32::from_bits(u32::from_str_radix(h, 16).unwrap()))
+                .collect();
+            assert_eq!(v.len(), 3, "`{l}`");
+            [v[0], v[1], v[2]]
+        })
+        .collect()
+}
