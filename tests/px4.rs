@@ -225,4 +225,18 @@ fn px4_target_refuses_a_model_it_cannot_fly() {
     assert_eq!(o.status.code(), Some(2), "{err}");
     assert!(err.contains("--target") && err.contains("2-input"), "{err}");
     assert!(!out.exists());
+    // An unknown target is a usage error naming the flag and the known values.
+    let o = anfis(&[
+        "codegen",
+        "--target",
+        "betaflight",
+        "--model",
+        model().to_str().unwrap(),
+        "--out-dir",
+        out.to_str().unwrap(),
+    ]);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(2), "{err}");
+    assert!(err.contains("--target") && err.contains("px4"), "{err}");
+    assert!(!out.exists());
 }
