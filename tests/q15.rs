@@ -382,3 +382,59 @@ fn q15_refusals_name_the_flag() {
         assert!(!out.join("single.c").exists() && !out.join("wide.c").exists());
     }
 }
+
+/// The Q15 C on the emulated Cortex-M3 (no FPU, soft-float ABI) and M4F gives the host's
+/// outputs bit for bit on codes spread over every input's whole range and its ends.
+#[test]
+fn q15_runs_on_emulated_cortex_m3_and_m4f_like_the_host() {
+    use anfis_native::cortex_m;
+    if !cortex_m::available() {
+        assert!(
+            !on_ci(),
+            "arm-none-eabi-gcc or qemu-system-arm missing; .ci/run installs them"
+        );
+        eprintln!("skipped: arm-none-eabi-gcc / qemu-system-arm not installed");
+        return;
+    }
+    let dir = tmpdir("q15-arm");
+    for (model, name, _) in CASES {
+        let fis: Fis = anfis::io::read_fis(&root().join("tests/data").join(model)).unwrap();
+        let n = fis.n_inputs();
+        // Codes: the ends, zero, and a stride through the whole range, per input.
+        let axis: Vec<i16> = [-32768i32, -32767, -1, 0, 1, 32766, 32767]
+            .into_iter()
+            .chain((-32768..32768).step_by(4099))
+            .map(|v| v as i16)
+            .collect();
+        let count = axis.len().pow(n as u32).min(4096);
+        let codes: Vec<Vec<i16>> = (0..count)
+            .map(|idx| {
+                let mut rest = idx;
+                (0..n)
+                    .map(|_| {
+                        let v = axis[rest % axis.len()];
+                        rest /= axis.len();
+                        v
+                    })
+                    .collect()
+            })
+            .collect();
+        let flat: Vec<String> = codes.iter().flatten().map(|v| v.to_string()).collect();
+        let main = format!(
+            "#include <stdio.h>\n#include \"{name}.h\"\nstatic const int16_t V[] = {{{}}};\nint main(void) {{\n    unsigned i;\n    for (i = 0; i < {count}u; ++i) printf(\"%d\\n\", (int){name}_eval_q15(&V[i * {n}u]));\n    return 0;\n}}\n",
+            flat.join(", ")
+        );
+        let c = golden_dir().join(format!("{name}.c"));
+        let input: String = codes
+            .iter()
+            .map(|c| c.iter().map(|v| format!("{v} ")).collect::<String>() + "\n")
+            .collect();
+        let host = run_lines(&c_exe(name, n, &dir), &input);
+        for board in [cortex_m::M3, cortex_m::M4F] {
+            let out = cortex_m::run_main(&board, &main, &c, &dir, CFLAGS)
+                .unwrap_or_else(|e| panic!("{name} on {}: {e}", board.name));
+            let arm: Vec<i16> = out.lines().map(|l| l.trim().parse().unwrap()).collect();
+            assert_eq!(arm, host, "{name} on {} differs from the host", board.name);
+        }
+    }
+}

@@ -115,6 +115,28 @@ pub fn run_on(
         .file_stem()
         .and_then(|s| s.to_str())
         .ok_or("the C file has no name")?;
+    parse(&run_main(
+        board,
+        &harness(stem, vectors),
+        c,
+        scratch,
+        cflags,
+    )?)
+}
+
+/// Builds `main` (a C `main`, e.g. [`harness`]) with the generated `c` for `board` and
+/// returns what it printed under QEMU.
+pub fn run_main(
+    board: &Board,
+    main: &str,
+    c: &Path,
+    scratch: &Path,
+    cflags: &[&str],
+) -> Result<String, String> {
+    let stem = c
+        .file_stem()
+        .and_then(|s| s.to_str())
+        .ok_or("the C file has no name")?;
     std::fs::create_dir_all(scratch).map_err(|e| e.to_string())?;
     let write = |name: &str, text: &str| {
         let p = scratch.join(name);
@@ -124,10 +146,7 @@ pub fn run_on(
     };
     let start = write("start.c", START_C)?;
     let link = write("link.ld", LINK_LD)?;
-    let main = write(
-        &format!("main_{stem}_{}.c", board.name),
-        &harness(stem, vectors),
-    )?;
+    let main = write(&format!("main_{stem}_{}.c", board.name), main)?;
     let elf = scratch.join(format!("{stem}-{}.elf", board.name));
     let include = format!("-I{}", c.parent().unwrap_or(Path::new(".")).display());
     run_command(
@@ -143,14 +162,13 @@ pub fn run_on(
             .args(["-lm", "-o"])
             .arg(&elf),
     )?;
-    let out = run_command(
+    run_command(
         Command::new("timeout")
             .args(["120", "qemu-system-arm", "-M", board.machine, "-nographic"])
             .args(["-semihosting-config", "enable=on,target=native"])
             .args(["-icount", "shift=0", "-kernel"])
             .arg(&elf),
-    )?;
-    parse(&out)
+    )
 }
 
 /// A C `main` for the generated `<name>.h`: `vs` as bit patterns, each output printed as
