@@ -290,6 +290,48 @@ fn controller(fis: &Fis, spec: &ControllerSpec) -> Result<EmitController, Codege
     })
 }
 
+/// The f32 input ranges of `fis`, refused where single precision cannot hold them.
+pub fn ranges_f32(fis: &Fis) -> Result<(Vec<f32>, Vec<f32>), CodegenError> {
+    let end = |k: usize| {
+        fis.inputs
+            .iter()
+            .enumerate()
+            .map(|(i, v)| f32_of(v.range[k], &format!("input {} range", i + 1)))
+            .collect::<Result<Vec<_>, _>>()
+    };
+    Ok((end(0)?, end(1)?))
+}
+
+/// The table size `sizing` asks for: given, the default, or the smallest meeting an error
+/// target measured on the f32 table over [lo, hi].
+pub fn lut_size(
+    fis: &Fis,
+    reference: Reference,
+    lo: &[f32],
+    hi: &[f32],
+    sizing: &LutSizing,
+) -> Result<Vec<usize>, CodegenError> {
+    match sizing {
+        LutSizing::Size(s) => lut::check_size(fis, s),
+        LutSizing::Default => lut::check_size(fis, &lut::default_size(fis.n_inputs())).map_err(|_| {
+            CodegenError::Option {
+                flag: "--variant".into(),
+                message: format!(
+                    "a table over {} inputs needs at least 2^{} entries, more than the {} this generator writes: use --variant eval",
+                    fis.n_inputs(),
+                    fis.n_inputs(),
+                    lut::MAX_ENTRIES
+                ),
+            }
+        }),
+        LutSizing::MaxError(e) => lut::size_for_error(fis, reference, lo, hi, *e, None),
+        LutSizing::Budget {
+            error,
+            max_per_input,
+        } => lut::size_for_error(fis, reference, lo, hi, *error, Some(*max_per_input)),
+    }
+}
+
 impl EmitModel {
     /// Builds the tables for `opts`; also returns the table size for lut.
     pub fn build(
@@ -297,18 +339,7 @@ impl EmitModel {
         reference: Reference,
         opts: &Options,
     ) -> Result<(EmitModel, Option<Vec<usize>>), CodegenError> {
-        let lo = fis
-            .inputs
-            .iter()
-            .enumerate()
-            .map(|(i, v)| f32_of(v.range[0], &format!("input {} range", i + 1)))
-            .collect::<Result<Vec<_>, _>>()?;
-        let hi = fis
-            .inputs
-            .iter()
-            .enumerate()
-            .map(|(i, v)| f32_of(v.range[1], &format!("input {} range", i + 1)))
-            .collect::<Result<Vec<_>, _>>()?;
+        let (lo, hi) = ranges_f32(fis)?;
         let (kind, size) = match &opts.variant {
             Variant::Eval => (EmitKind::Eval(eval_tables(fis)?), None),
             Variant::LutQ15(_) => {
@@ -317,28 +348,7 @@ impl EmitModel {
                 ))
             }
             Variant::Lut(sizing) => {
-                let size = match sizing {
-                    LutSizing::Size(s) => lut::check_size(fis, s)?,
-                    LutSizing::Default => lut::check_size(fis, &lut::default_size(fis.n_inputs()))
-                        .map_err(|_| CodegenError::Option {
-                            flag: "--variant".into(),
-                            message: format!(
-                                "a table over {} inputs needs at least 2^{} entries, more than the {} this generator writes: use --variant eval",
-                                fis.n_inputs(),
-                                fis.n_inputs(),
-                                lut::MAX_ENTRIES
-                            ),
-                        })?,
-                    LutSizing::MaxError(e) => {
-                        lut::size_for_error(fis, reference, &lo, &hi, *e, None)?
-                    }
-                    LutSizing::Budget {
-                        error,
-                        max_per_input,
-                    } => {
-                        lut::size_for_error(fis, reference, &lo, &hi, *error, Some(*max_per_input))?
-                    }
-                };
+                let size = lut_size(fis, reference, &lo, &hi, sizing)?;
                 (
                     EmitKind::Lut(lut::build(fis, reference, &size)?),
                     Some(size),

@@ -186,12 +186,8 @@ fn generate_q15(
         });
     }
     // The size is chosen as for the f32 table (the Q15 one is then measured on its own).
-    let f32_opts = Options {
-        variant: Variant::Lut(sizing.clone()),
-        ..opts.clone()
-    };
-    let (_, size) = emit::EmitModel::build(fis, reference, &f32_opts)?;
-    let size = size.expect("a lut has a size");
+    let (lo, hi) = emit::ranges_f32(fis)?;
+    let size = emit::lut_size(fis, reference, &lo, &hi, sizing)?;
     let table = q15::build(fis, reference, &size);
     let (max_abs_error, probe_points) = q15::error(&table, reference, Q15_PROBES);
     let header = emit::header_lines(fis, src, opts, Some(&size), max_abs_error, probe_points);

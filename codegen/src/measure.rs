@@ -140,15 +140,20 @@ pub fn eval_error(
 }
 
 /// A fixed-seed 64-bit LCG (Knuth's MMIX constants): deterministic probe points.
-struct Lcg(u64);
+pub(crate) struct Lcg(u64);
 
 impl Lcg {
     fn new() -> Lcg {
-        Lcg(0x2545_f491_4f6c_dd1d)
+        Lcg::with_seed(0x2545_f491_4f6c_dd1d)
+    }
+
+    /// A stream from `seed`.
+    pub(crate) fn with_seed(seed: u64) -> Lcg {
+        Lcg(seed)
     }
 
     /// A uniform number in [0, 1).
-    fn unit(&mut self) -> f64 {
+    pub(crate) fn unit(&mut self) -> f64 {
         self.0 = self
             .0
             .wrapping_mul(6_364_136_223_846_793_005)

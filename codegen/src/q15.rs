@@ -126,13 +126,7 @@ pub fn eval(t: &Q15Table, inputs: &[i16]) -> i16 {
 #[allow(clippy::needless_range_loop)] // indices over the inputs, as in the runtime
 pub fn error(t: &Q15Table, reference: Reference, probes: usize) -> (f64, usize) {
     let n = t.size.len();
-    let mut state = 0x9e37_79b9_7f4a_7c15u64;
-    let mut unit = || {
-        state = state
-            .wrapping_mul(6_364_136_223_846_793_005)
-            .wrapping_add(1_442_695_040_888_963_407);
-        (state >> 11) as f64 / (1u64 << 53) as f64
-    };
+    let mut rng = crate::measure::Lcg::with_seed(0x9e37_79b9_7f4a_7c15);
     let mut worst = 0.0f64;
     let mut count = 0;
     let (mut x, mut xc, mut q) = (vec![0.0; n], vec![0.0; n], vec![0i16; n]);
@@ -162,7 +156,7 @@ pub fn error(t: &Q15Table, reference: Reference, probes: usize) -> (f64, usize) 
     }
     for _ in 0..probes {
         for i in 0..n {
-            x[i] = t.lo[i] + (t.hi[i] - t.lo[i]) * unit();
+            x[i] = t.lo[i] + (t.hi[i] - t.lo[i]) * rng.unit();
         }
         probe(&x);
     }

@@ -152,6 +152,13 @@ impl Mutator {
         x
     }
 
+    /// The byte range of a random line of `x` (with its newline).
+    fn pick_line(&mut self, x: &[u8]) -> (usize, usize) {
+        let lines = line_starts(x);
+        let k = self.rng.gen_range(0..lines.len());
+        (lines[k], lines.get(k + 1).copied().unwrap_or(x.len()))
+    }
+
     fn pos(&mut self, x: &[u8]) -> usize {
         self.rng.gen_range(0..=x.len())
     }
@@ -188,9 +195,7 @@ impl Mutator {
             }
             5 => {
                 // Duplicate or drop a whole line.
-                let lines = line_starts(x);
-                let k = self.rng.gen_range(0..lines.len());
-                let (a, b) = (lines[k], lines.get(k + 1).copied().unwrap_or(x.len()));
+                let (a, b) = self.pick_line(x);
                 if self.rng.gen_bool(0.5) {
                     let line = x[a..b].to_vec();
                     x.splice(a..a, line);
@@ -201,10 +206,8 @@ impl Mutator {
             6 => {
                 // A line from another seed.
                 let other = &seeds[self.rng.gen_range(0..seeds.len())];
-                let lines = line_starts(other);
-                let k = self.rng.gen_range(0..lines.len());
-                let (a, b) = (lines[k], lines.get(k + 1).copied().unwrap_or(other.len()));
-                let at = line_starts(x)[self.rng.gen_range(0..line_starts(x).len())];
+                let (a, b) = self.pick_line(other);
+                let (at, _) = self.pick_line(x);
                 x.splice(at..at, other[a..b].iter().copied());
             }
             7 => {

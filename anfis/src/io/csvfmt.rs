@@ -3,8 +3,8 @@
 
 use std::path::Path;
 
+use crate::error::clip;
 use crate::error::{Error, Result};
-use crate::io::fis_text::clip;
 
 /// A numeric table read from CSV.
 #[derive(Debug, Clone, PartialEq)]

@@ -12,7 +12,7 @@ use std::fmt::Write as _;
 use std::path::Path;
 
 use super::model::{and_name, defuzz_name, make_consequent, make_mf, or_name, parse_methods};
-use crate::error::{Error, Result};
+use crate::error::{clip, Error, Result};
 use crate::fis::{Connective, Fis, Input, InputMf, Output, OutputMf, Rule};
 
 struct Section {
@@ -69,8 +69,6 @@ fn mf_parts(path: &Path, line: usize, v: &str) -> Result<(String, String, String
         .ok_or_else(bad)?;
     Ok((name, ty, rest.to_string()))
 }
-
-pub(crate) use crate::error::clip;
 
 fn numbers(path: &Path, line: usize, text: &str) -> Result<Vec<f64>> {
     let t = text.trim();
