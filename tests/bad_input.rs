@@ -91,8 +91,8 @@ fn cases() -> Vec<Case> {
             "[System]",
         ),
         (
-            "fis: mamdani",
-            fis_with("Type='sugeno'", "Type='mamdani'"),
+            "fis: not a MATLAB type",
+            fis_with("Type='sugeno'", "Type='tsk'"),
             ":3:",
         ),
         (

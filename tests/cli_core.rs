@@ -310,8 +310,8 @@ fn bad_models_exit_2_naming_file_and_line() {
             "rule 3",
         ),
         (
-            "mamdani.fis",
-            base.replace("Type='sugeno'", "Type='mamdani'"),
+            "type.fis",
+            base.replace("Type='sugeno'", "Type='tsk'"),
             ":3",
         ),
     ];
@@ -350,7 +350,7 @@ fn bad_models_exit_2_naming_file_and_line() {
         &m,
         std::fs::read_to_string(&good)
             .unwrap()
-            .replace("\"version\": 1", "\"version\": 2"),
+            .replace("\"version\": 1", "\"version\": 3"),
     )
     .unwrap();
     let o = anfis(&[
@@ -361,7 +361,7 @@ fn bad_models_exit_2_naming_file_and_line() {
         s(&data("mixed_inputs.csv")),
     ]);
     assert_eq!(o.status.code(), Some(2));
-    assert!(err(&o).contains("version 2"), "{}", err(&o));
+    assert!(err(&o).contains("version 3"), "{}", err(&o));
 }
 
 fn data(name: &str) -> PathBuf {

@@ -14,7 +14,7 @@ use std::process::Command;
 use anfis_native::cortex_m::{self, Board, Run, M3, M4F};
 
 use crate::golden::{c_files, model_for, CFLAGS};
-use crate::support::{on_ci, stated_bound, tmpdir, vectors};
+use crate::support::{on_ci, stated_bounds, tmpdir, vectors};
 
 /// Whether the cross toolchain and the emulator are here; under CI (which installs them)
 /// their absence is a failure.
@@ -72,52 +72,66 @@ fn generated_c_runs_on_emulated_cortex_m4f_and_m3() {
         let is_lut = text.contains("variant: lut");
         let vs = vectors(&fis);
         let stem = c.file_stem().unwrap().to_str().unwrap();
+        let m = fis.n_outputs();
         let host = on_host(c, &vs, &dir);
-        assert_eq!(host.outputs.len(), vs.len(), "{stem}: host output count");
+        assert_eq!(
+            host.outputs.len(),
+            vs.len() * m,
+            "{stem}: host output count"
+        );
         for b in &boards {
             let arm = cortex_m::run_on(b, c, &vs, &dir, CFLAGS)
                 .unwrap_or_else(|e| panic!("{stem} on {}: {e}", b.name));
             assert_eq!(
                 arm.outputs.len(),
-                vs.len(),
+                vs.len() * m,
                 "{stem} on {}: output count",
                 b.name
             );
             let mut same = 0;
-            let mut worst = 0.0f64;
+            // Per output: the largest |target − host|.
+            let mut worst = vec![0.0f64; m];
             for (k, (&a, &h)) in arm.outputs.iter().zip(&host.outputs).enumerate() {
                 let (fa, fh) = (f32::from_bits(a), f32::from_bits(h));
                 assert!(
                     fa.is_finite(),
                     "{stem} on {}: non-finite output at {:?}",
                     b.name,
-                    vs[k]
+                    vs[k / m]
                 );
                 if a == h {
                     same += 1;
                 }
-                worst = worst.max((fa as f64 - fh as f64).abs());
+                worst[k % m] = worst[k % m].max((fa as f64 - fh as f64).abs());
             }
             if is_lut {
                 assert_eq!(
                     same,
-                    vs.len(),
+                    vs.len() * m,
                     "{stem} on {}: lut differs from the host",
                     b.name
                 );
             } else {
-                let scale = host
-                    .outputs
-                    .iter()
-                    .map(|&h| f32::from_bits(h).abs())
-                    .fold(0.0f32, f32::max);
-                let tol = stated_bound(&text) + (scale * f32::EPSILON) as f64;
-                assert!(
-                    worst <= tol,
-                    "{stem} on {}: max |target − host| {worst} > {tol}",
-                    b.name
-                );
+                let bounds = stated_bounds(&text, m);
+                for j in 0..m {
+                    let scale = host
+                        .outputs
+                        .iter()
+                        .skip(j)
+                        .step_by(m)
+                        .map(|&h| f32::from_bits(h).abs())
+                        .fold(0.0f32, f32::max);
+                    let tol = bounds[j] + (scale * f32::EPSILON) as f64;
+                    assert!(
+                        worst[j] <= tol,
+                        "{stem} on {} output {}: max |target − host| {} > {tol}",
+                        b.name,
+                        j + 1,
+                        worst[j]
+                    );
+                }
             }
+            let worst = worst.iter().copied().fold(0.0, f64::max);
             let (stack, instructions) =
                 (arm.stack_bytes.unwrap(), arm.instructions_per_eval.unwrap());
             assert!(
@@ -128,7 +142,7 @@ fn generated_c_runs_on_emulated_cortex_m4f_and_m3() {
             let line = format!(
                 "{stem} on {}: {same}/{} outputs bit-identical to the host, max |Δ| {worst:.3e}, stack {} B, {} instructions per evaluation",
                 b.name,
-                vs.len(),
+                vs.len() * m,
                 stack,
                 instructions
             );

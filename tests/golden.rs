@@ -82,6 +82,55 @@ fn golden_cases() -> Vec<(&'static str, &'static str, Vec<&'static str>)> {
             "mixed_lut",
             vec!["--lang", "rust", "--variant", "lut", "--lut-size", "9x7x5"],
         ),
+        // Mamdani, three outputs, every MF family among the output sets, NOT consequents,
+        // don't-care consequents, OR rules and weights.
+        (
+            "mamdani_3out.fis",
+            "mamdani3_eval",
+            vec!["--lang", "c", "--variant", "eval"],
+        ),
+        (
+            "mamdani_3out.fis",
+            "mamdani3_lut",
+            vec!["--lang", "c", "--variant", "lut", "--lut-size", "33x33"],
+        ),
+        (
+            "mamdani_3out.fis",
+            "mamdani3_eval",
+            vec!["--lang", "rust", "--variant", "eval"],
+        ),
+        (
+            "mamdani_3out.fis",
+            "mamdani3_lut",
+            vec!["--lang", "rust", "--variant", "lut", "--lut-size", "33x33"],
+        ),
+        // MATLAB's tipper (one output, centroid).
+        (
+            "tipper.fis",
+            "tipper_eval",
+            vec!["--lang", "c", "--variant", "eval"],
+        ),
+        // Sugeno, two outputs, don't-care consequents per output.
+        (
+            "sugeno_2out.fis",
+            "sugeno2_eval",
+            vec!["--lang", "c", "--variant", "eval"],
+        ),
+        (
+            "sugeno_2out.fis",
+            "sugeno2_lut",
+            vec!["--lang", "c", "--variant", "lut", "--lut-size", "17x17"],
+        ),
+        (
+            "sugeno_2out.fis",
+            "sugeno2_eval",
+            vec!["--lang", "rust", "--variant", "eval"],
+        ),
+        (
+            "sugeno_2out.fis",
+            "sugeno2_lut",
+            vec!["--lang", "rust", "--variant", "lut", "--lut-size", "17x17"],
+        ),
         // Names with comment terminators, a trigraph, backslashes, quotes, `#` and
         // non-ASCII text, in every template.
         (
@@ -175,17 +224,13 @@ pub(crate) fn c_files() -> Vec<PathBuf> {
 
 pub(crate) fn model_for(c: &Path) -> anfis::fis::Fis {
     let stem = c.file_stem().unwrap().to_str().unwrap();
-    if ["mixed", "single", "hostile"]
-        .iter()
-        .any(|p| stem.starts_with(p))
-    {
-        let path = root()
-            .join("tests/data")
-            .join(format!("{}.fis", stem.split('_').next().unwrap()));
-        anfis::io::read_fis(&path).unwrap()
-    } else {
-        default_set(stem).fis
-    }
+    let file = match stem.split('_').next().unwrap() {
+        "mamdani3" => "mamdani_3out",
+        "sugeno2" => "sugeno_2out",
+        p @ ("mixed" | "single" | "hostile" | "tipper") => p,
+        _ => return default_set(stem).fis,
+    };
+    anfis::io::read_fis(&root().join("tests/data").join(format!("{file}.fis"))).unwrap()
 }
 
 fn cc(args: &[&str]) -> std::process::Output {
@@ -251,7 +296,7 @@ fn harness(c: &Path, dir: &Path, with_step: bool) -> PathBuf {
         String::new()
     };
     let main = format!(
-        "#include <stdio.h>\n#include <string.h>\n#include \"{name}.h\"\nint main(int argc, char **argv) {{\n    float in[{upper}_NUM_INPUTS];\n    int i;\n    (void)argv;\n{step}    for (;;) {{\n        for (i = 0; i < {upper}_NUM_INPUTS; ++i) if (scanf(\"%f\", &in[i]) != 1) return 0;\n        printf(\"%.9g\\n\", (double){name}_eval(in));\n    }}\n}}\n"
+        "#include <stdio.h>\n#include <string.h>\n#include \"{name}.h\"\nint main(int argc, char **argv) {{\n    float in[{upper}_NUM_INPUTS];\n    float out[{upper}_NUM_OUTPUTS];\n    int i;\n    (void)argv;\n{step}    for (;;) {{\n        for (i = 0; i < {upper}_NUM_INPUTS; ++i) if (scanf(\"%f\", &in[i]) != 1) return 0;\n        {name}_eval_all(in, out);\n        for (i = 0; i < {upper}_NUM_OUTPUTS; ++i) printf(\"%.9g \", (double)out[i]);\n#if {upper}_NUM_OUTPUTS == 1\n        printf(\"%.9g\", (double){name}_eval(in));\n#endif\n        printf(\"\\n\");\n    }}\n}}\n"
     );
     let main_c = dir.join(format!("main_{name}.c"));
     std::fs::write(&main_c, main).unwrap();
@@ -272,6 +317,14 @@ fn harness(c: &Path, dir: &Path, with_step: bool) -> PathBuf {
 }
 
 fn run(exe: &Path, args: &[&str], input: &str) -> Vec<f64> {
+    run_rows(exe, args, input)
+        .into_iter()
+        .map(|r| r[0])
+        .collect()
+}
+
+/// Each output line of the harness as its numbers.
+fn run_rows(exe: &Path, args: &[&str], input: &str) -> Vec<Vec<f64>> {
     let mut child = Command::new(exe)
         .args(args)
         .stdin(Stdio::piped())
@@ -288,7 +341,7 @@ fn run(exe: &Path, args: &[&str], input: &str) -> Vec<f64> {
     String::from_utf8(out.stdout)
         .unwrap()
         .lines()
-        .map(|l| l.parse().unwrap())
+        .map(|l| l.split_whitespace().map(|v| v.parse().unwrap()).collect())
         .collect()
 }
 
@@ -297,14 +350,17 @@ fn compiled_c_matches_the_core_on_golden_vectors() {
     let dir = tmpdir("cvec");
     for c in c_files() {
         let fis = model_for(&c);
+        let m = fis.n_outputs();
         let text = std::fs::read_to_string(&c).unwrap();
         let is_lut = text.contains("variant: lut");
-        let span = fis.output.range[1] - fis.output.range[0];
-        // eval: within 1e-5 of the output span; lut: within the bound the file states.
-        let tol = if is_lut {
-            stated_bound(&text)
+        // eval: within 1e-5 of each output's span; lut: within the bound the file states.
+        let tol: Vec<f64> = if is_lut {
+            stated_bounds(&text, m)
         } else {
-            1e-5 * span
+            fis.outputs
+                .iter()
+                .map(|o| 1e-5 * (o.range[1] - o.range[0]))
+                .collect()
         };
         let exe = harness(&c, &dir, false);
         let vs = vectors(&fis);
@@ -313,14 +369,40 @@ fn compiled_c_matches_the_core_on_golden_vectors() {
             .map(|v| v.iter().map(|x| format!("{x:?} ")).collect::<String>() + "\n")
             .collect::<String>()
             .replace("NaN", "nan");
-        let got = run(&exe, &[], &input);
+        let got = run_rows(&exe, &[], &input);
         assert_eq!(got.len(), vs.len(), "{}", c.display());
-        let mut worst = 0.0f64;
+        let mut worst = vec![0.0f64; m];
         for (v, g) in vs.iter().zip(&got) {
-            assert!(g.is_finite(), "{}: non-finite output at {v:?}", c.display());
-            worst = worst.max((g - reference(&fis, v)).abs());
+            // eval_all's outputs, then (single-output files) eval's, which must agree.
+            assert_eq!(g.len(), if m == 1 { 2 } else { m }, "{}", c.display());
+            if m == 1 {
+                assert_eq!(
+                    g[0].to_bits(),
+                    g[1].to_bits(),
+                    "{}: eval vs eval_all",
+                    c.display()
+                );
+            }
+            let want = reference_all(&fis, v);
+            for j in 0..m {
+                assert!(
+                    g[j].is_finite(),
+                    "{}: non-finite output at {v:?}",
+                    c.display()
+                );
+                worst[j] = worst[j].max((g[j] - want[j]).abs());
+            }
         }
-        assert!(worst <= tol, "{}: max error {worst} > {tol}", c.display());
+        for j in 0..m {
+            assert!(
+                worst[j] <= tol[j],
+                "{} output {}: max error {} > {}",
+                c.display(),
+                j + 1,
+                worst[j],
+                tol[j]
+            );
+        }
     }
 }
 
@@ -341,7 +423,7 @@ fn check_step(
     let mut integral = set
         .integral
         .map(|i| anfis::control::IntegralState::new(i, ts));
-    let span = fis.output.range[1] - fis.output.range[0];
+    let span = fis.output().range[1] - fis.output().range[0];
     let r = fis.inputs[0].range;
     let mut filt = anfis::control::DerivativeFilter::new(n, ts, derivative, init);
     let mut input = String::new();
@@ -356,7 +438,7 @@ fn check_step(
         let de = filt.step(e);
         let ui = integral.as_mut().map_or(0.0, |s| s.step(e));
         let u = (reference(fis, &[e as f32, de as f32]) + ui)
-            .clamp(fis.output.range[0], fis.output.range[1]);
+            .clamp(fis.output().range[0], fis.output().range[1]);
         input.push_str(&format!("0 {y:?}\n"));
         want.push(u);
     }

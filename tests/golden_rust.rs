@@ -59,11 +59,106 @@ mod single_eval;
 #[path = "golden/single_lut.rs"]
 mod single_lut;
 
+#[allow(dead_code)]
+#[rustfmt::skip]
+#[path = "golden/mamdani3_eval.rs"]
+mod mamdani3_eval;
+#[allow(dead_code)]
+#[rustfmt::skip]
+#[path = "golden/mamdani3_lut.rs"]
+mod mamdani3_lut;
+#[allow(dead_code)]
+#[rustfmt::skip]
+#[path = "golden/sugeno2_eval.rs"]
+mod sugeno2_eval;
+#[allow(dead_code)]
+#[rustfmt::skip]
+#[path = "golden/sugeno2_lut.rs"]
+mod sugeno2_lut;
+
 use crate::support::*;
+
+/// A generated module's `eval_all` against the core, output by output: within 1e-5 of
+/// each output's span (eval) or the bound the file states for it (lut).
+fn check_all<const N: usize, const M: usize>(
+    fis: &anfis::fis::Fis,
+    file: &str,
+    eval_all: fn(&[f32; N]) -> [f32; M],
+) {
+    let text = std::fs::read_to_string(root().join(file)).unwrap();
+    assert_eq!(fis.n_outputs(), M, "{file}");
+    let tol: Vec<f64> = if text.contains("variant: lut") {
+        stated_bounds(&text, M)
+    } else {
+        fis.outputs
+            .iter()
+            .map(|o| 1e-5 * (o.range[1] - o.range[0]))
+            .collect()
+    };
+    let mut worst = [0.0f64; M];
+    for v in vectors(fis) {
+        let x: [f32; N] = v.clone().try_into().unwrap();
+        let got = eval_all(&x);
+        let want = reference_all(fis, &v);
+        for j in 0..M {
+            assert!(got[j].is_finite(), "{file}: non-finite at {v:?}");
+            worst[j] = worst[j].max((got[j] as f64 - want[j]).abs());
+        }
+    }
+    for j in 0..M {
+        assert!(
+            worst[j] <= tol[j],
+            "{file} output {}: max error {} > {}",
+            j + 1,
+            worst[j],
+            tol[j]
+        );
+    }
+}
+
+#[test]
+fn generated_rust_matches_the_core_for_every_output() {
+    let read = |f: &str| anfis::io::read_fis(&root().join("tests/data").join(f)).unwrap();
+    let mamdani = read("mamdani_3out.fis");
+    check_all(
+        &mamdani,
+        "tests/golden/mamdani3_eval.rs",
+        mamdani3_eval::eval_all,
+    );
+    check_all(
+        &mamdani,
+        "tests/golden/mamdani3_lut.rs",
+        mamdani3_lut::eval_all,
+    );
+    let sugeno = read("sugeno_2out.fis");
+    check_all(
+        &sugeno,
+        "tests/golden/sugeno2_eval.rs",
+        sugeno2_eval::eval_all,
+    );
+    check_all(
+        &sugeno,
+        "tests/golden/sugeno2_lut.rs",
+        sugeno2_lut::eval_all,
+    );
+    // A single-output module's eval is its eval_all's only output.
+    let mixed = read("mixed.fis");
+    for v in vectors(&mixed) {
+        let x: [f32; 3] = v.try_into().unwrap();
+        assert_eq!(
+            mixed_eval::eval(&x).to_bits(),
+            mixed_eval::eval_all(&x)[0].to_bits()
+        );
+        assert_eq!(
+            mixed_lut::eval(&x).to_bits(),
+            mixed_lut::eval_all(&x)[0].to_bits()
+        );
+    }
+}
 
 fn check<const N: usize>(fis: &anfis::fis::Fis, file: &str, eval: fn(&[f32; N]) -> f32) {
     let text = std::fs::read_to_string(root().join(file)).unwrap();
-    let span = fis.output.range[1] - fis.output.range[0];
+    let span = fis.output().range[1] - fis.output().range[0];
     let tol = if text.contains("variant: lut") {
         stated_bound(&text)
     } else {
@@ -134,7 +229,7 @@ fn rust_controller_follows_the_filter() {
         settings.derivative,
         model.loop_init(std::path::Path::new("model")).unwrap(),
     );
-    let span = fis.output.range[1] - fis.output.range[0];
+    let span = fis.output().range[1] - fis.output().range[0];
     let mut worst = 0.0f64;
     for k in 0..300 {
         let y = (1.5 * (0.9 * k as f64 * ts).cos()) as f32;
@@ -145,7 +240,7 @@ fn rust_controller_follows_the_filter() {
         let de = filt.step(e);
         let ui = integral.as_mut().map_or(0.0, |s| s.step(e));
         let want = (reference(fis, &[e as f32, de as f32]) + ui)
-            .clamp(fis.output.range[0], fis.output.range[1]);
+            .clamp(fis.output().range[0], fis.output().range[1]);
         worst = worst.max((c.step(0.0, y) as f64 - want).abs());
     }
     assert!(worst <= 1e-4 * span, "{worst}");

@@ -237,7 +237,7 @@ fn q15_c_and_rust_agree_and_meet_the_stated_bound_off_grid() {
         let n = fis.n_inputs();
         let text = std::fs::read_to_string(golden_dir().join(format!("{name}.c"))).unwrap();
         let bound = stated_bound(&text);
-        let [olo, ohi] = fis.output.range;
+        let [olo, ohi] = fis.output().range;
         let mut state = 0x51u64;
         let mut unit = || {
             state = state

@@ -13,6 +13,8 @@ mod exit_codes;
 mod fuzz;
 mod golden;
 mod golden_rust;
+mod mamdani;
+mod octave;
 mod px4;
 mod q15;
 mod support;

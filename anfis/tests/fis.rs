@@ -141,13 +141,13 @@ fn two_input_system(and: AndMethod, or: OrMethod, defuzz: Defuzz) -> Fis {
         vec![
             Rule {
                 antecedent: vec![1, 2],
-                consequent: 1,
+                consequents: vec![1],
                 weight: 1.0,
                 connective: Connective::And,
             },
             Rule {
                 antecedent: vec![-1, 0],
-                consequent: 2,
+                consequents: vec![2],
                 weight: 0.5,
                 connective: Connective::Or,
             },
@@ -191,6 +191,7 @@ fn operators_and_defuzzification() {
         let want = match defuzz {
             Defuzz::WtAver => (w1 * 2.0 + w2 * z2) / (w1 + w2),
             Defuzz::WtSum => w1 * 2.0 + w2 * z2,
+            other => unreachable!("{other:?} is not a Sugeno method"),
         };
         let got = fis.eval(&x);
         assert!(
@@ -205,7 +206,7 @@ fn probor_folds_over_antecedents() {
     let mut fis = two_input_system(AndMethod::Prod, OrMethod::ProbOr, Defuzz::WtSum);
     fis.rules = vec![Rule {
         antecedent: vec![1, 2],
-        consequent: 1,
+        consequents: vec![1],
         weight: 1.0,
         connective: Connective::Or,
     }];
@@ -255,7 +256,7 @@ fn training_gradient_matches_finite_differences() {
     ] {
         let mut fis = genfis1(&data, &[3, 4], &[kind, kind], Order::First).unwrap();
         // Give the consequents something nonzero so the premise gradient is not trivial.
-        for (k, m) in fis.output.mfs.iter_mut().enumerate() {
+        for (k, m) in fis.output_mut().mfs.iter_mut().enumerate() {
             m.consequent = Consequent::Linear(vec![0.01 * k as f64, -0.02, 0.1 + 0.03 * k as f64]);
         }
         let (sse, g) = sse_gradient(&fis, &data).unwrap();
@@ -356,7 +357,7 @@ fn rules_that_never_fire_do_not_give_nan() {
         }
     }
     let r = train(init, &d, None, &TrainOptions::default(), &mut |_| {}).unwrap();
-    for m in &r.fis.output.mfs {
+    for m in &r.fis.output().mfs {
         assert!(m.consequent.params().iter().all(|v| v.is_finite()));
     }
     assert!(r.best_train_rmse.is_finite());
@@ -379,7 +380,7 @@ fn genfis1_matches_matlab_initial_parameters() {
     assert_eq!(fis.rules[1].antecedent, vec![1, 2]);
     assert_eq!(fis.rules[3].antecedent, vec![2, 1]);
     assert_eq!(
-        fis.output.range,
+        fis.output().range,
         [data.y.iter().cloned().fold(f64::INFINITY, f64::min), 1.0]
     );
 }

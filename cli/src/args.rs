@@ -37,7 +37,7 @@ pub enum Command {
     Pipeline(PipelineArgs),
     /// Evaluate a model (JSON or MATLAB .fis) on a CSV of inputs.
     Eval(EvalArgs),
-    /// Convert a model between anfis JSON and MATLAB .fis.
+    /// Convert a model between anfis JSON, MATLAB .fis and fuzzylite FLL (FCL is read too).
     Export(ExportArgs),
     /// Host generated controllers for a verification (internal).
     #[command(hide = true)]
@@ -179,7 +179,7 @@ pub enum VariantArg {
 /// `anfis codegen`.
 #[derive(Debug, Args)]
 pub struct CodegenArgs {
-    /// Model (anfis JSON or MATLAB .fis).
+    /// Model (anfis JSON, MATLAB .fis, IEC 61131-7 FCL or fuzzylite FLL).
     #[arg(long)]
     pub model: PathBuf,
     /// Target language (plain sources; not with --target).
@@ -369,7 +369,7 @@ pub struct TrainArgs {
 /// `anfis eval`.
 #[derive(Debug, Args)]
 pub struct EvalArgs {
-    /// Model (anfis JSON or MATLAB .fis).
+    /// Model (anfis JSON, MATLAB .fis, IEC 61131-7 FCL or fuzzylite FLL).
     #[arg(long)]
     pub model: PathBuf,
     /// Input CSV: header, one column per model input in model order.
@@ -391,12 +391,14 @@ pub enum FormatArg {
     Fis,
     /// anfis model JSON.
     Json,
+    /// fuzzylite FLL text.
+    Fll,
 }
 
 /// `anfis export`.
 #[derive(Debug, Args)]
 pub struct ExportArgs {
-    /// Model (anfis JSON or MATLAB .fis).
+    /// Model (anfis JSON, MATLAB .fis, IEC 61131-7 FCL or fuzzylite FLL).
     #[arg(long)]
     pub model: PathBuf,
     /// Output format.

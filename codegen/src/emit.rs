@@ -2,8 +2,8 @@
 //! evaluation or interpolation, the controller constants, and the header text. Language
 //! backends only format these; templates only lay them out.
 
-use crate::spec::{ConsequentSpec, Reference, SystemSpec};
-pub use crate::tables::{EvalTables, LutTable};
+use crate::spec::{ConsequentSpec, Inference, Reference, SystemSpec};
+pub use crate::tables::{EvalTables, LutTable, MamdaniTables};
 
 use crate::{lut, CodegenError, Lang, LutSizing, Options, Source, Variant};
 
@@ -71,7 +71,7 @@ pub struct IntegralSpec {
 #[derive(Debug, Clone, PartialEq)]
 pub enum EmitKind {
     /// Direct evaluation.
-    Eval(EvalTables),
+    Eval(Box<EvalTables>),
     /// Interpolation.
     Lut(LutTable),
 }
@@ -131,10 +131,36 @@ fn f32_of(v: f64, what: &str) -> Result<f32, CodegenError> {
     Ok(f)
 }
 
+/// Most sample points of a Mamdani output the generated tables hold.
+pub const MAX_POINTS: usize = 4096;
+
+fn params_f32(p: &[f64], what: &str) -> Result<[f32; 4], CodegenError> {
+    if p.len() > 4 {
+        return Err(CodegenError::Unsupported(format!(
+            "{what} has {} parameters",
+            p.len()
+        )));
+    }
+    let mut q = [0.0f32; 4];
+    for (k, v) in p.iter().enumerate() {
+        q[k] = f32_of(*v, &format!("{what} parameter {}", k + 1))?;
+    }
+    Ok(q)
+}
+
+/// MATLAB's sample points of a range (`linspace`), in f64.
+pub fn sample_points(range: [f64; 2], points: usize) -> Vec<f64> {
+    (0..points)
+        .map(|k| crate::lut::grid_point(range[0], range[1], points, k))
+        .collect()
+}
+
 fn eval_tables(fis: &Fis) -> Result<EvalTables, CodegenError> {
     let n = fis.n_inputs();
+    let m = fis.n_outputs();
     let total_mfs = fis.n_input_mfs();
-    if fis.rules.is_empty() || total_mfs == 0 || fis.consequents.is_empty() {
+    let total_terms: usize = fis.outputs.iter().map(|o| o.terms.len()).sum();
+    if fis.rules.is_empty() || total_mfs == 0 || total_terms == 0 || m == 0 {
         return Err(CodegenError::Unsupported(
             "the model has no rules, input MFs or output MFs to evaluate".into(),
         ));
@@ -142,49 +168,69 @@ fn eval_tables(fis: &Fis) -> Result<EvalTables, CodegenError> {
     if n > 255
         || total_mfs > i16::MAX as usize
         || fis.rules.len() > u16::MAX as usize
-        || fis.consequents.len() > u16::MAX as usize
+        || total_terms > i16::MAX as usize
     {
-        return Err(CodegenError::Unsupported("the model is larger than the generated tables index (255 inputs, 32767 MFs, 65535 rules)".into()));
+        return Err(CodegenError::Unsupported("the model is larger than the generated tables index (255 inputs, 32767 MFs, 65535 rules, 32767 output MFs)".into()));
     }
+    let mamdani = match fis.inference {
+        Inference::Sugeno { .. } => None,
+        Inference::Mamdani {
+            imp_prod,
+            agg,
+            defuzz,
+            points,
+        } => {
+            if !(2..=MAX_POINTS).contains(&points) {
+                return Err(CodegenError::Unsupported(format!(
+                    "{points} defuzzification points: the generated tables hold 2 to {MAX_POINTS}"
+                )));
+            }
+            Some(MamdaniTables {
+                imp_prod,
+                agg: agg as u8,
+                defuzz: defuzz as u8,
+                points,
+            })
+        }
+    };
     let mut t = EvalTables {
         mf_kind: Vec::with_capacity(total_mfs),
         mf_input: Vec::with_capacity(total_mfs),
         mf_params: Vec::with_capacity(total_mfs),
         rule_ante: Vec::with_capacity(fis.rules.len() * n),
-        rule_cons: Vec::with_capacity(fis.rules.len()),
+        rule_cons: Vec::with_capacity(fis.rules.len() * m),
         rule_weight: Vec::with_capacity(fis.rules.len()),
         rule_or: Vec::with_capacity(fis.rules.len()),
-        cons: Vec::with_capacity(fis.consequents.len() * (n + 1)),
+        n_outputs: m,
+        cons: Vec::new(),
+        samples: Vec::new(),
+        mamdani,
         and_min: fis.and_min,
         or_max: fis.or_max,
-        wtsum: fis.wtsum,
-        default_output: f32_of(fis.default_output(), "output range midpoint")?,
+        wtsum: matches!(fis.inference, Inference::Sugeno { wtsum: true }),
+        default_output: Vec::with_capacity(m),
+        out_lo: Vec::with_capacity(m),
+        out_hi: Vec::with_capacity(m),
     };
     let mut offsets = Vec::with_capacity(n);
     for (i, inp) in fis.inputs.iter().enumerate() {
         offsets.push(t.mf_kind.len());
-        for (j, m) in inp.mfs.iter().enumerate() {
-            t.mf_kind.push(m.family.code());
+        for (j, mf) in inp.mfs.iter().enumerate() {
+            t.mf_kind.push(mf.family.code());
             t.mf_input.push(i as u8);
-            let mut p = [0.0f32; 4];
-            if m.params.len() > 4 {
-                return Err(CodegenError::Unsupported(format!(
-                    "input {} MF {} has {} parameters",
-                    i + 1,
-                    j + 1,
-                    m.params.len()
-                )));
-            }
-            for (k, v) in m.params.iter().enumerate() {
-                p[k] = f32_of(
-                    *v,
-                    &format!("input {} MF {} parameter {}", i + 1, j + 1, k + 1),
-                )?;
-            }
-            t.mf_params.push(p);
+            t.mf_params.push(params_f32(
+                &mf.params,
+                &format!("input {} MF {}", i + 1, j + 1),
+            )?);
         }
     }
-    for r in &fis.rules {
+    let mut term_base = Vec::with_capacity(m);
+    let mut base = 0usize;
+    for o in &fis.outputs {
+        term_base.push(base);
+        base += o.terms.len();
+    }
+    for (ri, r) in fis.rules.iter().enumerate() {
         for (i, &a) in r.antecedent.iter().enumerate() {
             let flat = if a == 0 {
                 0
@@ -193,38 +239,80 @@ fn eval_tables(fis: &Fis) -> Result<EvalTables, CodegenError> {
             };
             t.rule_ante.push(if a < 0 { -flat } else { flat });
         }
-        t.rule_cons.push(r.consequent as u16);
-        t.rule_weight.push(r.weight as f32);
-        if r.consequent > fis.consequents.len() {
+        if r.consequents.len() != m {
             return Err(CodegenError::Unsupported(format!(
-                "a rule names consequent {} of {}",
-                r.consequent,
-                fis.consequents.len()
+                "rule {} has {} consequents for {m} outputs",
+                ri + 1,
+                r.consequents.len()
             )));
         }
+        for (o, &c) in r.consequents.iter().enumerate() {
+            let k = c.unsigned_abs() as usize;
+            if k > fis.outputs[o].terms.len() || (c < 0 && mamdani.is_none()) {
+                return Err(CodegenError::Unsupported(format!(
+                    "rule {} names consequent {c} of output {} ({} MFs)",
+                    ri + 1,
+                    o + 1,
+                    fis.outputs[o].terms.len()
+                )));
+            }
+            let flat = if k == 0 { 0 } else { (term_base[o] + k) as i16 };
+            t.rule_cons.push(if c < 0 { -flat } else { flat });
+        }
+        t.rule_weight.push(r.weight as f32);
         t.rule_or.push(r.or as u8);
     }
-    for (j, c) in fis.consequents.iter().enumerate() {
-        match c {
-            ConsequentSpec::Linear(p) => {
-                if p.len() != n + 1 {
+    for (o, out) in fis.outputs.iter().enumerate() {
+        let at = |j: usize| format!("output {} MF {}", o + 1, j + 1);
+        t.default_output.push(f32_of(
+            out.midpoint(),
+            &format!("output {} range midpoint", o + 1),
+        )?);
+        t.out_lo
+            .push(f32_of(out.range[0], &format!("output {} range", o + 1))?);
+        t.out_hi
+            .push(f32_of(out.range[1], &format!("output {} range", o + 1))?);
+        let ys = mamdani.map(|mt| sample_points(out.range, mt.points));
+        for (j, c) in out.terms.iter().enumerate() {
+            match (c, &ys) {
+                (ConsequentSpec::Linear(p), None) => {
+                    if p.len() != n + 1 {
+                        return Err(CodegenError::Unsupported(format!(
+                            "{} has {} coefficients for {n} inputs",
+                            at(j),
+                            p.len()
+                        )));
+                    }
+                    for (k, v) in p.iter().enumerate() {
+                        t.cons
+                            .push(f32_of(*v, &format!("{} parameter {}", at(j), k + 1))?);
+                    }
+                }
+                (ConsequentSpec::Constant(c), None) => {
+                    t.cons.extend(std::iter::repeat_n(0.0, n));
+                    t.cons.push(f32_of(*c, &format!("{} constant", at(j)))?);
+                }
+                (ConsequentSpec::Set { samples, .. }, Some(ys)) => {
+                    // Sampled in f64 by the reference and rounded once, as MATLAB
+                    // precomputes them.
+                    if samples.len() != ys.len() {
+                        return Err(CodegenError::Unsupported(format!(
+                            "{} has {} samples for {} points",
+                            at(j),
+                            samples.len(),
+                            ys.len()
+                        )));
+                    }
+                    for (&v, &y) in samples.iter().zip(ys) {
+                        t.samples.push(f32_of(v, &format!("{} at y = {y}", at(j)))?);
+                    }
+                }
+                _ => {
                     return Err(CodegenError::Unsupported(format!(
-                        "output MF {} has {} coefficients for {n} inputs",
-                        j + 1,
-                        p.len()
-                    )));
+                        "{} does not match the system's inference type",
+                        at(j)
+                    )))
                 }
-                for (k, v) in p.iter().enumerate() {
-                    t.cons.push(f32_of(
-                        *v,
-                        &format!("output MF {} parameter {}", j + 1, k + 1),
-                    )?);
-                }
-            }
-            ConsequentSpec::Constant(c) => {
-                t.cons.extend(std::iter::repeat_n(0.0, n));
-                t.cons
-                    .push(f32_of(*c, &format!("output MF {} constant", j + 1))?);
             }
         }
     }
@@ -232,6 +320,16 @@ fn eval_tables(fis: &Fis) -> Result<EvalTables, CodegenError> {
 }
 
 fn controller(fis: &Fis, spec: &ControllerSpec) -> Result<EmitController, CodegenError> {
+    if fis.n_outputs() != 1 {
+        return Err(CodegenError::Option {
+            flag: "--controller".into(),
+            message: format!(
+                "the controller step drives one actuator: `{}` has {} outputs",
+                fis.name,
+                fis.n_outputs()
+            ),
+        });
+    }
     if fis.n_inputs() != 2 {
         return Err(CodegenError::Unsupported(format!(
             "--controller needs a two-input (e, de) model; `{}` has {} inputs",
@@ -341,7 +439,7 @@ impl EmitModel {
     ) -> Result<(EmitModel, Option<Vec<usize>>), CodegenError> {
         let (lo, hi) = ranges_f32(fis)?;
         let (kind, size) = match &opts.variant {
-            Variant::Eval => (EmitKind::Eval(eval_tables(fis)?), None),
+            Variant::Eval => (EmitKind::Eval(Box::new(eval_tables(fis)?)), None),
             Variant::LutQ15(_) => {
                 return Err(CodegenError::Unsupported(
                     "the Q15 table is built by `generate`, not as an f32 emit model".into(),
@@ -386,7 +484,7 @@ pub fn header_lines(
     src: &Source,
     opts: &Options,
     size: Option<&[usize]>,
-    err: f64,
+    err: &[f64],
     probes: usize,
 ) -> Vec<String> {
     let mut h = vec![
@@ -404,10 +502,47 @@ pub fn header_lines(
             inp.name, inp.range[0], inp.range[1]
         ));
     }
-    h.push(format!(
-        "output: {} in [{:?}, {:?}]",
-        fis.output_name, fis.output_range[0], fis.output_range[1]
-    ));
+    if fis.outputs.len() == 1 {
+        let o = &fis.outputs[0];
+        h.push(format!(
+            "output: {} in [{:?}, {:?}]",
+            o.name, o.range[0], o.range[1]
+        ));
+    } else {
+        h.push(format!("outputs ({}, in this order):", fis.outputs.len()));
+        for o in &fis.outputs {
+            h.push(format!(
+                "  {} in [{:?}, {:?}]",
+                o.name, o.range[0], o.range[1]
+            ));
+        }
+    }
+    if let Inference::Mamdani {
+        imp_prod,
+        agg,
+        defuzz,
+        points,
+    } = fis.inference
+    {
+        h.push(format!(
+            "inference: Mamdani, AND {}, OR {}, implication {}, aggregation {}, defuzzification {} over {points} points of each output range (MATLAB evalfis)",
+            if fis.and_min { "min" } else { "prod" },
+            if fis.or_max { "max" } else { "probor" },
+            if imp_prod { "prod" } else { "min" },
+            match agg {
+                crate::spec::Aggregation::Max => "max",
+                crate::spec::Aggregation::Sum => "sum",
+                crate::spec::Aggregation::ProbOr => "probor",
+            },
+            defuzz.name()
+        ));
+        if defuzz != crate::spec::Defuzzification::Centroid {
+            h.push(format!(
+                "{} picks one sample: where two tie in f64, the f32 code may pick the other (the error below includes the largest such step the probes found)",
+                defuzz.name()
+            ));
+        }
+    }
     let q15 = matches!(opts.variant, crate::Variant::LutQ15(_));
     let math = match opts.lang {
         Lang::C => "single precision, <math.h> expf/powf/fabsf",
@@ -445,9 +580,18 @@ pub fn header_lines(
     } else {
         "max |error|"
     };
-    h.push(format!(
-        "{what} vs the core's f64 evaluation: {err:.3e} on {probes} probe points"
-    ));
+    if let [e] = err {
+        h.push(format!(
+            "{what} vs the core's f64 evaluation: {e:.3e} on {probes} probe points"
+        ));
+    } else {
+        h.push(format!(
+            "{what} vs the core's f64 evaluation on {probes} probe points, per output:"
+        ));
+        for (o, e) in fis.outputs.iter().zip(err) {
+            h.push(format!("  {} {e:.3e}", o.name));
+        }
+    }
     if let Some(c) = &opts.controller {
         h.push(format!(
             "controller: e = setpoint - measurement, de filtered ({}) with N = {:?} 1/s at Ts = {:?} s, feed-forward {:?}, output clamped to [{:?}, {:?}], reset x_f = {}",

@@ -1,6 +1,7 @@
 //! # anfis-codegen
 //!
-//! Turns a Sugeno system of the anfis core into standalone firmware sources: C99 (`.h` +
+//! Turns a fuzzy system of the anfis core (Sugeno or Mamdani, any number of outputs) into
+//! standalone firmware sources: C99 (`.h` +
 //! `.c`) or a `no_std` Rust module, as direct evaluation (`eval`) or a multilinear lookup
 //! table (`lut`), optionally with the per-tick controller an autopilot calls.
 //!
@@ -30,7 +31,10 @@ pub mod tables;
 mod view;
 
 pub use emit::{ControllerSpec, DerivativeForm, EmitModel, IntegralSpec};
-pub use spec::{ConsequentSpec, Family, InputSpec, MfSpec, Reference, RuleSpec, SystemSpec};
+pub use spec::{
+    Aggregation, ConsequentSpec, Defuzzification, Family, Inference, InputSpec, MfSpec, OutputSpec,
+    Reference, RuleSpec, SystemSpec,
+};
 
 /// Generator version recorded in every file's header.
 pub const VERSION: &str = env!("CARGO_PKG_VERSION");
@@ -124,8 +128,11 @@ pub struct Generated {
     pub files: Vec<(String, String)>,
     /// Table points per input (lut only).
     pub table_size: Option<Vec<usize>>,
-    /// Largest |generated − core f64| found on the probe set (lut: plus a 10 % margin).
+    /// Largest |generated − core f64| found on the probe set (lut: plus a 10 % margin),
+    /// the largest over the outputs.
     pub max_abs_error: f64,
+    /// The same, per output.
+    pub output_errors: Vec<f64>,
     /// Number of probe points.
     pub probe_points: usize,
 }
@@ -142,18 +149,19 @@ pub fn generate(
         return generate_q15(fis, reference, src, opts, sizing);
     }
     let (mut model, table_size) = emit::EmitModel::build(fis, reference, opts)?;
-    let (max_abs_error, probe_points) = match &model.kind {
+    let (output_errors, probe_points) = match &model.kind {
         emit::EmitKind::Eval(t) => {
             measure::eval_error(reference, t, &model.lo, &model.hi, opts.lang)
         }
         emit::EmitKind::Lut(t) => measure::lut_error_of(reference, t, &model.lo, &model.hi),
     };
+    let max_abs_error = output_errors.iter().copied().fold(0.0, f64::max);
     model.header = emit::header_lines(
         fis,
         src,
         opts,
         table_size.as_deref(),
-        max_abs_error,
+        &output_errors,
         probe_points,
     );
     let files = match opts.lang {
@@ -164,6 +172,7 @@ pub fn generate(
         files,
         table_size,
         max_abs_error,
+        output_errors,
         probe_points,
     })
 }
@@ -190,11 +199,12 @@ fn generate_q15(
     let size = emit::lut_size(fis, reference, &lo, &hi, sizing)?;
     let table = q15::build(fis, reference, &size);
     let (max_abs_error, probe_points) = q15::error(&table, reference, Q15_PROBES);
-    let header = emit::header_lines(fis, src, opts, Some(&size), max_abs_error, probe_points);
+    let header = emit::header_lines(fis, src, opts, Some(&size), &[max_abs_error], probe_points);
     Ok(Generated {
         files: q15::render(&table, &opts.name, &header, opts.lang)?,
         table_size: Some(size),
         max_abs_error,
+        output_errors: vec![max_abs_error],
         probe_points,
     })
 }

@@ -39,8 +39,13 @@ pub fn check_size(fis: &Fis, size: &[usize]) -> Result<Vec<usize>, CodegenError>
         .iter()
         .try_fold(1usize, |acc, &s| acc.checked_mul(s))
         .unwrap_or(usize::MAX);
-    if total > MAX_ENTRIES {
-        return Err(opt(format!("{total} entries is more than {MAX_ENTRIES}")));
+    let m = fis.n_outputs().max(1);
+    if total.saturating_mul(m) > MAX_ENTRIES {
+        return Err(opt(if m == 1 {
+            format!("{total} entries is more than {MAX_ENTRIES}")
+        } else {
+            format!("{total} entries for each of {m} outputs is more than {MAX_ENTRIES} in all")
+        }));
     }
     Ok(size.to_vec())
 }
@@ -54,12 +59,15 @@ pub fn grid_point(lo: f64, hi: f64, size: usize, k: usize) -> f64 {
     }
 }
 
-/// The table: the core's f64 output at every grid point, stored as f32.
+/// The tables: the core's f64 outputs at every grid point, stored as f32, one table per
+/// output.
 pub fn build(fis: &Fis, reference: Reference, size: &[usize]) -> Result<LutTable, CodegenError> {
     let n = fis.n_inputs();
+    let m = fis.n_outputs();
     let total: usize = size.iter().product();
     let mut x = vec![0.0; n];
-    let mut values = Vec::with_capacity(total);
+    let mut y = vec![0.0; m];
+    let mut values = vec![0.0f32; total * m];
     for idx in 0..total {
         let mut rest = idx;
         for i in (0..n).rev() {
@@ -68,21 +76,27 @@ pub fn build(fis: &Fis, reference: Reference, size: &[usize]) -> Result<LutTable
             let r = fis.inputs[i].range;
             x[i] = grid_point(r[0], r[1], size[i], k);
         }
-        let v = reference(&x) as f32;
-        if !v.is_finite() {
-            return Err(CodegenError::Unsupported(format!(
-                "the model's output at {x:?} is not representable in single precision"
-            )));
+        reference(&x, &mut y);
+        for (j, &v) in y.iter().enumerate() {
+            let v = v as f32;
+            if !v.is_finite() {
+                return Err(CodegenError::Unsupported(format!(
+                    "output {} at {x:?} is not representable in single precision",
+                    j + 1
+                )));
+            }
+            values[j * total + idx] = v;
         }
-        values.push(v);
     }
     Ok(LutTable {
         size: size.iter().map(|&s| s as u16).collect(),
+        n_outputs: m,
         values,
     })
 }
 
-/// The smallest uniform size whose measured bound is ≤ `target`; with `cap`, at most
+/// The smallest uniform size whose measured bound (the largest over the outputs) is
+/// ≤ `target`; with `cap`, at most
 /// `cap` points per input (the cap itself when the target needs more).
 pub fn size_for_error(
     fis: &Fis,
@@ -103,7 +117,8 @@ pub fn size_for_error(
     let max_per = cap.map_or(max_per, |c| c.clamp(2, max_per.max(2)));
     let mut err_at = |s: usize| -> Result<f64, CodegenError> {
         let t = build(fis, &mut *reference, &vec![s; n])?;
-        Ok(crate::measure::lut_error_of(&mut *reference, &t, lo, hi).0)
+        let (per_output, _) = crate::measure::lut_error_of(&mut *reference, &t, lo, hi);
+        Ok(per_output.into_iter().fold(0.0, f64::max))
     };
     // Double the cell count until the bound is met, then bisect.
     let (mut ok, mut bad) = (None, 2usize);

@@ -62,33 +62,38 @@ fn feature_points(t: &EvalTables, i: usize, lo: f32, hi: f32, step: f32) -> Vec<
     v
 }
 
-/// (max |error|, probe count) of the eval variant with input ranges [lo, hi]: a uniform
-/// grid of about 20,000 points, then each input's feature points against a coarser grid
-/// of the others.
+/// (max |error| per output, probe count) of the eval variant with input ranges
+/// [lo, hi]: a uniform grid of about 20,000 points, then each input's feature points
+/// against a coarser grid of the others.
 pub fn eval_error(
     reference: Reference,
     t: &EvalTables,
     lo: &[f32],
     hi: &[f32],
     lang: Lang,
-) -> (f64, usize) {
+) -> (Vec<f64>, usize) {
     let n = lo.len();
+    let m = t.n_outputs;
     let per = (EVAL_PROBES.powf(1.0 / n as f64).floor() as usize).clamp(2, 201);
-    let (mut x, mut mu) = (vec![0.0f32; n], vec![0.0f32; t.mf_kind.len()]);
+    let mut scratch = rt::Scratch::new(t, n);
     let mut inp64 = vec![0.0f64; n];
+    let mut want = vec![0.0f64; m];
     let approx = rt::approx::fis_tables(t, lo, hi);
     let libm = rt::libm::fis_tables(t, lo, hi);
-    let mut worst = 0.0f64;
+    let mut worst = vec![0.0f64; m];
     let mut count = 0usize;
     let mut probe = |inp: &[f32]| {
         for i in 0..n {
             inp64[i] = inp[i] as f64;
         }
-        let got = match lang {
-            Lang::Rust => rt::approx::eval_fis(&approx, inp, &mut x, &mut mu),
-            Lang::C => rt::libm::eval_fis(&libm, inp, &mut x, &mut mu),
+        match lang {
+            Lang::Rust => rt::approx::eval_fis(&approx, inp, &mut scratch),
+            Lang::C => rt::libm::eval_fis(&libm, inp, &mut scratch),
         };
-        worst = worst.max((got as f64 - reference(&inp64)).abs());
+        reference(&inp64, &mut want);
+        for o in 0..m {
+            worst[o] = worst[o].max((scratch.out[o] as f64 - want[o]).abs());
+        }
         count += 1;
     };
     let grid = |per: usize| -> Vec<Vec<f32>> {
@@ -184,9 +189,15 @@ fn for_each_point(axes: &[Vec<f32>], inp: &mut [f32], f: &mut impl FnMut(&[f32])
     }
 }
 
-/// (bound, probe count) of a table against the core.
-pub fn lut_error_of(reference: Reference, t: &LutTable, lo: &[f32], hi: &[f32]) -> (f64, usize) {
+/// (bound per output, probe count) of a table against the core.
+pub fn lut_error_of(
+    reference: Reference,
+    t: &LutTable,
+    lo: &[f32],
+    hi: &[f32],
+) -> (Vec<f64>, usize) {
     let n = lo.len();
+    let m = t.n_outputs;
     let cells: Vec<usize> = t.size.iter().map(|&s| s as usize - 1).collect();
     let n_cells = cells
         .iter()
@@ -196,13 +207,17 @@ pub fn lut_error_of(reference: Reference, t: &LutTable, lo: &[f32], hi: &[f32]) 
     let (mut cell, mut frac) = (vec![0usize; n], vec![0.0f32; n]);
     let mut inp = vec![0.0f32; n];
     let mut inp64 = vec![0.0f64; n];
-    let mut worst = 0.0f64;
+    let (mut got, mut want) = (vec![0.0f32; m], vec![0.0f64; m]);
+    let mut worst = vec![0.0f64; m];
     let mut probe = |inp: &[f32], inp64: &mut [f64]| {
         for i in 0..n {
             inp64[i] = inp[i] as f64;
         }
-        let got = rt::approx::eval_lut(&view, inp, &mut cell, &mut frac) as f64;
-        worst = worst.max((got - reference(inp64)).abs());
+        rt::approx::eval_lut(&view, inp, &mut cell, &mut frac, &mut got);
+        reference(inp64, &mut want);
+        for o in 0..m {
+            worst[o] = worst[o].max((got[o] as f64 - want[o]).abs());
+        }
     };
     let count;
     if n_cells <= LUT_PROBES {
@@ -231,5 +246,5 @@ pub fn lut_error_of(reference: Reference, t: &LutTable, lo: &[f32], hi: &[f32]) 
             probe(&inp, &mut inp64);
         }
     }
-    (worst * 1.1, count)
+    (worst.into_iter().map(|w| w * 1.1).collect(), count)
 }

@@ -73,7 +73,13 @@ pub fn check(fis: &SystemSpec) -> Result<(), CodegenError> {
             )));
         }
     }
-    let [a, b] = fis.output_range;
+    if fis.n_outputs() != 1 {
+        return Err(opt(format!(
+            "q15 tables hold one output; this model has {} (use the f32 variants, which hold one table per output)",
+            fis.n_outputs()
+        )));
+    }
+    let [a, b] = fis.outputs[0].range;
     if b.is_nan() || b <= a {
         return Err(opt(format!(
             "q15 maps the output range onto [-32768, 32767]; it is the zero-width [{a:?}, {b:?}]"
@@ -94,9 +100,10 @@ pub fn build(fis: &SystemSpec, reference: Reference, size: &[usize]) -> Q15Table
     let n = fis.n_inputs();
     let lo: Vec<f64> = fis.inputs.iter().map(|i| i.range[0]).collect();
     let hi: Vec<f64> = fis.inputs.iter().map(|i| i.range[1]).collect();
-    let [olo, ohi] = fis.output_range;
+    let [olo, ohi] = fis.outputs[0].range;
     let total: usize = size.iter().product();
     let mut x = vec![0.0; n];
+    let mut y = [0.0];
     let mut values = Vec::with_capacity(total);
     for idx in 0..total {
         let mut rest = idx;
@@ -104,7 +111,8 @@ pub fn build(fis: &SystemSpec, reference: Reference, size: &[usize]) -> Q15Table
             x[i] = node(lo[i], hi[i], size[i], rest % size[i]);
             rest /= size[i];
         }
-        values.push(quantize(reference(&x), olo, ohi));
+        reference(&x, &mut y);
+        values.push(quantize(y[0], olo, ohi));
     }
     Q15Table {
         size: size.iter().map(|&s| s as u16).collect(),
@@ -130,13 +138,15 @@ pub fn error(t: &Q15Table, reference: Reference, probes: usize) -> (f64, usize) 
     let mut worst = 0.0f64;
     let mut count = 0;
     let (mut x, mut xc, mut q) = (vec![0.0; n], vec![0.0; n], vec![0i16; n]);
+    let mut want = [0.0];
     let mut probe = |x: &[f64]| {
         for i in 0..n {
             xc[i] = x[i].clamp(t.lo[i], t.hi[i]);
             q[i] = quantize(x[i], t.lo[i], t.hi[i]);
         }
         let y = dequantize(eval(t, &q), t.out[0], t.out[1]);
-        worst = worst.max((y - reference(&xc)).abs());
+        reference(&xc, &mut want);
+        worst = worst.max((y - want[0]).abs());
         count += 1;
     };
     for corner in 0..5usize.pow(n as u32) {

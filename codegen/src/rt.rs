@@ -26,13 +26,42 @@ macro_rules! fis_tables_fn {
                 rule_weight: &t.rule_weight,
                 rule_or: &t.rule_or,
                 cons: &t.cons,
+                samples: &t.samples,
                 and_min: t.and_min,
                 or_max: t.or_max,
                 wtsum: t.wtsum,
-                default_output: t.default_output,
+                imp_prod: t.mamdani.is_some_and(|m| m.imp_prod),
+                agg: t.mamdani.map_or(0, |m| m.agg),
+                defuzz: t.mamdani.map_or(0, |m| m.defuzz),
+                points: t.mamdani.map_or(0, |m| m.points),
+                default_output: &t.default_output,
+                out_lo: &t.out_lo,
+                out_hi: &t.out_hi,
             }
         }
     };
+}
+
+/// Scratch of one evaluation, sized for its tables; `out` holds the outputs after it.
+pub(crate) struct Scratch {
+    pub x: Vec<f32>,
+    pub mu: Vec<f32>,
+    pub w: Vec<f32>,
+    pub agg: Vec<f32>,
+    pub out: Vec<f32>,
+}
+
+impl Scratch {
+    /// Sized for `t` with `n` inputs.
+    pub fn new(t: &crate::tables::EvalTables, n: usize) -> Scratch {
+        Scratch {
+            x: vec![0.0; n],
+            mu: vec![0.0; t.mf_kind.len()],
+            w: vec![0.0; t.n_rules()],
+            agg: vec![0.0; t.mamdani.map_or(0, |m| m.points)],
+            out: vec![0.0; t.n_outputs],
+        }
+    }
 }
 
 /// Runtime sources, as included into generated Rust modules.
@@ -63,8 +92,10 @@ pub mod approx {
     pub(crate) use self::{Fis as FisTables, Lut as LutTables};
 
     /// Runs the shipped evaluation.
-    pub(crate) fn eval_fis(f: &FisTables, inputs: &[f32], x: &mut [f32], mu: &mut [f32]) -> f32 {
-        rt_eval_fis(f, inputs, x, mu)
+    pub(crate) fn eval_fis(f: &FisTables, inputs: &[f32], s: &mut crate::rt::Scratch) {
+        rt_eval_fis(
+            f, inputs, &mut s.x, &mut s.mu, &mut s.w, &mut s.agg, &mut s.out,
+        )
     }
 
     /// Runs the shipped interpolation.
@@ -73,8 +104,9 @@ pub mod approx {
         inputs: &[f32],
         cell: &mut [usize],
         frac: &mut [f32],
-    ) -> f32 {
-        rt_eval_lut(t, inputs, cell, frac)
+        out: &mut [f32],
+    ) {
+        rt_eval_lut(t, inputs, cell, frac, out)
     }
 
     /// The value of the shipped runtime's `MF_<name>` constant (for the test that holds
@@ -141,8 +173,10 @@ pub mod libm {
     pub(crate) use self::Fis as FisTables;
 
     /// Runs the evaluation.
-    pub(crate) fn eval_fis(f: &FisTables, inputs: &[f32], x: &mut [f32], mu: &mut [f32]) -> f32 {
-        rt_eval_fis(f, inputs, x, mu)
+    pub(crate) fn eval_fis(f: &FisTables, inputs: &[f32], s: &mut crate::rt::Scratch) {
+        rt_eval_fis(
+            f, inputs, &mut s.x, &mut s.mu, &mut s.w, &mut s.agg, &mut s.out,
+        )
     }
 
     fis_tables_fn!();

@@ -96,13 +96,42 @@ pub struct InputSpec {
     pub mfs: Vec<MfSpec>,
 }
 
-/// A consequent: [p₁ … pₙ r] for linear, [c] for constant.
+/// An output MF: a Sugeno consequent ([p₁ … pₙ r] for linear, [c] for constant) or a
+/// Mamdani fuzzy set.
 #[derive(Debug, Clone, PartialEq)]
 pub enum ConsequentSpec {
     /// Linear.
     Linear(Vec<f64>),
     /// Constant.
     Constant(f64),
+    /// A Mamdani output set, with its membership at the output's sample points as the
+    /// reference evaluates it (what the generated tables hold, rounded to f32; the
+    /// generator has no f64 membership functions of its own).
+    Set {
+        /// The set.
+        mf: MfSpec,
+        /// μ at the `points` sample points of the output range.
+        samples: Vec<f64>,
+    },
+}
+
+/// An output variable.
+#[derive(Debug, Clone, PartialEq)]
+pub struct OutputSpec {
+    /// Name.
+    pub name: String,
+    /// [lo, hi]; its midpoint is the output when no rule for it fires, and a Mamdani
+    /// output is defuzzified over it.
+    pub range: [f64; 2],
+    /// Output MFs.
+    pub terms: Vec<ConsequentSpec>,
+}
+
+impl OutputSpec {
+    /// Midpoint of the range.
+    pub fn midpoint(&self) -> f64 {
+        0.5 * (self.range[0] + self.range[1])
+    }
 }
 
 /// A rule in MATLAB's encoding.
@@ -110,35 +139,94 @@ pub enum ConsequentSpec {
 pub struct RuleSpec {
     /// Per input: 1-based MF index, 0 don't care, negative NOT.
     pub antecedent: Vec<i32>,
-    /// 1-based consequent, 0 none.
-    pub consequent: usize,
+    /// Per output: 1-based MF index of that output, 0 none, negative NOT (Mamdani).
+    pub consequents: Vec<i32>,
     /// Weight.
     pub weight: f64,
     /// OR rule (else AND).
     pub or: bool,
 }
 
-/// A Sugeno system to generate code for.
+/// Aggregation of a Mamdani output's implied sets.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[repr(u8)]
+pub enum Aggregation {
+    /// Maximum.
+    Max = 0,
+    /// Sum.
+    Sum = 1,
+    /// Probabilistic OR.
+    ProbOr = 2,
+}
+
+/// Defuzzification of a Mamdani output over its sampled range (MATLAB's `defuzz`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[repr(u8)]
+pub enum Defuzzification {
+    /// Σ μₖyₖ / Σ μₖ.
+    Centroid = 0,
+    /// The first yₖ where the running sum reaches half of Σ μₖ.
+    Bisector = 1,
+    /// Mean of the maximizing yₖ.
+    Mom = 2,
+    /// The maximizing yₖ smallest in magnitude.
+    Som = 3,
+    /// The maximizing yₖ largest in magnitude.
+    Lom = 4,
+}
+
+impl Defuzzification {
+    /// MATLAB's name.
+    pub fn name(self) -> &'static str {
+        match self {
+            Defuzzification::Centroid => "centroid",
+            Defuzzification::Bisector => "bisector",
+            Defuzzification::Mom => "mom",
+            Defuzzification::Som => "som",
+            Defuzzification::Lom => "lom",
+        }
+    }
+}
+
+/// How the rules' strengths become outputs.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Inference {
+    /// Sugeno: weighted average (or sum) of the consequents' values.
+    Sugeno {
+        /// Weighted sum (else weighted average).
+        wtsum: bool,
+    },
+    /// Mamdani: implied sets aggregated over `points` samples of each output range, then
+    /// defuzzified.
+    Mamdani {
+        /// Implication is prod (else min).
+        imp_prod: bool,
+        /// Aggregation.
+        agg: Aggregation,
+        /// Defuzzification.
+        defuzz: Defuzzification,
+        /// Sample points per output range (MATLAB's default is 101).
+        points: usize,
+    },
+}
+
+/// A fuzzy system to generate code for.
 #[derive(Debug, Clone, PartialEq)]
 pub struct SystemSpec {
     /// Model name (for the header).
     pub name: String,
     /// Inputs.
     pub inputs: Vec<InputSpec>,
-    /// Output name.
-    pub output_name: String,
-    /// Output range; its midpoint is the no-rule-fires output.
-    pub output_range: [f64; 2],
-    /// Consequents.
-    pub consequents: Vec<ConsequentSpec>,
+    /// Outputs.
+    pub outputs: Vec<OutputSpec>,
     /// Rules.
     pub rules: Vec<RuleSpec>,
     /// AND is min (else prod).
     pub and_min: bool,
     /// OR is max (else probor).
     pub or_max: bool,
-    /// Weighted sum (else weighted average).
-    pub wtsum: bool,
+    /// Sugeno or Mamdani, with its methods.
+    pub inference: Inference,
 }
 
 impl SystemSpec {
@@ -147,16 +235,22 @@ impl SystemSpec {
         self.inputs.len()
     }
 
+    /// Number of outputs.
+    pub fn n_outputs(&self) -> usize {
+        self.outputs.len()
+    }
+
     /// Total input MFs.
     pub fn n_input_mfs(&self) -> usize {
         self.inputs.iter().map(|i| i.mfs.len()).sum()
     }
 
-    /// Midpoint of the output range.
-    pub fn default_output(&self) -> f64 {
-        0.5 * (self.output_range[0] + self.output_range[1])
+    /// Whether this is a Mamdani system.
+    pub fn is_mamdani(&self) -> bool {
+        matches!(self.inference, Inference::Mamdani { .. })
     }
 }
 
-/// The reference evaluation (the core's f64 evaluator): output at an input vector.
-pub type Reference<'a> = &'a mut dyn FnMut(&[f64]) -> f64;
+/// The reference evaluation (the core's f64 evaluator): every output at an input vector,
+/// written into the slice (one per output).
+pub type Reference<'a> = &'a mut dyn FnMut(&[f64], &mut [f64]);

@@ -53,7 +53,23 @@ pub struct View {
     pub and_min: bool,
     pub or_max: bool,
     pub wtsum: bool,
+    /// Per-output no-rule-fires values, range bounds (comma lists).
     pub default_output: String,
+    pub out_lo: String,
+    pub out_hi: String,
+    pub n_outputs: usize,
+    pub is_mamdani: bool,
+    /// Mamdani: output terms, sample points, methods as runtime codes.
+    pub n_terms: usize,
+    pub points: usize,
+    pub imp_prod: bool,
+    pub agg: u8,
+    pub defuzz: u8,
+    /// Mamdani: each term's samples, one group per term.
+    pub samples: Vec<String>,
+    pub n_samples_values: usize,
+    /// lut: rows of `values` per output.
+    pub rows_per_output: usize,
     pub sizes: String,
     pub n_entries: usize,
     pub values: Vec<String>,
@@ -111,7 +127,19 @@ pub fn build(e: &EmitModel, syn: &Syntax, runtime: String) -> View {
         and_min: false,
         or_max: false,
         wtsum: false,
-        default_output: f(0.0),
+        default_output: String::new(),
+        out_lo: String::new(),
+        out_hi: String::new(),
+        n_outputs: 1,
+        is_mamdani: false,
+        n_terms: 0,
+        points: 0,
+        imp_prod: false,
+        agg: 0,
+        defuzz: 0,
+        samples: vec![],
+        n_samples_values: 0,
+        rows_per_output: 1,
         sizes: String::new(),
         n_entries: 0,
         values: vec![],
@@ -136,7 +164,7 @@ pub fn build(e: &EmitModel, syn: &Syntax, runtime: String) -> View {
     match &e.kind {
         EmitKind::Eval(t) => {
             v.n_mfs = t.mf_kind.len();
-            v.n_rules = t.rule_cons.len();
+            v.n_rules = t.n_rules();
             v.n_cons = t.cons.len() / (n + 1);
             v.n_cons_values = t.cons.len();
             v.mf_kind = rows(&t.mf_kind, 16, |k| k.to_string());
@@ -157,24 +185,59 @@ pub fn build(e: &EmitModel, syn: &Syntax, runtime: String) -> View {
                         .join(", "))
                 })
                 .collect();
-            v.rule_cons = rows(&t.rule_cons, 16, |k| k.to_string());
+            let m = t.n_outputs;
+            v.n_outputs = m;
+            v.rule_cons = t
+                .rule_cons
+                .chunks(m)
+                .map(|r| {
+                    row(r
+                        .iter()
+                        .map(|a| a.to_string())
+                        .collect::<Vec<_>>()
+                        .join(", "))
+                })
+                .collect();
             v.rule_weight = rows(&t.rule_weight, 8, |w| f(*w));
             v.rule_or = rows(&t.rule_or, 16, |k| k.to_string());
             v.cons = t.cons.chunks(n + 1).map(|c| row(list(c))).collect();
             v.and_min = t.and_min;
             v.or_max = t.or_max;
             v.wtsum = t.wtsum;
-            v.default_output = f(t.default_output);
+            v.default_output = list(&t.default_output);
+            v.out_lo = list(&t.out_lo);
+            v.out_hi = list(&t.out_hi);
+            if let Some(mt) = t.mamdani {
+                v.is_mamdani = true;
+                v.points = mt.points;
+                v.imp_prod = mt.imp_prod;
+                v.agg = mt.agg;
+                v.defuzz = mt.defuzz;
+                v.n_terms = t.samples.len() / mt.points;
+                v.n_samples_values = t.samples.len();
+                v.samples = t
+                    .samples
+                    .chunks(mt.points)
+                    .map(|term| {
+                        let lines: Vec<String> = term.chunks(8).map(list).collect();
+                        row(lines.join(",\n        "))
+                    })
+                    .collect();
+            }
         }
         EmitKind::Lut(t) => {
+            v.n_outputs = t.n_outputs;
             v.sizes = t
                 .size
                 .iter()
                 .map(|s| s.to_string())
                 .collect::<Vec<_>>()
                 .join(", ");
-            v.n_entries = t.values.len();
-            v.values = rows(&t.values, 8, |x| f(*x));
+            v.n_entries = t.entries();
+            v.rows_per_output = t.entries().div_ceil(8);
+            v.values = (0..t.n_outputs)
+                .flat_map(|j| rows(t.output(j), 8, |x| f(*x)))
+                .collect();
         }
     }
     v

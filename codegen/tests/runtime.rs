@@ -56,18 +56,20 @@ fn plane(x_range: [f64; 2], y_range: [f64; 2]) -> SystemSpec {
     SystemSpec {
         name: "plane".into(),
         inputs: vec![inp("x", x_range), inp("y", y_range)],
-        output_name: "z".into(),
-        output_range: [-100.0, 100.0],
-        consequents: vec![ConsequentSpec::Linear(vec![3.0, -0.5, 1.0])],
+        outputs: vec![OutputSpec {
+            name: "z".into(),
+            range: [-100.0, 100.0],
+            terms: vec![ConsequentSpec::Linear(vec![3.0, -0.5, 1.0])],
+        }],
         rules: vec![RuleSpec {
             antecedent: vec![1, 1],
-            consequent: 1,
+            consequents: vec![1],
             weight: 1.0,
             or: false,
         }],
         and_min: false,
         or_max: false,
-        wtsum: false,
+        inference: Inference::Sugeno { wtsum: false },
     }
 }
 
@@ -88,7 +90,8 @@ fn asymmetric_non_square_tables_are_not_transposed() {
         name: "plane".into(),
         controller: None,
     };
-    let (model, size) = EmitModel::build(&spec, &mut |x: &[f64]| f(x), &opts).unwrap();
+    let (model, size) =
+        EmitModel::build(&spec, &mut |x: &[f64], y: &mut [f64]| y[0] = f(x), &opts).unwrap();
     assert_eq!(size, Some(vec![3, 7]));
     let emit::EmitKind::Lut(t) = &model.kind else {
         panic!("lut")
@@ -99,9 +102,17 @@ fn asymmetric_non_square_tables_are_not_transposed() {
     assert_eq!(t.values[6], f(&[0.0, 20.0]) as f32);
     assert_eq!(t.values[7], f(&[0.5, -5.0]) as f32);
     assert_eq!(t.values[20], f(&[1.0, 20.0]) as f32);
-    let (bound, probes) = measure::lut_error_of(&mut |x: &[f64]| f(x), t, &model.lo, &model.hi);
+    let (bound, probes) = measure::lut_error_of(
+        &mut |x: &[f64], y: &mut [f64]| y[0] = f(x),
+        t,
+        &model.lo,
+        &model.hi,
+    );
     assert!(probes > 1000);
-    assert!(bound < 1e-5, "a plane interpolates exactly; bound {bound}");
+    assert!(
+        bound[0] < 1e-5,
+        "a plane interpolates exactly; bound {bound:?}"
+    );
 }
 
 #[test]
@@ -112,10 +123,10 @@ fn lut_error_target_picks_a_grid_that_meets_it() {
         family: Family::Gauss,
         params: vec![1.0, 0.0],
     }];
-    spec.consequents = vec![ConsequentSpec::Constant(2.0)];
+    spec.outputs[0].terms = vec![ConsequentSpec::Constant(2.0)];
     spec.rules[0].antecedent = vec![1, 0];
     // One rule, wtaver: output is the constant wherever it fires; use wtsum to see μ.
-    spec.wtsum = true;
+    spec.inference = Inference::Sugeno { wtsum: true };
     let f = |x: &[f64]| 2.0 * (-x[0] * x[0] / 2.0).exp();
     let target = 1e-3;
     let opts = Options {
@@ -124,14 +135,26 @@ fn lut_error_target_picks_a_grid_that_meets_it() {
         name: "g".into(),
         controller: None,
     };
-    let g = generate(&spec, &mut |x: &[f64]| f(x), &src(), &opts).unwrap();
+    let g = generate(
+        &spec,
+        &mut |x: &[f64], y: &mut [f64]| y[0] = f(x),
+        &src(),
+        &opts,
+    )
+    .unwrap();
     let size = g.table_size.clone().unwrap();
     assert!(g.max_abs_error <= target, "{}", g.max_abs_error);
     let smaller = Options {
         variant: Variant::Lut(LutSizing::Size(vec![size[0] - 1, size[1] - 1])),
         ..opts
     };
-    let g2 = generate(&spec, &mut |x: &[f64]| f(x), &src(), &smaller).unwrap();
+    let g2 = generate(
+        &spec,
+        &mut |x: &[f64], y: &mut [f64]| y[0] = f(x),
+        &src(),
+        &smaller,
+    )
+    .unwrap();
     assert!(g2.max_abs_error > target, "{size:?} is not the smallest");
 }
 
@@ -149,7 +172,7 @@ fn names_must_be_identifiers() {
 fn controller_needs_two_inputs() {
     let mut spec = plane([0.0, 1.0], [0.0, 1.0]);
     spec.inputs.push(spec.inputs[0].clone());
-    spec.consequents = vec![ConsequentSpec::Constant(1.0)];
+    spec.outputs[0].terms = vec![ConsequentSpec::Constant(1.0)];
     spec.rules[0].antecedent = vec![1, 1, 1];
     let opts = Options {
         lang: Lang::C,
@@ -165,7 +188,13 @@ fn controller_needs_two_inputs() {
             integral: None,
         }),
     };
-    let e = generate(&spec, &mut |_: &[f64]| 1.0, &src(), &opts).unwrap_err();
+    let e = generate(
+        &spec,
+        &mut |_: &[f64], y: &mut [f64]| y[0] = 1.0,
+        &src(),
+        &opts,
+    )
+    .unwrap_err();
     assert!(e.to_string().contains("two-input"), "{e}");
 }
 
@@ -188,7 +217,13 @@ fn integral_action_reaches_both_languages_and_bad_gains_are_refused() {
             name: "pi".into(),
             controller: Some(controller(2.5, 0.5)),
         };
-        let g = generate(&spec, &mut |x: &[f64]| x[0] + x[1], &src(), &opts).unwrap();
+        let g = generate(
+            &spec,
+            &mut |x: &[f64], y: &mut [f64]| y[0] = x[0] + x[1],
+            &src(),
+            &opts,
+        )
+        .unwrap();
         let text: String = g.files.iter().map(|(_, c)| c.as_str()).collect();
         // Ki and the state bound limit/Ki = 0.2 appear as round-tripping literals.
         assert!(text.contains("2.5"), "{lang:?}: no Ki");
@@ -205,7 +240,13 @@ fn integral_action_reaches_both_languages_and_bad_gains_are_refused() {
                 controller: Some(controller(ki, limit)),
                 ..opts.clone()
             };
-            let e = generate(&spec, &mut |x: &[f64]| x[0], &src(), &bad).unwrap_err();
+            let e = generate(
+                &spec,
+                &mut |x: &[f64], y: &mut [f64]| y[0] = x[0],
+                &src(),
+                &bad,
+            )
+            .unwrap_err();
             assert!(e.to_string().contains("integral"), "{ki} {limit}: {e}");
         }
     }
@@ -263,7 +304,7 @@ fn no_name_can_leave_a_comment_of_any_generated_file() {
         let mut spec = plane([0.0, 1.0], [0.0, 1.0]);
         spec.name = name.to_string();
         spec.inputs[0].name = name.to_string();
-        spec.output_name = name.to_string();
+        spec.outputs[0].name = name.to_string();
         let source = Source {
             file: format!("model {name}.fis"),
             sha256: "0".repeat(64),
@@ -275,7 +316,13 @@ fn no_name_can_leave_a_comment_of_any_generated_file() {
                 name: "safe".into(),
                 controller: None,
             };
-            let g = generate(&spec, &mut |x: &[f64]| x[0], &source, &opts).unwrap();
+            let g = generate(
+                &spec,
+                &mut |x: &[f64], y: &mut [f64]| y[0] = x[0],
+                &source,
+                &opts,
+            )
+            .unwrap();
             for (file, text) in &g.files {
                 assert!(
                     !text.chars().any(|c| (c.is_control() && c != '\n')
@@ -343,7 +390,7 @@ fn measuring_a_wide_system_stays_within_its_probe_budget() {
     spec.rules[0].antecedent = vec![1; 32];
     let mut c = vec![0.1; 33];
     c[32] = 1.0;
-    spec.consequents = vec![ConsequentSpec::Linear(c)];
+    spec.outputs[0].terms = vec![ConsequentSpec::Linear(c)];
     let f = |x: &[f64]| 0.1 * x.iter().sum::<f64>() + 1.0;
     let opts = Options {
         lang: Lang::C,
@@ -351,7 +398,13 @@ fn measuring_a_wide_system_stays_within_its_probe_budget() {
         name: "wide".into(),
         controller: None,
     };
-    let g = anfis_codegen::generate(&spec, &mut |x: &[f64]| f(x), &src(), &opts).unwrap();
+    let g = anfis_codegen::generate(
+        &spec,
+        &mut |x: &[f64], y: &mut [f64]| y[0] = f(x),
+        &src(),
+        &opts,
+    )
+    .unwrap();
     assert!(
         (20_000..=100_000).contains(&g.probe_points),
         "{} probes",

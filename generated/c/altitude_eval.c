@@ -80,9 +80,32 @@ static const short altitude_eval_rule_ante[25][2] = {
     {5, 9},
     {5, 10},
 };
-static const unsigned short altitude_eval_rule_cons[25] = {
-    1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15, 16,
-    17, 18, 19, 20, 21, 22, 23, 24, 25,
+static const short altitude_eval_rule_cons[25][1] = {
+    {1},
+    {2},
+    {3},
+    {4},
+    {5},
+    {6},
+    {7},
+    {8},
+    {9},
+    {10},
+    {11},
+    {12},
+    {13},
+    {14},
+    {15},
+    {16},
+    {17},
+    {18},
+    {19},
+    {20},
+    {21},
+    {22},
+    {23},
+    {24},
+    {25},
 };
 static const float altitude_eval_rule_weight[25] = {
     1.0f, 1.0f, 1.0f, 1.0f, 1.0f, 1.0f, 1.0f, 1.0f,
@@ -121,6 +144,8 @@ static const float altitude_eval_cons[25][3] = {
     {20.674068f, 2.6130717f, -13.279713f},
     {0.118609145f, 0.19532788f, -24.121164f},
 };
+/* No rule for an output fires: the midpoint of its range (MATLAB). */
+static const float altitude_eval_default[1] = {9.365466f};
 static const int altitude_eval_and_min = 0;
 static const int altitude_eval_or_max = 0;
 static const int altitude_eval_wtsum = 0;
@@ -244,13 +269,12 @@ static float altitude_eval_mf(unsigned char kind, const float *p, float x)
     }
 }
 
-float altitude_eval_eval(const float *inputs)
+void altitude_eval_eval_all(const float *inputs, float *outputs)
 {
     float x[2];
     float mu[10];
-    float num = 0.0f;
-    float den = 0.0f;
-    int i, r, k;
+    float w[25];
+    int i, r, k, o;
     for (i = 0; i < 2; ++i) {
         const float v = inputs[i];
         x[i] = altitude_eval_nan(v) ? 0.5f * (altitude_eval_lo[i] + altitude_eval_hi[i])
@@ -261,9 +285,7 @@ float altitude_eval_eval(const float *inputs)
     }
     for (r = 0; r < 25; ++r) {
         const int is_or = altitude_eval_rule_or[r];
-        float w = is_or ? 0.0f : 1.0f;
-        float z;
-        int c;
+        float s = is_or ? 0.0f : 1.0f;
         for (i = 0; i < 2; ++i) {
             const int a = altitude_eval_rule_ante[r][i];
             float mv;
@@ -272,27 +294,43 @@ float altitude_eval_eval(const float *inputs)
             }
             mv = (a > 0) ? mu[a - 1] : 1.0f - mu[-a - 1];
             if (is_or) {
-                w = altitude_eval_or_max ? (mv > w ? mv : w) : w + mv - w * mv;
+                s = altitude_eval_or_max ? (mv > s ? mv : s) : s + mv - s * mv;
             } else {
-                w = altitude_eval_and_min ? (mv < w ? mv : w) : w * mv;
+                s = altitude_eval_and_min ? (mv < s ? mv : s) : s * mv;
             }
         }
-        w *= altitude_eval_rule_weight[r];
-        c = altitude_eval_rule_cons[r];
-        if (c == 0) {
+        w[r] = s * altitude_eval_rule_weight[r];
+    }
+    for (o = 0; o < 1; ++o) {
+        float num = 0.0f;
+        float den = 0.0f;
+        for (r = 0; r < 25; ++r) {
+            const int c = altitude_eval_rule_cons[r][o];
+            if (c == 0) {
+                continue;
+            }
+            {
+                float z = altitude_eval_cons[c - 1][2];
+                for (i = 0; i < 2; ++i) {
+                    z += altitude_eval_cons[c - 1][i] * x[i];
+                }
+                num += w[r] * z;
+            }
+            den += w[r];
+        }
+        if (!(den > 0.0f)) {
+            outputs[o] = altitude_eval_default[o]; /* no rule for this output fires (MATLAB) */
             continue;
         }
-        z = altitude_eval_cons[c - 1][2];
-        for (i = 0; i < 2; ++i) {
-            z += altitude_eval_cons[c - 1][i] * x[i];
-        }
-        num += w * z;
-        den += w;
+        outputs[o] = altitude_eval_wtsum ? num : num / den;
     }
-    if (!(den > 0.0f)) {
-        return 9.365466f; /* no rule fires: midpoint of the output range (MATLAB) */
-    }
-    return altitude_eval_wtsum ? num : num / den;
+}
+
+float altitude_eval_eval(const float *inputs)
+{
+    float out[1];
+    altitude_eval_eval_all(inputs, out);
+    return out[0];
 }
 
 void altitude_eval_reset(altitude_eval_state_t *state, float setpoint, float measurement)

@@ -18,6 +18,10 @@ extern "C" {
 #endif
 
 #define ALTITUDE_EVAL_NUM_INPUTS 2
+#define ALTITUDE_EVAL_NUM_OUTPUTS 1
+
+/* Every output, outputs[0 .. ALTITUDE_EVAL_NUM_OUTPUTS - 1], for inputs[0 .. ALTITUDE_EVAL_NUM_INPUTS - 1]. */
+void altitude_eval_eval_all(const float *inputs, float *outputs);
 
 /* The model's output for inputs[0 .. ALTITUDE_EVAL_NUM_INPUTS - 1]. */
 float altitude_eval_eval(const float *inputs);

@@ -18,6 +18,10 @@ extern "C" {
 #endif
 
 #define ALTITUDE_LUT_NUM_INPUTS 2
+#define ALTITUDE_LUT_NUM_OUTPUTS 1
+
+/* Every output, outputs[0 .. ALTITUDE_LUT_NUM_OUTPUTS - 1], for inputs[0 .. ALTITUDE_LUT_NUM_INPUTS - 1]. */
+void altitude_lut_eval_all(const float *inputs, float *outputs);
 
 /* The model's output for inputs[0 .. ALTITUDE_LUT_NUM_INPUTS - 1]. */
 float altitude_lut_eval(const float *inputs);

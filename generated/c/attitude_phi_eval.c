@@ -79,9 +79,32 @@ static const short attitude_phi_eval_rule_ante[25][2] = {
     {5, 9},
     {5, 10},
 };
-static const unsigned short attitude_phi_eval_rule_cons[25] = {
-    1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15, 16,
-    17, 18, 19, 20, 21, 22, 23, 24, 25,
+static const short attitude_phi_eval_rule_cons[25][1] = {
+    {1},
+    {2},
+    {3},
+    {4},
+    {5},
+    {6},
+    {7},
+    {8},
+    {9},
+    {10},
+    {11},
+    {12},
+    {13},
+    {14},
+    {15},
+    {16},
+    {17},
+    {18},
+    {19},
+    {20},
+    {21},
+    {22},
+    {23},
+    {24},
+    {25},
 };
 static const float attitude_phi_eval_rule_weight[25] = {
     1.0f, 1.0f, 1.0f, 1.0f, 1.0f, 1.0f, 1.0f, 1.0f,
@@ -120,6 +143,8 @@ static const float attitude_phi_eval_cons[25][3] = {
     {0.19660795f, 1.7751681f, 4.3559766f},
     {0.035740826f, 0.2218847f, -48.68671f},
 };
+/* No rule for an output fires: the midpoint of its range (MATLAB). */
+static const float attitude_phi_eval_default[1] = {3.0629952f};
 static const int attitude_phi_eval_and_min = 0;
 static const int attitude_phi_eval_or_max = 0;
 static const int attitude_phi_eval_wtsum = 0;
@@ -243,13 +268,12 @@ static float attitude_phi_eval_mf(unsigned char kind, const float *p, float x)
     }
 }
 
-float attitude_phi_eval_eval(const float *inputs)
+void attitude_phi_eval_eval_all(const float *inputs, float *outputs)
 {
     float x[2];
     float mu[10];
-    float num = 0.0f;
-    float den = 0.0f;
-    int i, r, k;
+    float w[25];
+    int i, r, k, o;
     for (i = 0; i < 2; ++i) {
         const float v = inputs[i];
         x[i] = attitude_phi_eval_nan(v) ? 0.5f * (attitude_phi_eval_lo[i] + attitude_phi_eval_hi[i])
@@ -260,9 +284,7 @@ float attitude_phi_eval_eval(const float *inputs)
     }
     for (r = 0; r < 25; ++r) {
         const int is_or = attitude_phi_eval_rule_or[r];
-        float w = is_or ? 0.0f : 1.0f;
-        float z;
-        int c;
+        float s = is_or ? 0.0f : 1.0f;
         for (i = 0; i < 2; ++i) {
             const int a = attitude_phi_eval_rule_ante[r][i];
             float mv;
@@ -271,27 +293,43 @@ float attitude_phi_eval_eval(const float *inputs)
             }
             mv = (a > 0) ? mu[a - 1] : 1.0f - mu[-a - 1];
             if (is_or) {
-                w = attitude_phi_eval_or_max ? (mv > w ? mv : w) : w + mv - w * mv;
+                s = attitude_phi_eval_or_max ? (mv > s ? mv : s) : s + mv - s * mv;
             } else {
-                w = attitude_phi_eval_and_min ? (mv < w ? mv : w) : w * mv;
+                s = attitude_phi_eval_and_min ? (mv < s ? mv : s) : s * mv;
             }
         }
-        w *= attitude_phi_eval_rule_weight[r];
-        c = attitude_phi_eval_rule_cons[r];
-        if (c == 0) {
+        w[r] = s * attitude_phi_eval_rule_weight[r];
+    }
+    for (o = 0; o < 1; ++o) {
+        float num = 0.0f;
+        float den = 0.0f;
+        for (r = 0; r < 25; ++r) {
+            const int c = attitude_phi_eval_rule_cons[r][o];
+            if (c == 0) {
+                continue;
+            }
+            {
+                float z = attitude_phi_eval_cons[c - 1][2];
+                for (i = 0; i < 2; ++i) {
+                    z += attitude_phi_eval_cons[c - 1][i] * x[i];
+                }
+                num += w[r] * z;
+            }
+            den += w[r];
+        }
+        if (!(den > 0.0f)) {
+            outputs[o] = attitude_phi_eval_default[o]; /* no rule for this output fires (MATLAB) */
             continue;
         }
-        z = attitude_phi_eval_cons[c - 1][2];
-        for (i = 0; i < 2; ++i) {
-            z += attitude_phi_eval_cons[c - 1][i] * x[i];
-        }
-        num += w * z;
-        den += w;
+        outputs[o] = attitude_phi_eval_wtsum ? num : num / den;
     }
-    if (!(den > 0.0f)) {
-        return 3.0629952f; /* no rule fires: midpoint of the output range (MATLAB) */
-    }
-    return attitude_phi_eval_wtsum ? num : num / den;
+}
+
+float attitude_phi_eval_eval(const float *inputs)
+{
+    float out[1];
+    attitude_phi_eval_eval_all(inputs, out);
+    return out[0];
 }
 
 void attitude_phi_eval_reset(attitude_phi_eval_state_t *state, float setpoint, float measurement)

@@ -17,6 +17,10 @@ extern "C" {
 #endif
 
 #define ATTITUDE_THETA_LUT_NUM_INPUTS 2
+#define ATTITUDE_THETA_LUT_NUM_OUTPUTS 1
+
+/* Every output, outputs[0 .. ATTITUDE_THETA_LUT_NUM_OUTPUTS - 1], for inputs[0 .. ATTITUDE_THETA_LUT_NUM_INPUTS - 1]. */
+void attitude_theta_lut_eval_all(const float *inputs, float *outputs);
 
 /* The model's output for inputs[0 .. ATTITUDE_THETA_LUT_NUM_INPUTS - 1]. */
 float attitude_theta_lut_eval(const float *inputs);

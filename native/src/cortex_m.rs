@@ -60,7 +60,7 @@ pub fn available() -> bool {
 /// What a run printed.
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub struct Run {
-    /// Output bit patterns, one per vector.
+    /// Output bit patterns, vector by vector, one per output.
     pub outputs: Vec<u32>,
     /// Deepest stack the evaluations used (ARM only).
     pub stack_bytes: Option<u64>,
@@ -171,8 +171,8 @@ pub fn run_main(
     )
 }
 
-/// A C `main` for the generated `<name>.h`: `vs` as bit patterns, each output printed as
-/// its bits (`%08lx`); on ARM also `stack <bytes>` (the deepest stack the evaluations
+/// A C `main` for the generated `<name>.h`: `vs` as bit patterns, every output of every
+/// vector printed as its bits (`%08lx`, vector by vector, outputs in order); on ARM also `stack <bytes>` (the deepest stack the evaluations
 /// reached, by painting) and `instructions <n>` per evaluation (SysTick under QEMU
 /// `-icount shift=0`, calibrated by a loop of known length, less the loop's own cost).
 pub fn harness(name: &str, vs: &[Vec<f32>]) -> String {
@@ -192,6 +192,7 @@ pub fn harness(name: &str, vs: &[Vec<f32>]) -> String {
 
 static const uint32_t V[] = {{{bits}}};
 #define N {upper}_NUM_INPUTS
+#define M {upper}_NUM_OUTPUTS
 #define COUNT {count}u
 #define REPS {reps}u
 
@@ -216,10 +217,11 @@ static uint32_t *stack_pointer(void) {{
 __attribute__((noinline)) static float identity(const float *in) {{ return in[0]; }}
 #endif
 
-static uint32_t OUT[COUNT];
+static uint32_t OUT[COUNT * M];
 
 int main(void) {{
     float in[N];
+    float o[M];
     unsigned i, j;
 #if defined(__arm__)
     /* Paint the stack below this frame, run every vector, and find the deepest word the
@@ -231,14 +233,15 @@ int main(void) {{
 #endif
     for (i = 0; i < COUNT; ++i) {{
         for (j = 0; j < N; ++j) in[j] = input(V[i * N + j]);
-        OUT[i] = (uint32_t)bits_of({name}_eval(in));
+        {name}_eval_all(in, o);
+        for (j = 0; j < M; ++j) OUT[i * M + j] = (uint32_t)bits_of(o[j]);
     }}
 #if defined(__arm__)
     for (i = PAINT_WORDS - 1; i > 0; --i) {{
         if (sp[-(long)i] != 0xDEADBEEFu) {{ deepest = sp - i; break; }}
     }}
 #endif
-    for (i = 0; i < COUNT; ++i) printf("%08lx\n", (unsigned long)OUT[i]);
+    for (i = 0; i < COUNT * M; ++i) printf("%08lx\n", (unsigned long)OUT[i]);
 #if defined(__arm__)
     printf("stack %lu\n", (unsigned long)((sp - deepest) * 4u));
     {{
@@ -256,7 +259,8 @@ int main(void) {{
         for (r = 0; r < REPS; ++r) {{
             for (i = 0; i < COUNT; ++i) {{
                 for (j = 0; j < N; ++j) in[j] = input(V[i * N + j]);
-                sink = {name}_eval(in);
+                {name}_eval_all(in, o);
+                sink = o[0];
             }}
         }}
         eval_ticks = ticks_since(t);

@@ -70,7 +70,7 @@ impl Controller for AnfisController<'_> {
             if k == 0 {
                 u += self.feed_forward + integral;
             }
-            u.clamp(fis.output.range[0], fis.output.range[1])
+            u.clamp(fis.output().range[0], fis.output().range[1])
         });
         Command {
             actuation: Actuation::Forces(u),

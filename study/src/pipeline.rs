@@ -362,7 +362,7 @@ fn generate_all(models_dir: &Path, gen_dir: &Path) -> crate::Result<Vec<Generate
         let model = anfis::io::read_model(&path)?;
         let fis = axis_model(&model, &path, axis)?;
         let controller = controller_spec_for(&model, &path, axis)?;
-        let span = fis.output.range[1] - fis.output.range[0];
+        let span = fis.output().range[1] - fis.output().range[0];
         // The table is the same for both languages: size it once.
         let mut lut_size: Option<Vec<usize>> = None;
         for lang in [Lang::C, Lang::Rust] {

@@ -548,7 +548,12 @@ pub struct TunedAnfis {
 /// in the model, so that one σ moves pₑ, p_ė and r alike).
 fn consequents(f: &Fis) -> (Vec<f64>, Vec<f64>) {
     let n = f.n_inputs();
-    let values: Vec<Vec<f64>> = f.output.mfs.iter().map(|m| m.consequent.params()).collect();
+    let values: Vec<Vec<f64>> = f
+        .output()
+        .mfs
+        .iter()
+        .map(|m| m.consequent.params())
+        .collect();
     let width = values.first().map_or(0, |v| v.len());
     let median: Vec<f64> = (0..width)
         .map(|k| {
@@ -583,12 +588,13 @@ fn consequents(f: &Fis) -> (Vec<f64>, Vec<f64>) {
 fn with_consequents(f: &Fis, values: &[f64]) -> Fis {
     let mut out = f.clone();
     let mut it = values.iter().copied();
-    for m in &mut out.output.mfs {
+    for m in &mut out.output_mut().mfs {
         m.consequent = match &m.consequent {
             Consequent::Linear(p) => {
                 Consequent::Linear(p.iter().map(|_| it.next().unwrap_or(0.0)).collect())
             }
             Consequent::Constant(_) => Consequent::Constant(it.next().unwrap_or(0.0)),
+            Consequent::Set(s) => Consequent::Set(*s),
         };
     }
     out

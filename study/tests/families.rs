@@ -35,7 +35,7 @@ fn system(kind: MfKind, p: &[f64]) -> Fis {
         },
         vec![Rule {
             antecedent: vec![1],
-            consequent: 1,
+            consequents: vec![1],
             weight: 1.0,
             connective: Connective::And,
         }],

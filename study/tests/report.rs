@@ -43,7 +43,7 @@ impl AxisSteps for CoreSteps {
             let fis = &self.fis[(k > 0) as usize];
             let mut x = [e[k] as f32 as f64, de[k] as f32 as f64];
             fis.firmware_inputs(&mut x);
-            let [lo, hi] = fis.output.range;
+            let [lo, hi] = fis.output().range;
             fis.eval(&x).clamp(lo, hi) as f32
         }))
     }

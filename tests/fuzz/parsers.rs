@@ -65,6 +65,55 @@ fn fuzz_fis_reader() {
     });
 }
 
+/// A reader of a text format: the system and its warnings.
+type TextParser = fn(&Path, &str) -> anfis::Result<(anfis::fis::Fis, Vec<String>)>;
+
+/// FLL and FCL text: refusals name the file; what parses is a system FLL writes back to
+/// the same system (FCL through FLL, as anfis writes no FCL).
+fn fuzz_text_format(
+    target: &'static str,
+    seed: u64,
+    parse: TextParser,
+) {
+    let dir = tmpdir(&format!("fuzz-{target}"));
+    let path = dir.join(format!("m.{target}"));
+    run(target, seed, iterations(300_000), false, |input| {
+        let read = |p: &Path| match anfis::io::read_model(p) {
+            Ok(_) => Err("non-UTF-8 file accepted".to_string()),
+            Err(e) => check_refusal(p, &e.to_string()),
+        };
+        let Some(text) = utf8_or_refused(&dir, &format!("m.{target}"), input, read)? else {
+            return Ok(());
+        };
+        match parse(&path, &text) {
+            Err(e) => check_refusal(&path, &e.to_string()),
+            Ok((fis, _)) => {
+                // A name FLL cannot hold is refused on export, naming it; anything else
+                // must read back unchanged.
+                let Ok(back) = anfis::io::fll::to_text(&fis) else {
+                    return Ok(());
+                };
+                let (again, _) = anfis::io::fll::parse(Path::new("m.fll"), &back)
+                    .map_err(|e| format!("written FLL does not read back: {e}\n{back}"))?;
+                if again != fis {
+                    return Err(format!("FLL round trip changed the system:\n{back}"));
+                }
+                Ok(())
+            }
+        }
+    });
+}
+
+#[test]
+fn fuzz_fll_reader() {
+    fuzz_text_format("fll", 0xF11, anfis::io::fll::parse);
+}
+
+#[test]
+fn fuzz_fcl_reader() {
+    fuzz_text_format("fcl", 0xFC1, anfis::io::fcl::parse);
+}
+
 /// Model JSON: refusals name the file; an accepted model writes back to the same model.
 #[test]
 fn fuzz_model_json() {

@@ -41,8 +41,9 @@ static const short hostile_eval_rule_ante[2][2] = {
     {1, 3},
     {2, 3},
 };
-static const unsigned short hostile_eval_rule_cons[2] = {
-    1, 2,
+static const short hostile_eval_rule_cons[2][1] = {
+    {1},
+    {2},
 };
 static const float hostile_eval_rule_weight[2] = {
     1.0f, 1.0f,
@@ -54,6 +55,8 @@ static const float hostile_eval_cons[2][3] = {
     {1.0f, 0.5f, 0.0f},
     {0.0f, 0.0f, 2.0f},
 };
+/* No rule for an output fires: the midpoint of its range (MATLAB). */
+static const float hostile_eval_default[1] = {0.0f};
 static const int hostile_eval_and_min = 0;
 static const int hostile_eval_or_max = 0;
 static const int hostile_eval_wtsum = 0;
@@ -177,13 +180,12 @@ static float hostile_eval_mf(unsigned char kind, const float *p, float x)
     }
 }
 
-float hostile_eval_eval(const float *inputs)
+void hostile_eval_eval_all(const float *inputs, float *outputs)
 {
     float x[2];
     float mu[3];
-    float num = 0.0f;
-    float den = 0.0f;
-    int i, r, k;
+    float w[2];
+    int i, r, k, o;
     for (i = 0; i < 2; ++i) {
         const float v = inputs[i];
         x[i] = hostile_eval_nan(v) ? 0.5f * (hostile_eval_lo[i] + hostile_eval_hi[i])
@@ -194,9 +196,7 @@ float hostile_eval_eval(const float *inputs)
     }
     for (r = 0; r < 2; ++r) {
         const int is_or = hostile_eval_rule_or[r];
-        float w = is_or ? 0.0f : 1.0f;
-        float z;
-        int c;
+        float s = is_or ? 0.0f : 1.0f;
         for (i = 0; i < 2; ++i) {
             const int a = hostile_eval_rule_ante[r][i];
             float mv;
@@ -205,25 +205,41 @@ float hostile_eval_eval(const float *inputs)
             }
             mv = (a > 0) ? mu[a - 1] : 1.0f - mu[-a - 1];
             if (is_or) {
-                w = hostile_eval_or_max ? (mv > w ? mv : w) : w + mv - w * mv;
+                s = hostile_eval_or_max ? (mv > s ? mv : s) : s + mv - s * mv;
             } else {
-                w = hostile_eval_and_min ? (mv < w ? mv : w) : w * mv;
+                s = hostile_eval_and_min ? (mv < s ? mv : s) : s * mv;
             }
         }
-        w *= hostile_eval_rule_weight[r];
-        c = hostile_eval_rule_cons[r];
-        if (c == 0) {
+        w[r] = s * hostile_eval_rule_weight[r];
+    }
+    for (o = 0; o < 1; ++o) {
+        float num = 0.0f;
+        float den = 0.0f;
+        for (r = 0; r < 2; ++r) {
+            const int c = hostile_eval_rule_cons[r][o];
+            if (c == 0) {
+                continue;
+            }
+            {
+                float z = hostile_eval_cons[c - 1][2];
+                for (i = 0; i < 2; ++i) {
+                    z += hostile_eval_cons[c - 1][i] * x[i];
+                }
+                num += w[r] * z;
+            }
+            den += w[r];
+        }
+        if (!(den > 0.0f)) {
+            outputs[o] = hostile_eval_default[o]; /* no rule for this output fires (MATLAB) */
             continue;
         }
-        z = hostile_eval_cons[c - 1][2];
-        for (i = 0; i < 2; ++i) {
-            z += hostile_eval_cons[c - 1][i] * x[i];
-        }
-        num += w * z;
-        den += w;
+        outputs[o] = hostile_eval_wtsum ? num : num / den;
     }
-    if (!(den > 0.0f)) {
-        return 0.0f; /* no rule fires: midpoint of the output range (MATLAB) */
-    }
-    return hostile_eval_wtsum ? num : num / den;
+}
+
+float hostile_eval_eval(const float *inputs)
+{
+    float out[1];
+    hostile_eval_eval_all(inputs, out);
+    return out[0];
 }

@@ -16,6 +16,10 @@ extern "C" {
 #endif
 
 #define HOSTILE_EVAL_NUM_INPUTS 2
+#define HOSTILE_EVAL_NUM_OUTPUTS 1
+
+/* Every output, outputs[0 .. HOSTILE_EVAL_NUM_OUTPUTS - 1], for inputs[0 .. HOSTILE_EVAL_NUM_INPUTS - 1]. */
+void hostile_eval_eval_all(const float *inputs, float *outputs);
 
 /* The model's output for inputs[0 .. HOSTILE_EVAL_NUM_INPUTS - 1]. */
 float hostile_eval_eval(const float *inputs);

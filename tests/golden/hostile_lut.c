@@ -27,20 +27,21 @@ static const float hostile_lut_lo[2] = {-1.0f, -2.0f};
 static const float hostile_lut_hi[2] = {1.0f, 2.0f};
 
 static const unsigned short hostile_lut_size[2] = {5, 5};
-/* 25 entries, the first input varying slowest. */
-static const float hostile_lut_table[25] = {
-    -2.0f, -1.5f, -1.0f, -0.5f, 0.0f, -0.625f, -0.25f, 0.125f,
-    0.5f, 0.875f, 0.5f, 0.75f, 1.0f, 1.25f, 1.5f, 1.375f,
-    1.5f, 1.625f, 1.75f, 1.875f, 2.0f, 2.0f, 2.0f, 2.0f,
-    2.0f,
+/* 1 table(s) of 25 entries, output by output, the first input varying slowest. */
+static const float hostile_lut_table[1][25] = {
+    {
+        -2.0f, -1.5f, -1.0f, -0.5f, 0.0f, -0.625f, -0.25f, 0.125f,
+        0.5f, 0.875f, 0.5f, 0.75f, 1.0f, 1.25f, 1.5f, 1.375f,
+        1.5f, 1.625f, 1.75f, 1.875f, 2.0f, 2.0f, 2.0f, 2.0f,
+        2.0f,
+    },
 };
 
-float hostile_lut_eval(const float *inputs)
+void hostile_lut_eval_all(const float *inputs, float *outputs)
 {
     unsigned int cell[2];
     float frac[2];
-    float out = 0.0f;
-    unsigned int i, corner;
+    unsigned int i, corner, o;
     for (i = 0; i < 2u; ++i) {
         const float lo = hostile_lut_lo[i];
         const float hi = hostile_lut_hi[i];
@@ -57,15 +58,25 @@ float hostile_lut_eval(const float *inputs)
         cell[i] = k;
         frac[i] = pos - (float)k;
     }
-    for (corner = 0; corner < (1u << 2); ++corner) {
-        float w = 1.0f;
-        unsigned int index = 0;
-        for (i = 0; i < 2u; ++i) {
-            const unsigned int up = (corner >> (2u - 1u - i)) & 1u;
-            w *= up ? frac[i] : 1.0f - frac[i];
-            index = index * hostile_lut_size[i] + cell[i] + up;
+    for (o = 0; o < 1u; ++o) {
+        float out = 0.0f;
+        for (corner = 0; corner < (1u << 2); ++corner) {
+            float w = 1.0f;
+            unsigned int index = 0;
+            for (i = 0; i < 2u; ++i) {
+                const unsigned int up = (corner >> (2u - 1u - i)) & 1u;
+                w *= up ? frac[i] : 1.0f - frac[i];
+                index = index * hostile_lut_size[i] + cell[i] + up;
+            }
+            out += w * hostile_lut_table[o][index];
         }
-        out += w * hostile_lut_table[index];
+        outputs[o] = out;
     }
-    return out;
+}
+
+float hostile_lut_eval(const float *inputs)
+{
+    float out[1];
+    hostile_lut_eval_all(inputs, out);
+    return out[0];
 }

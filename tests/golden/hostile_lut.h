@@ -16,6 +16,10 @@ extern "C" {
 #endif
 
 #define HOSTILE_LUT_NUM_INPUTS 2
+#define HOSTILE_LUT_NUM_OUTPUTS 1
+
+/* Every output, outputs[0 .. HOSTILE_LUT_NUM_OUTPUTS - 1], for inputs[0 .. HOSTILE_LUT_NUM_INPUTS - 1]. */
+void hostile_lut_eval_all(const float *inputs, float *outputs);
 
 /* The model's output for inputs[0 .. HOSTILE_LUT_NUM_INPUTS - 1]. */
 float hostile_lut_eval(const float *inputs);

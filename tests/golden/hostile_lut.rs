@@ -13,13 +13,15 @@
 
 /// Number of model inputs.
 pub const NUM_INPUTS: usize = 2;
+/// Number of model outputs.
+pub const NUM_OUTPUTS: usize = 1;
 
 const LO: [f32; NUM_INPUTS] = [-1.0, -2.0];
 const HI: [f32; NUM_INPUTS] = [1.0, 2.0];
 const SIZE: [u16; NUM_INPUTS] = [5, 5];
 
-/// 25 entries, the first input varying slowest.
-static VALUES: [f32; 25] = [
+/// 1 table(s) of 25 entries, output by output, the first input varying slowest.
+static VALUES: [f32; 25 * NUM_OUTPUTS] = [
     -2.0, -1.5, -1.0, -0.5, 0.0, -0.625, -0.25, 0.125,
     0.5, 0.875, 0.5, 0.75, 1.0, 1.25, 1.5, 1.375,
     1.5, 1.625, 1.75, 1.875, 2.0, 2.0, 2.0, 2.0,
@@ -28,12 +30,20 @@ static VALUES: [f32; 25] = [
 
 static TABLE: Lut<'static> = Lut { lo: &LO, hi: &HI, size: &SIZE, values: &VALUES };
 
+/// Every output by multilinear interpolation: inputs clamped to their ranges, a NaN input
+/// read as the range midpoint.
+pub fn eval_all(inputs: &[f32; NUM_INPUTS]) -> [f32; NUM_OUTPUTS] {
+    let mut cell = [0usize; NUM_INPUTS];
+    let mut frac = [0.0f32; NUM_INPUTS];
+    let mut out = [0.0f32; NUM_OUTPUTS];
+    rt_eval_lut(&TABLE, inputs, &mut cell, &mut frac, &mut out);
+    out
+}
+
 /// The model's output by multilinear interpolation: inputs clamped to their ranges, a NaN
 /// input read as the range midpoint.
 pub fn eval(inputs: &[f32; NUM_INPUTS]) -> f32 {
-    let mut cell = [0usize; NUM_INPUTS];
-    let mut frac = [0.0f32; NUM_INPUTS];
-    rt_eval_lut(&TABLE, inputs, &mut cell, &mut frac)
+    eval_all(inputs)[0]
 }
 
 // Multilinear interpolation in a table over the input ranges. Entry order: the first
@@ -47,8 +57,9 @@ pub(crate) struct Lut<'a> {
     values: &'a [f32],
 }
 
+// Interpolates every output's table (`values` holds them one after another) into `out`;
 // `cell` and `frac` are scratch of the input count.
-fn rt_eval_lut(t: &Lut, inputs: &[f32], cell: &mut [usize], frac: &mut [f32]) -> f32 {
+fn rt_eval_lut(t: &Lut, inputs: &[f32], cell: &mut [usize], frac: &mut [f32], out: &mut [f32]) {
     let n = cell.len();
     for i in 0..n {
         let (lo, hi) = (t.lo[i], t.hi[i]);
@@ -71,16 +82,20 @@ fn rt_eval_lut(t: &Lut, inputs: &[f32], cell: &mut [usize], frac: &mut [f32]) ->
         cell[i] = k;
         frac[i] = pos - k as f32;
     }
-    let mut out = 0.0f32;
-    for corner in 0..(1usize << n) {
-        let mut w = 1.0f32;
-        let mut index = 0usize;
-        for i in 0..n {
-            let up = (corner >> (n - 1 - i)) & 1;
-            w *= if up == 1 { frac[i] } else { 1.0 - frac[i] };
-            index = index * t.size[i] as usize + cell[i] + up;
+    let entries = t.values.len() / out.len();
+    for o in 0..out.len() {
+        let table = &t.values[o * entries..(o + 1) * entries];
+        let mut acc = 0.0f32;
+        for corner in 0..(1usize << n) {
+            let mut w = 1.0f32;
+            let mut index = 0usize;
+            for i in 0..n {
+                let up = (corner >> (n - 1 - i)) & 1;
+                w *= if up == 1 { frac[i] } else { 1.0 - frac[i] };
+                index = index * t.size[i] as usize + cell[i] + up;
+            }
+            acc += w * table[index];
         }
-        out += w * t.values[index];
+        out[o] = acc;
     }
-    out
 }

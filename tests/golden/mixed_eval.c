@@ -50,8 +50,11 @@ static const short mixed_eval_rule_ante[4][3] = {
     {3, 6, 0},
     {0, 0, 9},
 };
-static const unsigned short mixed_eval_rule_cons[4] = {
-    1, 2, 3, 3,
+static const short mixed_eval_rule_cons[4][1] = {
+    {1},
+    {2},
+    {3},
+    {3},
 };
 static const float mixed_eval_rule_weight[4] = {
     1.0f, 0.8f, 1.0f, 0.5f,
@@ -64,6 +67,8 @@ static const float mixed_eval_cons[3][4] = {
     {1.0f, 0.5f, 2.0f, 10.0f},
     {0.0f, 0.0f, 0.0f, 25.0f},
 };
+/* No rule for an output fires: the midpoint of its range (MATLAB). */
+static const float mixed_eval_default[1] = {15.0f};
 static const int mixed_eval_and_min = 1;
 static const int mixed_eval_or_max = 1;
 static const int mixed_eval_wtsum = 0;
@@ -187,13 +192,12 @@ static float mixed_eval_mf(unsigned char kind, const float *p, float x)
     }
 }
 
-float mixed_eval_eval(const float *inputs)
+void mixed_eval_eval_all(const float *inputs, float *outputs)
 {
     float x[3];
     float mu[9];
-    float num = 0.0f;
-    float den = 0.0f;
-    int i, r, k;
+    float w[4];
+    int i, r, k, o;
     for (i = 0; i < 3; ++i) {
         const float v = inputs[i];
         x[i] = mixed_eval_nan(v) ? 0.5f * (mixed_eval_lo[i] + mixed_eval_hi[i])
@@ -204,9 +208,7 @@ float mixed_eval_eval(const float *inputs)
     }
     for (r = 0; r < 4; ++r) {
         const int is_or = mixed_eval_rule_or[r];
-        float w = is_or ? 0.0f : 1.0f;
-        float z;
-        int c;
+        float s = is_or ? 0.0f : 1.0f;
         for (i = 0; i < 3; ++i) {
             const int a = mixed_eval_rule_ante[r][i];
             float mv;
@@ -215,25 +217,41 @@ float mixed_eval_eval(const float *inputs)
             }
             mv = (a > 0) ? mu[a - 1] : 1.0f - mu[-a - 1];
             if (is_or) {
-                w = mixed_eval_or_max ? (mv > w ? mv : w) : w + mv - w * mv;
+                s = mixed_eval_or_max ? (mv > s ? mv : s) : s + mv - s * mv;
             } else {
-                w = mixed_eval_and_min ? (mv < w ? mv : w) : w * mv;
+                s = mixed_eval_and_min ? (mv < s ? mv : s) : s * mv;
             }
         }
-        w *= mixed_eval_rule_weight[r];
-        c = mixed_eval_rule_cons[r];
-        if (c == 0) {
+        w[r] = s * mixed_eval_rule_weight[r];
+    }
+    for (o = 0; o < 1; ++o) {
+        float num = 0.0f;
+        float den = 0.0f;
+        for (r = 0; r < 4; ++r) {
+            const int c = mixed_eval_rule_cons[r][o];
+            if (c == 0) {
+                continue;
+            }
+            {
+                float z = mixed_eval_cons[c - 1][3];
+                for (i = 0; i < 3; ++i) {
+                    z += mixed_eval_cons[c - 1][i] * x[i];
+                }
+                num += w[r] * z;
+            }
+            den += w[r];
+        }
+        if (!(den > 0.0f)) {
+            outputs[o] = mixed_eval_default[o]; /* no rule for this output fires (MATLAB) */
             continue;
         }
-        z = mixed_eval_cons[c - 1][3];
-        for (i = 0; i < 3; ++i) {
-            z += mixed_eval_cons[c - 1][i] * x[i];
-        }
-        num += w * z;
-        den += w;
+        outputs[o] = mixed_eval_wtsum ? num : num / den;
     }
-    if (!(den > 0.0f)) {
-        return 15.0f; /* no rule fires: midpoint of the output range (MATLAB) */
-    }
-    return mixed_eval_wtsum ? num : num / den;
+}
+
+float mixed_eval_eval(const float *inputs)
+{
+    float out[1];
+    mixed_eval_eval_all(inputs, out);
+    return out[0];
 }

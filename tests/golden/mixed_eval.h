@@ -17,6 +17,10 @@ extern "C" {
 #endif
 
 #define MIXED_EVAL_NUM_INPUTS 3
+#define MIXED_EVAL_NUM_OUTPUTS 1
+
+/* Every output, outputs[0 .. MIXED_EVAL_NUM_OUTPUTS - 1], for inputs[0 .. MIXED_EVAL_NUM_INPUTS - 1]. */
+void mixed_eval_eval_all(const float *inputs, float *outputs);
 
 /* The model's output for inputs[0 .. MIXED_EVAL_NUM_INPUTS - 1]. */
 float mixed_eval_eval(const float *inputs);

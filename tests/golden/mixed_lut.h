@@ -17,6 +17,10 @@ extern "C" {
 #endif
 
 #define MIXED_LUT_NUM_INPUTS 3
+#define MIXED_LUT_NUM_OUTPUTS 1
+
+/* Every output, outputs[0 .. MIXED_LUT_NUM_OUTPUTS - 1], for inputs[0 .. MIXED_LUT_NUM_INPUTS - 1]. */
+void mixed_lut_eval_all(const float *inputs, float *outputs);
 
 /* The model's output for inputs[0 .. MIXED_LUT_NUM_INPUTS - 1]. */
 float mixed_lut_eval(const float *inputs);

@@ -14,13 +14,15 @@
 
 /// Number of model inputs.
 pub const NUM_INPUTS: usize = 3;
+/// Number of model outputs.
+pub const NUM_OUTPUTS: usize = 1;
 
 const LO: [f32; NUM_INPUTS] = [0.0, 0.0, -1.0];
 const HI: [f32; NUM_INPUTS] = [10.0, 10.0, 1.0];
 const SIZE: [u16; NUM_INPUTS] = [9, 7, 5];
 
-/// 315 entries, the first input varying slowest.
-static VALUES: [f32; 315] = [
+/// 1 table(s) of 315 entries, output by output, the first input varying slowest.
+static VALUES: [f32; 315 * NUM_OUTPUTS] = [
     5.0000615, 5.009098, 6.12388, 11.369466, 7.368027, 5.0000615, 5.009098, 6.12388,
     11.369466, 7.368027, 5.0000615, 5.009098, 6.1252832, 11.369466, 7.368027, 5.0000615,
     5.009098, 6.1254945, 11.369466, 7.368027, 5.0000634, 5.0091004, 6.125707, 11.369467,
@@ -65,12 +67,20 @@ static VALUES: [f32; 315] = [
 
 static TABLE: Lut<'static> = Lut { lo: &LO, hi: &HI, size: &SIZE, values: &VALUES };
 
+/// Every output by multilinear interpolation: inputs clamped to their ranges, a NaN input
+/// read as the range midpoint.
+pub fn eval_all(inputs: &[f32; NUM_INPUTS]) -> [f32; NUM_OUTPUTS] {
+    let mut cell = [0usize; NUM_INPUTS];
+    let mut frac = [0.0f32; NUM_INPUTS];
+    let mut out = [0.0f32; NUM_OUTPUTS];
+    rt_eval_lut(&TABLE, inputs, &mut cell, &mut frac, &mut out);
+    out
+}
+
 /// The model's output by multilinear interpolation: inputs clamped to their ranges, a NaN
 /// input read as the range midpoint.
 pub fn eval(inputs: &[f32; NUM_INPUTS]) -> f32 {
-    let mut cell = [0usize; NUM_INPUTS];
-    let mut frac = [0.0f32; NUM_INPUTS];
-    rt_eval_lut(&TABLE, inputs, &mut cell, &mut frac)
+    eval_all(inputs)[0]
 }
 
 // Multilinear interpolation in a table over the input ranges. Entry order: the first
@@ -84,8 +94,9 @@ pub(crate) struct Lut<'a> {
     values: &'a [f32],
 }
 
+// Interpolates every output's table (`values` holds them one after another) into `out`;
 // `cell` and `frac` are scratch of the input count.
-fn rt_eval_lut(t: &Lut, inputs: &[f32], cell: &mut [usize], frac: &mut [f32]) -> f32 {
+fn rt_eval_lut(t: &Lut, inputs: &[f32], cell: &mut [usize], frac: &mut [f32], out: &mut [f32]) {
     let n = cell.len();
     for i in 0..n {
         let (lo, hi) = (t.lo[i], t.hi[i]);
@@ -108,16 +119,20 @@ fn rt_eval_lut(t: &Lut, inputs: &[f32], cell: &mut [usize], frac: &mut [f32]) ->
         cell[i] = k;
         frac[i] = pos - k as f32;
     }
-    let mut out = 0.0f32;
-    for corner in 0..(1usize << n) {
-        let mut w = 1.0f32;
-        let mut index = 0usize;
-        for i in 0..n {
-            let up = (corner >> (n - 1 - i)) & 1;
-            w *= if up == 1 { frac[i] } else { 1.0 - frac[i] };
-            index = index * t.size[i] as usize + cell[i] + up;
+    let entries = t.values.len() / out.len();
+    for o in 0..out.len() {
+        let table = &t.values[o * entries..(o + 1) * entries];
+        let mut acc = 0.0f32;
+        for corner in 0..(1usize << n) {
+            let mut w = 1.0f32;
+            let mut index = 0usize;
+            for i in 0..n {
+                let up = (corner >> (n - 1 - i)) & 1;
+                w *= if up == 1 { frac[i] } else { 1.0 - frac[i] };
+                index = index * t.size[i] as usize + cell[i] + up;
+            }
+            acc += w * table[index];
         }
-        out += w * t.values[index];
+        out[o] = acc;
     }
-    out
 }

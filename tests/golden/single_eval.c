@@ -41,8 +41,10 @@ static const short single_eval_rule_ante[3][1] = {
     {2},
     {-3},
 };
-static const unsigned short single_eval_rule_cons[3] = {
-    1, 2, 3,
+static const short single_eval_rule_cons[3][1] = {
+    {1},
+    {2},
+    {3},
 };
 static const float single_eval_rule_weight[3] = {
     1.0f, 0.7f, 0.4f,
@@ -55,6 +57,8 @@ static const float single_eval_cons[3][2] = {
     {0.5f, 1.0f},
     {0.0f, 6.0f},
 };
+/* No rule for an output fires: the midpoint of its range (MATLAB). */
+static const float single_eval_default[1] = {0.0f};
 static const int single_eval_and_min = 0;
 static const int single_eval_or_max = 0;
 static const int single_eval_wtsum = 1;
@@ -178,13 +182,12 @@ static float single_eval_mf(unsigned char kind, const float *p, float x)
     }
 }
 
-float single_eval_eval(const float *inputs)
+void single_eval_eval_all(const float *inputs, float *outputs)
 {
     float x[1];
     float mu[3];
-    float num = 0.0f;
-    float den = 0.0f;
-    int i, r, k;
+    float w[3];
+    int i, r, k, o;
     for (i = 0; i < 1; ++i) {
         const float v = inputs[i];
         x[i] = single_eval_nan(v) ? 0.5f * (single_eval_lo[i] + single_eval_hi[i])
@@ -195,9 +198,7 @@ float single_eval_eval(const float *inputs)
     }
     for (r = 0; r < 3; ++r) {
         const int is_or = single_eval_rule_or[r];
-        float w = is_or ? 0.0f : 1.0f;
-        float z;
-        int c;
+        float s = is_or ? 0.0f : 1.0f;
         for (i = 0; i < 1; ++i) {
             const int a = single_eval_rule_ante[r][i];
             float mv;
@@ -206,25 +207,41 @@ float single_eval_eval(const float *inputs)
             }
             mv = (a > 0) ? mu[a - 1] : 1.0f - mu[-a - 1];
             if (is_or) {
-                w = single_eval_or_max ? (mv > w ? mv : w) : w + mv - w * mv;
+                s = single_eval_or_max ? (mv > s ? mv : s) : s + mv - s * mv;
             } else {
-                w = single_eval_and_min ? (mv < w ? mv : w) : w * mv;
+                s = single_eval_and_min ? (mv < s ? mv : s) : s * mv;
             }
         }
-        w *= single_eval_rule_weight[r];
-        c = single_eval_rule_cons[r];
-        if (c == 0) {
+        w[r] = s * single_eval_rule_weight[r];
+    }
+    for (o = 0; o < 1; ++o) {
+        float num = 0.0f;
+        float den = 0.0f;
+        for (r = 0; r < 3; ++r) {
+            const int c = single_eval_rule_cons[r][o];
+            if (c == 0) {
+                continue;
+            }
+            {
+                float z = single_eval_cons[c - 1][1];
+                for (i = 0; i < 1; ++i) {
+                    z += single_eval_cons[c - 1][i] * x[i];
+                }
+                num += w[r] * z;
+            }
+            den += w[r];
+        }
+        if (!(den > 0.0f)) {
+            outputs[o] = single_eval_default[o]; /* no rule for this output fires (MATLAB) */
             continue;
         }
-        z = single_eval_cons[c - 1][1];
-        for (i = 0; i < 1; ++i) {
-            z += single_eval_cons[c - 1][i] * x[i];
-        }
-        num += w * z;
-        den += w;
+        outputs[o] = single_eval_wtsum ? num : num / den;
     }
-    if (!(den > 0.0f)) {
-        return 0.0f; /* no rule fires: midpoint of the output range (MATLAB) */
-    }
-    return single_eval_wtsum ? num : num / den;
+}
+
+float single_eval_eval(const float *inputs)
+{
+    float out[1];
+    single_eval_eval_all(inputs, out);
+    return out[0];
 }

@@ -26,19 +26,20 @@ static const float single_lut_lo[1] = {-3.0f};
 static const float single_lut_hi[1] = {7.0f};
 
 static const unsigned short single_lut_size[1] = {17};
-/* 17 entries, the first input varying slowest. */
-static const float single_lut_table[17] = {
-    -1.6002254f, -1.4819019f, -0.8149692f, 0.21660501f, 1.1405082f, 2.0088162f, 2.7418814f, 3.209976f,
-    3.546666f, 3.8090165f, 3.9109583f, 3.4629161f, 2.567418f, 1.8313898f, 0.6549668f, -0.0063387514f,
-    -0.03135734f,
+/* 1 table(s) of 17 entries, output by output, the first input varying slowest. */
+static const float single_lut_table[1][17] = {
+    {
+        -1.6002254f, -1.4819019f, -0.8149692f, 0.21660501f, 1.1405082f, 2.0088162f, 2.7418814f, 3.209976f,
+        3.546666f, 3.8090165f, 3.9109583f, 3.4629161f, 2.567418f, 1.8313898f, 0.6549668f, -0.0063387514f,
+        -0.03135734f,
+    },
 };
 
-float single_lut_eval(const float *inputs)
+void single_lut_eval_all(const float *inputs, float *outputs)
 {
     unsigned int cell[1];
     float frac[1];
-    float out = 0.0f;
-    unsigned int i, corner;
+    unsigned int i, corner, o;
     for (i = 0; i < 1u; ++i) {
         const float lo = single_lut_lo[i];
         const float hi = single_lut_hi[i];
@@ -55,15 +56,25 @@ float single_lut_eval(const float *inputs)
         cell[i] = k;
         frac[i] = pos - (float)k;
     }
-    for (corner = 0; corner < (1u << 1); ++corner) {
-        float w = 1.0f;
-        unsigned int index = 0;
-        for (i = 0; i < 1u; ++i) {
-            const unsigned int up = (corner >> (1u - 1u - i)) & 1u;
-            w *= up ? frac[i] : 1.0f - frac[i];
-            index = index * single_lut_size[i] + cell[i] + up;
+    for (o = 0; o < 1u; ++o) {
+        float out = 0.0f;
+        for (corner = 0; corner < (1u << 1); ++corner) {
+            float w = 1.0f;
+            unsigned int index = 0;
+            for (i = 0; i < 1u; ++i) {
+                const unsigned int up = (corner >> (1u - 1u - i)) & 1u;
+                w *= up ? frac[i] : 1.0f - frac[i];
+                index = index * single_lut_size[i] + cell[i] + up;
+            }
+            out += w * single_lut_table[o][index];
         }
-        out += w * single_lut_table[index];
+        outputs[o] = out;
     }
-    return out;
+}
+
+float single_lut_eval(const float *inputs)
+{
+    float out[1];
+    single_lut_eval_all(inputs, out);
+    return out[0];
 }

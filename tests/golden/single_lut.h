@@ -15,6 +15,10 @@ extern "C" {
 #endif
 
 #define SINGLE_LUT_NUM_INPUTS 1
+#define SINGLE_LUT_NUM_OUTPUTS 1
+
+/* Every output, outputs[0 .. SINGLE_LUT_NUM_OUTPUTS - 1], for inputs[0 .. SINGLE_LUT_NUM_INPUTS - 1]. */
+void single_lut_eval_all(const float *inputs, float *outputs);
 
 /* The model's output for inputs[0 .. SINGLE_LUT_NUM_INPUTS - 1]. */
 float single_lut_eval(const float *inputs);

@@ -75,8 +75,13 @@ pub fn vectors(fis: &Fis) -> Vec<Vec<f32>> {
 }
 
 /// The generated code's documented semantics, in f64 through the core: clamp each input
-/// to its range, NaN reads as the midpoint.
+/// to its range, NaN reads as the midpoint. The first output.
 pub fn reference(fis: &Fis, v: &[f32]) -> f64 {
+    reference_all(fis, v)[0]
+}
+
+/// [`reference`] for every output.
+pub fn reference_all(fis: &Fis, v: &[f32]) -> Vec<f64> {
     let x: Vec<f64> = v
         .iter()
         .zip(&fis.inputs)
@@ -90,7 +95,25 @@ pub fn reference(fis: &Fis, v: &[f32]) -> f64 {
             c as f64
         })
         .collect();
-    Evaluator::new(fis).eval(&x)
+    let mut y = vec![0.0; fis.n_outputs()];
+    Evaluator::new(fis).eval_all(&x, &mut y);
+    y
+}
+
+/// The error bound a generated file states in its header for each of its `m` outputs.
+pub fn stated_bounds(text: &str, m: usize) -> Vec<f64> {
+    if m == 1 {
+        return vec![stated_bound(text)];
+    }
+    let lines: Vec<&str> = text.lines().collect();
+    let at = lines
+        .iter()
+        .position(|l| l.contains("vs the core's f64 evaluation on"))
+        .expect("header states its errors per output");
+    lines[at + 1..=at + m]
+        .iter()
+        .map(|l| l.split_whitespace().last().unwrap().parse().unwrap())
+        .collect()
 }
 
 /// The error bound a generated file states in its header.

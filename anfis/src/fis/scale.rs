@@ -48,6 +48,12 @@ impl Fis {
                 format!("{} gains for {n} inputs", input_gains.len()),
             ));
         }
+        if !self.is_single_sugeno() {
+            return Err(Error::at(
+                "type",
+                "output scaling needs a single-output Sugeno system",
+            ));
+        }
         if self.defuzz != Defuzz::WtAver {
             return Err(Error::at(
                 "defuzz_method",
@@ -72,7 +78,7 @@ impl Fis {
             }
         }
         let map = |z: f64| level + output_gain * (z - level);
-        for m in &mut out.output.mfs {
+        for m in &mut out.output_mut().mfs {
             m.consequent = match &m.consequent {
                 Consequent::Linear(p) => {
                     let mut q: Vec<f64> = (0..n)
@@ -82,9 +88,10 @@ impl Fis {
                     Consequent::Linear(q)
                 }
                 Consequent::Constant(c) => Consequent::Constant(map(*c)),
+                Consequent::Set(s) => Consequent::Set(*s),
             };
         }
-        out.output.range = [map(self.output.range[0]), map(self.output.range[1])];
+        out.output_mut().range = [map(self.output().range[0]), map(self.output().range[1])];
         out.validate()?;
         Ok(out)
     }

@@ -1,41 +1,90 @@
-//! A Sugeno fuzzy inference system and its evaluation with MATLAB `evalfis` semantics.
-//!
-//! For input x, rule r fires with strength
-//!   wᵣ = weightᵣ · AND/OR over its antecedents of μ (NOT: 1 − μ; don't-care: skipped),
-//! with AND = prod or min and OR = probor (a + b − ab) or max. Its output is
-//! zᵣ = p·x + r (linear) or c (constant). The system's output is Σ wᵣzᵣ / Σ wᵣ (wtaver,
-//! the default) or Σ wᵣzᵣ (wtsum). When Σ wᵣ = 0 — no rule fires — the output is the
-//! midpoint of the output range, which is what MATLAB's `evalfis` returns (with a
-//! warning). Inputs are not clamped to their ranges, as in MATLAB.
+//! A fuzzy inference system — Sugeno or Mamdani, any number of outputs — and its
+//! evaluation with MATLAB `evalfis` semantics (stated on [`Evaluator`]).
 
 use super::mf::Mf;
 use crate::error::{Error, Result};
+
+/// Inference type.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum FisType {
+    /// Takagi–Sugeno–Kang: consequents are functions of the inputs.
+    Sugeno,
+    /// Mamdani: consequents are fuzzy sets over the output range, defuzzified.
+    Mamdani,
+}
 
 /// AND operator.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum AndMethod {
     /// Product (MATLAB default for Sugeno).
     Prod,
-    /// Minimum.
+    /// Minimum (MATLAB default for Mamdani).
     Min,
 }
 
 /// OR operator.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum OrMethod {
-    /// Probabilistic OR, a + b − ab (MATLAB default).
+    /// Probabilistic OR, a + b − ab (MATLAB default for Sugeno).
     ProbOr,
-    /// Maximum.
+    /// Maximum (MATLAB default for Mamdani).
     Max,
 }
 
-/// Defuzzification of a Sugeno system.
+/// Implication of a Mamdani rule: how its firing strength w shapes its output set μ(y).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ImpMethod {
+    /// min(w, μ(y)) (MATLAB default): the set is clipped.
+    Min,
+    /// w·μ(y): the set is scaled.
+    Prod,
+}
+
+/// Aggregation of the rules' implied sets of one Mamdani output.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum AggMethod {
+    /// Maximum (MATLAB default).
+    Max,
+    /// Sum (may exceed 1).
+    Sum,
+    /// Probabilistic OR, a + b − ab.
+    ProbOr,
+}
+
+/// Defuzzification. Sugeno systems use [`Defuzz::WtAver`] or [`Defuzz::WtSum`]; Mamdani
+/// systems one of the others, over the output range sampled at
+/// [`Fis::num_sample_points`] points yₖ (MATLAB's `defuzz`):
+///
+/// | method | output |
+/// |---|---|
+/// | centroid | Σ μₖyₖ / Σ μₖ |
+/// | bisector | the first yₖ where the running sum of μ reaches half of Σ μ |
+/// | mom | mean of the yₖ where μ is largest |
+/// | som | of the yₖ where μ is largest, the one smallest in magnitude |
+/// | lom | of the yₖ where μ is largest, the one largest in magnitude |
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Defuzz {
-    /// Weighted average (MATLAB default).
+    /// Weighted average (MATLAB's Sugeno default).
     WtAver,
     /// Weighted sum.
     WtSum,
+    /// Centre of area (MATLAB's Mamdani default).
+    Centroid,
+    /// Bisector of area.
+    Bisector,
+    /// Mean of maximum.
+    Mom,
+    /// Smallest (in magnitude) of maximum.
+    Som,
+    /// Largest (in magnitude) of maximum.
+    Lom,
+}
+
+impl Defuzz {
+    /// Whether this is a Sugeno method (wtaver, wtsum).
+    pub fn is_sugeno(self) -> bool {
+        matches!(self, Defuzz::WtAver | Defuzz::WtSum)
+    }
 }
 
 /// A rule's connective.
@@ -67,17 +116,19 @@ pub struct Input {
     pub mfs: Vec<InputMf>,
 }
 
-/// A Sugeno consequent.
+/// An output membership function: a Sugeno consequent or a Mamdani fuzzy set.
 #[derive(Debug, Clone, PartialEq)]
 pub enum Consequent {
-    /// z = p₁x₁ + … + pₙxₙ + r; params [p₁ … pₙ r].
+    /// Sugeno: z = p₁x₁ + … + pₙxₙ + r; params [p₁ … pₙ r].
     Linear(Vec<f64>),
-    /// z = c.
+    /// Sugeno: z = c.
     Constant(f64),
+    /// Mamdani: a fuzzy set over the output range.
+    Set(Mf),
 }
 
 impl Consequent {
-    /// z at x.
+    /// A Sugeno consequent's z at x (a Mamdani set has no value at x: NaN).
     #[inline]
     pub fn eval(&self, x: &[f64]) -> f64 {
         match self {
@@ -90,14 +141,16 @@ impl Consequent {
                 }
                 z
             }
+            Consequent::Set(_) => f64::NAN,
         }
     }
 
-    /// MATLAB type name.
+    /// MATLAB type name (`linear`, `constant`, or the set's family).
     pub fn type_name(&self) -> &'static str {
         match self {
             Consequent::Linear(_) => "linear",
             Consequent::Constant(_) => "constant",
+            Consequent::Set(m) => m.kind.name(),
         }
     }
 
@@ -106,6 +159,7 @@ impl Consequent {
         match self {
             Consequent::Linear(p) => p.clone(),
             Consequent::Constant(c) => vec![*c],
+            Consequent::Set(m) => m.params().to_vec(),
         }
     }
 }
@@ -119,15 +173,23 @@ pub struct OutputMf {
     pub consequent: Consequent,
 }
 
-/// The output variable.
+/// An output variable.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Output {
     /// Name.
     pub name: String,
-    /// [lo, hi]; its midpoint is the no-rule-fires output.
+    /// [lo, hi]; its midpoint is the output when no rule for it fires, and a Mamdani
+    /// output is defuzzified over it.
     pub range: [f64; 2],
     /// Consequents.
     pub mfs: Vec<OutputMf>,
+}
+
+impl Output {
+    /// The midpoint of the range.
+    pub fn midpoint(&self) -> f64 {
+        0.5 * (self.range[0] + self.range[1])
+    }
 }
 
 /// A rule.
@@ -135,37 +197,66 @@ pub struct Output {
 pub struct Rule {
     /// Per input: MF index (1-based), 0 = don't care, negative = NOT.
     pub antecedent: Vec<i32>,
-    /// Output MF index (1-based); 0 = no consequent (the rule contributes nothing).
-    pub consequent: usize,
+    /// Per output: MF index (1-based); 0 = none (the rule does not act on that output);
+    /// negative = NOT (Mamdani only: the set 1 − μ).
+    pub consequents: Vec<i32>,
     /// Weight in [0, 1].
     pub weight: f64,
     /// AND or OR.
     pub connective: Connective,
 }
 
-/// A checked Sugeno system: every index in range, every parameter valid. Construct with
-/// [`Fis::new`].
+impl Rule {
+    /// The 0-based output MF this rule names for output `j`, if any (the index of a NOT
+    /// consequent is that of the MF it complements).
+    pub fn consequent_mf(&self, j: usize) -> Option<usize> {
+        match self.consequents[j] {
+            0 => None,
+            c => Some(c.unsigned_abs() as usize - 1),
+        }
+    }
+}
+
+/// A checked fuzzy inference system: every index in range, every parameter valid, the
+/// consequents of the kind its type needs. Construct with [`Fis::new`] (single-output
+/// Sugeno) or [`Fis::check`].
 #[derive(Debug, Clone, PartialEq)]
 pub struct Fis {
     /// System name.
     pub name: String,
+    /// Sugeno or Mamdani.
+    pub kind: FisType,
     /// Inputs.
     pub inputs: Vec<Input>,
-    /// Output.
-    pub output: Output,
+    /// Outputs (at least one).
+    pub outputs: Vec<Output>,
     /// Rules.
     pub rules: Vec<Rule>,
     /// AND operator.
     pub and_method: AndMethod,
     /// OR operator.
     pub or_method: OrMethod,
+    /// Implication (Mamdani; a Sugeno system keeps what its file said, unapplied, as
+    /// MATLAB does).
+    pub imp_method: ImpMethod,
+    /// Aggregation (Mamdani; as `imp_method` for Sugeno).
+    pub agg_method: AggMethod,
     /// Defuzzification.
     pub defuzz: Defuzz,
+    /// Points a Mamdani output range is sampled at for defuzzification: 101, MATLAB's
+    /// `evalfisOptions` `NumSamplePoints` default, unless set.
+    pub num_sample_points: usize,
 }
 
+/// MATLAB's default number of sample points of a Mamdani output (`evalfisOptions`).
+pub const DEFAULT_SAMPLE_POINTS: usize = 101;
+/// Most sample points of a Mamdani output.
+pub const MAX_SAMPLE_POINTS: usize = 100_000;
 /// Most inputs a system may have (a grid partition of 32 inputs already has 2³² rules).
 pub const MAX_INPUTS: usize = 32;
-/// Most MFs of one input or of the output.
+/// Most outputs a system may have.
+pub const MAX_OUTPUTS: usize = 32;
+/// Most MFs of one input or of one output.
 pub const MAX_MFS: usize = 1024;
 /// Most rules of a system.
 pub const MAX_RULES: usize = 1 << 20;
@@ -197,7 +288,8 @@ pub fn check_label(at: &str, name: &str) -> Result<()> {
 }
 
 impl Fis {
-    /// Checks and builds a system; errors name the offending part (`input 2 MF 3`, `rule 7`).
+    /// Checks and builds a single-output Sugeno system (what MATLAB's `anfis` trains);
+    /// errors name the offending part (`input 2 MF 3`, `rule 7`).
     #[allow(clippy::too_many_arguments)]
     pub fn new(
         name: String,
@@ -208,20 +300,50 @@ impl Fis {
         or_method: OrMethod,
         defuzz: Defuzz,
     ) -> Result<Fis> {
-        let fis = Fis {
+        Fis {
             name,
+            kind: FisType::Sugeno,
             inputs,
-            output,
+            outputs: vec![output],
             rules,
             and_method,
             or_method,
+            imp_method: ImpMethod::Prod,
+            agg_method: AggMethod::Sum,
             defuzz,
-        };
-        fis.validate()?;
-        Ok(fis)
+            num_sample_points: DEFAULT_SAMPLE_POINTS,
+        }
+        .check()
     }
 
-    /// Re-checks every invariant (used after training steps and by [`Fis::new`]).
+    /// Checks a system built field by field, returning it when valid.
+    pub fn check(self) -> Result<Fis> {
+        self.validate()?;
+        Ok(self)
+    }
+
+    /// The first output — the only one of a single-output system.
+    pub fn output(&self) -> &Output {
+        &self.outputs[0]
+    }
+
+    /// The first output, mutably.
+    pub fn output_mut(&mut self) -> &mut Output {
+        &mut self.outputs[0]
+    }
+
+    /// Number of outputs.
+    pub fn n_outputs(&self) -> usize {
+        self.outputs.len()
+    }
+
+    /// Whether this is a single-output Sugeno system, the kind MATLAB's `anfis` trains
+    /// and the closed-loop controllers fly.
+    pub fn is_single_sugeno(&self) -> bool {
+        self.kind == FisType::Sugeno && self.outputs.len() == 1
+    }
+
+    /// Re-checks every invariant (used after training steps and by [`Fis::check`]).
     pub fn validate(&self) -> Result<()> {
         let n = self.inputs.len();
         if n == 0 {
@@ -231,6 +353,16 @@ impl Fis {
             return Err(Error::at(
                 "inputs",
                 format!("{n} inputs: at most {MAX_INPUTS} are supported"),
+            ));
+        }
+        let m = self.outputs.len();
+        if m == 0 {
+            return Err(Error::at("outputs", "a system needs at least one output"));
+        }
+        if m > MAX_OUTPUTS {
+            return Err(Error::at(
+                "outputs",
+                format!("{m} outputs: at most {MAX_OUTPUTS} are supported"),
             ));
         }
         if self.rules.is_empty() {
@@ -248,8 +380,27 @@ impl Fis {
                 ),
             ));
         }
+        let sugeno = self.kind == FisType::Sugeno;
+        if sugeno != self.defuzz.is_sugeno() {
+            return Err(Error::at(
+                "defuzz_method",
+                if sugeno {
+                    "a Sugeno system is defuzzified by wtaver or wtsum"
+                } else {
+                    "a Mamdani system is defuzzified by centroid, bisector, mom, som or lom"
+                },
+            ));
+        }
+        if !(2..=MAX_SAMPLE_POINTS).contains(&self.num_sample_points) {
+            return Err(Error::at(
+                "num_sample_points",
+                format!(
+                    "{} must be between 2 and {MAX_SAMPLE_POINTS}",
+                    self.num_sample_points
+                ),
+            ));
+        }
         check_label("name", &self.name)?;
-        check_label("output name", &self.output.name)?;
         for (i, inp) in self.inputs.iter().enumerate() {
             check_label(&format!("input {} name", i + 1), &inp.name)?;
             if inp.mfs.len() > MAX_MFS {
@@ -265,17 +416,39 @@ impl Fis {
                 check_label(&format!("input {} MF {} name", i + 1, j + 1), &m.name)?;
             }
         }
-        if self.output.mfs.len() > MAX_MFS {
-            return Err(Error::at(
-                "output",
-                format!(
-                    "{} MFs: at most {MAX_MFS} are supported",
-                    self.output.mfs.len()
-                ),
-            ));
+        for (o, out) in self.outputs.iter().enumerate() {
+            check_label(&format!("output {} name", o + 1), &out.name)?;
+            if out.mfs.len() > MAX_MFS {
+                return Err(Error::at(
+                    format!("output {}", o + 1),
+                    format!("{} MFs: at most {MAX_MFS} are supported", out.mfs.len()),
+                ));
+            }
+            for (j, m) in out.mfs.iter().enumerate() {
+                check_label(&format!("output {} MF {} name", o + 1, j + 1), &m.name)?;
+            }
         }
-        for (j, m) in self.output.mfs.iter().enumerate() {
-            check_label(&format!("output MF {} name", j + 1), &m.name)?;
+        // Data columns are matched to inputs, and eval's columns named after outputs, by
+        // name (MATLAB's fis objects refuse duplicate variable names too).
+        for (what, names) in [
+            (
+                "input",
+                self.inputs.iter().map(|i| &i.name).collect::<Vec<_>>(),
+            ),
+            ("output", self.outputs.iter().map(|o| &o.name).collect()),
+        ] {
+            for (j, n) in names.iter().enumerate() {
+                if let Some(k) = names[..j].iter().position(|m| m == n) {
+                    return Err(Error::at(
+                        format!("{what} {} name", j + 1),
+                        format!(
+                            "`{}` is also the name of {what} {}: names must be unique",
+                            crate::error::clip(n),
+                            k + 1
+                        ),
+                    ));
+                }
+            }
         }
         for (i, inp) in self.inputs.iter().enumerate() {
             let at = format!("input {} (`{}`)", i + 1, crate::error::clip(&inp.name));
@@ -294,21 +467,39 @@ impl Fis {
                 }
             }
         }
-        let o = &self.output;
-        if !(o.range[0].is_finite() && o.range[1].is_finite() && o.range[0] <= o.range[1]) {
-            return Err(Error::at("output", "range must be finite with lo <= hi"));
-        }
-        for (j, m) in o.mfs.iter().enumerate() {
-            let at = format!("output MF {} (`{}`)", j + 1, crate::error::clip(&m.name));
-            match &m.consequent {
-                Consequent::Linear(p) if p.len() != n + 1 => {
-                    return Err(Error::at(at, format!("linear consequent needs {} parameters (one per input and a constant), got {}", n + 1, p.len())))
+        for (o, out) in self.outputs.iter().enumerate() {
+            let oat = format!("output {} (`{}`)", o + 1, crate::error::clip(&out.name));
+            if !(out.range[0].is_finite()
+                && out.range[1].is_finite()
+                && out.range[0] <= out.range[1])
+            {
+                return Err(Error::at(oat, "range must be finite with lo <= hi"));
+            }
+            for (j, mf) in out.mfs.iter().enumerate() {
+                let at = format!("{oat} MF {} (`{}`)", j + 1, crate::error::clip(&mf.name));
+                match (&mf.consequent, sugeno) {
+                    (Consequent::Linear(p), true) if p.len() != n + 1 => {
+                        return Err(Error::at(at, format!("linear consequent needs {} parameters (one per input and a constant), got {}", n + 1, p.len())))
+                    }
+                    (Consequent::Linear(p), true) if p.iter().any(|v| !v.is_finite()) => {
+                        return Err(Error::at(at, "parameters must be finite"))
+                    }
+                    (Consequent::Constant(c), true) if !c.is_finite() => {
+                        return Err(Error::at(at, "parameter must be finite"))
+                    }
+                    (Consequent::Linear(_) | Consequent::Constant(_), true) => {}
+                    (Consequent::Set(m), false) => {
+                        if let Some(why) = m.invalid() {
+                            return Err(Error::at(at, why));
+                        }
+                    }
+                    (Consequent::Set(m), true) => {
+                        return Err(Error::at(at, format!("a Sugeno output MF is linear or constant, not {}", m.kind.name())))
+                    }
+                    (c, false) => {
+                        return Err(Error::at(at, format!("a Mamdani output MF is a membership function (trimf, gaussmf, …), not {}", c.type_name())))
+                    }
                 }
-                Consequent::Linear(p) if p.iter().any(|v| !v.is_finite()) => {
-                    return Err(Error::at(at, "parameters must be finite"))
-                }
-                Consequent::Constant(c) if !c.is_finite() => return Err(Error::at(at, "parameter must be finite")),
-                _ => {}
             }
         }
         for (r, rule) in self.rules.iter().enumerate() {
@@ -334,15 +525,29 @@ impl Fis {
                     ));
                 }
             }
-            if rule.consequent > o.mfs.len() {
+            if rule.consequents.len() != m {
                 return Err(Error::at(
                     at,
                     format!(
-                        "output MF index {} out of range 0..={}",
-                        rule.consequent,
-                        o.mfs.len()
+                        "needs {m} consequent indices (one per output), got {}",
+                        rule.consequents.len()
                     ),
                 ));
+            }
+            for (o, &c) in rule.consequents.iter().enumerate() {
+                let k = self.outputs[o].mfs.len();
+                if c.unsigned_abs() as usize > k {
+                    return Err(Error::at(
+                        at,
+                        format!("output {} MF index {c} out of range 0..={k}", o + 1),
+                    ));
+                }
+                if c < 0 && sugeno {
+                    return Err(Error::at(
+                        at,
+                        format!("output {} MF index {c}: a Sugeno consequent cannot be negated (NOT applies to Mamdani sets)", o + 1),
+                    ));
+                }
             }
             if !(0.0..=1.0).contains(&rule.weight) {
                 return Err(Error::at(
@@ -364,14 +569,23 @@ impl Fis {
         self.inputs.iter().map(|i| i.mfs.len()).sum()
     }
 
-    /// The no-rule-fires output: the midpoint of the output range.
+    /// The first output's no-rule-fires value: the midpoint of its range.
     pub fn default_output(&self) -> f64 {
-        0.5 * (self.output.range[0] + self.output.range[1])
+        self.output().midpoint()
     }
 
-    /// Evaluates one input vector (allocates scratch; use [`Evaluator`] in loops).
+    /// Evaluates one input vector and returns the first output — the only one of a
+    /// single-output system (allocates scratch; use [`Evaluator`] in loops, and
+    /// [`Fis::eval_all`] for every output).
     pub fn eval(&self, x: &[f64]) -> f64 {
         Evaluator::new(self).eval(x)
+    }
+
+    /// Every output at x.
+    pub fn eval_all(&self, x: &[f64]) -> Vec<f64> {
+        let mut out = vec![0.0; self.outputs.len()];
+        Evaluator::new(self).eval_all(x, &mut out);
+        out
     }
 
     /// The firmware's input rule, applied in place: each input clamped to its range, a
@@ -388,13 +602,51 @@ impl Fis {
             };
         }
     }
+
+    /// The points yₖ a Mamdani output is sampled at: MATLAB's
+    /// `linspace(lo, hi, N)`, yₖ = lo + k·(hi − lo)/(N − 1), the last exactly hi.
+    pub fn sample_points(&self, output: usize) -> Vec<f64> {
+        let [lo, hi] = self.outputs[output].range;
+        let n = self.num_sample_points;
+        let d = (n - 1) as f64;
+        (0..n)
+            .map(|k| {
+                if k + 1 == n {
+                    hi
+                } else {
+                    lo + k as f64 * (hi - lo) / d
+                }
+            })
+            .collect()
+    }
 }
 
 /// Reusable evaluation scratch for one system: no allocation per row.
+///
+/// For input x, rule r fires with strength
+///   wᵣ = weightᵣ · AND/OR over its antecedents of μ (NOT: 1 − μ; don't-care: skipped),
+/// with AND = prod or min and OR = probor (a + b − ab) or max. Output j then takes only
+/// the rules whose consequent for j is not 0 (R2018b-and-later `evalfis`, which reports
+/// "no rules fired for output j" per output): when their Σ wᵣ is 0 the output is the
+/// midpoint of its range. Otherwise
+/// - Sugeno: zᵣ = p·x + r or c; the output is Σ wᵣzᵣ / Σ wᵣ (wtaver) or Σ wᵣzᵣ (wtsum);
+///   MATLAB does not apply ImpMethod/AggMethod to Sugeno systems, and neither does this.
+/// - Mamdani: each rule's set μᵣ(y) (1 − μ for a NOT consequent) is implied by wᵣ
+///   (min or prod), the sets aggregated (max, sum or probor) at the sample points, and
+///   the aggregate defuzzified ([`Defuzz`]); an aggregate that is 0 everywhere gives the
+///   midpoint too (MATLAB's "empty output fuzzy set").
+///
+/// Inputs are not clamped to their ranges, as in MATLAB.
 pub struct Evaluator<'a> {
     fis: &'a Fis,
     offsets: Vec<usize>,
     mu: Vec<f64>,
+    w: Vec<f64>,
+    /// Mamdani: per output, the sample points.
+    ys: Vec<Vec<f64>>,
+    /// Mamdani: per output, per MF, μ at the sample points.
+    sets: Vec<Vec<Vec<f64>>>,
+    agg: Vec<f64>,
 }
 
 impl<'a> Evaluator<'a> {
@@ -406,15 +658,67 @@ impl<'a> Evaluator<'a> {
             offsets.push(total);
             total += i.mfs.len();
         }
+        let (mut ys, mut sets) = (Vec::new(), Vec::new());
+        if fis.kind == FisType::Mamdani {
+            for (o, out) in fis.outputs.iter().enumerate() {
+                let y = fis.sample_points(o);
+                sets.push(
+                    out.mfs
+                        .iter()
+                        .map(|m| match &m.consequent {
+                            Consequent::Set(mf) => y.iter().map(|&v| mf.eval(v)).collect(),
+                            _ => vec![0.0; y.len()],
+                        })
+                        .collect(),
+                );
+                ys.push(y);
+            }
+        }
         Evaluator {
             fis,
             offsets,
             mu: vec![0.0; total],
+            w: vec![0.0; fis.rules.len()],
+            agg: vec![
+                0.0;
+                if ys.is_empty() {
+                    0
+                } else {
+                    fis.num_sample_points
+                }
+            ],
+            ys,
+            sets,
         }
     }
 
-    /// The system's output at x (`x.len()` must be the number of inputs).
+    /// The first output at x — the only one of a single-output system (`x.len()` must
+    /// be the number of inputs).
     pub fn eval(&mut self, x: &[f64]) -> f64 {
+        self.fire(x);
+        self.output(x, 0)
+    }
+
+    /// Every output at x into `out` (one per output).
+    pub fn eval_all(&mut self, x: &[f64], out: &mut [f64]) {
+        self.fire(x);
+        for (j, y) in out.iter_mut().enumerate() {
+            *y = self.output(x, j);
+        }
+    }
+
+    /// A Mamdani output's aggregated set at x, sampled at [`Fis::sample_points`] (what
+    /// is defuzzified); `None` for a Sugeno system.
+    pub fn aggregate(&mut self, x: &[f64], j: usize) -> Option<&[f64]> {
+        if self.fis.kind != FisType::Mamdani {
+            return None;
+        }
+        self.fire(x);
+        self.aggregate_fired(j);
+        Some(&self.agg)
+    }
+
+    fn fire(&mut self, x: &[f64]) {
         let fis = self.fis;
         for (i, inp) in fis.inputs.iter().enumerate() {
             let o = self.offsets[i];
@@ -422,22 +726,62 @@ impl<'a> Evaluator<'a> {
                 self.mu[o + j] = m.mf.eval(x[i]);
             }
         }
-        let (mut num, mut den) = (0.0, 0.0);
-        for rule in &fis.rules {
-            let w = self.strength(rule);
-            if rule.consequent == 0 {
+        for r in 0..fis.rules.len() {
+            self.w[r] = self.strength(&fis.rules[r]);
+        }
+    }
+
+    fn output(&mut self, x: &[f64], j: usize) -> f64 {
+        let fis = self.fis;
+        let out = &fis.outputs[j];
+        let fired: f64 = fis
+            .rules
+            .iter()
+            .zip(&self.w)
+            .filter(|(r, _)| r.consequents[j] != 0)
+            .map(|(_, w)| w)
+            .sum();
+        if fired == 0.0 {
+            return out.midpoint();
+        }
+        if fis.kind == FisType::Sugeno {
+            let mut num = 0.0;
+            for (r, &w) in fis.rules.iter().zip(&self.w) {
+                if let Some(k) = r.consequent_mf(j) {
+                    num += w * out.mfs[k].consequent.eval(x);
+                }
+            }
+            return match fis.defuzz {
+                Defuzz::WtSum => num,
+                _ => num / fired,
+            };
+        }
+        self.aggregate_fired(j);
+        defuzzify(fis.defuzz, &self.ys[j], &self.agg).unwrap_or_else(|| out.midpoint())
+    }
+
+    /// Fills `agg` with output j's aggregate from the current strengths.
+    fn aggregate_fired(&mut self, j: usize) {
+        let fis = self.fis;
+        self.agg.iter_mut().for_each(|a| *a = 0.0);
+        for (r, &w) in fis.rules.iter().zip(&self.w) {
+            let c = r.consequents[j];
+            if c == 0 {
                 continue;
             }
-            let z = fis.output.mfs[rule.consequent - 1].consequent.eval(x);
-            num += w * z;
-            den += w;
-        }
-        if den == 0.0 {
-            return fis.default_output();
-        }
-        match fis.defuzz {
-            Defuzz::WtAver => num / den,
-            Defuzz::WtSum => num,
+            let set = &self.sets[j][c.unsigned_abs() as usize - 1];
+            for (a, &m) in self.agg.iter_mut().zip(set) {
+                let m = if c < 0 { 1.0 - m } else { m };
+                let v = match fis.imp_method {
+                    ImpMethod::Min => w.min(m),
+                    ImpMethod::Prod => w * m,
+                };
+                *a = match fis.agg_method {
+                    AggMethod::Max => a.max(v),
+                    AggMethod::Sum => *a + v,
+                    AggMethod::ProbOr => *a + v - *a * v,
+                };
+            }
         }
     }
 
@@ -464,11 +808,72 @@ impl<'a> Evaluator<'a> {
         rule.weight * acc
     }
 
-    /// Evaluates `rows` (row-major, `n_inputs` columns) into `out`.
+    /// Evaluates `rows` (row-major, `n_inputs` columns) into `out`, the first output
+    /// of each row.
     pub fn eval_batch(&mut self, rows: &[f64], out: &mut [f64]) {
         let n = self.fis.n_inputs();
         for (x, y) in rows.chunks_exact(n).zip(out.iter_mut()) {
             *y = self.eval(x);
         }
+    }
+
+    /// Evaluates `rows` into `out`, row-major with one column per output.
+    pub fn eval_batch_all(&mut self, rows: &[f64], out: &mut [f64]) {
+        let n = self.fis.n_inputs();
+        let m = self.fis.n_outputs();
+        for (x, y) in rows.chunks_exact(n).zip(out.chunks_exact_mut(m)) {
+            self.eval_all(x, y);
+        }
+    }
+}
+
+/// Defuzzifies an aggregated set μ sampled at points y (MATLAB's `defuzz`, the table on
+/// [`Defuzz`]); `None` when μ is 0 everywhere (the caller uses the range's midpoint) or
+/// the method is a Sugeno one.
+pub fn defuzzify(method: Defuzz, y: &[f64], mu: &[f64]) -> Option<f64> {
+    let peak = mu.iter().copied().fold(0.0f64, f64::max);
+    if peak <= 0.0 {
+        return None;
+    }
+    let at_peak = || {
+        y.iter()
+            .zip(mu)
+            .filter(|(_, &m)| m == peak)
+            .map(|(&v, _)| v)
+    };
+    match method {
+        Defuzz::WtAver | Defuzz::WtSum => None,
+        Defuzz::Centroid => {
+            let (mut num, mut den) = (0.0, 0.0);
+            for (&v, &m) in y.iter().zip(mu) {
+                num += m * v;
+                den += m;
+            }
+            Some(num / den)
+        }
+        Defuzz::Bisector => {
+            let half = mu.iter().sum::<f64>() / 2.0;
+            let mut acc = 0.0;
+            for (&v, &m) in y.iter().zip(mu) {
+                acc += m;
+                if acc >= half {
+                    return Some(v);
+                }
+            }
+            y.last().copied()
+        }
+        Defuzz::Mom => {
+            let (sum, count) = at_peak().fold((0.0, 0usize), |(s, c), v| (s + v, c + 1));
+            Some(sum / count as f64)
+        }
+        // The first in sampling order wins a tie in magnitude, as MATLAB's min/max do.
+        Defuzz::Som => at_peak().fold(None, |best: Option<f64>, v| match best {
+            Some(b) if b.abs() <= v.abs() => Some(b),
+            _ => Some(v),
+        }),
+        Defuzz::Lom => at_peak().fold(None, |best: Option<f64>, v| match best {
+            Some(b) if b.abs() >= v.abs() => Some(b),
+            _ => Some(v),
+        }),
     }
 }

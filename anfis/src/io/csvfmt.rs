@@ -162,6 +162,20 @@ fn check_header(path: &Path, header: &[String]) -> Result<()> {
     Ok(())
 }
 
+/// A header row (no line end) with each name quoted where CSV needs it (a comma, a quote
+/// or leading/trailing space in a name).
+pub fn header_line(names: &[&str]) -> String {
+    let mut w = csv::WriterBuilder::new()
+        .terminator(csv::Terminator::Any(b'\n'))
+        .from_writer(Vec::new());
+    // Writing to memory cannot fail.
+    let _ = w.write_record(names);
+    let bytes = w.into_inner().unwrap_or_default();
+    String::from_utf8_lossy(&bytes)
+        .trim_end_matches('\n')
+        .to_string()
+}
+
 /// Formats a float so that parsing it gives back the same f64 (Rust's shortest form).
 pub fn fmt_f64(v: f64) -> String {
     format!("{v:?}")

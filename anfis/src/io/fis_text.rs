@@ -1,9 +1,11 @@
-//! MATLAB's `.fis` text format (Sugeno systems): import and export.
+//! MATLAB's `.fis` text format (Sugeno and Mamdani, any number of outputs): import and
+//! export.
 //!
 //! Sections `[System]` (Name, Type, Version, NumInputs, NumOutputs, NumRules, AndMethod,
-//! OrMethod, ImpMethod, AggMethod, DefuzzMethod), `[Input1]…` and `[Output1]` (Name, Range,
-//! NumMFs, `MFj='name':'type',[params]`), and `[Rules]` with lines
-//! `i1 i2 …, o (w) : c` (antecedent indices, consequent index, weight, 1 = AND / 2 = OR).
+//! OrMethod, ImpMethod, AggMethod, DefuzzMethod), `[Input1]…` and `[Output1]…` (Name,
+//! Range, NumMFs, `MFj='name':'type',[params]`), and `[Rules]` with lines
+//! `i1 i2 …, o1 o2 … (w) : c` (antecedent indices, one consequent index per output,
+//! weight, 1 = AND / 2 = OR).
 //! Export writes every number in shortest round-trip form, so import → export → import
 //! gives the same system.
 
@@ -11,9 +13,14 @@ use std::collections::BTreeMap;
 use std::fmt::Write as _;
 use std::path::Path;
 
-use super::model::{and_name, defuzz_name, make_consequent, make_mf, or_name, parse_methods};
+use super::terms::{
+    agg_name, and_name, defaults, defuzz_name, imp_name, make_consequent, make_mf, or_name,
+    parse_methods, type_name,
+};
 use crate::error::{clip, Error, Result};
-use crate::fis::{Connective, Fis, Input, InputMf, Output, OutputMf, Rule};
+use crate::fis::{
+    Connective, Fis, FisType, Input, InputMf, Output, OutputMf, Rule, DEFAULT_SAMPLE_POINTS,
+};
 
 struct Section {
     line: usize,
@@ -98,6 +105,23 @@ fn numbers(path: &Path, line: usize, text: &str) -> Result<Vec<f64>> {
                     format!("`{}` is not finite", clip(s)),
                 ))
             }
+        })
+        .collect()
+}
+
+/// A rule's index list: integers (MATLAB's encoding). A fractional part is what GNU
+/// Octave's toolkit reads as a hedge (`1.3` = "very"), which MATLAB does not have.
+fn indices(text: &str) -> std::result::Result<Vec<i32>, String> {
+    text.split_whitespace()
+        .map(|s| {
+            let v: f64 = s.parse().map_err(|_| format!("`{}` is not an index", clip(s)))?;
+            if v.fract() != 0.0 {
+                return Err(format!("index `{}` has a fractional part: hedges (Octave's `very`/`somewhat` encoding) are not MATLAB's and are not supported", clip(s)));
+            }
+            if v.abs() > i32::MAX as f64 {
+                return Err(format!("index `{}` is out of range", clip(s)));
+            }
+            Ok(v as i32)
         })
         .collect()
 }
@@ -210,13 +234,21 @@ pub fn parse_with_warnings(path: &Path, text: &str) -> Result<(Fis, Vec<String>)
             .transpose()
     };
     let (tline, ty) = get(sys, "System", "Type")?;
-    if quoted(path, tline, &ty)? != "sugeno" {
-        return Err(Error::file(
-            path,
-            Some(tline),
-            format!("Type={ty}: only Sugeno systems are supported"),
-        ));
-    }
+    let ty = quoted(path, tline, &ty)?;
+    let kind = match ty.as_str() {
+        "sugeno" => FisType::Sugeno,
+        "mamdani" => FisType::Mamdani,
+        _ => {
+            return Err(Error::file(
+                path,
+                Some(tline),
+                format!(
+                    "Type='{}': not a MATLAB system type (sugeno or mamdani)",
+                    clip(&ty)
+                ),
+            ))
+        }
+    };
     let name = text_of(sys, "Name")?.unwrap_or_else(|| "fis".into());
     let n_in = count(sys, "System", "NumInputs")?;
     // Counts are checked against what the file holds before anything is sized by them.
@@ -232,36 +264,43 @@ pub fn parse_with_warnings(path: &Path, text: &str) -> Result<(Fis, Vec<String>)
         ));
     }
     let n_out = count(sys, "System", "NumOutputs")?;
-    if n_out != 1 {
+    let present = (1..)
+        .take_while(|i| sections.contains_key(&format!("Output{i}")))
+        .count();
+    if n_out == 0 || n_out > present {
         let line = sys.keys.get("NumOutputs").map(|(l, _)| *l);
         return Err(Error::file(
             path,
             line,
-            format!("NumOutputs={n_out}: only single-output systems are supported"),
+            format!("NumOutputs={n_out} but the file has sections [Output1]..[Output{present}]"),
         ));
     }
     let n_rules = count(sys, "System", "NumRules")?;
+    let d = defaults(kind);
     let method = |key: &str, default: &str| -> Result<String> {
         Ok(text_of(sys, key)?.unwrap_or_else(|| default.into()))
     };
     let mut warnings = Vec::new();
-    for (key, applied) in [("ImpMethod", "prod"), ("AggMethod", "sum")] {
-        let v = method(key, applied)?;
-        if v != applied {
-            let line = sys.keys.get(key).map_or(0, |(l, _)| *l);
-            warnings.push(format!(
-                "{}:{line}: {key}='{}' is not applied: MATLAB evaluates Sugeno systems with {applied} whatever it says, and so does anfis",
-                path.display(),
-                clip(&v)
-            ));
+    if kind == FisType::Sugeno {
+        for (key, applied) in [("ImpMethod", "prod"), ("AggMethod", "sum")] {
+            let v = method(key, applied)?;
+            if v != applied {
+                let line = sys.keys.get(key).map_or(0, |(l, _)| *l);
+                warnings.push(format!(
+                    "{}:{line}: {key}='{}' is not applied: MATLAB evaluates Sugeno systems with {applied} whatever it says, and so does anfis",
+                    path.display(),
+                    clip(&v)
+                ));
+            }
         }
     }
-    let (and, or, defuzz) = parse_methods(
-        &method("AndMethod", "prod")?,
-        &method("OrMethod", "probor")?,
-        &method("DefuzzMethod", "wtaver")?,
-        &method("ImpMethod", "prod")?,
-        &method("AggMethod", "sum")?,
+    let methods = parse_methods(
+        &ty,
+        &method("AndMethod", d[0])?,
+        &method("OrMethod", d[1])?,
+        &method("ImpMethod", d[2])?,
+        &method("AggMethod", d[3])?,
+        &method("DefuzzMethod", d[4])?,
     )
     .map_err(|(key, msg)| {
         Error::file(
@@ -327,15 +366,23 @@ pub fn parse_with_warnings(path: &Path, text: &str) -> Result<(Fis, Vec<String>)
             mfs,
         });
     }
-    let (oname, orange, os) = var("Output1")?;
-    let mut omfs = Vec::with_capacity(os.mfs.len());
-    for (line, _, v) in &os.mfs {
-        let (mname, ty, params) = split_mf(*line, v)?;
-        let c =
-            make_consequent(&ty, &params, n_in).map_err(|m| Error::file(path, Some(*line), m))?;
-        omfs.push(OutputMf {
-            name: mname,
-            consequent: c,
+    let mut outputs = Vec::with_capacity(n_out);
+    for o in 1..=n_out {
+        let (oname, orange, os) = var(&format!("Output{o}"))?;
+        let mut omfs = Vec::with_capacity(os.mfs.len());
+        for (line, _, v) in &os.mfs {
+            let (mname, ty, params) = split_mf(*line, v)?;
+            let c = make_consequent(kind, &ty, &params, n_in)
+                .map_err(|m| Error::file(path, Some(*line), m))?;
+            omfs.push(OutputMf {
+                name: mname,
+                consequent: c,
+            });
+        }
+        outputs.push(Output {
+            name: oname,
+            range: orange,
+            mfs: omfs,
         });
     }
 
@@ -353,16 +400,7 @@ pub fn parse_with_warnings(path: &Path, text: &str) -> Result<(Fis, Vec<String>)
         let (ante, rest) = l
             .split_once(',')
             .ok_or_else(|| bad("expected `i1 i2 …, o (w) : c`"))?;
-        let antecedent: Vec<i32> = ante
-            .split_whitespace()
-            .map(|s| {
-                s.parse::<f64>()
-                    .ok()
-                    .filter(|v| v.fract() == 0.0)
-                    .map(|v| v as i32)
-            })
-            .collect::<Option<_>>()
-            .ok_or_else(|| bad("antecedent indices must be integers"))?;
+        let antecedent = indices(ante).map_err(|m| bad(&format!("antecedent {m}")))?;
         if antecedent.len() != n_in {
             return Err(bad(&format!(
                 "{} antecedent indices for {n_in} inputs",
@@ -375,18 +413,12 @@ pub fn parse_with_warnings(path: &Path, text: &str) -> Result<(Fis, Vec<String>)
         let (w, conn) = rest
             .split_once(')')
             .ok_or_else(|| bad("missing ) after the weight"))?;
-        let cons: Vec<i64> = cons
-            .split_whitespace()
-            .map(|s| {
-                s.parse::<f64>()
-                    .ok()
-                    .filter(|v| v.fract() == 0.0)
-                    .map(|v| v as i64)
-            })
-            .collect::<Option<_>>()
-            .ok_or_else(|| bad("consequent index must be an integer"))?;
-        if cons.len() != 1 || cons[0] < 0 {
-            return Err(bad("expected one non-negative consequent index"));
+        let consequents = indices(cons).map_err(|m| bad(&format!("consequent {m}")))?;
+        if consequents.len() != n_out {
+            return Err(bad(&format!(
+                "{} consequent indices for {n_out} outputs",
+                consequents.len()
+            )));
         }
         let weight: f64 = w
             .trim()
@@ -404,24 +436,25 @@ pub fn parse_with_warnings(path: &Path, text: &str) -> Result<(Fis, Vec<String>)
         };
         rules.push(Rule {
             antecedent,
-            consequent: cons[0] as usize,
+            consequents,
             weight,
             connective,
         });
     }
-    let fis = Fis::new(
+    let fis = Fis {
         name,
+        kind,
         inputs,
-        Output {
-            name: oname,
-            range: orange,
-            mfs: omfs,
-        },
+        outputs,
         rules,
-        and,
-        or,
-        defuzz,
-    )
+        and_method: methods.and,
+        or_method: methods.or,
+        imp_method: methods.imp,
+        agg_method: methods.agg,
+        defuzz: methods.defuzz,
+        num_sample_points: DEFAULT_SAMPLE_POINTS,
+    }
+    .check()
     .map_err(|e| match e {
         Error::Input {
             origin: crate::error::Origin::Field(f),
@@ -449,9 +482,11 @@ fn names(fis: &Fis) -> Vec<(String, &str)> {
             v.push((format!("input {} MF {} name", i + 1, j + 1), &m.name));
         }
     }
-    v.push(("output name".into(), &fis.output.name));
-    for (j, m) in fis.output.mfs.iter().enumerate() {
-        v.push((format!("output MF {} name", j + 1), &m.name));
+    for (o, out) in fis.outputs.iter().enumerate() {
+        v.push((format!("output {} name", o + 1), &out.name));
+        for (j, m) in out.mfs.iter().enumerate() {
+            v.push((format!("output {} MF {} name", o + 1, j + 1), &m.name));
+        }
     }
     v
 }
@@ -469,19 +504,25 @@ pub fn to_text(fis: &Fis) -> Result<String> {
             ));
         }
     }
+    if fis.num_sample_points != DEFAULT_SAMPLE_POINTS {
+        return Err(Error::at(
+            "num_sample_points",
+            format!("{}: a .fis file cannot hold the number of defuzzification points (MATLAB evaluates it at {DEFAULT_SAMPLE_POINTS}, or what evalfisOptions says); export JSON", fis.num_sample_points),
+        ));
+    }
     let mut s = String::new();
     let w = &mut s;
     let _ = writeln!(w, "[System]");
     let _ = writeln!(w, "Name='{}'", fis.name);
-    let _ = writeln!(w, "Type='sugeno'");
+    let _ = writeln!(w, "Type='{}'", type_name(fis.kind));
     let _ = writeln!(w, "Version=2.0");
     let _ = writeln!(w, "NumInputs={}", fis.inputs.len());
-    let _ = writeln!(w, "NumOutputs=1");
+    let _ = writeln!(w, "NumOutputs={}", fis.outputs.len());
     let _ = writeln!(w, "NumRules={}", fis.rules.len());
     let _ = writeln!(w, "AndMethod='{}'", and_name(fis.and_method));
     let _ = writeln!(w, "OrMethod='{}'", or_name(fis.or_method));
-    let _ = writeln!(w, "ImpMethod='prod'");
-    let _ = writeln!(w, "AggMethod='sum'");
+    let _ = writeln!(w, "ImpMethod='{}'", imp_name(fis.imp_method));
+    let _ = writeln!(w, "AggMethod='{}'", agg_name(fis.agg_method));
     let _ = writeln!(w, "DefuzzMethod='{}'", defuzz_name(fis.defuzz));
     for (i, inp) in fis.inputs.iter().enumerate() {
         let _ = writeln!(w, "\n[Input{}]", i + 1);
@@ -499,19 +540,21 @@ pub fn to_text(fis: &Fis) -> Result<String> {
             );
         }
     }
-    let _ = writeln!(w, "\n[Output1]");
-    let _ = writeln!(w, "Name='{}'", fis.output.name);
-    let _ = writeln!(w, "Range=[{}]", list(&fis.output.range));
-    let _ = writeln!(w, "NumMFs={}", fis.output.mfs.len());
-    for (j, m) in fis.output.mfs.iter().enumerate() {
-        let _ = writeln!(
-            w,
-            "MF{}='{}':'{}',[{}]",
-            j + 1,
-            m.name,
-            m.consequent.type_name(),
-            list(&m.consequent.params())
-        );
+    for (o, out) in fis.outputs.iter().enumerate() {
+        let _ = writeln!(w, "\n[Output{}]", o + 1);
+        let _ = writeln!(w, "Name='{}'", out.name);
+        let _ = writeln!(w, "Range=[{}]", list(&out.range));
+        let _ = writeln!(w, "NumMFs={}", out.mfs.len());
+        for (j, m) in out.mfs.iter().enumerate() {
+            let _ = writeln!(
+                w,
+                "MF{}='{}':'{}',[{}]",
+                j + 1,
+                m.name,
+                m.consequent.type_name(),
+                list(&m.consequent.params())
+            );
+        }
     }
     let _ = writeln!(w, "\n[Rules]");
     for r in &fis.rules {
@@ -525,7 +568,13 @@ pub fn to_text(fis: &Fis) -> Result<String> {
             Connective::And => 1,
             Connective::Or => 2,
         };
-        let _ = writeln!(w, "{ante}, {} ({}) : {c}", r.consequent, num(r.weight));
+        let cons = r
+            .consequents
+            .iter()
+            .map(|a| a.to_string())
+            .collect::<Vec<_>>()
+            .join(" ");
+        let _ = writeln!(w, "{ante}, {cons} ({}) : {c}", num(r.weight));
     }
     Ok(s)
 }

@@ -3,9 +3,12 @@
 
 pub mod atomic;
 pub mod csvfmt;
+pub mod fcl;
 pub mod fis_text;
+pub mod fll;
 pub mod json;
 pub mod model;
+pub mod terms;
 
 pub use atomic::{write_atomic, write_atomic_with};
 
@@ -61,12 +64,27 @@ pub fn read_text(path: &Path) -> Result<String> {
     })
 }
 
-/// Reads a model from JSON (`.json`) or MATLAB .fis (`.fis`) — by extension, else by content.
+/// Reads a model from JSON (`.json`), MATLAB .fis (`.fis`), IEC 61131-7 FCL (`.fcl`) or
+/// fuzzylite FLL (`.fll`) — by extension, else by content.
 pub fn read_model(path: &Path) -> Result<model::Model> {
-    let is_fis = path
-        .extension()
-        .is_some_and(|e| e.eq_ignore_ascii_case("fis"));
+    let ext = |x: &str| path.extension().is_some_and(|e| e.eq_ignore_ascii_case(x));
+    let is_fis = ext("fis");
     let text = read_text(path)?;
+    let start = text.trim_start();
+    let other = if ext("fcl") || start.starts_with("FUNCTION_BLOCK") {
+        Some(fcl::parse(path, &text)?)
+    } else if ext("fll") || start.starts_with("Engine:") {
+        Some(fll::parse(path, &text)?)
+    } else {
+        None
+    };
+    if let Some((fis, warnings)) = other {
+        return Ok(model::Model {
+            fis,
+            provenance: None,
+            warnings,
+        });
+    }
     if is_fis || text.trim_start().starts_with('[') {
         let (fis, warnings) = fis_text::parse_with_warnings(path, &text)?;
         return Ok(model::Model {

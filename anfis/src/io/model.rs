@@ -1,14 +1,22 @@
-//! The model file: JSON with `"format": "anfis-model"`, `"version": 1`.
+//! The model file: JSON with `"format": "anfis-model"`.
 //!
+//! Version 2 holds any system — Sugeno or Mamdani, any number of outputs:
 //! ```json
-//! {"format": "anfis-model", "version": 1, "name": "altitude", "type": "sugeno",
-//!  "and_method": "prod", "or_method": "probor", "imp_method": "prod", "agg_method": "sum",
-//!  "defuzz_method": "wtaver",
-//!  "inputs": [{"name": "e", "range": [lo, hi], "mfs": [{"name", "type": "gbellmf", "params": [a, b, c]}]}],
-//!  "output": {"name": "u", "range": [lo, hi], "mfs": [{"name", "type": "linear", "params": [p1, …, pn, r]}]},
-//!  "rules": [{"antecedent": [1, 1], "consequent": 1, "weight": 1.0, "connective": "and"}],
+//! {"format": "anfis-model", "version": 2, "name": "tipper", "type": "mamdani",
+//!  "and_method": "min", "or_method": "max", "imp_method": "min", "agg_method": "max",
+//!  "defuzz_method": "centroid", "num_sample_points": 101,
+//!  "inputs": [{"name": "service", "range": [lo, hi], "mfs": [{"name", "type": "gaussmf", "params": [σ, c]}]}],
+//!  "outputs": [{"name": "tip", "range": [lo, hi], "mfs": [{"name", "type": "trimf", "params": [a, b, c]}]}],
+//!  "rules": [{"antecedent": [1, -2], "consequent": [1, 0], "weight": 1.0, "connective": "and"}],
 //!  "provenance": {…}}
 //! ```
+//! A rule's `consequent` has one index per output (0 = none, negative = NOT for
+//! Mamdani); `num_sample_points` (MATLAB's `evalfisOptions` `NumSamplePoints`) is
+//! written only when it is not 101. Version 1 is the single-output Sugeno form with
+//! `"output": {…}` and a scalar `consequent`; it is read as before, and a single-output
+//! Sugeno system is still written as version 1 (every earlier build reads it, and the
+//! committed models and the hashes in the generated sources stay as they are).
+//!
 //! `provenance` ([`Provenance`]) records how a trained model was made: the data's
 //! SHA-256, the options, per-epoch errors, and the derivative-filter settings of the
 //! flights the data came from. It is typed and strict; models made elsewhere (an imported
@@ -18,18 +26,22 @@ use std::path::Path;
 
 use serde::{Deserialize, Serialize};
 
+use super::terms::{
+    agg_name, and_name, defuzz_name, imp_name, make_consequent, make_mf, or_name, parse_methods,
+    type_name,
+};
 use crate::control::{FilterInit, FilterSettings, Integral};
 use crate::error::{clip, Error, Result};
 use crate::fis::{
-    AndMethod, Connective, Consequent, Defuzz, Fis, Input, InputMf, Mf, MfKind, OrMethod, Output,
-    OutputMf, Rule,
+    AggMethod, Connective, Fis, FisType, ImpMethod, Input, InputMf, Output, OutputMf, Rule,
+    DEFAULT_SAMPLE_POINTS,
 };
 use crate::train::{EpochRecord, Select, TrainOptions};
 
 /// The format tag.
 pub const FORMAT: &str = "anfis-model";
-/// The only version this build reads and writes.
-pub const VERSION: u32 = 1;
+/// The newest version this build reads and writes (it reads 1 and 2).
+pub const VERSION: u32 = 2;
 
 #[derive(Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -50,9 +62,20 @@ struct VarJson {
 
 #[derive(Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
-struct RuleJson {
+struct RuleJsonV1 {
     antecedent: Vec<i32>,
     consequent: usize,
+    #[serde(default = "one")]
+    weight: f64,
+    #[serde(default = "and")]
+    connective: String,
+}
+
+#[derive(Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RuleJson {
+    antecedent: Vec<i32>,
+    consequent: Vec<i32>,
     #[serde(default = "one")]
     weight: f64,
     #[serde(default = "and")]
@@ -68,7 +91,7 @@ fn and() -> String {
 
 #[derive(Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
-struct ModelJson {
+struct ModelJsonV1 {
     format: String,
     version: u32,
     name: String,
@@ -83,6 +106,28 @@ struct ModelJson {
     defuzz_method: String,
     inputs: Vec<VarJson>,
     output: VarJson,
+    rules: Vec<RuleJsonV1>,
+    #[serde(default, skip_serializing_if = "serde_json::Value::is_null")]
+    provenance: serde_json::Value,
+}
+
+#[derive(Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct ModelJson {
+    format: String,
+    version: u32,
+    name: String,
+    #[serde(rename = "type")]
+    kind: String,
+    and_method: Option<String>,
+    or_method: Option<String>,
+    imp_method: Option<String>,
+    agg_method: Option<String>,
+    defuzz_method: Option<String>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    num_sample_points: Option<usize>,
+    inputs: Vec<VarJson>,
+    outputs: Vec<VarJson>,
     rules: Vec<RuleJson>,
     #[serde(default, skip_serializing_if = "serde_json::Value::is_null")]
     provenance: serde_json::Value,
@@ -235,6 +280,16 @@ impl Model {
     /// place they are read, with the one error when they are missing. `path` names the
     /// model in the message.
     pub fn filter_settings(&self, path: &Path) -> Result<FilterSettings> {
+        if self.fis.n_outputs() != 1 {
+            return Err(Error::field(
+                path,
+                "outputs",
+                format!(
+                    "a controller's model has one output (the command it flies); this one has {}",
+                    self.fis.n_outputs()
+                ),
+            ));
+        }
         let settings = self.provenance.as_ref().and_then(|p| p.controller);
         let Some(f) = settings else {
             return Err(Error::field(
@@ -274,38 +329,44 @@ impl Model {
     }
 }
 
-/// Serializes a model to pretty JSON (floats in shortest round-trip form).
+fn var_json(name: &str, range: [f64; 2], mfs: Vec<MfJson>) -> VarJson {
+    VarJson {
+        name: name.to_string(),
+        range,
+        mfs,
+    }
+}
+
+fn connective_name(c: Connective) -> String {
+    match c {
+        Connective::And => "and".into(),
+        Connective::Or => "or".into(),
+    }
+}
+
+/// Serializes a model to pretty JSON (floats in shortest round-trip form): version 1 for
+/// a single-output Sugeno system with MATLAB's Sugeno implication and aggregation,
+/// version 2 otherwise.
 pub fn to_json(fis: &Fis, provenance: Option<&Provenance>) -> String {
-    let var_in = |i: &Input| VarJson {
-        name: i.name.clone(),
-        range: i.range,
-        mfs: i
-            .mfs
-            .iter()
-            .map(|m| MfJson {
-                name: m.name.clone(),
-                kind: m.mf.kind.name().into(),
-                params: m.mf.params().to_vec(),
-            })
-            .collect(),
+    let var_in = |i: &Input| {
+        var_json(
+            &i.name,
+            i.range,
+            i.mfs
+                .iter()
+                .map(|m| MfJson {
+                    name: m.name.clone(),
+                    kind: m.mf.kind.name().into(),
+                    params: m.mf.params().to_vec(),
+                })
+                .collect(),
+        )
     };
-    let m = ModelJson {
-        format: FORMAT.into(),
-        version: VERSION,
-        name: fis.name.clone(),
-        kind: "sugeno".into(),
-        and_method: and_name(fis.and_method).into(),
-        or_method: or_name(fis.or_method).into(),
-        imp_method: "prod".into(),
-        agg_method: "sum".into(),
-        defuzz_method: defuzz_name(fis.defuzz).into(),
-        inputs: fis.inputs.iter().map(var_in).collect(),
-        output: VarJson {
-            name: fis.output.name.clone(),
-            range: fis.output.range,
-            mfs: fis
-                .output
-                .mfs
+    let var_out = |o: &Output| {
+        var_json(
+            &o.name,
+            o.range,
+            o.mfs
                 .iter()
                 .map(|m| MfJson {
                     name: m.name.clone(),
@@ -313,148 +374,73 @@ pub fn to_json(fis: &Fis, provenance: Option<&Provenance>) -> String {
                     params: m.consequent.params(),
                 })
                 .collect(),
-        },
-        rules: fis
-            .rules
-            .iter()
-            .map(|r| RuleJson {
-                antecedent: r.antecedent.clone(),
-                consequent: r.consequent,
-                weight: r.weight,
-                connective: match r.connective {
-                    Connective::And => "and".into(),
-                    Connective::Or => "or".into(),
-                },
-            })
-            .collect(),
-        // Through a `Value` so the provenance's keys come out sorted.
-        provenance: provenance.map_or(serde_json::Value::Null, |p| {
-            serde_json::to_value(p).expect("provenance serializes")
-        }),
+        )
     };
-    let mut s = serde_json::to_string_pretty(&m).expect("model serializes");
+    // Through a `Value` so the provenance's keys come out sorted.
+    let provenance = provenance.map_or(serde_json::Value::Null, |p| {
+        serde_json::to_value(p).expect("provenance serializes")
+    });
+    let v1 = fis.is_single_sugeno()
+        && fis.imp_method == ImpMethod::Prod
+        && fis.agg_method == AggMethod::Sum
+        && fis.num_sample_points == DEFAULT_SAMPLE_POINTS;
+    let mut s = if v1 {
+        let m = ModelJsonV1 {
+            format: FORMAT.into(),
+            version: 1,
+            name: fis.name.clone(),
+            kind: "sugeno".into(),
+            and_method: and_name(fis.and_method).into(),
+            or_method: or_name(fis.or_method).into(),
+            imp_method: "prod".into(),
+            agg_method: "sum".into(),
+            defuzz_method: defuzz_name(fis.defuzz).into(),
+            inputs: fis.inputs.iter().map(var_in).collect(),
+            output: var_out(fis.output()),
+            rules: fis
+                .rules
+                .iter()
+                .map(|r| RuleJsonV1 {
+                    antecedent: r.antecedent.clone(),
+                    consequent: r.consequents[0].unsigned_abs() as usize,
+                    weight: r.weight,
+                    connective: connective_name(r.connective),
+                })
+                .collect(),
+            provenance,
+        };
+        serde_json::to_string_pretty(&m).expect("model serializes")
+    } else {
+        let m = ModelJson {
+            format: FORMAT.into(),
+            version: 2,
+            name: fis.name.clone(),
+            kind: type_name(fis.kind).into(),
+            and_method: Some(and_name(fis.and_method).into()),
+            or_method: Some(or_name(fis.or_method).into()),
+            imp_method: Some(imp_name(fis.imp_method).into()),
+            agg_method: Some(agg_name(fis.agg_method).into()),
+            defuzz_method: Some(defuzz_name(fis.defuzz).into()),
+            num_sample_points: (fis.num_sample_points != DEFAULT_SAMPLE_POINTS)
+                .then_some(fis.num_sample_points),
+            inputs: fis.inputs.iter().map(var_in).collect(),
+            outputs: fis.outputs.iter().map(var_out).collect(),
+            rules: fis
+                .rules
+                .iter()
+                .map(|r| RuleJson {
+                    antecedent: r.antecedent.clone(),
+                    consequent: r.consequents.clone(),
+                    weight: r.weight,
+                    connective: connective_name(r.connective),
+                })
+                .collect(),
+            provenance,
+        };
+        serde_json::to_string_pretty(&m).expect("model serializes")
+    };
     s.push('\n');
     s
-}
-
-/// MATLAB's name of an AND method.
-pub fn and_name(m: AndMethod) -> &'static str {
-    match m {
-        AndMethod::Prod => "prod",
-        AndMethod::Min => "min",
-    }
-}
-
-/// MATLAB's name of an OR method.
-pub fn or_name(m: OrMethod) -> &'static str {
-    match m {
-        OrMethod::ProbOr => "probor",
-        OrMethod::Max => "max",
-    }
-}
-
-/// MATLAB's name of a defuzzification method.
-pub fn defuzz_name(m: Defuzz) -> &'static str {
-    match m {
-        Defuzz::WtAver => "wtaver",
-        Defuzz::WtSum => "wtsum",
-    }
-}
-
-/// Parses the method names shared by JSON and .fis.
-pub fn parse_methods(
-    and: &str,
-    or: &str,
-    defuzz: &str,
-    imp: &str,
-    agg: &str,
-) -> std::result::Result<(AndMethod, OrMethod, Defuzz), (String, String)> {
-    let and = match and {
-        "prod" => AndMethod::Prod,
-        "min" => AndMethod::Min,
-        o => {
-            return Err((
-                "AndMethod".into(),
-                format!("`{}` is not supported (prod or min)", clip(o)),
-            ))
-        }
-    };
-    let or = match or {
-        "probor" => OrMethod::ProbOr,
-        "max" => OrMethod::Max,
-        o => {
-            return Err((
-                "OrMethod".into(),
-                format!("`{}` is not supported (probor or max)", clip(o)),
-            ))
-        }
-    };
-    let d = match defuzz {
-        "wtaver" => Defuzz::WtAver,
-        "wtsum" => Defuzz::WtSum,
-        o => {
-            return Err((
-                "DefuzzMethod".into(),
-                format!(
-                    "`{}` is not a Sugeno defuzzification (wtaver or wtsum)",
-                    clip(o)
-                ),
-            ))
-        }
-    };
-    // For Sugeno systems MATLAB's evaluation multiplies by the firing strength and sums,
-    // whatever these say; accept only the values that describe that.
-    if !matches!(imp, "prod" | "min") {
-        return Err((
-            "ImpMethod".into(),
-            format!("`{}` is not supported", clip(imp)),
-        ));
-    }
-    if !matches!(agg, "sum" | "max" | "probor") {
-        return Err((
-            "AggMethod".into(),
-            format!("`{}` is not supported", clip(agg)),
-        ));
-    }
-    Ok((and, or, d))
-}
-
-/// Builds an input MF, checking the family and the parameter count.
-pub fn make_mf(kind: &str, params: &[f64]) -> std::result::Result<Mf, String> {
-    let k = MfKind::parse(kind)
-        .filter(|k| k.name() == kind)
-        .ok_or_else(|| format!("unknown membership function type `{}`", clip(kind)))?;
-    if params.len() != k.n_params() {
-        return Err(format!(
-            "{} takes {} parameters, got {}",
-            k.name(),
-            k.n_params(),
-            params.len()
-        ));
-    }
-    Ok(Mf::new(k, params))
-}
-
-/// Builds a consequent from a MATLAB output MF type.
-pub fn make_consequent(
-    kind: &str,
-    params: &[f64],
-    n_inputs: usize,
-) -> std::result::Result<Consequent, String> {
-    match kind {
-        "linear" if params.len() == n_inputs + 1 => Ok(Consequent::Linear(params.to_vec())),
-        "linear" => Err(format!(
-            "linear takes {} parameters (one per input and a constant), got {}",
-            n_inputs + 1,
-            params.len()
-        )),
-        "constant" if params.len() == 1 => Ok(Consequent::Constant(params[0])),
-        "constant" => Err(format!("constant takes 1 parameter, got {}", params.len())),
-        other => Err(format!(
-            "output MF type `{}` is not a Sugeno consequent (linear or constant)",
-            clip(other)
-        )),
-    }
 }
 
 /// Reads a model JSON file.
@@ -463,7 +449,20 @@ pub fn read(path: &Path) -> Result<Model> {
     parse(path, &text)
 }
 
-/// Parses model JSON text; `path` is for messages.
+/// What both versions hold, before the system is built.
+struct Parts {
+    name: String,
+    kind: String,
+    methods: [Option<String>; 5],
+    num_sample_points: Option<usize>,
+    inputs: Vec<VarJson>,
+    /// (field path for messages, variable).
+    outputs: Vec<(String, VarJson)>,
+    rules: Vec<(Vec<i32>, Vec<i32>, f64, String)>,
+    provenance: serde_json::Value,
+}
+
+/// Parses model JSON text (version 1 or 2); `path` is for messages.
 pub fn parse(path: &Path, text: &str) -> Result<Model> {
     crate::io::json::check_unique_keys(path, text)?;
     let v: serde_json::Value =
@@ -475,33 +474,119 @@ pub fn parse(path: &Path, text: &str) -> Result<Model> {
             format!("expected \"{FORMAT}\""),
         ));
     }
-    match v.get("version").and_then(|f| f.as_u64()) {
-        Some(1) => {}
+    let parts = match v.get("version").and_then(|f| f.as_u64()) {
+        Some(1) => {
+            let m: ModelJsonV1 = crate::io::json::from_str(path, text)?;
+            if m.kind != "sugeno" {
+                return Err(Error::field(
+                    path,
+                    "type",
+                    format!(
+                        "`{}`: a version 1 model is a Sugeno system (write other types as version 2)",
+                        clip(&m.kind)
+                    ),
+                ));
+            }
+            Parts {
+                name: m.name,
+                kind: m.kind,
+                methods: [
+                    Some(m.and_method),
+                    Some(m.or_method),
+                    Some(m.imp_method),
+                    Some(m.agg_method),
+                    Some(m.defuzz_method),
+                ],
+                num_sample_points: None,
+                inputs: m.inputs,
+                outputs: vec![("output".into(), m.output)],
+                rules: m
+                    .rules
+                    .into_iter()
+                    .map(|r| {
+                        let c = i32::try_from(r.consequent).unwrap_or(i32::MAX);
+                        (r.antecedent, vec![c], r.weight, r.connective)
+                    })
+                    .collect(),
+                provenance: m.provenance,
+            }
+        }
+        Some(2) => {
+            let m: ModelJson = crate::io::json::from_str(path, text)?;
+            Parts {
+                name: m.name,
+                kind: m.kind,
+                methods: [
+                    m.and_method,
+                    m.or_method,
+                    m.imp_method,
+                    m.agg_method,
+                    m.defuzz_method,
+                ],
+                num_sample_points: m.num_sample_points,
+                inputs: m.inputs,
+                outputs: m
+                    .outputs
+                    .into_iter()
+                    .enumerate()
+                    .map(|(j, o)| (format!("outputs[{j}]"), o))
+                    .collect(),
+                rules: m
+                    .rules
+                    .into_iter()
+                    .map(|r| (r.antecedent, r.consequent, r.weight, r.connective))
+                    .collect(),
+                provenance: m.provenance,
+            }
+        }
         Some(other) => {
             return Err(Error::field(
                 path,
                 "version",
-                format!("version {other} is not supported by this build (reads version {VERSION})"),
+                format!(
+                "version {other} is not supported by this build (reads versions 1 and {VERSION})"
+            ),
             ))
         }
         None => return Err(Error::field(path, "version", "missing or not an integer")),
-    }
-    let m: ModelJson = crate::io::json::from_str(path, text)?;
-    if m.kind != "sugeno" {
-        return Err(Error::field(
-            path,
-            "type",
-            format!("`{}`: only Sugeno systems are supported", clip(&m.kind)),
-        ));
-    }
-    let (and, or, defuzz) = parse_methods(
-        &m.and_method,
-        &m.or_method,
-        &m.defuzz_method,
-        &m.imp_method,
-        &m.agg_method,
+    };
+    build(path, parts)
+}
+
+fn build(path: &Path, m: Parts) -> Result<Model> {
+    let kind = match m.kind.as_str() {
+        "sugeno" => FisType::Sugeno,
+        "mamdani" => FisType::Mamdani,
+        o => {
+            return Err(Error::field(
+                path,
+                "type",
+                format!("`{}` is not supported (sugeno or mamdani)", clip(o)),
+            ))
+        }
+    };
+    let d = super::terms::defaults(kind);
+    let [and, or, imp, agg, defuzz] = m.methods;
+    let pick = |v: &Option<String>, k: usize| v.clone().unwrap_or_else(|| d[k].to_string());
+    let methods = parse_methods(
+        &m.kind,
+        &pick(&and, 0),
+        &pick(&or, 1),
+        &pick(&imp, 2),
+        &pick(&agg, 3),
+        &pick(&defuzz, 4),
     )
-    .map_err(|(f, msg)| Error::field(path, f, msg))?;
+    .map_err(|(f, msg)| {
+        let field = match f.as_str() {
+            "Type" => "type",
+            "AndMethod" => "and_method",
+            "OrMethod" => "or_method",
+            "ImpMethod" => "imp_method",
+            "AggMethod" => "agg_method",
+            _ => "defuzz_method",
+        };
+        Error::field(path, field, msg)
+    })?;
     let n = m.inputs.len();
     let mut inputs = Vec::with_capacity(n);
     for (i, inp) in m.inputs.into_iter().enumerate() {
@@ -520,18 +605,26 @@ pub fn parse(path: &Path, text: &str) -> Result<Model> {
             mfs,
         });
     }
-    let mut omfs = Vec::with_capacity(m.output.mfs.len());
-    for (j, mf) in m.output.mfs.into_iter().enumerate() {
-        let c = make_consequent(&mf.kind, &mf.params, n)
-            .map_err(|msg| Error::field(path, format!("output.mfs[{j}]"), msg))?;
-        omfs.push(OutputMf {
-            name: mf.name,
-            consequent: c,
+    let mut outputs = Vec::with_capacity(m.outputs.len());
+    for (at, o) in m.outputs {
+        let mut omfs = Vec::with_capacity(o.mfs.len());
+        for (j, mf) in o.mfs.into_iter().enumerate() {
+            let c = make_consequent(kind, &mf.kind, &mf.params, n)
+                .map_err(|msg| Error::field(path, format!("{at}.mfs[{j}]"), msg))?;
+            omfs.push(OutputMf {
+                name: mf.name,
+                consequent: c,
+            });
+        }
+        outputs.push(Output {
+            name: o.name,
+            range: o.range,
+            mfs: omfs,
         });
     }
     let mut rules = Vec::with_capacity(m.rules.len());
-    for (r, rule) in m.rules.into_iter().enumerate() {
-        let connective = match rule.connective.as_str() {
+    for (r, (antecedent, consequents, weight, connective)) in m.rules.into_iter().enumerate() {
+        let connective = match connective.as_str() {
             "and" => Connective::And,
             "or" => Connective::Or,
             o => {
@@ -543,25 +636,26 @@ pub fn parse(path: &Path, text: &str) -> Result<Model> {
             }
         };
         rules.push(Rule {
-            antecedent: rule.antecedent,
-            consequent: rule.consequent,
-            weight: rule.weight,
+            antecedent,
+            consequents,
+            weight,
             connective,
         });
     }
-    let fis = Fis::new(
-        m.name,
+    let fis = Fis {
+        name: m.name,
+        kind,
         inputs,
-        Output {
-            name: m.output.name,
-            range: m.output.range,
-            mfs: omfs,
-        },
+        outputs,
         rules,
-        and,
-        or,
-        defuzz,
-    )
+        and_method: methods.and,
+        or_method: methods.or,
+        imp_method: methods.imp,
+        agg_method: methods.agg,
+        defuzz: methods.defuzz,
+        num_sample_points: m.num_sample_points.unwrap_or(DEFAULT_SAMPLE_POINTS),
+    }
+    .check()
     .map_err(|e| e.in_file(path))?;
     let provenance = match m.provenance {
         serde_json::Value::Null => None,

@@ -117,7 +117,7 @@ pub fn genfis1(data: &Dataset, mfs: &[usize], kinds: &[MfKind], order: Order) ->
         }
         rules.push(Rule {
             antecedent: ante,
-            consequent: k + 1,
+            consequents: vec![k as i32 + 1],
             weight: 1.0,
             connective: Connective::And,
         });

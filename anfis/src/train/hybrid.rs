@@ -23,7 +23,7 @@ use serde::{Deserialize, Serialize};
 use super::lse::{ridge_solve_chunked, Regressors, MATLAB_RIDGE};
 use super::Dataset;
 use crate::error::{Error, Result};
-use crate::fis::{AndMethod, Connective, Consequent, Defuzz, Evaluator, Fis};
+use crate::fis::{AndMethod, Connective, Consequent, Defuzz, Evaluator, Fis, FisType};
 use crate::par::{for_each_mut, map_chunks, CHUNK};
 
 /// Most consequent parameters one least-squares pass solves for.
@@ -174,6 +174,15 @@ fn layout(fis: &Fis) -> Result<Layout> {
             format!("cannot train this system: {m} (MATLAB's anfis has the same restriction)"),
         ))
     };
+    if fis.kind != FisType::Sugeno {
+        return bad("it is a Mamdani system; anfis trains Sugeno systems");
+    }
+    if fis.outputs.len() != 1 {
+        return bad(&format!(
+            "it has {} outputs; anfis trains single-output systems",
+            fis.outputs.len()
+        ));
+    }
     if fis.and_method != AndMethod::Prod {
         return bad("AND method must be prod");
     }
@@ -186,7 +195,7 @@ fn layout(fis: &Fis) -> Result<Layout> {
         offsets.push(total);
         total += i.mfs.len();
     }
-    let mut seen = vec![false; fis.output.mfs.len()];
+    let mut seen = vec![false; fis.output().mfs.len()];
     let mut ante = Vec::with_capacity(fis.rules.len());
     let mut cons = Vec::with_capacity(fis.rules.len());
     for r in &fis.rules {
@@ -196,10 +205,13 @@ fn layout(fis: &Fis) -> Result<Layout> {
         if r.weight != 1.0 {
             return bad("every rule weight must be 1");
         }
-        if r.consequent == 0 || seen[r.consequent - 1] {
+        let Some(c) = r.consequent_mf(0) else {
+            return bad("each rule needs its own output MF");
+        };
+        if seen[c] {
             return bad("each rule needs its own output MF");
         }
-        seen[r.consequent - 1] = true;
+        seen[c] = true;
         let mut a = Vec::with_capacity(n);
         for (i, &k) in r.antecedent.iter().enumerate() {
             if k < 0 {
@@ -212,15 +224,16 @@ fn layout(fis: &Fis) -> Result<Layout> {
             });
         }
         ante.push(a);
-        cons.push(r.consequent - 1);
+        cons.push(c);
     }
-    let linear = match fis.output.mfs.first().map(|m| &m.consequent) {
+    let linear = match fis.output().mfs.first().map(|m| &m.consequent) {
         Some(Consequent::Linear(_)) => true,
         Some(Consequent::Constant(_)) => false,
+        Some(Consequent::Set(_)) => return bad("its consequents are fuzzy sets"),
         None => return bad("it has no rules"),
     };
     if fis
-        .output
+        .output()
         .mfs
         .iter()
         .any(|m| matches!(m.consequent, Consequent::Linear(_)) != linear)
@@ -315,7 +328,7 @@ fn set_consequents(fis: &mut Fis, lay: &Layout, theta: &[f64]) {
     let width = if lay.linear { lay.n + 1 } else { 1 };
     for (r, &o) in lay.cons.iter().enumerate() {
         let t = &theta[r * width..(r + 1) * width];
-        fis.output.mfs[o].consequent = if lay.linear {
+        fis.output_mut().mfs[o].consequent = if lay.linear {
             Consequent::Linear(t.to_vec())
         } else {
             Consequent::Constant(t[0])
@@ -449,7 +462,7 @@ fn gradient_chunk(
     let theta: Vec<f64> = lay
         .cons
         .iter()
-        .flat_map(|&o| fis.output.mfs[o].consequent.params())
+        .flat_map(|&o| fis.output().mfs[o].consequent.params())
         .collect();
     let mut sse = 0.0;
     let mut dmu = [0.0; 4];
@@ -752,7 +765,7 @@ pub fn train(
                 let width = if lay.linear { lay.n + 1 } else { 1 };
                 let mut theta = vec![0.0; lay.cons.len() * width];
                 for (r, &o) in lay.cons.iter().enumerate() {
-                    let cur = fis.output.mfs[o].consequent.params();
+                    let cur = fis.output().mfs[o].consequent.params();
                     for k in 0..width {
                         theta[r * width + k] = cur[k] - ss * cgrad[r * width + k] / len;
                     }

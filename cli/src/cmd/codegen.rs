@@ -41,7 +41,7 @@ fn controller(a: &CodegenArgs, m: &anfis::io::model::Model) -> anyhow::Result<Co
         derivative: DerivativeForm::Tustin,
         integral: None,
         feed_forward: 0.0,
-        limits: m.fis.output.range,
+        limits: m.fis.output().range,
         zero_init: false,
     });
     let limits = match &a.output_limits {

@@ -43,9 +43,10 @@ pub fn run(a: EvalArgs) -> anyhow::Result<()> {
         .flat_map(|r| picks.iter().map(move |&c| (r, c)))
         .map(|(r, c)| table.values[r * cols + c])
         .collect();
-    let mut out = vec![0.0; table.rows()];
-    Evaluator::new(&fis).eval_batch(&values, &mut out);
-    if let Some(r) = out.iter().position(|v| !v.is_finite()) {
+    let m = fis.n_outputs();
+    let mut out = vec![0.0; table.rows() * m];
+    Evaluator::new(&fis).eval_batch_all(&values, &mut out);
+    if let Some(r) = out.iter().position(|v| !v.is_finite()).map(|k| k / m) {
         return Err(Error::file(
             &a.input,
             None,
@@ -56,10 +57,17 @@ pub fn run(a: EvalArgs) -> anyhow::Result<()> {
         )
         .into());
     }
+    // One column per output, named after it, in the system's order.
+    let names: Vec<&str> = fis.outputs.iter().map(|o| o.name.as_str()).collect();
     let write = |w: &mut dyn Write| -> std::io::Result<()> {
-        writeln!(w, "{}", fis.output.name)?;
-        for v in &out {
-            writeln!(w, "{v:?}")?;
+        writeln!(w, "{}", anfis::io::csvfmt::header_line(&names))?;
+        for row in out.chunks_exact(m) {
+            let line = row
+                .iter()
+                .map(|v| format!("{v:?}"))
+                .collect::<Vec<_>>()
+                .join(",");
+            writeln!(w, "{line}")?;
         }
         Ok(())
     };

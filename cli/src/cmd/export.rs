@@ -23,6 +23,8 @@ pub fn run(a: ExportArgs) -> anyhow::Result<()> {
         (FormatArg::Fis, _) => {
             fis_text::to_text(&axis_model(&m, &a.model, axis)?).map_err(|e| e.in_file(&a.model))?
         }
+        (FormatArg::Fll, _) => anfis::io::fll::to_text(&axis_model(&m, &a.model, axis)?)
+            .map_err(|e| e.in_file(&a.model))?,
     };
     anfis::io::write_atomic(&a.out, text.as_bytes())?;
     Ok(())

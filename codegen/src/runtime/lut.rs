@@ -9,8 +9,9 @@ pub(crate) struct Lut<'a> {
     values: &'a [f32],
 }
 
+// Interpolates every output's table (`values` holds them one after another) into `out`;
 // `cell` and `frac` are scratch of the input count.
-fn rt_eval_lut(t: &Lut, inputs: &[f32], cell: &mut [usize], frac: &mut [f32]) -> f32 {
+fn rt_eval_lut(t: &Lut, inputs: &[f32], cell: &mut [usize], frac: &mut [f32], out: &mut [f32]) {
     let n = cell.len();
     for i in 0..n {
         let (lo, hi) = (t.lo[i], t.hi[i]);
@@ -33,16 +34,20 @@ fn rt_eval_lut(t: &Lut, inputs: &[f32], cell: &mut [usize], frac: &mut [f32]) ->
         cell[i] = k;
         frac[i] = pos - k as f32;
     }
-    let mut out = 0.0f32;
-    for corner in 0..(1usize << n) {
-        let mut w = 1.0f32;
-        let mut index = 0usize;
-        for i in 0..n {
-            let up = (corner >> (n - 1 - i)) & 1;
-            w *= if up == 1 { frac[i] } else { 1.0 - frac[i] };
-            index = index * t.size[i] as usize + cell[i] + up;
+    let entries = t.values.len() / out.len();
+    for o in 0..out.len() {
+        let table = &t.values[o * entries..(o + 1) * entries];
+        let mut acc = 0.0f32;
+        for corner in 0..(1usize << n) {
+            let mut w = 1.0f32;
+            let mut index = 0usize;
+            for i in 0..n {
+                let up = (corner >> (n - 1 - i)) & 1;
+                w *= if up == 1 { frac[i] } else { 1.0 - frac[i] };
+                index = index * t.size[i] as usize + cell[i] + up;
+            }
+            acc += w * table[index];
         }
-        out += w * t.values[index];
+        out[o] = acc;
     }
-    out
 }

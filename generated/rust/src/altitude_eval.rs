@@ -15,6 +15,8 @@
 
 /// Number of model inputs.
 pub const NUM_INPUTS: usize = 2;
+/// Number of model outputs.
+pub const NUM_OUTPUTS: usize = 1;
 
 const LO: [f32; NUM_INPUTS] = [-3.4028182, -5.300978];
 const HI: [f32; NUM_INPUTS] = [3.2915285, 6.604784];
@@ -66,9 +68,32 @@ static RULE_ANTE: [i16; NUM_RULES * NUM_INPUTS] = [
     5, 9,
     5, 10,
 ];
-static RULE_CONS: [u16; NUM_RULES] = [
-    1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15, 16,
-    17, 18, 19, 20, 21, 22, 23, 24, 25,
+static RULE_CONS: [i16; NUM_RULES * NUM_OUTPUTS] = [
+    1,
+    2,
+    3,
+    4,
+    5,
+    6,
+    7,
+    8,
+    9,
+    10,
+    11,
+    12,
+    13,
+    14,
+    15,
+    16,
+    17,
+    18,
+    19,
+    20,
+    21,
+    22,
+    23,
+    24,
+    25,
 ];
 static RULE_WEIGHT: [f32; NUM_RULES] = [
     1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0,
@@ -80,6 +105,8 @@ static RULE_OR: [u8; NUM_RULES] = [
     0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0,
     0, 0, 0, 0, 0, 0, 0, 0, 0,
 ];
+const NUM_POINTS: usize = 0;
+static SAMPLES: [f32; 0] = [];
 static CONS: [f32; 75] = [
     -0.2569962, -0.19253671, -25.343813,
     6.131715, 0.41789955, -25.002026,
@@ -107,6 +134,10 @@ static CONS: [f32; 75] = [
     20.674068, 2.6130717, -13.279713,
     0.118609145, 0.19532788, -24.121164,
 ];
+/// No rule for an output fires: the midpoint of its range (MATLAB).
+const DEFAULT: [f32; NUM_OUTPUTS] = [9.365466];
+const OUT_LO: [f32; NUM_OUTPUTS] = [-39.33308];
+const OUT_HI: [f32; NUM_OUTPUTS] = [58.06401];
 
 static TABLES: Fis<'static> = Fis {
     lo: &LO,
@@ -119,18 +150,35 @@ static TABLES: Fis<'static> = Fis {
     rule_weight: &RULE_WEIGHT,
     rule_or: &RULE_OR,
     cons: &CONS,
+    samples: &SAMPLES,
     and_min: false,
     or_max: false,
     wtsum: false,
-    default_output: 9.365466,
+    imp_prod: false,
+    agg: 0,
+    defuzz: 0,
+    points: NUM_POINTS,
+    default_output: &DEFAULT,
+    out_lo: &OUT_LO,
+    out_hi: &OUT_HI,
 };
+
+/// Every output: inputs clamped to their ranges, a NaN input read as the range midpoint,
+/// an output's range midpoint when no rule for it fires.
+pub fn eval_all(inputs: &[f32; NUM_INPUTS]) -> [f32; NUM_OUTPUTS] {
+    let mut x = [0.0f32; NUM_INPUTS];
+    let mut mu = [0.0f32; NUM_MFS];
+    let mut w = [0.0f32; NUM_RULES];
+    let mut agg = [0.0f32; NUM_POINTS];
+    let mut out = [0.0f32; NUM_OUTPUTS];
+    rt_eval_fis(&TABLES, inputs, &mut x, &mut mu, &mut w, &mut agg, &mut out);
+    out
+}
 
 /// The model's output: inputs clamped to their ranges, a NaN input read as the range
 /// midpoint, the midpoint of the output range when no rule fires.
 pub fn eval(inputs: &[f32; NUM_INPUTS]) -> f32 {
-    let mut x = [0.0f32; NUM_INPUTS];
-    let mut mu = [0.0f32; NUM_MFS];
-    rt_eval_fis(&TABLES, inputs, &mut x, &mut mu)
+    eval_all(inputs)[0]
 }
 
 /// The per-tick controller: e = setpoint − measurement (a non-finite e reads as 0),
@@ -247,9 +295,10 @@ fn rt_ln(x: f32) -> f32 {
 fn rt_pow(x: f32, y: f32) -> f32 {
     rt_exp(y * rt_ln(x))
 }
-// Direct evaluation of a Sugeno system from tables, in single precision, with MATLAB
-// evalfis semantics (see anfis::fis). Inputs are clamped to their ranges; a NaN input is
-// replaced by the midpoint of its range. No allocation, no recursion, fixed loop bounds.
+// Direct evaluation of a fuzzy system (Sugeno or Mamdani, any number of outputs) from
+// tables, in single precision, with MATLAB evalfis semantics (see anfis::fis). Inputs are
+// clamped to their ranges; a NaN input is replaced by the midpoint of its range. No
+// allocation, no recursion, fixed loop bounds.
 
 pub(crate) struct Fis<'a> {
     lo: &'a [f32],
@@ -260,16 +309,29 @@ pub(crate) struct Fis<'a> {
     mf_params: &'a [[f32; 4]],
     // Per rule: signed 1-based flat MF index per input (0: don't care, < 0: NOT).
     rule_ante: &'a [i16],
-    // Per rule: 1-based consequent (0: none), weight, 1 when the rule is an OR rule.
-    rule_cons: &'a [u16],
+    // Per rule and output: signed 1-based index into the output terms flattened over the
+    // outputs (0: none, < 0: NOT); weight; 1 when the rule is an OR rule.
+    rule_cons: &'a [i16],
     rule_weight: &'a [f32],
     rule_or: &'a [u8],
-    // Consequents, n_inputs + 1 coefficients each (constants: zeros then the constant).
+    // Sugeno consequents, n_inputs + 1 coefficients each (constants: zeros then the
+    // constant).
     cons: &'a [f32],
+    // Mamdani output sets sampled at `points` points of their output's range, each.
+    samples: &'a [f32],
     and_min: bool,
     or_max: bool,
     wtsum: bool,
-    default_output: f32,
+    // Mamdani: implication is prod (else min); aggregation 0 max, 1 sum, 2 probor;
+    // defuzzification 0 centroid, 1 bisector, 2 mom, 3 som, 4 lom; 0 points: Sugeno.
+    imp_prod: bool,
+    agg: u8,
+    defuzz: u8,
+    points: usize,
+    // Per output: no-rule-fires value (range midpoint), range.
+    default_output: &'a [f32],
+    out_lo: &'a [f32],
+    out_hi: &'a [f32],
 }
 
 fn rt_sig(a: f32, c: f32, x: f32) -> f32 {
@@ -424,9 +486,99 @@ fn rt_mf(kind: u8, p: &[f32; 4], x: f32) -> f32 {
     }
 }
 
-// Evaluates the system at `inputs`; `x` and `mu` are scratch of the input and MF counts.
-fn rt_eval_fis(f: &Fis, inputs: &[f32], x: &mut [f32], mu: &mut [f32]) -> f32 {
+// Sample point k of output o's range (exact at both ends).
+fn rt_sample(f: &Fis, o: usize, k: usize) -> f32 {
+    if k + 1 == f.points {
+        f.out_hi[o]
+    } else {
+        f.out_lo[o] + (f.out_hi[o] - f.out_lo[o]) * (k as f32 / (f.points - 1) as f32)
+    }
+}
+
+// Defuzzifies output o's aggregate `agg` (MATLAB's defuzz); an aggregate that is 0
+// everywhere gives the range midpoint.
+fn rt_defuzz(f: &Fis, o: usize, agg: &[f32]) -> f32 {
+    let p = f.points;
+    let mut peak = 0.0f32;
+    let mut total = 0.0f32;
+    for k in 0..p {
+        if agg[k] > peak {
+            peak = agg[k];
+        }
+        total += agg[k];
+    }
+    if peak <= 0.0 {
+        return f.default_output[o];
+    }
+    let step = (f.out_hi[o] - f.out_lo[o]) / (p - 1) as f32;
+    match f.defuzz {
+        0 => {
+            let mut moment = 0.0f32;
+            for k in 0..p {
+                moment += agg[k] * k as f32;
+            }
+            f.out_lo[o] + step * (moment / total)
+        }
+        1 => {
+            let half = total * 0.5;
+            let mut acc = 0.0f32;
+            let mut k = 0;
+            while k + 1 < p {
+                acc += agg[k];
+                if acc >= half {
+                    break;
+                }
+                k += 1;
+            }
+            rt_sample(f, o, k)
+        }
+        2 => {
+            let mut sum = 0.0f32;
+            let mut count = 0.0f32;
+            for k in 0..p {
+                if agg[k] == peak {
+                    sum += k as f32;
+                    count += 1.0;
+                }
+            }
+            f.out_lo[o] + step * (sum / count)
+        }
+        _ => {
+            let mut best = 0.0f32;
+            let mut found = false;
+            for k in 0..p {
+                if agg[k] != peak {
+                    continue;
+                }
+                let y = rt_sample(f, o, k);
+                let better = if f.defuzz == 3 {
+                    y.abs() < best.abs()
+                } else {
+                    y.abs() > best.abs()
+                };
+                if !found || better {
+                    best = y;
+                    found = true;
+                }
+            }
+            best
+        }
+    }
+}
+
+// Evaluates the system at `inputs` into `out` (one per output); `x`, `mu`, `w` and `agg`
+// are scratch of the input, MF, rule and sample-point counts.
+fn rt_eval_fis(
+    f: &Fis,
+    inputs: &[f32],
+    x: &mut [f32],
+    mu: &mut [f32],
+    w: &mut [f32],
+    agg: &mut [f32],
+    out: &mut [f32],
+) {
     let n = x.len();
+    let m = out.len();
     for i in 0..n {
         let v = inputs[i];
         x[i] = if v.is_nan() {
@@ -439,60 +591,99 @@ fn rt_eval_fis(f: &Fis, inputs: &[f32], x: &mut [f32], mu: &mut [f32]) -> f32 {
             v
         };
     }
-    for m in 0..mu.len() {
-        mu[m] = rt_mf(f.mf_kind[m], &f.mf_params[m], x[f.mf_input[m] as usize]);
+    for k in 0..mu.len() {
+        mu[k] = rt_mf(f.mf_kind[k], &f.mf_params[k], x[f.mf_input[k] as usize]);
     }
-    let mut num = 0.0f32;
-    let mut den = 0.0f32;
-    for r in 0..f.rule_cons.len() {
+    for r in 0..w.len() {
         let or = f.rule_or[r] != 0;
-        let mut w: f32 = if or { 0.0 } else { 1.0 };
+        let mut s: f32 = if or { 0.0 } else { 1.0 };
         for i in 0..n {
             let a = f.rule_ante[r * n + i];
             if a == 0 {
                 continue;
             }
             let k = if a > 0 { a as usize - 1 } else { (-a) as usize - 1 };
-            let m = if a > 0 { mu[k] } else { 1.0 - mu[k] };
-            w = if or {
+            let v = if a > 0 { mu[k] } else { 1.0 - mu[k] };
+            s = if or {
                 if f.or_max {
-                    if m > w {
-                        m
+                    if v > s {
+                        v
                     } else {
-                        w
+                        s
                     }
                 } else {
-                    w + m - w * m
+                    s + v - s * v
                 }
             } else if f.and_min {
-                if m < w {
-                    m
+                if v < s {
+                    v
                 } else {
-                    w
+                    s
                 }
             } else {
-                w * m
+                s * v
             };
         }
-        w *= f.rule_weight[r];
-        let c = f.rule_cons[r] as usize;
-        if c == 0 {
+        w[r] = s * f.rule_weight[r];
+    }
+    for o in 0..m {
+        let mut num = 0.0f32;
+        let mut den = 0.0f32;
+        for r in 0..w.len() {
+            let c = f.rule_cons[r * m + o];
+            if c == 0 {
+                continue;
+            }
+            if f.points == 0 {
+                let t = c as usize - 1;
+                let coef = &f.cons[t * (n + 1)..(t + 1) * (n + 1)];
+                let mut z = coef[n];
+                for i in 0..n {
+                    z += coef[i] * x[i];
+                }
+                num += w[r] * z;
+            }
+            den += w[r];
+        }
+        if den <= 0.0 {
+            out[o] = f.default_output[o];
             continue;
         }
-        let coef = &f.cons[(c - 1) * (n + 1)..c * (n + 1)];
-        let mut z = coef[n];
-        for i in 0..n {
-            z += coef[i] * x[i];
+        if f.points == 0 {
+            out[o] = if f.wtsum { num } else { num / den };
+            continue;
         }
-        num += w * z;
-        den += w;
-    }
-    if den <= 0.0 {
-        return f.default_output;
-    }
-    if f.wtsum {
-        num
-    } else {
-        num / den
+        for k in 0..f.points {
+            let mut a = 0.0f32;
+            for r in 0..w.len() {
+                let c = f.rule_cons[r * m + o];
+                if c == 0 {
+                    continue;
+                }
+                let t = if c > 0 { c as usize - 1 } else { (-c) as usize - 1 };
+                let s = f.samples[t * f.points + k];
+                let s = if c > 0 { s } else { 1.0 - s };
+                let v = if f.imp_prod {
+                    w[r] * s
+                } else if s < w[r] {
+                    s
+                } else {
+                    w[r]
+                };
+                a = match f.agg {
+                    0 => {
+                        if v > a {
+                            v
+                        } else {
+                            a
+                        }
+                    }
+                    1 => a + v,
+                    _ => a + v - a * v,
+                };
+            }
+            agg[k] = a;
+        }
+        out[o] = rt_defuzz(f, o, &agg[..f.points]);
     }
 }

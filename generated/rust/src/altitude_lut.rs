@@ -15,13 +15,15 @@
 
 /// Number of model inputs.
 pub const NUM_INPUTS: usize = 2;
+/// Number of model outputs.
+pub const NUM_OUTPUTS: usize = 1;
 
 const LO: [f32; NUM_INPUTS] = [-3.4028182, -5.300978];
 const HI: [f32; NUM_INPUTS] = [3.2915285, 6.604784];
 const SIZE: [u16; NUM_INPUTS] = [60, 60];
 
-/// 3600 entries, the first input varying slowest.
-static VALUES: [f32; 3600] = [
+/// 1 table(s) of 3600 entries, output by output, the first input varying slowest.
+static VALUES: [f32; 3600 * NUM_OUTPUTS] = [
     -25.172531, -25.579813, -26.112381, -26.848421, -27.926579, -29.545444, -31.869051, -34.790928,
     -37.794743, -40.283737, -42.028637, -43.151627, -43.866825, -44.33616, -44.651833, -44.858707,
     -44.97548, -45.006065, -44.941196, -44.750576, -44.370285, -43.70836, -42.70465, -41.411453,
@@ -476,12 +478,20 @@ static VALUES: [f32; 3600] = [
 
 static TABLE: Lut<'static> = Lut { lo: &LO, hi: &HI, size: &SIZE, values: &VALUES };
 
+/// Every output by multilinear interpolation: inputs clamped to their ranges, a NaN input
+/// read as the range midpoint.
+pub fn eval_all(inputs: &[f32; NUM_INPUTS]) -> [f32; NUM_OUTPUTS] {
+    let mut cell = [0usize; NUM_INPUTS];
+    let mut frac = [0.0f32; NUM_INPUTS];
+    let mut out = [0.0f32; NUM_OUTPUTS];
+    rt_eval_lut(&TABLE, inputs, &mut cell, &mut frac, &mut out);
+    out
+}
+
 /// The model's output by multilinear interpolation: inputs clamped to their ranges, a NaN
 /// input read as the range midpoint.
 pub fn eval(inputs: &[f32; NUM_INPUTS]) -> f32 {
-    let mut cell = [0usize; NUM_INPUTS];
-    let mut frac = [0.0f32; NUM_INPUTS];
-    rt_eval_lut(&TABLE, inputs, &mut cell, &mut frac)
+    eval_all(inputs)[0]
 }
 
 /// The per-tick controller: e = setpoint − measurement (a non-finite e reads as 0),
@@ -542,8 +552,9 @@ pub(crate) struct Lut<'a> {
     values: &'a [f32],
 }
 
+// Interpolates every output's table (`values` holds them one after another) into `out`;
 // `cell` and `frac` are scratch of the input count.
-fn rt_eval_lut(t: &Lut, inputs: &[f32], cell: &mut [usize], frac: &mut [f32]) -> f32 {
+fn rt_eval_lut(t: &Lut, inputs: &[f32], cell: &mut [usize], frac: &mut [f32], out: &mut [f32]) {
     let n = cell.len();
     for i in 0..n {
         let (lo, hi) = (t.lo[i], t.hi[i]);
@@ -566,16 +577,20 @@ fn rt_eval_lut(t: &Lut, inputs: &[f32], cell: &mut [usize], frac: &mut [f32]) ->
         cell[i] = k;
         frac[i] = pos - k as f32;
     }
-    let mut out = 0.0f32;
-    for corner in 0..(1usize << n) {
-        let mut w = 1.0f32;
-        let mut index = 0usize;
-        for i in 0..n {
-            let up = (corner >> (n - 1 - i)) & 1;
-            w *= if up == 1 { frac[i] } else { 1.0 - frac[i] };
-            index = index * t.size[i] as usize + cell[i] + up;
+    let entries = t.values.len() / out.len();
+    for o in 0..out.len() {
+        let table = &t.values[o * entries..(o + 1) * entries];
+        let mut acc = 0.0f32;
+        for corner in 0..(1usize << n) {
+            let mut w = 1.0f32;
+            let mut index = 0usize;
+            for i in 0..n {
+                let up = (corner >> (n - 1 - i)) & 1;
+                w *= if up == 1 { frac[i] } else { 1.0 - frac[i] };
+                index = index * t.size[i] as usize + cell[i] + up;
+            }
+            acc += w * table[index];
         }
-        out += w * t.values[index];
+        out[o] = acc;
     }
-    out
 }

@@ -14,13 +14,15 @@
 
 /// Number of model inputs.
 pub const NUM_INPUTS: usize = 2;
+/// Number of model outputs.
+pub const NUM_OUTPUTS: usize = 1;
 
 const LO: [f32; NUM_INPUTS] = [-1.4613317, -707.9737];
 const HI: [f32; NUM_INPUTS] = [1.450453, 702.7033];
 const SIZE: [u16; NUM_INPUTS] = [129, 129];
 
-/// 16641 entries, the first input varying slowest.
-static VALUES: [f32; 16641] = [
+/// 1 table(s) of 16641 entries, output by output, the first input varying slowest.
+static VALUES: [f32; 16641 * NUM_OUTPUTS] = [
     -111.137, -97.70552, -83.00812, -66.82269, -48.842163, -28.650833, -5.7000523, 20.7115,
     51.44266, 87.48268, 129.86772, 179.51349, 236.94826, 301.96817, 373.3061, 448.47528,
     523.9545, 595.75995, 660.2345, 714.7394, 757.98267, 789.9342, 811.4706, 823.9516,
@@ -2106,12 +2108,20 @@ static VALUES: [f32; 16641] = [
 
 static TABLE: Lut<'static> = Lut { lo: &LO, hi: &HI, size: &SIZE, values: &VALUES };
 
+/// Every output by multilinear interpolation: inputs clamped to their ranges, a NaN input
+/// read as the range midpoint.
+pub fn eval_all(inputs: &[f32; NUM_INPUTS]) -> [f32; NUM_OUTPUTS] {
+    let mut cell = [0usize; NUM_INPUTS];
+    let mut frac = [0.0f32; NUM_INPUTS];
+    let mut out = [0.0f32; NUM_OUTPUTS];
+    rt_eval_lut(&TABLE, inputs, &mut cell, &mut frac, &mut out);
+    out
+}
+
 /// The model's output by multilinear interpolation: inputs clamped to their ranges, a NaN
 /// input read as the range midpoint.
 pub fn eval(inputs: &[f32; NUM_INPUTS]) -> f32 {
-    let mut cell = [0usize; NUM_INPUTS];
-    let mut frac = [0.0f32; NUM_INPUTS];
-    rt_eval_lut(&TABLE, inputs, &mut cell, &mut frac)
+    eval_all(inputs)[0]
 }
 
 /// The per-tick controller: e = setpoint − measurement (a non-finite e reads as 0),
@@ -2168,8 +2178,9 @@ pub(crate) struct Lut<'a> {
     values: &'a [f32],
 }
 
+// Interpolates every output's table (`values` holds them one after another) into `out`;
 // `cell` and `frac` are scratch of the input count.
-fn rt_eval_lut(t: &Lut, inputs: &[f32], cell: &mut [usize], frac: &mut [f32]) -> f32 {
+fn rt_eval_lut(t: &Lut, inputs: &[f32], cell: &mut [usize], frac: &mut [f32], out: &mut [f32]) {
     let n = cell.len();
     for i in 0..n {
         let (lo, hi) = (t.lo[i], t.hi[i]);
@@ -2192,16 +2203,20 @@ fn rt_eval_lut(t: &Lut, inputs: &[f32], cell: &mut [usize], frac: &mut [f32]) ->
         cell[i] = k;
         frac[i] = pos - k as f32;
     }
-    let mut out = 0.0f32;
-    for corner in 0..(1usize << n) {
-        let mut w = 1.0f32;
-        let mut index = 0usize;
-        for i in 0..n {
-            let up = (corner >> (n - 1 - i)) & 1;
-            w *= if up == 1 { frac[i] } else { 1.0 - frac[i] };
-            index = index * t.size[i] as usize + cell[i] + up;
+    let entries = t.values.len() / out.len();
+    for o in 0..out.len() {
+        let table = &t.values[o * entries..(o + 1) * entries];
+        let mut acc = 0.0f32;
+        for corner in 0..(1usize << n) {
+            let mut w = 1.0f32;
+            let mut index = 0usize;
+            for i in 0..n {
+                let up = (corner >> (n - 1 - i)) & 1;
+                w *= if up == 1 { frac[i] } else { 1.0 - frac[i] };
+                index = index * t.size[i] as usize + cell[i] + up;
+            }
+            acc += w * table[index];
         }
-        out += w * t.values[index];
+        out[o] = acc;
     }
-    out
 }

@@ -1,8 +1,14 @@
 //! The bridge to the code generator: the core's system as the generator's plain
 //! [`anfis_codegen::SystemSpec`], with the core's f64 evaluator as the reference.
 
-use anfis::fis::{AndMethod, Connective, Consequent, Defuzz, Evaluator, Fis, MfKind, OrMethod};
-use anfis_codegen::{ConsequentSpec, Family, InputSpec, MfSpec, RuleSpec, SystemSpec};
+use anfis::fis::{
+    AggMethod, AndMethod, Connective, Consequent, Defuzz, Evaluator, Fis, FisType, ImpMethod, Mf,
+    MfKind, OrMethod,
+};
+use anfis_codegen::{
+    Aggregation, ConsequentSpec, Defuzzification, Family, Inference, InputSpec, MfSpec, OutputSpec,
+    RuleSpec, SystemSpec,
+};
 
 /// The generator's family of a core MF family: the same code (both are `#[repr(u8)]`
 /// with the values the firmware tables hold).
@@ -22,8 +28,38 @@ pub fn family(k: MfKind) -> Family {
     }
 }
 
-/// The generator's description of `fis`.
+fn mf_spec(m: &Mf) -> MfSpec {
+    MfSpec {
+        family: family(m.kind),
+        params: m.params().to_vec(),
+    }
+}
+
+/// The generator's description of `fis`. A Mamdani output set carries its membership at
+/// the output's sample points, as the core evaluates it (the generator has no f64
+/// membership functions).
 pub fn spec(fis: &Fis) -> SystemSpec {
+    let inference = match fis.kind {
+        FisType::Sugeno => Inference::Sugeno {
+            wtsum: fis.defuzz == Defuzz::WtSum,
+        },
+        FisType::Mamdani => Inference::Mamdani {
+            imp_prod: fis.imp_method == ImpMethod::Prod,
+            agg: match fis.agg_method {
+                AggMethod::Max => Aggregation::Max,
+                AggMethod::Sum => Aggregation::Sum,
+                AggMethod::ProbOr => Aggregation::ProbOr,
+            },
+            defuzz: match fis.defuzz {
+                Defuzz::Bisector => Defuzzification::Bisector,
+                Defuzz::Mom => Defuzzification::Mom,
+                Defuzz::Som => Defuzzification::Som,
+                Defuzz::Lom => Defuzzification::Lom,
+                _ => Defuzzification::Centroid,
+            },
+            points: fis.num_sample_points,
+        },
+    };
     SystemSpec {
         name: fis.name.clone(),
         inputs: fis
@@ -32,25 +68,31 @@ pub fn spec(fis: &Fis) -> SystemSpec {
             .map(|i| InputSpec {
                 name: i.name.clone(),
                 range: i.range,
-                mfs: i
-                    .mfs
-                    .iter()
-                    .map(|m| MfSpec {
-                        family: family(m.mf.kind),
-                        params: m.mf.params().to_vec(),
-                    })
-                    .collect(),
+                mfs: i.mfs.iter().map(|m| mf_spec(&m.mf)).collect(),
             })
             .collect(),
-        output_name: fis.output.name.clone(),
-        output_range: fis.output.range,
-        consequents: fis
-            .output
-            .mfs
+        outputs: fis
+            .outputs
             .iter()
-            .map(|m| match &m.consequent {
-                Consequent::Linear(p) => ConsequentSpec::Linear(p.clone()),
-                Consequent::Constant(c) => ConsequentSpec::Constant(*c),
+            .enumerate()
+            .map(|(o, out)| {
+                let ys = fis.sample_points(o);
+                OutputSpec {
+                    name: out.name.clone(),
+                    range: out.range,
+                    terms: out
+                        .mfs
+                        .iter()
+                        .map(|m| match &m.consequent {
+                            Consequent::Linear(p) => ConsequentSpec::Linear(p.clone()),
+                            Consequent::Constant(c) => ConsequentSpec::Constant(*c),
+                            Consequent::Set(mf) => ConsequentSpec::Set {
+                                mf: mf_spec(mf),
+                                samples: ys.iter().map(|&y| mf.eval(y)).collect(),
+                            },
+                        })
+                        .collect(),
+                }
             })
             .collect(),
         rules: fis
@@ -58,14 +100,14 @@ pub fn spec(fis: &Fis) -> SystemSpec {
             .iter()
             .map(|r| RuleSpec {
                 antecedent: r.antecedent.clone(),
-                consequent: r.consequent,
+                consequents: r.consequents.clone(),
                 weight: r.weight,
                 or: r.connective == Connective::Or,
             })
             .collect(),
         and_min: fis.and_method == AndMethod::Min,
         or_max: fis.or_method == OrMethod::Max,
-        wtsum: fis.defuzz == Defuzz::WtSum,
+        inference,
     }
 }
 
@@ -76,7 +118,7 @@ pub fn generate(
     opts: &anfis_codegen::Options,
 ) -> Result<anfis_codegen::Generated, anfis_codegen::CodegenError> {
     let mut ev = Evaluator::new(fis);
-    let mut reference = |x: &[f64]| ev.eval(x);
+    let mut reference = |x: &[f64], y: &mut [f64]| ev.eval_all(x, y);
     anfis_codegen::generate(&spec(fis), &mut reference, src, opts)
 }
 

@@ -43,7 +43,7 @@ pub fn controller_spec_for(
         sample_time: f.sample_time,
         derivative: derivative_form(f.derivative),
         feed_forward: 0.0,
-        limits: fis.output.range,
+        limits: fis.output().range,
         zero_init: model.loop_init(path)? == FilterInit::Zero,
         integral: model.provenance.as_ref().and_then(|p| p.integral).map(|i| {
             anfis_codegen::IntegralSpec {

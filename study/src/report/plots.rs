@@ -194,7 +194,7 @@ fn surface(out: &mut Vec<(String, String)>, name: &str, fis: &Fis) {
     out.push((
         format!("{name}-surface.svg"),
         heatmap(
-            &format!("{name}: control surface {}(e, de)", fis.output.name),
+            &format!("{name}: control surface {}(e, de)", fis.output().name),
             &fis.inputs[0].name,
             &fis.inputs[1].name,
             &xs,

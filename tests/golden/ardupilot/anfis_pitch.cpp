@@ -71,9 +71,32 @@ static const short anfis_pitch_rule_ante[25][2] = {
     {5, 9},
     {5, 10},
 };
-static const unsigned short anfis_pitch_rule_cons[25] = {
-    1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15, 16,
-    17, 18, 19, 20, 21, 22, 23, 24, 25,
+static const short anfis_pitch_rule_cons[25][1] = {
+    {1},
+    {2},
+    {3},
+    {4},
+    {5},
+    {6},
+    {7},
+    {8},
+    {9},
+    {10},
+    {11},
+    {12},
+    {13},
+    {14},
+    {15},
+    {16},
+    {17},
+    {18},
+    {19},
+    {20},
+    {21},
+    {22},
+    {23},
+    {24},
+    {25},
 };
 static const float anfis_pitch_rule_weight[25] = {
     1.0f, 1.0f, 1.0f, 1.0f, 1.0f, 1.0f, 1.0f, 1.0f,
@@ -112,6 +135,8 @@ static const float anfis_pitch_cons[25][3] = {
     {0.06630188f, 1.8367941f, 1.3968505f},
     {0.01205284f, 0.22958757f, -15.612524f},
 };
+/* No rule for an output fires: the midpoint of its range (MATLAB). */
+static const float anfis_pitch_default[1] = {0.98222584f};
 static const int anfis_pitch_and_min = 0;
 static const int anfis_pitch_or_max = 0;
 static const int anfis_pitch_wtsum = 0;
@@ -235,13 +260,12 @@ static float anfis_pitch_mf(unsigned char kind, const float *p, float x)
     }
 }
 
-float anfis_pitch_eval(const float *inputs)
+void anfis_pitch_eval_all(const float *inputs, float *outputs)
 {
     float x[2];
     float mu[10];
-    float num = 0.0f;
-    float den = 0.0f;
-    int i, r, k;
+    float w[25];
+    int i, r, k, o;
     for (i = 0; i < 2; ++i) {
         const float v = inputs[i];
         x[i] = anfis_pitch_nan(v) ? 0.5f * (anfis_pitch_lo[i] + anfis_pitch_hi[i])
@@ -252,9 +276,7 @@ float anfis_pitch_eval(const float *inputs)
     }
     for (r = 0; r < 25; ++r) {
         const int is_or = anfis_pitch_rule_or[r];
-        float w = is_or ? 0.0f : 1.0f;
-        float z;
-        int c;
+        float s = is_or ? 0.0f : 1.0f;
         for (i = 0; i < 2; ++i) {
             const int a = anfis_pitch_rule_ante[r][i];
             float mv;
@@ -263,25 +285,41 @@ float anfis_pitch_eval(const float *inputs)
             }
             mv = (a > 0) ? mu[a - 1] : 1.0f - mu[-a - 1];
             if (is_or) {
-                w = anfis_pitch_or_max ? (mv > w ? mv : w) : w + mv - w * mv;
+                s = anfis_pitch_or_max ? (mv > s ? mv : s) : s + mv - s * mv;
             } else {
-                w = anfis_pitch_and_min ? (mv < w ? mv : w) : w * mv;
+                s = anfis_pitch_and_min ? (mv < s ? mv : s) : s * mv;
             }
         }
-        w *= anfis_pitch_rule_weight[r];
-        c = anfis_pitch_rule_cons[r];
-        if (c == 0) {
+        w[r] = s * anfis_pitch_rule_weight[r];
+    }
+    for (o = 0; o < 1; ++o) {
+        float num = 0.0f;
+        float den = 0.0f;
+        for (r = 0; r < 25; ++r) {
+            const int c = anfis_pitch_rule_cons[r][o];
+            if (c == 0) {
+                continue;
+            }
+            {
+                float z = anfis_pitch_cons[c - 1][2];
+                for (i = 0; i < 2; ++i) {
+                    z += anfis_pitch_cons[c - 1][i] * x[i];
+                }
+                num += w[r] * z;
+            }
+            den += w[r];
+        }
+        if (!(den > 0.0f)) {
+            outputs[o] = anfis_pitch_default[o]; /* no rule for this output fires (MATLAB) */
             continue;
         }
-        z = anfis_pitch_cons[c - 1][2];
-        for (i = 0; i < 2; ++i) {
-            z += anfis_pitch_cons[c - 1][i] * x[i];
-        }
-        num += w * z;
-        den += w;
+        outputs[o] = anfis_pitch_wtsum ? num : num / den;
     }
-    if (!(den > 0.0f)) {
-        return 0.98222584f; /* no rule fires: midpoint of the output range (MATLAB) */
-    }
-    return anfis_pitch_wtsum ? num : num / den;
+}
+
+float anfis_pitch_eval(const float *inputs)
+{
+    float out[1];
+    anfis_pitch_eval_all(inputs, out);
+    return out[0];
 }

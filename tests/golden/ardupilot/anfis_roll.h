@@ -16,6 +16,10 @@ extern "C" {
 #endif
 
 #define ANFIS_ROLL_NUM_INPUTS 2
+#define ANFIS_ROLL_NUM_OUTPUTS 1
+
+/* Every output, outputs[0 .. ANFIS_ROLL_NUM_OUTPUTS - 1], for inputs[0 .. ANFIS_ROLL_NUM_INPUTS - 1]. */
+void anfis_roll_eval_all(const float *inputs, float *outputs);
 
 /* The model's output for inputs[0 .. ANFIS_ROLL_NUM_INPUTS - 1]. */
 float anfis_roll_eval(const float *inputs);

@@ -16,6 +16,10 @@ extern "C" {
 #endif
 
 #define ANFIS_YAW_NUM_INPUTS 2
+#define ANFIS_YAW_NUM_OUTPUTS 1
+
+/* Every output, outputs[0 .. ANFIS_YAW_NUM_OUTPUTS - 1], for inputs[0 .. ANFIS_YAW_NUM_INPUTS - 1]. */
+void anfis_yaw_eval_all(const float *inputs, float *outputs);
 
 /* The model's output for inputs[0 .. ANFIS_YAW_NUM_INPUTS - 1]. */
 float anfis_yaw_eval(const float *inputs);

@@ -16,6 +16,10 @@ extern "C" {
 #endif
 
 #define ANFIS_PITCH_NUM_INPUTS 2
+#define ANFIS_PITCH_NUM_OUTPUTS 1
+
+/* Every output, outputs[0 .. ANFIS_PITCH_NUM_OUTPUTS - 1], for inputs[0 .. ANFIS_PITCH_NUM_INPUTS - 1]. */
+void anfis_pitch_eval_all(const float *inputs, float *outputs);
 
 /* The model's output for inputs[0 .. ANFIS_PITCH_NUM_INPUTS - 1]. */
 float anfis_pitch_eval(const float *inputs);

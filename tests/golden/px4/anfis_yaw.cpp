@@ -71,9 +71,32 @@ static const short anfis_yaw_rule_ante[25][2] = {
     {5, 9},
     {5, 10},
 };
-static const unsigned short anfis_yaw_rule_cons[25] = {
-    1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15, 16,
-    17, 18, 19, 20, 21, 22, 23, 24, 25,
+static const short anfis_yaw_rule_cons[25][1] = {
+    {1},
+    {2},
+    {3},
+    {4},
+    {5},
+    {6},
+    {7},
+    {8},
+    {9},
+    {10},
+    {11},
+    {12},
+    {13},
+    {14},
+    {15},
+    {16},
+    {17},
+    {18},
+    {19},
+    {20},
+    {21},
+    {22},
+    {23},
+    {24},
+    {25},
 };
 static const float anfis_yaw_rule_weight[25] = {
     1.0f, 1.0f, 1.0f, 1.0f, 1.0f, 1.0f, 1.0f, 1.0f,
@@ -112,6 +135,8 @@ static const float anfis_yaw_cons[25][3] = {
     {0.054202925f, 1.3130121f, 0.7212389f},
     {0.009853403f, 0.16411816f, -8.061206f},
 };
+/* No rule for an output fires: the midpoint of its range (MATLAB). */
+static const float anfis_yaw_default[1] = {0.5071559f};
 static const int anfis_yaw_and_min = 0;
 static const int anfis_yaw_or_max = 0;
 static const int anfis_yaw_wtsum = 0;
@@ -235,13 +260,12 @@ static float anfis_yaw_mf(unsigned char kind, const float *p, float x)
     }
 }
 
-float anfis_yaw_eval(const float *inputs)
+void anfis_yaw_eval_all(const float *inputs, float *outputs)
 {
     float x[2];
     float mu[10];
-    float num = 0.0f;
-    float den = 0.0f;
-    int i, r, k;
+    float w[25];
+    int i, r, k, o;
     for (i = 0; i < 2; ++i) {
         const float v = inputs[i];
         x[i] = anfis_yaw_nan(v) ? 0.5f * (anfis_yaw_lo[i] + anfis_yaw_hi[i])
@@ -252,9 +276,7 @@ float anfis_yaw_eval(const float *inputs)
     }
     for (r = 0; r < 25; ++r) {
         const int is_or = anfis_yaw_rule_or[r];
-        float w = is_or ? 0.0f : 1.0f;
-        float z;
-        int c;
+        float s = is_or ? 0.0f : 1.0f;
         for (i = 0; i < 2; ++i) {
             const int a = anfis_yaw_rule_ante[r][i];
             float mv;
@@ -263,25 +285,41 @@ float anfis_yaw_eval(const float *inputs)
             }
             mv = (a > 0) ? mu[a - 1] : 1.0f - mu[-a - 1];
             if (is_or) {
-                w = anfis_yaw_or_max ? (mv > w ? mv : w) : w + mv - w * mv;
+                s = anfis_yaw_or_max ? (mv > s ? mv : s) : s + mv - s * mv;
             } else {
-                w = anfis_yaw_and_min ? (mv < w ? mv : w) : w * mv;
+                s = anfis_yaw_and_min ? (mv < s ? mv : s) : s * mv;
             }
         }
-        w *= anfis_yaw_rule_weight[r];
-        c = anfis_yaw_rule_cons[r];
-        if (c == 0) {
+        w[r] = s * anfis_yaw_rule_weight[r];
+    }
+    for (o = 0; o < 1; ++o) {
+        float num = 0.0f;
+        float den = 0.0f;
+        for (r = 0; r < 25; ++r) {
+            const int c = anfis_yaw_rule_cons[r][o];
+            if (c == 0) {
+                continue;
+            }
+            {
+                float z = anfis_yaw_cons[c - 1][2];
+                for (i = 0; i < 2; ++i) {
+                    z += anfis_yaw_cons[c - 1][i] * x[i];
+                }
+                num += w[r] * z;
+            }
+            den += w[r];
+        }
+        if (!(den > 0.0f)) {
+            outputs[o] = anfis_yaw_default[o]; /* no rule for this output fires (MATLAB) */
             continue;
         }
-        z = anfis_yaw_cons[c - 1][2];
-        for (i = 0; i < 2; ++i) {
-            z += anfis_yaw_cons[c - 1][i] * x[i];
-        }
-        num += w * z;
-        den += w;
+        outputs[o] = anfis_yaw_wtsum ? num : num / den;
     }
-    if (!(den > 0.0f)) {
-        return 0.5071559f; /* no rule fires: midpoint of the output range (MATLAB) */
-    }
-    return anfis_yaw_wtsum ? num : num / den;
+}
+
+float anfis_yaw_eval(const float *inputs)
+{
+    float out[1];
+    anfis_yaw_eval_all(inputs, out);
+    return out[0];
 }
