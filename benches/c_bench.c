@@ -1,5 +1,6 @@
-/* ns per evaluation of generated C: build with one generated file, e.g.
+/* ns per evaluation (every output) of generated C: build with one generated file, e.g.
  *   cc -O2 -Igenerated/c -DNAME=altitude_eval benches/c_bench.c generated/c/altitude_eval.c -lm -o c_bench && ./c_bench
+ *   cc -O2 -Itests/golden -DNAME=mamdani3_eval benches/c_bench.c tests/golden/mamdani3_eval.c -lm -o c_bench && ./c_bench
  * Inputs sweep the first two inputs' ranges (read from the header comment is not needed:
  * out-of-range inputs are clamped, so a wide sweep exercises edges and interior). */
 #define _POSIX_C_SOURCE 199309L
@@ -14,7 +15,8 @@
 
 int main(void)
 {
-    enum { N = 1024, REPS = 2000 };
+    enum { N = 1024, REPS = 200 };
+    float out[32]; /* at most 32 outputs (anfis::fis::MAX_OUTPUTS) */
     static float in[N][8];
     struct timespec t0, t1;
     volatile float sink = 0.0f;
@@ -28,7 +30,8 @@ int main(void)
     clock_gettime(CLOCK_MONOTONIC, &t0);
     for (r = 0; r < REPS; ++r) {
         for (i = 0; i < N; ++i) {
-            sink += CAT(NAME, _eval)(in[i]);
+            CAT(NAME, _eval_all)(in[i], out);
+            sink += out[0];
         }
     }
     clock_gettime(CLOCK_MONOTONIC, &t1);

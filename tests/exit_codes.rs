@@ -50,8 +50,8 @@ fn generated_code_off_by_one_percent_fails_the_verification_with_exit_1() {
     let gen = sabotaged(
         "sab-gain",
         "attitude_theta_eval.c",
-        "outputs[o] = attitude_theta_eval_wtsum ? num : num / den;",
-        "outputs[o] = 1.01f * (attitude_theta_eval_wtsum ? num : num / den);",
+        "outputs[o] /= den[o];",
+        "outputs[o] /= den[o] / 1.01f;",
     );
     let o = verify_c_eval(&gen, &gen.join("build"));
     assert_eq!(

@@ -46,6 +46,7 @@ macro_rules! fis_tables_fn {
 pub(crate) struct Scratch {
     pub x: Vec<f32>,
     pub mu: Vec<f32>,
+    pub den: Vec<f32>,
     pub w: Vec<f32>,
     pub agg: Vec<f32>,
     pub out: Vec<f32>,
@@ -57,7 +58,8 @@ impl Scratch {
         Scratch {
             x: vec![0.0; n],
             mu: vec![0.0; t.mf_kind.len()],
-            w: vec![0.0; t.n_rules()],
+            den: vec![0.0; t.n_outputs],
+            w: vec![0.0; if t.mamdani.is_some() { t.n_rules() } else { 0 }],
             agg: vec![0.0; t.mamdani.map_or(0, |m| m.points)],
             out: vec![0.0; t.n_outputs],
         }
@@ -94,7 +96,7 @@ pub mod approx {
     /// Runs the shipped evaluation.
     pub(crate) fn eval_fis(f: &FisTables, inputs: &[f32], s: &mut crate::rt::Scratch) {
         rt_eval_fis(
-            f, inputs, &mut s.x, &mut s.mu, &mut s.w, &mut s.agg, &mut s.out,
+            f, inputs, &mut s.x, &mut s.mu, &mut s.den, &mut s.w, &mut s.agg, &mut s.out,
         )
     }
 
@@ -175,7 +177,7 @@ pub mod libm {
     /// Runs the evaluation.
     pub(crate) fn eval_fis(f: &FisTables, inputs: &[f32], s: &mut crate::rt::Scratch) {
         rt_eval_fis(
-            f, inputs, &mut s.x, &mut s.mu, &mut s.w, &mut s.agg, &mut s.out,
+            f, inputs, &mut s.x, &mut s.mu, &mut s.den, &mut s.w, &mut s.agg, &mut s.out,
         )
     }
 

@@ -273,7 +273,7 @@ void altitude_eval_eval_all(const float *inputs, float *outputs)
 {
     float x[2];
     float mu[10];
-    float w[25];
+    float den[1];
     int i, r, k, o;
     for (i = 0; i < 2; ++i) {
         const float v = inputs[i];
@@ -282,6 +282,10 @@ void altitude_eval_eval_all(const float *inputs, float *outputs)
     }
     for (k = 0; k < 10; ++k) {
         mu[k] = altitude_eval_mf(altitude_eval_mf_kind[k], altitude_eval_mf_params[k], x[altitude_eval_mf_input[k]]);
+    }
+    for (o = 0; o < 1; ++o) {
+        outputs[o] = 0.0f;
+        den[o] = 0.0f;
     }
     for (r = 0; r < 25; ++r) {
         const int is_or = altitude_eval_rule_or[r];
@@ -299,30 +303,31 @@ void altitude_eval_eval_all(const float *inputs, float *outputs)
                 s = altitude_eval_and_min ? (mv < s ? mv : s) : s * mv;
             }
         }
-        w[r] = s * altitude_eval_rule_weight[r];
-    }
-    for (o = 0; o < 1; ++o) {
-        float num = 0.0f;
-        float den = 0.0f;
-        for (r = 0; r < 25; ++r) {
+        s *= altitude_eval_rule_weight[r];
+        for (o = 0; o < 1; ++o) {
             const int c = altitude_eval_rule_cons[r][o];
             if (c == 0) {
                 continue;
             }
             {
+                /* Sugeno: outputs[] holds the sum of w*z, den[] that of w, per output. */
                 float z = altitude_eval_cons[c - 1][2];
                 for (i = 0; i < 2; ++i) {
                     z += altitude_eval_cons[c - 1][i] * x[i];
                 }
-                num += w[r] * z;
+                outputs[o] += s * z;
             }
-            den += w[r];
+            den[o] += s;
         }
-        if (!(den > 0.0f)) {
+    }
+    for (o = 0; o < 1; ++o) {
+        if (!(den[o] > 0.0f)) {
             outputs[o] = altitude_eval_default[o]; /* no rule for this output fires (MATLAB) */
             continue;
         }
-        outputs[o] = altitude_eval_wtsum ? num : num / den;
+        if (!altitude_eval_wtsum) {
+            outputs[o] /= den[o];
+        }
     }
 }
 

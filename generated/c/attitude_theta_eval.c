@@ -272,7 +272,7 @@ void attitude_theta_eval_eval_all(const float *inputs, float *outputs)
 {
     float x[2];
     float mu[10];
-    float w[25];
+    float den[1];
     int i, r, k, o;
     for (i = 0; i < 2; ++i) {
         const float v = inputs[i];
@@ -281,6 +281,10 @@ void attitude_theta_eval_eval_all(const float *inputs, float *outputs)
     }
     for (k = 0; k < 10; ++k) {
         mu[k] = attitude_theta_eval_mf(attitude_theta_eval_mf_kind[k], attitude_theta_eval_mf_params[k], x[attitude_theta_eval_mf_input[k]]);
+    }
+    for (o = 0; o < 1; ++o) {
+        outputs[o] = 0.0f;
+        den[o] = 0.0f;
     }
     for (r = 0; r < 25; ++r) {
         const int is_or = attitude_theta_eval_rule_or[r];
@@ -298,30 +302,31 @@ void attitude_theta_eval_eval_all(const float *inputs, float *outputs)
                 s = attitude_theta_eval_and_min ? (mv < s ? mv : s) : s * mv;
             }
         }
-        w[r] = s * attitude_theta_eval_rule_weight[r];
-    }
-    for (o = 0; o < 1; ++o) {
-        float num = 0.0f;
-        float den = 0.0f;
-        for (r = 0; r < 25; ++r) {
+        s *= attitude_theta_eval_rule_weight[r];
+        for (o = 0; o < 1; ++o) {
             const int c = attitude_theta_eval_rule_cons[r][o];
             if (c == 0) {
                 continue;
             }
             {
+                /* Sugeno: outputs[] holds the sum of w*z, den[] that of w, per output. */
                 float z = attitude_theta_eval_cons[c - 1][2];
                 for (i = 0; i < 2; ++i) {
                     z += attitude_theta_eval_cons[c - 1][i] * x[i];
                 }
-                num += w[r] * z;
+                outputs[o] += s * z;
             }
-            den += w[r];
+            den[o] += s;
         }
-        if (!(den > 0.0f)) {
+    }
+    for (o = 0; o < 1; ++o) {
+        if (!(den[o] > 0.0f)) {
             outputs[o] = attitude_theta_eval_default[o]; /* no rule for this output fires (MATLAB) */
             continue;
         }
-        outputs[o] = attitude_theta_eval_wtsum ? num : num / den;
+        if (!attitude_theta_eval_wtsum) {
+            outputs[o] /= den[o];
+        }
     }
 }
 

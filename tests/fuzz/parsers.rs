@@ -70,11 +70,7 @@ type TextParser = fn(&Path, &str) -> anfis::Result<(anfis::fis::Fis, Vec<String>
 
 /// FLL and FCL text: refusals name the file; what parses is a system FLL writes back to
 /// the same system (FCL through FLL, as anfis writes no FCL).
-fn fuzz_text_format(
-    target: &'static str,
-    seed: u64,
-    parse: TextParser,
-) {
+fn fuzz_text_format(target: &'static str, seed: u64, parse: TextParser) {
     let dir = tmpdir(&format!("fuzz-{target}"));
     let path = dir.join(format!("m.{target}"));
     run(target, seed, iterations(300_000), false, |input| {

@@ -184,7 +184,7 @@ void hostile_eval_eval_all(const float *inputs, float *outputs)
 {
     float x[2];
     float mu[3];
-    float w[2];
+    float den[1];
     int i, r, k, o;
     for (i = 0; i < 2; ++i) {
         const float v = inputs[i];
@@ -193,6 +193,10 @@ void hostile_eval_eval_all(const float *inputs, float *outputs)
     }
     for (k = 0; k < 3; ++k) {
         mu[k] = hostile_eval_mf(hostile_eval_mf_kind[k], hostile_eval_mf_params[k], x[hostile_eval_mf_input[k]]);
+    }
+    for (o = 0; o < 1; ++o) {
+        outputs[o] = 0.0f;
+        den[o] = 0.0f;
     }
     for (r = 0; r < 2; ++r) {
         const int is_or = hostile_eval_rule_or[r];
@@ -210,30 +214,31 @@ void hostile_eval_eval_all(const float *inputs, float *outputs)
                 s = hostile_eval_and_min ? (mv < s ? mv : s) : s * mv;
             }
         }
-        w[r] = s * hostile_eval_rule_weight[r];
-    }
-    for (o = 0; o < 1; ++o) {
-        float num = 0.0f;
-        float den = 0.0f;
-        for (r = 0; r < 2; ++r) {
+        s *= hostile_eval_rule_weight[r];
+        for (o = 0; o < 1; ++o) {
             const int c = hostile_eval_rule_cons[r][o];
             if (c == 0) {
                 continue;
             }
             {
+                /* Sugeno: outputs[] holds the sum of w*z, den[] that of w, per output. */
                 float z = hostile_eval_cons[c - 1][2];
                 for (i = 0; i < 2; ++i) {
                     z += hostile_eval_cons[c - 1][i] * x[i];
                 }
-                num += w[r] * z;
+                outputs[o] += s * z;
             }
-            den += w[r];
+            den[o] += s;
         }
-        if (!(den > 0.0f)) {
+    }
+    for (o = 0; o < 1; ++o) {
+        if (!(den[o] > 0.0f)) {
             outputs[o] = hostile_eval_default[o]; /* no rule for this output fires (MATLAB) */
             continue;
         }
-        outputs[o] = hostile_eval_wtsum ? num : num / den;
+        if (!hostile_eval_wtsum) {
+            outputs[o] /= den[o];
+        }
     }
 }
 

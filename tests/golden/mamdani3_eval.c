@@ -525,6 +525,7 @@ void mamdani3_eval_eval_all(const float *inputs, float *outputs)
 {
     float x[2];
     float mu[10];
+    float den[3];
     float w[25];
     float agg[101];
     int i, r, k, o;
@@ -535,6 +536,10 @@ void mamdani3_eval_eval_all(const float *inputs, float *outputs)
     }
     for (k = 0; k < 10; ++k) {
         mu[k] = mamdani3_eval_mf(mamdani3_eval_mf_kind[k], mamdani3_eval_mf_params[k], x[mamdani3_eval_mf_input[k]]);
+    }
+    for (o = 0; o < 3; ++o) {
+        outputs[o] = 0.0f;
+        den[o] = 0.0f;
     }
     for (r = 0; r < 25; ++r) {
         const int is_or = mamdani3_eval_rule_or[r];
@@ -552,34 +557,39 @@ void mamdani3_eval_eval_all(const float *inputs, float *outputs)
                 s = mamdani3_eval_and_min ? (mv < s ? mv : s) : s * mv;
             }
         }
-        w[r] = s * mamdani3_eval_rule_weight[r];
-    }
-    for (o = 0; o < 3; ++o) {
-        float den = 0.0f;
-        for (r = 0; r < 25; ++r) {
+        s *= mamdani3_eval_rule_weight[r];
+        w[r] = s;
+        for (o = 0; o < 3; ++o) {
             const int c = mamdani3_eval_rule_cons[r][o];
             if (c == 0) {
                 continue;
             }
-            den += w[r];
+            den[o] += s;
         }
-        if (!(den > 0.0f)) {
+    }
+    for (o = 0; o < 3; ++o) {
+        if (!(den[o] > 0.0f)) {
             outputs[o] = mamdani3_eval_default[o]; /* no rule for this output fires (MATLAB) */
             continue;
         }
+        /* Rule by rule over the samples: a rule that does not fire adds nothing. */
         for (k = 0; k < 101; ++k) {
-            float a = 0.0f;
-            for (r = 0; r < 25; ++r) {
-                const int c = mamdani3_eval_rule_cons[r][o];
-                float sv, v;
-                if (c == 0) {
-                    continue;
-                }
-                sv = (c > 0) ? mamdani3_eval_samples[c - 1][k] : 1.0f - mamdani3_eval_samples[-c - 1][k];
-                v = mamdani3_eval_imp_prod ? w[r] * sv : (sv < w[r] ? sv : w[r]);
-                a = (mamdani3_eval_agg == 0) ? (v > a ? v : a) : ((mamdani3_eval_agg == 1) ? a + v : a + v - a * v);
+            agg[k] = 0.0f;
+        }
+        for (r = 0; r < 25; ++r) {
+            const int c = mamdani3_eval_rule_cons[r][o];
+            const float wr = w[r];
+            const float *set;
+            if (c == 0 || !(wr > 0.0f)) {
+                continue;
             }
-            agg[k] = a;
+            set = mamdani3_eval_samples[(c > 0) ? c - 1 : -c - 1];
+            for (k = 0; k < 101; ++k) {
+                const float sv = (c > 0) ? set[k] : 1.0f - set[k];
+                const float v = mamdani3_eval_imp_prod ? wr * sv : (sv < wr ? sv : wr);
+                const float a = agg[k];
+                agg[k] = (mamdani3_eval_agg == 0) ? (v > a ? v : a) : ((mamdani3_eval_agg == 1) ? a + v : a + v - a * v);
+            }
         }
         outputs[o] = mamdani3_eval_defuzz(o, agg);
     }

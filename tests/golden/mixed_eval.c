@@ -196,7 +196,7 @@ void mixed_eval_eval_all(const float *inputs, float *outputs)
 {
     float x[3];
     float mu[9];
-    float w[4];
+    float den[1];
     int i, r, k, o;
     for (i = 0; i < 3; ++i) {
         const float v = inputs[i];
@@ -205,6 +205,10 @@ void mixed_eval_eval_all(const float *inputs, float *outputs)
     }
     for (k = 0; k < 9; ++k) {
         mu[k] = mixed_eval_mf(mixed_eval_mf_kind[k], mixed_eval_mf_params[k], x[mixed_eval_mf_input[k]]);
+    }
+    for (o = 0; o < 1; ++o) {
+        outputs[o] = 0.0f;
+        den[o] = 0.0f;
     }
     for (r = 0; r < 4; ++r) {
         const int is_or = mixed_eval_rule_or[r];
@@ -222,30 +226,31 @@ void mixed_eval_eval_all(const float *inputs, float *outputs)
                 s = mixed_eval_and_min ? (mv < s ? mv : s) : s * mv;
             }
         }
-        w[r] = s * mixed_eval_rule_weight[r];
-    }
-    for (o = 0; o < 1; ++o) {
-        float num = 0.0f;
-        float den = 0.0f;
-        for (r = 0; r < 4; ++r) {
+        s *= mixed_eval_rule_weight[r];
+        for (o = 0; o < 1; ++o) {
             const int c = mixed_eval_rule_cons[r][o];
             if (c == 0) {
                 continue;
             }
             {
+                /* Sugeno: outputs[] holds the sum of w*z, den[] that of w, per output. */
                 float z = mixed_eval_cons[c - 1][3];
                 for (i = 0; i < 3; ++i) {
                     z += mixed_eval_cons[c - 1][i] * x[i];
                 }
-                num += w[r] * z;
+                outputs[o] += s * z;
             }
-            den += w[r];
+            den[o] += s;
         }
-        if (!(den > 0.0f)) {
+    }
+    for (o = 0; o < 1; ++o) {
+        if (!(den[o] > 0.0f)) {
             outputs[o] = mixed_eval_default[o]; /* no rule for this output fires (MATLAB) */
             continue;
         }
-        outputs[o] = mixed_eval_wtsum ? num : num / den;
+        if (!mixed_eval_wtsum) {
+            outputs[o] /= den[o];
+        }
     }
 }
 

@@ -186,7 +186,7 @@ void single_eval_eval_all(const float *inputs, float *outputs)
 {
     float x[1];
     float mu[3];
-    float w[3];
+    float den[1];
     int i, r, k, o;
     for (i = 0; i < 1; ++i) {
         const float v = inputs[i];
@@ -195,6 +195,10 @@ void single_eval_eval_all(const float *inputs, float *outputs)
     }
     for (k = 0; k < 3; ++k) {
         mu[k] = single_eval_mf(single_eval_mf_kind[k], single_eval_mf_params[k], x[single_eval_mf_input[k]]);
+    }
+    for (o = 0; o < 1; ++o) {
+        outputs[o] = 0.0f;
+        den[o] = 0.0f;
     }
     for (r = 0; r < 3; ++r) {
         const int is_or = single_eval_rule_or[r];
@@ -212,30 +216,31 @@ void single_eval_eval_all(const float *inputs, float *outputs)
                 s = single_eval_and_min ? (mv < s ? mv : s) : s * mv;
             }
         }
-        w[r] = s * single_eval_rule_weight[r];
-    }
-    for (o = 0; o < 1; ++o) {
-        float num = 0.0f;
-        float den = 0.0f;
-        for (r = 0; r < 3; ++r) {
+        s *= single_eval_rule_weight[r];
+        for (o = 0; o < 1; ++o) {
             const int c = single_eval_rule_cons[r][o];
             if (c == 0) {
                 continue;
             }
             {
+                /* Sugeno: outputs[] holds the sum of w*z, den[] that of w, per output. */
                 float z = single_eval_cons[c - 1][1];
                 for (i = 0; i < 1; ++i) {
                     z += single_eval_cons[c - 1][i] * x[i];
                 }
-                num += w[r] * z;
+                outputs[o] += s * z;
             }
-            den += w[r];
+            den[o] += s;
         }
-        if (!(den > 0.0f)) {
+    }
+    for (o = 0; o < 1; ++o) {
+        if (!(den[o] > 0.0f)) {
             outputs[o] = single_eval_default[o]; /* no rule for this output fires (MATLAB) */
             continue;
         }
-        outputs[o] = single_eval_wtsum ? num : num / den;
+        if (!single_eval_wtsum) {
+            outputs[o] /= den[o];
+        }
     }
 }
 

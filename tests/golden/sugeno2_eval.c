@@ -201,7 +201,7 @@ void sugeno2_eval_eval_all(const float *inputs, float *outputs)
 {
     float x[2];
     float mu[5];
-    float w[6];
+    float den[2];
     int i, r, k, o;
     for (i = 0; i < 2; ++i) {
         const float v = inputs[i];
@@ -210,6 +210,10 @@ void sugeno2_eval_eval_all(const float *inputs, float *outputs)
     }
     for (k = 0; k < 5; ++k) {
         mu[k] = sugeno2_eval_mf(sugeno2_eval_mf_kind[k], sugeno2_eval_mf_params[k], x[sugeno2_eval_mf_input[k]]);
+    }
+    for (o = 0; o < 2; ++o) {
+        outputs[o] = 0.0f;
+        den[o] = 0.0f;
     }
     for (r = 0; r < 6; ++r) {
         const int is_or = sugeno2_eval_rule_or[r];
@@ -227,29 +231,30 @@ void sugeno2_eval_eval_all(const float *inputs, float *outputs)
                 s = sugeno2_eval_and_min ? (mv < s ? mv : s) : s * mv;
             }
         }
-        w[r] = s * sugeno2_eval_rule_weight[r];
-    }
-    for (o = 0; o < 2; ++o) {
-        float num = 0.0f;
-        float den = 0.0f;
-        for (r = 0; r < 6; ++r) {
+        s *= sugeno2_eval_rule_weight[r];
+        for (o = 0; o < 2; ++o) {
             const int c = sugeno2_eval_rule_cons[r][o];
             if (c == 0) {
                 continue;
             }
             {
+                /* Sugeno: outputs[] holds the sum of w*z, den[] that of w, per output. */
                 float z = sugeno2_eval_cons[c - 1][2];
                 for (i = 0; i < 2; ++i) {
                     z += sugeno2_eval_cons[c - 1][i] * x[i];
                 }
-                num += w[r] * z;
+                outputs[o] += s * z;
             }
-            den += w[r];
+            den[o] += s;
         }
-        if (!(den > 0.0f)) {
+    }
+    for (o = 0; o < 2; ++o) {
+        if (!(den[o] > 0.0f)) {
             outputs[o] = sugeno2_eval_default[o]; /* no rule for this output fires (MATLAB) */
             continue;
         }
-        outputs[o] = sugeno2_eval_wtsum ? num : num / den;
+        if (!sugeno2_eval_wtsum) {
+            outputs[o] /= den[o];
+        }
     }
 }

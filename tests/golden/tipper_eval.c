@@ -310,6 +310,7 @@ void tipper_eval_eval_all(const float *inputs, float *outputs)
 {
     float x[2];
     float mu[5];
+    float den[1];
     float w[3];
     float agg[101];
     int i, r, k, o;
@@ -320,6 +321,10 @@ void tipper_eval_eval_all(const float *inputs, float *outputs)
     }
     for (k = 0; k < 5; ++k) {
         mu[k] = tipper_eval_mf(tipper_eval_mf_kind[k], tipper_eval_mf_params[k], x[tipper_eval_mf_input[k]]);
+    }
+    for (o = 0; o < 1; ++o) {
+        outputs[o] = 0.0f;
+        den[o] = 0.0f;
     }
     for (r = 0; r < 3; ++r) {
         const int is_or = tipper_eval_rule_or[r];
@@ -337,34 +342,39 @@ void tipper_eval_eval_all(const float *inputs, float *outputs)
                 s = tipper_eval_and_min ? (mv < s ? mv : s) : s * mv;
             }
         }
-        w[r] = s * tipper_eval_rule_weight[r];
-    }
-    for (o = 0; o < 1; ++o) {
-        float den = 0.0f;
-        for (r = 0; r < 3; ++r) {
+        s *= tipper_eval_rule_weight[r];
+        w[r] = s;
+        for (o = 0; o < 1; ++o) {
             const int c = tipper_eval_rule_cons[r][o];
             if (c == 0) {
                 continue;
             }
-            den += w[r];
+            den[o] += s;
         }
-        if (!(den > 0.0f)) {
+    }
+    for (o = 0; o < 1; ++o) {
+        if (!(den[o] > 0.0f)) {
             outputs[o] = tipper_eval_default[o]; /* no rule for this output fires (MATLAB) */
             continue;
         }
+        /* Rule by rule over the samples: a rule that does not fire adds nothing. */
         for (k = 0; k < 101; ++k) {
-            float a = 0.0f;
-            for (r = 0; r < 3; ++r) {
-                const int c = tipper_eval_rule_cons[r][o];
-                float sv, v;
-                if (c == 0) {
-                    continue;
-                }
-                sv = (c > 0) ? tipper_eval_samples[c - 1][k] : 1.0f - tipper_eval_samples[-c - 1][k];
-                v = tipper_eval_imp_prod ? w[r] * sv : (sv < w[r] ? sv : w[r]);
-                a = (tipper_eval_agg == 0) ? (v > a ? v : a) : ((tipper_eval_agg == 1) ? a + v : a + v - a * v);
+            agg[k] = 0.0f;
+        }
+        for (r = 0; r < 3; ++r) {
+            const int c = tipper_eval_rule_cons[r][o];
+            const float wr = w[r];
+            const float *set;
+            if (c == 0 || !(wr > 0.0f)) {
+                continue;
             }
-            agg[k] = a;
+            set = tipper_eval_samples[(c > 0) ? c - 1 : -c - 1];
+            for (k = 0; k < 101; ++k) {
+                const float sv = (c > 0) ? set[k] : 1.0f - set[k];
+                const float v = tipper_eval_imp_prod ? wr * sv : (sv < wr ? sv : wr);
+                const float a = agg[k];
+                agg[k] = (tipper_eval_agg == 0) ? (v > a ? v : a) : ((tipper_eval_agg == 1) ? a + v : a + v - a * v);
+            }
         }
         outputs[o] = tipper_eval_defuzz(o, agg);
     }

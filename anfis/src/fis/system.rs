@@ -647,6 +647,10 @@ pub struct Evaluator<'a> {
     /// Mamdani: per output, per MF, μ at the sample points.
     sets: Vec<Vec<Vec<f64>>>,
     agg: Vec<f64>,
+    /// Sugeno: per output, Σ wᵣzᵣ and Σ wᵣ; then the outputs.
+    num: Vec<f64>,
+    den: Vec<f64>,
+    out: Vec<f64>,
 }
 
 impl<'a> Evaluator<'a> {
@@ -689,21 +693,58 @@ impl<'a> Evaluator<'a> {
             ],
             ys,
             sets,
+            num: vec![0.0; fis.outputs.len()],
+            den: vec![0.0; fis.outputs.len()],
+            out: vec![0.0; fis.outputs.len()],
         }
     }
 
     /// The first output at x — the only one of a single-output system (`x.len()` must
     /// be the number of inputs).
     pub fn eval(&mut self, x: &[f64]) -> f64 {
-        self.fire(x);
-        self.output(x, 0)
+        let mut out = std::mem::take(&mut self.out);
+        self.eval_all(x, &mut out);
+        let y = out[0];
+        self.out = out;
+        y
     }
 
     /// Every output at x into `out` (one per output).
     pub fn eval_all(&mut self, x: &[f64], out: &mut [f64]) {
+        if self.fis.kind == FisType::Sugeno {
+            self.fuzzify(x);
+            self.sugeno(x, out);
+            return;
+        }
         self.fire(x);
         for (j, y) in out.iter_mut().enumerate() {
-            *y = self.output(x, j);
+            *y = self.mamdani(j);
+        }
+    }
+
+    /// Sugeno in one pass over the rules: each strength is used as it is computed.
+    fn sugeno(&mut self, x: &[f64], out: &mut [f64]) {
+        let fis = self.fis;
+        self.num.iter_mut().for_each(|v| *v = 0.0);
+        self.den.iter_mut().for_each(|v| *v = 0.0);
+        for rule in &fis.rules {
+            let w = self.strength(rule);
+            for (j, o) in fis.outputs.iter().enumerate() {
+                if let Some(k) = rule.consequent_mf(j) {
+                    self.num[j] += w * o.mfs[k].consequent.eval(x);
+                    self.den[j] += w;
+                }
+            }
+        }
+        for (j, y) in out.iter_mut().enumerate() {
+            let (num, den) = (self.num[j], self.den[j]);
+            *y = if den == 0.0 {
+                fis.outputs[j].midpoint()
+            } else if fis.defuzz == Defuzz::WtSum {
+                num
+            } else {
+                num / den
+            };
         }
     }
 
@@ -718,7 +759,7 @@ impl<'a> Evaluator<'a> {
         Some(&self.agg)
     }
 
-    fn fire(&mut self, x: &[f64]) {
+    fn fuzzify(&mut self, x: &[f64]) {
         let fis = self.fis;
         for (i, inp) in fis.inputs.iter().enumerate() {
             let o = self.offsets[i];
@@ -726,12 +767,18 @@ impl<'a> Evaluator<'a> {
                 self.mu[o + j] = m.mf.eval(x[i]);
             }
         }
+    }
+
+    fn fire(&mut self, x: &[f64]) {
+        self.fuzzify(x);
+        let fis = self.fis;
         for r in 0..fis.rules.len() {
             self.w[r] = self.strength(&fis.rules[r]);
         }
     }
 
-    fn output(&mut self, x: &[f64], j: usize) -> f64 {
+    /// A Mamdani output from the current strengths.
+    fn mamdani(&mut self, j: usize) -> f64 {
         let fis = self.fis;
         let out = &fis.outputs[j];
         let fired: f64 = fis
@@ -744,18 +791,6 @@ impl<'a> Evaluator<'a> {
         if fired == 0.0 {
             return out.midpoint();
         }
-        if fis.kind == FisType::Sugeno {
-            let mut num = 0.0;
-            for (r, &w) in fis.rules.iter().zip(&self.w) {
-                if let Some(k) = r.consequent_mf(j) {
-                    num += w * out.mfs[k].consequent.eval(x);
-                }
-            }
-            return match fis.defuzz {
-                Defuzz::WtSum => num,
-                _ => num / fired,
-            };
-        }
         self.aggregate_fired(j);
         defuzzify(fis.defuzz, &self.ys[j], &self.agg).unwrap_or_else(|| out.midpoint())
     }
@@ -766,7 +801,8 @@ impl<'a> Evaluator<'a> {
         self.agg.iter_mut().for_each(|a| *a = 0.0);
         for (r, &w) in fis.rules.iter().zip(&self.w) {
             let c = r.consequents[j];
-            if c == 0 {
+            // A rule that does not fire implies the empty set, which changes no aggregate.
+            if c == 0 || w <= 0.0 {
                 continue;
             }
             let set = &self.sets[j][c.unsigned_abs() as usize - 1];

@@ -168,10 +168,11 @@ static TABLES: Fis<'static> = Fis {
 pub fn eval_all(inputs: &[f32; NUM_INPUTS]) -> [f32; NUM_OUTPUTS] {
     let mut x = [0.0f32; NUM_INPUTS];
     let mut mu = [0.0f32; NUM_MFS];
-    let mut w = [0.0f32; NUM_RULES];
+    let mut den = [0.0f32; NUM_OUTPUTS];
+    let mut w = [0.0f32; 0];
     let mut agg = [0.0f32; NUM_POINTS];
     let mut out = [0.0f32; NUM_OUTPUTS];
-    rt_eval_fis(&TABLES, inputs, &mut x, &mut mu, &mut w, &mut agg, &mut out);
+    rt_eval_fis(&TABLES, inputs, &mut x, &mut mu, &mut den, &mut w, &mut agg, &mut out);
     out
 }
 
@@ -566,19 +567,23 @@ fn rt_defuzz(f: &Fis, o: usize, agg: &[f32]) -> f32 {
     }
 }
 
-// Evaluates the system at `inputs` into `out` (one per output); `x`, `mu`, `w` and `agg`
-// are scratch of the input, MF, rule and sample-point counts.
+// Evaluates the system at `inputs` into `out` (one per output); `x`, `mu`, `den`, `w`
+// and `agg` are scratch of the input, MF and output counts and (Mamdani only; empty for
+// Sugeno) the rule and sample-point counts.
+#[allow(clippy::too_many_arguments)]
 fn rt_eval_fis(
     f: &Fis,
     inputs: &[f32],
     x: &mut [f32],
     mu: &mut [f32],
+    den: &mut [f32],
     w: &mut [f32],
     agg: &mut [f32],
     out: &mut [f32],
 ) {
     let n = x.len();
     let m = out.len();
+    let n_rules = f.rule_weight.len();
     for i in 0..n {
         let v = inputs[i];
         x[i] = if v.is_nan() {
@@ -594,7 +599,11 @@ fn rt_eval_fis(
     for k in 0..mu.len() {
         mu[k] = rt_mf(f.mf_kind[k], &f.mf_params[k], x[f.mf_input[k] as usize]);
     }
-    for r in 0..w.len() {
+    for o in 0..m {
+        out[o] = 0.0;
+        den[o] = 0.0;
+    }
+    for r in 0..n_rules {
         let or = f.rule_or[r] != 0;
         let mut s: f32 = if or { 0.0 } else { 1.0 };
         for i in 0..n {
@@ -624,45 +633,57 @@ fn rt_eval_fis(
                 s * v
             };
         }
-        w[r] = s * f.rule_weight[r];
-    }
-    for o in 0..m {
-        let mut num = 0.0f32;
-        let mut den = 0.0f32;
-        for r in 0..w.len() {
+        let wr = s * f.rule_weight[r];
+        if f.points > 0 {
+            w[r] = wr;
+            for o in 0..m {
+                if f.rule_cons[r * m + o] != 0 {
+                    den[o] += wr;
+                }
+            }
+            continue;
+        }
+        // Sugeno: out holds Σ w·z and den Σ w, per output, as the strengths come.
+        for o in 0..m {
             let c = f.rule_cons[r * m + o];
             if c == 0 {
                 continue;
             }
-            if f.points == 0 {
-                let t = c as usize - 1;
-                let coef = &f.cons[t * (n + 1)..(t + 1) * (n + 1)];
-                let mut z = coef[n];
-                for i in 0..n {
-                    z += coef[i] * x[i];
-                }
-                num += w[r] * z;
+            let t = c as usize - 1;
+            let coef = &f.cons[t * (n + 1)..(t + 1) * (n + 1)];
+            let mut z = coef[n];
+            for i in 0..n {
+                z += coef[i] * x[i];
             }
-            den += w[r];
+            out[o] += wr * z;
+            den[o] += wr;
         }
-        if den <= 0.0 {
+    }
+    for o in 0..m {
+        if den[o] <= 0.0 {
             out[o] = f.default_output[o];
             continue;
         }
         if f.points == 0 {
-            out[o] = if f.wtsum { num } else { num / den };
+            if !f.wtsum {
+                out[o] /= den[o];
+            }
             continue;
         }
+        // Rule by rule over the samples: a rule that does not fire adds nothing (its
+        // implied set is 0, and 0 changes no aggregate), so it is skipped.
         for k in 0..f.points {
-            let mut a = 0.0f32;
-            for r in 0..w.len() {
-                let c = f.rule_cons[r * m + o];
-                if c == 0 {
-                    continue;
-                }
-                let t = if c > 0 { c as usize - 1 } else { (-c) as usize - 1 };
-                let s = f.samples[t * f.points + k];
-                let s = if c > 0 { s } else { 1.0 - s };
+            agg[k] = 0.0;
+        }
+        for r in 0..n_rules {
+            let c = f.rule_cons[r * m + o];
+            if c == 0 || w[r] <= 0.0 {
+                continue;
+            }
+            let t = if c > 0 { c as usize - 1 } else { (-c) as usize - 1 };
+            let set = &f.samples[t * f.points..(t + 1) * f.points];
+            for k in 0..f.points {
+                let s = if c > 0 { set[k] } else { 1.0 - set[k] };
                 let v = if f.imp_prod {
                     w[r] * s
                 } else if s < w[r] {
@@ -670,7 +691,8 @@ fn rt_eval_fis(
                 } else {
                     w[r]
                 };
-                a = match f.agg {
+                let a = agg[k];
+                agg[k] = match f.agg {
                     0 => {
                         if v > a {
                             v
@@ -682,7 +704,6 @@ fn rt_eval_fis(
                     _ => a + v - a * v,
                 };
             }
-            agg[k] = a;
         }
         out[o] = rt_defuzz(f, o, &agg[..f.points]);
     }

@@ -264,7 +264,7 @@ void anfis_roll_eval_all(const float *inputs, float *outputs)
 {
     float x[2];
     float mu[10];
-    float w[25];
+    float den[1];
     int i, r, k, o;
     for (i = 0; i < 2; ++i) {
         const float v = inputs[i];
@@ -273,6 +273,10 @@ void anfis_roll_eval_all(const float *inputs, float *outputs)
     }
     for (k = 0; k < 10; ++k) {
         mu[k] = anfis_roll_mf(anfis_roll_mf_kind[k], anfis_roll_mf_params[k], x[anfis_roll_mf_input[k]]);
+    }
+    for (o = 0; o < 1; ++o) {
+        outputs[o] = 0.0f;
+        den[o] = 0.0f;
     }
     for (r = 0; r < 25; ++r) {
         const int is_or = anfis_roll_rule_or[r];
@@ -290,30 +294,31 @@ void anfis_roll_eval_all(const float *inputs, float *outputs)
                 s = anfis_roll_and_min ? (mv < s ? mv : s) : s * mv;
             }
         }
-        w[r] = s * anfis_roll_rule_weight[r];
-    }
-    for (o = 0; o < 1; ++o) {
-        float num = 0.0f;
-        float den = 0.0f;
-        for (r = 0; r < 25; ++r) {
+        s *= anfis_roll_rule_weight[r];
+        for (o = 0; o < 1; ++o) {
             const int c = anfis_roll_rule_cons[r][o];
             if (c == 0) {
                 continue;
             }
             {
+                /* Sugeno: outputs[] holds the sum of w*z, den[] that of w, per output. */
                 float z = anfis_roll_cons[c - 1][2];
                 for (i = 0; i < 2; ++i) {
                     z += anfis_roll_cons[c - 1][i] * x[i];
                 }
-                num += w[r] * z;
+                outputs[o] += s * z;
             }
-            den += w[r];
+            den[o] += s;
         }
-        if (!(den > 0.0f)) {
+    }
+    for (o = 0; o < 1; ++o) {
+        if (!(den[o] > 0.0f)) {
             outputs[o] = anfis_roll_default[o]; /* no rule for this output fires (MATLAB) */
             continue;
         }
-        outputs[o] = anfis_roll_wtsum ? num : num / den;
+        if (!anfis_roll_wtsum) {
+            outputs[o] /= den[o];
+        }
     }
 }
 
