@@ -559,6 +559,31 @@ impl Fis {
         Ok(())
     }
 
+    /// Every name of the system with where it is (`input 2 MF 3 name`), for the checks a
+    /// file format's syntax needs.
+    pub fn labels(&self) -> Vec<(String, &str)> {
+        let mut v = vec![("name".to_string(), self.name.as_str())];
+        for (i, inp) in self.inputs.iter().enumerate() {
+            v.push((format!("input {} name", i + 1), inp.name.as_str()));
+            for (j, m) in inp.mfs.iter().enumerate() {
+                v.push((
+                    format!("input {} MF {} name", i + 1, j + 1),
+                    m.name.as_str(),
+                ));
+            }
+        }
+        for (o, out) in self.outputs.iter().enumerate() {
+            v.push((format!("output {} name", o + 1), out.name.as_str()));
+            for (j, m) in out.mfs.iter().enumerate() {
+                v.push((
+                    format!("output {} MF {} name", o + 1, j + 1),
+                    m.name.as_str(),
+                ));
+            }
+        }
+        v
+    }
+
     /// Number of inputs.
     pub fn n_inputs(&self) -> usize {
         self.inputs.len()

@@ -473,30 +473,12 @@ fn list(v: &[f64]) -> String {
     v.iter().map(|x| num(*x)).collect::<Vec<_>>().join(" ")
 }
 
-/// Every name of a system with where it is, for the checks a format's syntax needs.
-fn names(fis: &Fis) -> Vec<(String, &str)> {
-    let mut v = vec![("name".to_string(), fis.name.as_str())];
-    for (i, inp) in fis.inputs.iter().enumerate() {
-        v.push((format!("input {} name", i + 1), &inp.name));
-        for (j, m) in inp.mfs.iter().enumerate() {
-            v.push((format!("input {} MF {} name", i + 1, j + 1), &m.name));
-        }
-    }
-    for (o, out) in fis.outputs.iter().enumerate() {
-        v.push((format!("output {} name", o + 1), &out.name));
-        for (j, m) in out.mfs.iter().enumerate() {
-            v.push((format!("output {} MF {} name", o + 1, j + 1), &m.name));
-        }
-    }
-    v
-}
-
 /// Writes a system as .fis text that MATLAB's `readfis` (and Octave's fuzzy-logic-toolkit)
 /// load unchanged. A name the format cannot hold (a `'`: `.fis` has no escape for one) is
 /// refused, naming it, rather than written into a file that reads back differently.
 pub fn to_text(fis: &Fis) -> Result<String> {
     fis.validate()?;
-    for (at, n) in names(fis) {
+    for (at, n) in fis.labels() {
         if n.contains('\'') {
             return Err(Error::at(
                 at,

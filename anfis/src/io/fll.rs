@@ -654,20 +654,7 @@ fn term_text(c: &Consequent) -> String {
 /// FLL cannot hold as MATLAB means it, is refused naming it.
 pub fn to_text(fis: &Fis) -> Result<String> {
     fis.validate()?;
-    let mut names = vec![("name".to_string(), fis.name.as_str())];
-    for (i, v) in fis.inputs.iter().enumerate() {
-        names.push((format!("input {} name", i + 1), &v.name));
-        for (j, m) in v.mfs.iter().enumerate() {
-            names.push((format!("input {} MF {} name", i + 1, j + 1), &m.name));
-        }
-    }
-    for (o, v) in fis.outputs.iter().enumerate() {
-        names.push((format!("output {} name", o + 1), &v.name));
-        for (j, m) in v.mfs.iter().enumerate() {
-            names.push((format!("output {} MF {} name", o + 1, j + 1), &m.name));
-        }
-    }
-    for (at, n) in names {
+    for (at, n) in fis.labels() {
         if !identifier(n) {
             return Err(Error::at(at, format!("`{}` is not a name FLL can hold (letters, digits, `_` and `.`, not starting with a digit, not a rule keyword)", clip(n))));
         }
