@@ -410,3 +410,22 @@ fn what_fll_and_fcl_cannot_say_in_matlab_terms_is_refused_naming_the_line() {
     .unwrap();
     assert!(w.len() == 1 && w[0].contains("not applied"), "{w:?}");
 }
+
+#[test]
+fn version_2_reads_a_bare_consequent_index_and_names_a_bad_one() {
+    let fis = read("tipper.fis");
+    let mut v: serde_json::Value = serde_json::from_str(&model::to_json(&fis, None)).unwrap();
+    for r in v["rules"].as_array_mut().unwrap() {
+        r["consequent"] = r["consequent"][0].clone();
+    }
+    let text = serde_json::to_string(&v).unwrap();
+    assert_eq!(model::parse(Path::new("t.json"), &text).unwrap().fis, fis);
+    v["rules"][1]["consequent"] = serde_json::json!("two");
+    let e = model::parse(Path::new("t.json"), &serde_json::to_string(&v).unwrap())
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("t.json") && e.contains("rules[1].consequent"),
+        "{e}"
+    );
+}

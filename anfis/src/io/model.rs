@@ -75,11 +75,34 @@ struct RuleJsonV1 {
 #[serde(deny_unknown_fields)]
 struct RuleJson {
     antecedent: Vec<i32>,
-    consequent: Vec<i32>,
+    consequent: Indices,
     #[serde(default = "one")]
     weight: f64,
     #[serde(default = "and")]
     connective: String,
+}
+
+/// A rule's consequent indices: a list, one per output; a bare number is read as the
+/// list of a single-output system's one index.
+#[derive(Serialize, Deserialize)]
+#[serde(transparent)]
+struct Indices(serde_json::Value);
+
+impl Indices {
+    fn into_vec(self, path: &Path, r: usize) -> Result<Vec<i32>> {
+        let int = |v: &serde_json::Value| v.as_i64().and_then(|k| i32::try_from(k).ok());
+        match &self.0 {
+            serde_json::Value::Array(a) => a.iter().map(int).collect(),
+            v => int(v).map(|k| vec![k]),
+        }
+        .ok_or_else(|| {
+            Error::field(
+                path,
+                format!("rules[{r}].consequent"),
+                "expected a list of integers, one output MF index per output",
+            )
+        })
+    }
 }
 
 fn one() -> f64 {
@@ -430,7 +453,7 @@ pub fn to_json(fis: &Fis, provenance: Option<&Provenance>) -> String {
                 .iter()
                 .map(|r| RuleJson {
                     antecedent: r.antecedent.clone(),
-                    consequent: r.consequents.clone(),
+                    consequent: Indices(serde_json::json!(r.consequents)),
                     weight: r.weight,
                     connective: connective_name(r.connective),
                 })
@@ -534,8 +557,16 @@ pub fn parse(path: &Path, text: &str) -> Result<Model> {
                 rules: m
                     .rules
                     .into_iter()
-                    .map(|r| (r.antecedent, r.consequent, r.weight, r.connective))
-                    .collect(),
+                    .enumerate()
+                    .map(|(k, r)| {
+                        Ok((
+                            r.antecedent,
+                            r.consequent.into_vec(path, k)?,
+                            r.weight,
+                            r.connective,
+                        ))
+                    })
+                    .collect::<Result<_>>()?,
                 provenance: m.provenance,
             }
         }
