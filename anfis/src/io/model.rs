@@ -11,7 +11,7 @@
 //!  "provenance": {…}}
 //! ```
 //! A rule's `consequent` has one index per output (0 = none, negative = NOT for
-//! Mamdani); `num_sample_points` (MATLAB's `evalfisOptions` `NumSamplePoints`) is
+//! Mamdani; a bare number is read as a single-output system's one index); `num_sample_points` (MATLAB's `evalfisOptions` `NumSamplePoints`) is
 //! written only when it is not 101. Version 1 is the single-output Sugeno form with
 //! `"output": {…}` and a scalar `consequent`; it is read as before, and a single-output
 //! Sugeno system is still written as version 1 (every earlier build reads it, and the
