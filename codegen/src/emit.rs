@@ -148,13 +148,6 @@ fn params_f32(p: &[f64], what: &str) -> Result<[f32; 4], CodegenError> {
     Ok(q)
 }
 
-/// MATLAB's sample points of a range (`linspace`), in f64.
-pub fn sample_points(range: [f64; 2], points: usize) -> Vec<f64> {
-    (0..points)
-        .map(|k| crate::lut::grid_point(range[0], range[1], points, k))
-        .collect()
-}
-
 fn eval_tables(fis: &Fis) -> Result<EvalTables, CodegenError> {
     let n = fis.n_inputs();
     let m = fis.n_outputs();
@@ -272,9 +265,9 @@ fn eval_tables(fis: &Fis) -> Result<EvalTables, CodegenError> {
             .push(f32_of(out.range[0], &format!("output {} range", o + 1))?);
         t.out_hi
             .push(f32_of(out.range[1], &format!("output {} range", o + 1))?);
-        let ys = mamdani.map(|mt| sample_points(out.range, mt.points));
+        let points = mamdani.map(|mt| mt.points);
         for (j, c) in out.terms.iter().enumerate() {
-            match (c, &ys) {
+            match (c, points) {
                 (ConsequentSpec::Linear(p), None) => {
                     if p.len() != n + 1 {
                         return Err(CodegenError::Unsupported(format!(
@@ -292,19 +285,19 @@ fn eval_tables(fis: &Fis) -> Result<EvalTables, CodegenError> {
                     t.cons.extend(std::iter::repeat_n(0.0, n));
                     t.cons.push(f32_of(*c, &format!("{} constant", at(j)))?);
                 }
-                (ConsequentSpec::Set { samples, .. }, Some(ys)) => {
+                (ConsequentSpec::Set { samples, .. }, Some(points)) => {
                     // Sampled in f64 by the reference and rounded once, as MATLAB
                     // precomputes them.
-                    if samples.len() != ys.len() {
+                    if samples.len() != points {
                         return Err(CodegenError::Unsupported(format!(
-                            "{} has {} samples for {} points",
+                            "{} has {} samples for {points} points",
                             at(j),
-                            samples.len(),
-                            ys.len()
+                            samples.len()
                         )));
                     }
-                    for (&v, &y) in samples.iter().zip(ys) {
-                        t.samples.push(f32_of(v, &format!("{} at y = {y}", at(j)))?);
+                    for (k, &v) in samples.iter().enumerate() {
+                        t.samples
+                            .push(f32_of(v, &format!("{} sample {}", at(j), k + 1))?);
                     }
                 }
                 _ => {

@@ -400,9 +400,7 @@ impl Fis {
                 ),
             ));
         }
-        check_label("name", &self.name)?;
         for (i, inp) in self.inputs.iter().enumerate() {
-            check_label(&format!("input {} name", i + 1), &inp.name)?;
             if inp.mfs.len() > MAX_MFS {
                 return Err(Error::at(
                     format!("input {}", i + 1),
@@ -412,21 +410,17 @@ impl Fis {
                     ),
                 ));
             }
-            for (j, m) in inp.mfs.iter().enumerate() {
-                check_label(&format!("input {} MF {} name", i + 1, j + 1), &m.name)?;
-            }
         }
         for (o, out) in self.outputs.iter().enumerate() {
-            check_label(&format!("output {} name", o + 1), &out.name)?;
             if out.mfs.len() > MAX_MFS {
                 return Err(Error::at(
                     format!("output {}", o + 1),
                     format!("{} MFs: at most {MAX_MFS} are supported", out.mfs.len()),
                 ));
             }
-            for (j, m) in out.mfs.iter().enumerate() {
-                check_label(&format!("output {} MF {} name", o + 1, j + 1), &m.name)?;
-            }
+        }
+        for (at, name) in self.labels() {
+            check_label(&at, name)?;
         }
         // Data columns are matched to inputs, and eval's columns named after outputs, by
         // name (MATLAB's fis objects refuse duplicate variable names too).

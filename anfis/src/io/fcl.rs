@@ -38,10 +38,11 @@
 
 use std::path::Path;
 
+use super::terms::Vars;
 use crate::error::{clip, Error, Result};
 use crate::fis::{
-    AggMethod, AndMethod, Connective, Consequent, Defuzz, Fis, FisType, ImpMethod, Input, InputMf,
-    Mf, MfKind, OrMethod, Output, OutputMf, Rule, DEFAULT_SAMPLE_POINTS,
+    Connective, Consequent, Defuzz, Fis, FisType, Input, InputMf, Mf, MfKind, Output, OutputMf,
+    Rule, DEFAULT_SAMPLE_POINTS,
 };
 
 #[derive(Debug, Clone, PartialEq)]
@@ -641,74 +642,47 @@ pub fn parse(path: &Path, text: &str) -> Result<(Fis, Vec<String>)> {
         "RM" => if non_negative { Defuzz::Lom } else { Defuzz::Som },
         other => return Err(Error::file(path, Some(first.0), format!("METHOD {}: not supported (COG, COGS, COA, MM, LM, RM)", clip(other)))),
     };
-    let pick = |v: &Option<(usize, String)>,
-                table: &[(&str, u8)],
-                what: &str,
-                default: u8|
-     -> Result<u8> {
-        match v {
-            None => Ok(default),
-            Some((l, s)) => table
-                .iter()
-                .find(|(n, _)| n == s)
-                .map(|(_, c)| *c)
-                .ok_or_else(|| {
-                    Error::file(
-                        path,
-                        Some(*l),
-                        format!(
-                            "{what} : {}: no MATLAB equivalent ({})",
-                            clip(s),
-                            table.iter().map(|t| t.0).collect::<Vec<_>>().join(", ")
-                        ),
-                    )
-                }),
-        }
+    // FCL's names for MATLAB's methods; the rest is MATLAB's own parsing and defaults.
+    let matlab = |v: &Option<(usize, String)>,
+                  what: &str,
+                  table: &[(&str, &'static str)]|
+     -> Result<Option<&'static str>> {
+        let Some((l, s)) = v else {
+            return Ok(None);
+        };
+        table
+            .iter()
+            .find(|(n, _)| n == s)
+            .map(|(_, m)| Some(*m))
+            .ok_or_else(|| {
+                Error::file(
+                    path,
+                    Some(*l),
+                    format!(
+                        "{what} : {}: no MATLAB equivalent ({})",
+                        clip(s),
+                        table.iter().map(|t| t.0).collect::<Vec<_>>().join(", ")
+                    ),
+                )
+            })
     };
-    let mamdani = kind == FisType::Mamdani;
-    let and_method = if pick(
-        &and,
-        &[("MIN", 0), ("PROD", 1)],
-        "AND",
-        if mamdani { 0 } else { 1 },
-    )? == 0
-    {
-        AndMethod::Min
-    } else {
-        AndMethod::Prod
-    };
-    let or_method = if pick(
-        &or,
-        &[("MAX", 0), ("ASUM", 1), ("PROBOR", 1)],
-        "OR",
-        if mamdani { 0 } else { 1 },
-    )? == 0
-    {
-        OrMethod::Max
-    } else {
-        OrMethod::ProbOr
-    };
-    let imp_method = if pick(
-        &act,
-        &[("MIN", 0), ("PROD", 1)],
-        "ACT",
-        if mamdani { 0 } else { 1 },
-    )? == 0
-    {
-        ImpMethod::Min
-    } else {
-        ImpMethod::Prod
-    };
-    let agg_method = match pick(
-        &accu,
-        &[("MAX", 0), ("PROBOR", 1), ("SUM", 2)],
-        "ACCU",
-        if mamdani { 0 } else { 2 },
-    )? {
-        0 => AggMethod::Max,
-        1 => AggMethod::ProbOr,
-        _ => AggMethod::Sum,
-    };
+    let given = [
+        matlab(&and, "AND", &[("MIN", "min"), ("PROD", "prod")])?,
+        matlab(
+            &or,
+            "OR",
+            &[("MAX", "max"), ("ASUM", "probor"), ("PROBOR", "probor")],
+        )?,
+        matlab(&act, "ACT", &[("MIN", "min"), ("PROD", "prod")])?,
+        matlab(
+            &accu,
+            "ACCU",
+            &[("MAX", "max"), ("PROBOR", "probor"), ("SUM", "sum")],
+        )?,
+        None,
+    ];
+    let methods = super::terms::parse_methods(kind, given)
+        .map_err(|(key, msg)| Error::file(path, None, format!("{key}: {msg}")))?;
     let mut rules = Vec::new();
     for (l, toks) in raw_rules {
         rules.push(rule(path, l, &toks, &inputs, &outputs)?);
@@ -719,10 +693,10 @@ pub fn parse(path: &Path, text: &str) -> Result<(Fis, Vec<String>)> {
         inputs,
         outputs,
         rules,
-        and_method,
-        or_method,
-        imp_method,
-        agg_method,
+        and_method: methods.and,
+        or_method: methods.or,
+        imp_method: methods.imp,
+        agg_method: methods.agg,
         defuzz,
         num_sample_points: DEFAULT_SAMPLE_POINTS,
     }
@@ -792,72 +766,40 @@ fn rule(
             "it mixes AND and OR: a MATLAB rule joins all its antecedents by one",
         ));
     }
-    let find = |words: &[&str],
-                vars: &[(String, Vec<String>)]|
-     -> std::result::Result<(usize, i32), String> {
-        let (v, t, neg) = match words {
-            [v, is, t] if is.eq_ignore_ascii_case("IS") => (*v, *t, false),
+    let clause = |words: &[&str]| -> std::result::Result<(String, String, bool), String> {
+        match words {
+            [v, is, t] if is.eq_ignore_ascii_case("IS") => {
+                Ok((v.to_string(), t.to_string(), false))
+            }
             [v, is, not, t] if is.eq_ignore_ascii_case("IS") && not.eq_ignore_ascii_case("NOT") => {
-                (*v, *t, true)
+                Ok((v.to_string(), t.to_string(), true))
             }
-            _ => {
-                return Err(format!(
-                    "expected `variable IS [NOT] term`, got `{}`",
-                    clip(&words.join(" "))
-                ))
-            }
-        };
-        let i = vars
-            .iter()
-            .position(|(n, _)| n == v)
-            .ok_or_else(|| format!("no variable `{}`", clip(v)))?;
-        let k = vars[i]
-            .1
-            .iter()
-            .position(|n| n == t)
-            .ok_or_else(|| format!("`{}` has no term `{}`", clip(v), clip(t)))?
-            as i32
-            + 1;
-        Ok((i, if neg { -k } else { k }))
-    };
-    let ins: Vec<(String, Vec<String>)> = inputs
-        .iter()
-        .map(|i| {
-            (
-                i.name.clone(),
-                i.mfs.iter().map(|m| m.name.clone()).collect(),
-            )
-        })
-        .collect();
-    let outs: Vec<(String, Vec<String>)> = outputs
-        .iter()
-        .map(|o| {
-            (
-                o.name.clone(),
-                o.mfs.iter().map(|m| m.name.clone()).collect(),
-            )
-        })
-        .collect();
-    let mut antecedent = vec![0i32; inputs.len()];
-    for part in ante.split(|w| w.eq_ignore_ascii_case("AND") || w.eq_ignore_ascii_case("OR")) {
-        let (i, k) = find(part, &ins).map_err(|m| bad(&m))?;
-        if antecedent[i] != 0 {
-            return Err(bad(&format!("input `{}` appears twice", clip(&ins[i].0))));
+            _ => Err(format!(
+                "expected `variable IS [NOT] term`, got `{}`",
+                clip(&words.join(" "))
+            )),
         }
-        antecedent[i] = k;
-    }
+    };
+    let side = |vars: Vars, parts: &mut dyn Iterator<Item = &[&str]>| -> Result<Vec<i32>> {
+        let clauses = parts
+            .map(clause)
+            .collect::<std::result::Result<Vec<_>, _>>()
+            .map_err(|m| bad(&m))?;
+        vars.indices(clauses.iter().map(|(v, t, n)| (v.as_str(), t.as_str(), *n)))
+            .map_err(|m| bad(&m))
+    };
+    let antecedent = side(
+        Vars::inputs(inputs),
+        &mut ante.split(|w| w.eq_ignore_ascii_case("AND") || w.eq_ignore_ascii_case("OR")),
+    )?;
     let cons: Vec<&str> = text[then + 1..cons_end]
         .iter()
         .map(String::as_str)
         .collect();
-    let mut consequents = vec![0i32; outputs.len()];
-    for part in cons.split(|w| *w == "," || w.eq_ignore_ascii_case("AND")) {
-        let (j, k) = find(part, &outs).map_err(|m| bad(&m))?;
-        if consequents[j] != 0 {
-            return Err(bad(&format!("output `{}` appears twice", clip(&outs[j].0))));
-        }
-        consequents[j] = k;
-    }
+    let consequents = side(
+        Vars::outputs(outputs),
+        &mut cons.split(|w| *w == "," || w.eq_ignore_ascii_case("AND")),
+    )?;
     Ok(Rule {
         antecedent,
         consequents,

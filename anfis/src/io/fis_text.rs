@@ -14,7 +14,7 @@ use std::fmt::Write as _;
 use std::path::Path;
 
 use super::terms::{
-    agg_name, and_name, defaults, defuzz_name, imp_name, make_consequent, make_mf, or_name,
+    agg_name, and_name, defuzz_name, fis_type, imp_name, make_consequent, make_mf, or_name,
     parse_methods, type_name,
 };
 use crate::error::{clip, Error, Result};
@@ -235,20 +235,16 @@ pub fn parse_with_warnings(path: &Path, text: &str) -> Result<(Fis, Vec<String>)
     };
     let (tline, ty) = get(sys, "System", "Type")?;
     let ty = quoted(path, tline, &ty)?;
-    let kind = match ty.as_str() {
-        "sugeno" => FisType::Sugeno,
-        "mamdani" => FisType::Mamdani,
-        _ => {
-            return Err(Error::file(
-                path,
-                Some(tline),
-                format!(
-                    "Type='{}': not a MATLAB system type (sugeno or mamdani)",
-                    clip(&ty)
-                ),
-            ))
-        }
-    };
+    let kind = fis_type(&ty).ok_or_else(|| {
+        Error::file(
+            path,
+            Some(tline),
+            format!(
+                "Type='{}': not a MATLAB system type (sugeno or mamdani)",
+                clip(&ty)
+            ),
+        )
+    })?;
     let name = text_of(sys, "Name")?.unwrap_or_else(|| "fis".into());
     let n_in = count(sys, "System", "NumInputs")?;
     // Counts are checked against what the file holds before anything is sized by them.
@@ -276,39 +272,38 @@ pub fn parse_with_warnings(path: &Path, text: &str) -> Result<(Fis, Vec<String>)
         ));
     }
     let n_rules = count(sys, "System", "NumRules")?;
-    let d = defaults(kind);
-    let method = |key: &str, default: &str| -> Result<String> {
-        Ok(text_of(sys, key)?.unwrap_or_else(|| default.into()))
-    };
+    let keys = [
+        "AndMethod",
+        "OrMethod",
+        "ImpMethod",
+        "AggMethod",
+        "DefuzzMethod",
+    ];
+    let mut given: [Option<String>; 5] = Default::default();
+    for (g, key) in given.iter_mut().zip(keys) {
+        *g = text_of(sys, key)?;
+    }
     let mut warnings = Vec::new();
     if kind == FisType::Sugeno {
-        for (key, applied) in [("ImpMethod", "prod"), ("AggMethod", "sum")] {
-            let v = method(key, applied)?;
-            if v != applied {
+        for (v, key, applied) in [(&given[2], keys[2], "prod"), (&given[3], keys[3], "sum")] {
+            if let Some(v) = v.as_deref().filter(|v| *v != applied) {
                 let line = sys.keys.get(key).map_or(0, |(l, _)| *l);
                 warnings.push(format!(
                     "{}:{line}: {key}='{}' is not applied: MATLAB evaluates Sugeno systems with {applied} whatever it says, and so does anfis",
                     path.display(),
-                    clip(&v)
+                    clip(v)
                 ));
             }
         }
     }
-    let methods = parse_methods(
-        &ty,
-        &method("AndMethod", d[0])?,
-        &method("OrMethod", d[1])?,
-        &method("ImpMethod", d[2])?,
-        &method("AggMethod", d[3])?,
-        &method("DefuzzMethod", d[4])?,
-    )
-    .map_err(|(key, msg)| {
-        Error::file(
-            path,
-            sys.keys.get(&key).map(|(l, _)| *l),
-            format!("{key}: {msg}"),
-        )
-    })?;
+    let methods =
+        parse_methods(kind, given.each_ref().map(|g| g.as_deref())).map_err(|(key, msg)| {
+            Error::file(
+                path,
+                sys.keys.get(&key).map(|(l, _)| *l),
+                format!("{key}: {msg}"),
+            )
+        })?;
 
     let var = |sname: &str| -> Result<(String, [f64; 2], &Section)> {
         let s = section(sname)?;

@@ -45,6 +45,7 @@
 use std::fmt::Write as _;
 use std::path::Path;
 
+use super::terms::Vars;
 use crate::error::{clip, Error, Result};
 use crate::fis::{
     AggMethod, AndMethod, Connective, Consequent, Defuzz, Fis, FisType, ImpMethod, Input, InputMf,
@@ -414,21 +415,8 @@ pub fn parse(path: &Path, text: &str) -> Result<(Fis, Vec<String>)> {
             ),
         ));
     };
-    let mut and = if kind == FisType::Mamdani {
-        AndMethod::Min
-    } else {
-        AndMethod::Prod
-    };
-    let mut or = if kind == FisType::Mamdani {
-        OrMethod::Max
-    } else {
-        OrMethod::ProbOr
-    };
-    let mut imp = if kind == FisType::Mamdani {
-        ImpMethod::Min
-    } else {
-        ImpMethod::Prod
-    };
+    let d = super::terms::defaults(kind);
+    let (mut and, mut or, mut imp) = (d.and, d.or, d.imp);
     let mut rules = Vec::new();
     for p in &rb.props {
         let nope = |what: &str| {
@@ -492,37 +480,20 @@ pub fn parse(path: &Path, text: &str) -> Result<(Fis, Vec<String>)> {
 }
 
 /// `var is [not] term` → (variable index, signed 1-based term index).
-fn proposition(
-    words: &[&str],
-    vars: &[(&str, Vec<&str>)],
-) -> std::result::Result<(usize, i32), String> {
-    let (v, t, neg) = match words {
-        [v, "is", t] => (*v, *t, false),
-        [v, "is", "not", t] => (*v, *t, true),
-        [_, "is", hedge, _] => {
-            return Err(format!(
-                "hedge `{}` has no MATLAB equivalent (only `not`)",
-                clip(hedge)
-            ))
-        }
-        _ => {
-            return Err(format!(
-                "expected `variable is [not] term`, got `{}`",
-                clip(&words.join(" "))
-            ))
-        }
-    };
-    let i = vars
-        .iter()
-        .position(|(n, _)| *n == v)
-        .ok_or_else(|| format!("no variable `{}`", clip(v)))?;
-    let k = vars[i]
-        .1
-        .iter()
-        .position(|n| *n == t)
-        .ok_or_else(|| format!("`{}` has no term `{}`", clip(v), clip(t)))?;
-    let k = k as i32 + 1;
-    Ok((i, if neg { -k } else { k }))
+/// `var is [not] term` → (variable, term, NOT).
+fn clause<'a>(words: &[&'a str]) -> std::result::Result<(&'a str, &'a str, bool), String> {
+    match words {
+        [v, "is", t] => Ok((v, t, false)),
+        [v, "is", "not", t] => Ok((v, t, true)),
+        [_, "is", hedge, _] => Err(format!(
+            "hedge `{}` has no MATLAB equivalent (only `not`)",
+            clip(hedge)
+        )),
+        _ => Err(format!(
+            "expected `variable is [not] term`, got `{}`",
+            clip(&words.join(" "))
+        )),
+    }
 }
 
 fn rule(
@@ -559,24 +530,6 @@ fn rule(
         cons_words = &cons_words[..w];
     }
     let ante = &words[1..then];
-    let ins: Vec<(&str, Vec<&str>)> = inputs
-        .iter()
-        .map(|i| {
-            (
-                i.name.as_str(),
-                i.mfs.iter().map(|m| m.name.as_str()).collect(),
-            )
-        })
-        .collect();
-    let outs: Vec<(&str, Vec<&str>)> = outputs
-        .iter()
-        .map(|o| {
-            (
-                o.name.as_str(),
-                o.mfs.iter().map(|m| m.name.as_str()).collect(),
-            )
-        })
-        .collect();
     let has_and = ante.contains(&"and");
     let has_or = ante.contains(&"or");
     if has_and && has_or {
@@ -589,22 +542,20 @@ fn rule(
     } else {
         Connective::And
     };
-    let mut antecedent = vec![0i32; inputs.len()];
-    for part in ante.split(|w| *w == "and" || *w == "or") {
-        let (i, k) = proposition(part, &ins).map_err(bad)?;
-        if antecedent[i] != 0 {
-            return Err(bad(format!("input `{}` appears twice", clip(ins[i].0))));
-        }
-        antecedent[i] = k;
-    }
-    let mut consequents = vec![0i32; outputs.len()];
-    for part in cons_words.split(|w| *w == "and") {
-        let (j, k) = proposition(part, &outs).map_err(bad)?;
-        if consequents[j] != 0 {
-            return Err(bad(format!("output `{}` appears twice", clip(outs[j].0))));
-        }
-        consequents[j] = k;
-    }
+    let side = |vars: Vars, parts: &mut dyn Iterator<Item = &[&str]>| {
+        let clauses = parts
+            .map(clause)
+            .collect::<std::result::Result<Vec<_>, _>>();
+        clauses.and_then(|c| vars.indices(c)).map_err(bad)
+    };
+    let antecedent = side(
+        Vars::inputs(inputs),
+        &mut ante.split(|w| *w == "and" || *w == "or"),
+    )?;
+    let consequents = side(
+        Vars::outputs(outputs),
+        &mut cons_words.split(|w| *w == "and"),
+    )?;
     Ok(Rule {
         antecedent,
         consequents,
@@ -745,14 +696,13 @@ pub fn to_text(fis: &Fis) -> Result<String> {
     };
     let _ = writeln!(w, "  implication: {imp}");
     let _ = writeln!(w, "  activation: General");
+    let (ins, outs) = (Vars::inputs(&fis.inputs), Vars::outputs(&fis.outputs));
     for r in &fis.rules {
-        let side = |vars: Vec<(&str, Vec<&str>)>, idx: &[i32]| -> Vec<String> {
-            vars.iter()
-                .zip(idx)
-                .filter(|(_, k)| **k != 0)
-                .map(|((v, terms), &k)| {
-                    let t = terms[k.unsigned_abs() as usize - 1];
-                    if k < 0 {
+        let side = |vars: &Vars, idx: &[i32]| -> Vec<String> {
+            vars.clauses(idx)
+                .into_iter()
+                .map(|(v, t, not)| {
+                    if not {
                         format!("{v} is not {t}")
                     } else {
                         format!("{v} is {t}")
@@ -760,28 +710,8 @@ pub fn to_text(fis: &Fis) -> Result<String> {
                 })
                 .collect()
         };
-        let ins = fis
-            .inputs
-            .iter()
-            .map(|i| {
-                (
-                    i.name.as_str(),
-                    i.mfs.iter().map(|m| m.name.as_str()).collect(),
-                )
-            })
-            .collect();
-        let outs = fis
-            .outputs
-            .iter()
-            .map(|o| {
-                (
-                    o.name.as_str(),
-                    o.mfs.iter().map(|m| m.name.as_str()).collect(),
-                )
-            })
-            .collect();
-        let ante = side(ins, &r.antecedent);
-        let cons = side(outs, &r.consequents);
+        let ante = side(&ins, &r.antecedent);
+        let cons = side(&outs, &r.consequents);
         if ante.is_empty() || cons.is_empty() {
             return Err(Error::at(
                 "rules",

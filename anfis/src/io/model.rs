@@ -33,7 +33,7 @@ use super::terms::{
 use crate::control::{FilterInit, FilterSettings, Integral};
 use crate::error::{clip, Error, Result};
 use crate::fis::{
-    AggMethod, Connective, Fis, FisType, ImpMethod, Input, InputMf, Output, OutputMf, Rule,
+    AggMethod, Connective, Fis, ImpMethod, Input, InputMf, Output, OutputMf, Rule,
     DEFAULT_SAMPLE_POINTS,
 };
 use crate::train::{EpochRecord, Select, TrainOptions};
@@ -585,31 +585,26 @@ pub fn parse(path: &Path, text: &str) -> Result<Model> {
 }
 
 fn build(path: &Path, m: Parts) -> Result<Model> {
-    let kind = match m.kind.as_str() {
-        "sugeno" => FisType::Sugeno,
-        "mamdani" => FisType::Mamdani,
-        o => {
-            return Err(Error::field(
-                path,
-                "type",
-                format!("`{}` is not supported (sugeno or mamdani)", clip(o)),
-            ))
-        }
-    };
-    let d = super::terms::defaults(kind);
-    let [and, or, imp, agg, defuzz] = m.methods;
-    let pick = |v: &Option<String>, k: usize| v.clone().unwrap_or_else(|| d[k].to_string());
+    let kind = super::terms::fis_type(&m.kind).ok_or_else(|| {
+        Error::field(
+            path,
+            "type",
+            format!("`{}` is not supported (sugeno or mamdani)", clip(&m.kind)),
+        )
+    })?;
+    let [and, or, imp, agg, defuzz] = &m.methods;
     let methods = parse_methods(
-        &m.kind,
-        &pick(&and, 0),
-        &pick(&or, 1),
-        &pick(&imp, 2),
-        &pick(&agg, 3),
-        &pick(&defuzz, 4),
+        kind,
+        [
+            and.as_deref(),
+            or.as_deref(),
+            imp.as_deref(),
+            agg.as_deref(),
+            defuzz.as_deref(),
+        ],
     )
     .map_err(|(f, msg)| {
         let field = match f.as_str() {
-            "Type" => "type",
             "AndMethod" => "and_method",
             "OrMethod" => "or_method",
             "ImpMethod" => "imp_method",

@@ -3,7 +3,8 @@
 
 use crate::error::clip;
 use crate::fis::{
-    AggMethod, AndMethod, Consequent, Defuzz, FisType, ImpMethod, Mf, MfKind, OrMethod,
+    AggMethod, AndMethod, Consequent, Defuzz, FisType, ImpMethod, Input, Mf, MfKind, OrMethod,
+    Output,
 };
 
 /// The type and methods of a system, checked against each other.
@@ -77,23 +78,44 @@ pub fn defuzz_name(m: Defuzz) -> &'static str {
     }
 }
 
-/// MATLAB's defaults for a type (`sugfis`/`mamfis`): Sugeno prod, probor, prod, sum,
-/// wtaver; Mamdani min, max, min, max, centroid.
-pub fn defaults(kind: FisType) -> [&'static str; 5] {
-    match kind {
-        FisType::Sugeno => ["prod", "probor", "prod", "sum", "wtaver"],
-        FisType::Mamdani => ["min", "max", "min", "max", "centroid"],
+/// A system type from MATLAB's name (`sugeno`, `mamdani`).
+pub fn fis_type(s: &str) -> Option<FisType> {
+    match s {
+        "sugeno" => Some(FisType::Sugeno),
+        "mamdani" => Some(FisType::Mamdani),
+        _ => None,
     }
 }
 
-/// Parses a type and its methods (MATLAB's key names in errors: `Type`, `AndMethod`, …).
+/// MATLAB's defaults for a type (`sugfis`/`mamfis`): Sugeno prod, probor, prod, sum,
+/// wtaver; Mamdani min, max, min, max, centroid.
+pub fn defaults(kind: FisType) -> Methods {
+    match kind {
+        FisType::Sugeno => Methods {
+            kind,
+            and: AndMethod::Prod,
+            or: OrMethod::ProbOr,
+            imp: ImpMethod::Prod,
+            agg: AggMethod::Sum,
+            defuzz: Defuzz::WtAver,
+        },
+        FisType::Mamdani => Methods {
+            kind,
+            and: AndMethod::Min,
+            or: OrMethod::Max,
+            imp: ImpMethod::Min,
+            agg: AggMethod::Max,
+            defuzz: Defuzz::Centroid,
+        },
+    }
+}
+
+/// Parses the methods of a system of type `kind` from their MATLAB names, in the order
+/// AndMethod, OrMethod, ImpMethod, AggMethod, DefuzzMethod; `None` is the type's default.
+/// Errors carry MATLAB's key name (`AndMethod`, …).
 pub fn parse_methods(
-    kind: &str,
-    and: &str,
-    or: &str,
-    imp: &str,
-    agg: &str,
-    defuzz: &str,
+    kind: FisType,
+    [and, or, imp, agg, defuzz]: [Option<&str>; 5],
 ) -> std::result::Result<Methods, (String, String)> {
     let err = |key: &str, v: &str, allowed: &str| {
         Err((
@@ -101,63 +123,62 @@ pub fn parse_methods(
             format!("`{}` is not supported ({allowed})", clip(v)),
         ))
     };
-    let kind = match kind {
-        "sugeno" => FisType::Sugeno,
-        "mamdani" => FisType::Mamdani,
-        o => return err("Type", o, "sugeno or mamdani"),
-    };
-    let and = match and {
-        "prod" => AndMethod::Prod,
-        "min" => AndMethod::Min,
-        o => return err("AndMethod", o, "prod or min"),
-    };
-    let or = match or {
-        "probor" => OrMethod::ProbOr,
-        "max" => OrMethod::Max,
-        o => return err("OrMethod", o, "probor or max"),
-    };
-    let imp = match imp {
-        "min" => ImpMethod::Min,
-        "prod" => ImpMethod::Prod,
-        o => return err("ImpMethod", o, "min or prod"),
-    };
-    let agg = match agg {
-        "max" => AggMethod::Max,
-        "sum" => AggMethod::Sum,
-        "probor" => AggMethod::ProbOr,
-        o => return err("AggMethod", o, "max, sum or probor"),
-    };
-    let defuzz = match (kind, defuzz) {
-        (FisType::Sugeno, "wtaver") => Defuzz::WtAver,
-        (FisType::Sugeno, "wtsum") => Defuzz::WtSum,
-        (FisType::Mamdani, "centroid") => Defuzz::Centroid,
-        (FisType::Mamdani, "bisector") => Defuzz::Bisector,
-        (FisType::Mamdani, "mom") => Defuzz::Mom,
-        (FisType::Mamdani, "som") => Defuzz::Som,
-        (FisType::Mamdani, "lom") => Defuzz::Lom,
-        (FisType::Sugeno, o) => {
-            return err(
-                "DefuzzMethod",
-                o,
-                "a Sugeno system is defuzzified by wtaver or wtsum",
-            )
-        }
-        (FisType::Mamdani, o) => {
-            return err(
-                "DefuzzMethod",
-                o,
-                "a Mamdani system is defuzzified by centroid, bisector, mom, som or lom",
-            )
-        }
-    };
-    Ok(Methods {
-        kind,
-        and,
-        or,
-        imp,
-        agg,
-        defuzz,
-    })
+    let mut m = defaults(kind);
+    if let Some(v) = and {
+        m.and = match v {
+            "prod" => AndMethod::Prod,
+            "min" => AndMethod::Min,
+            o => return err("AndMethod", o, "prod or min"),
+        };
+    }
+    if let Some(v) = or {
+        m.or = match v {
+            "probor" => OrMethod::ProbOr,
+            "max" => OrMethod::Max,
+            o => return err("OrMethod", o, "probor or max"),
+        };
+    }
+    if let Some(v) = imp {
+        m.imp = match v {
+            "min" => ImpMethod::Min,
+            "prod" => ImpMethod::Prod,
+            o => return err("ImpMethod", o, "min or prod"),
+        };
+    }
+    if let Some(v) = agg {
+        m.agg = match v {
+            "max" => AggMethod::Max,
+            "sum" => AggMethod::Sum,
+            "probor" => AggMethod::ProbOr,
+            o => return err("AggMethod", o, "max, sum or probor"),
+        };
+    }
+    if let Some(v) = defuzz {
+        m.defuzz = match (kind, v) {
+            (FisType::Sugeno, "wtaver") => Defuzz::WtAver,
+            (FisType::Sugeno, "wtsum") => Defuzz::WtSum,
+            (FisType::Mamdani, "centroid") => Defuzz::Centroid,
+            (FisType::Mamdani, "bisector") => Defuzz::Bisector,
+            (FisType::Mamdani, "mom") => Defuzz::Mom,
+            (FisType::Mamdani, "som") => Defuzz::Som,
+            (FisType::Mamdani, "lom") => Defuzz::Lom,
+            (FisType::Sugeno, o) => {
+                return err(
+                    "DefuzzMethod",
+                    o,
+                    "a Sugeno system is defuzzified by wtaver or wtsum",
+                )
+            }
+            (FisType::Mamdani, o) => {
+                return err(
+                    "DefuzzMethod",
+                    o,
+                    "a Mamdani system is defuzzified by centroid, bisector, mom, som or lom",
+                )
+            }
+        };
+    }
+    Ok(m)
 }
 
 /// Builds a membership function, checking the family and the parameter count.
@@ -205,5 +226,85 @@ pub fn make_consequent(
             "output MF type `{}` is not a Sugeno consequent (linear or constant)",
             clip(other)
         )),
+    }
+}
+
+/// One side of a system's rules for the text formats: each variable's name and its MFs'
+/// names, in order, to turn clauses `variable is [not] term` into MATLAB's signed 1-based
+/// MF indices and back.
+pub struct Vars<'a> {
+    what: &'static str,
+    vars: Vec<(&'a str, Vec<&'a str>)>,
+}
+
+impl<'a> Vars<'a> {
+    /// The inputs.
+    pub fn inputs(inputs: &'a [Input]) -> Vars<'a> {
+        Vars {
+            what: "input",
+            vars: inputs
+                .iter()
+                .map(|i| {
+                    (
+                        i.name.as_str(),
+                        i.mfs.iter().map(|m| m.name.as_str()).collect(),
+                    )
+                })
+                .collect(),
+        }
+    }
+
+    /// The outputs.
+    pub fn outputs(outputs: &'a [Output]) -> Vars<'a> {
+        Vars {
+            what: "output",
+            vars: outputs
+                .iter()
+                .map(|o| {
+                    (
+                        o.name.as_str(),
+                        o.mfs.iter().map(|m| m.name.as_str()).collect(),
+                    )
+                })
+                .collect(),
+        }
+    }
+
+    /// Clauses (variable, term, NOT) as one index per variable, 0 where a variable is not
+    /// named; an unknown name or a variable named twice is an error naming it.
+    pub fn indices<'b>(
+        &self,
+        clauses: impl IntoIterator<Item = (&'b str, &'b str, bool)>,
+    ) -> std::result::Result<Vec<i32>, String> {
+        let mut idx = vec![0i32; self.vars.len()];
+        for (v, t, not) in clauses {
+            let i = self
+                .vars
+                .iter()
+                .position(|(n, _)| *n == v)
+                .ok_or_else(|| format!("no variable `{}`", clip(v)))?;
+            let k = self.vars[i]
+                .1
+                .iter()
+                .position(|n| *n == t)
+                .ok_or_else(|| format!("`{}` has no term `{}`", clip(v), clip(t)))?
+                as i32
+                + 1;
+            if idx[i] != 0 {
+                return Err(format!("{} `{}` appears twice", self.what, clip(v)));
+            }
+            idx[i] = if not { -k } else { k };
+        }
+        Ok(idx)
+    }
+
+    /// The clauses (variable, term, NOT) of an index list, the variables it names.
+    pub fn clauses(&self, idx: &[i32]) -> Vec<(&'a str, &'a str, bool)> {
+        self.vars
+            .iter()
+            .zip(idx)
+            .filter(|(_, k)| **k != 0)
+            .map(|((v, terms), &k)| (*v, terms[k.unsigned_abs() as usize - 1], k < 0))
+            .collect()
     }
 }
