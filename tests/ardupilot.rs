@@ -124,7 +124,7 @@ fn ardupilot_backend_matches_golden_builds_with_its_flags_and_flies_like_the_cor
     assert_eq!(got.len(), ticks.len());
 
     // The same in f64 through the core.
-    let m = anfis::io::model::read(&model()).unwrap();
+    let m = anfis::format::model::read(&model()).unwrap();
     let settings = m.filter_settings(&model()).unwrap();
     let init = if m.loop_init(&model()).unwrap() == FilterInit::Zero {
         FilterInit::Zero
@@ -135,7 +135,9 @@ fn ardupilot_backend_matches_golden_builds_with_its_flags_and_flies_like_the_cor
         anfis_study::firmware::autopilot::full_scale_torques(&anfis::quad::Plant::default());
     let mut worst = 0.0f64;
     for axis in 0..3 {
-        let fis = anfis_study::firmware::axis_model(&m, &model(), Some(axis)).unwrap();
+        let fis =
+            anfis_study::firmware::axis_model(&m, &model(), Some(anfis::Axis::ATTITUDE[axis]))
+                .unwrap();
         let mut ev = Evaluator::new(&fis);
         let eval_text = std::fs::read_to_string(
             out.join(format!("anfis_{}.cpp", ["roll", "pitch", "yaw"][axis])),

@@ -8,6 +8,8 @@ use std::path::{Path, PathBuf};
 
 use crate::support::*;
 
+mod round_two;
+
 /// One case: files to create (relative to its directory), the arguments (`@` is the
 /// directory), and what the message must contain.
 struct Case {
@@ -47,22 +49,13 @@ const SENTINELS: &[&str] = &[
 ];
 
 fn snapshot(dir: &Path) -> BTreeMap<PathBuf, Vec<u8>> {
-    let mut out = BTreeMap::new();
-    let mut stack = vec![dir.to_path_buf()];
-    while let Some(d) = stack.pop() {
-        for e in std::fs::read_dir(&d).unwrap() {
-            let p = e.unwrap().path();
-            if p.is_dir() {
-                stack.push(p);
-            } else {
-                out.insert(
-                    p.strip_prefix(dir).unwrap().to_path_buf(),
-                    std::fs::read(&p).unwrap(),
-                );
-            }
-        }
-    }
-    out
+    files_under(dir)
+        .into_iter()
+        .map(|p| {
+            let bytes = std::fs::read(&p).unwrap();
+            (p.strip_prefix(dir).unwrap().to_path_buf(), bytes)
+        })
+        .collect()
 }
 
 /// .fis text of tests/data/mixed.fis with `from` replaced by `to`.
@@ -722,7 +715,8 @@ fn cases() -> Vec<Case> {
 
 #[test]
 fn every_bad_input_exits_2_naming_it_and_touches_nothing() {
-    let cases = cases();
+    let mut cases = cases();
+    cases.extend(round_two::cases());
     assert!(cases.len() >= 80, "only {} cases", cases.len());
     let mut failures = Vec::new();
     for (k, c) in cases.iter().enumerate() {
@@ -733,6 +727,7 @@ fn every_bad_input_exits_2_naming_it_and_touches_nothing() {
             std::fs::write(&p, format!("sentinel {s}\n")).unwrap();
         }
         for (f, bytes) in &c.files {
+            std::fs::create_dir_all(dir.join(f).parent().unwrap()).unwrap();
             std::fs::write(dir.join(f), bytes).unwrap();
         }
         if c.name.contains("invalid UTF-8") {

@@ -30,7 +30,7 @@ fn write_sinc(path: &Path, n: usize, offset: f64) {
 
 #[test]
 fn mixed_matlab_fis_evaluates_with_evalfis_semantics() {
-    let fis = anfis::io::read_fis(&data("mixed.fis")).unwrap();
+    let fis = anfis::format::read_fis(&data("mixed.fis")).unwrap();
     assert_eq!(fis.rules[0].connective, Connective::Or);
     assert_eq!(fis.rules[0].antecedent, vec![1, -1, 0]);
     // x = (5, 5, 0) by hand: rule 1 OR(max) of poor(5) = e^{−(5/1.5)²/2} and NOT rancid(5) = 1 → 1;
@@ -88,11 +88,11 @@ fn fis_round_trip_is_identical() {
     .status
     .success());
     let (fa, fb) = (
-        anfis::io::read_fis(&a).unwrap(),
-        anfis::io::read_fis(&b).unwrap(),
+        anfis::format::read_fis(&a).unwrap(),
+        anfis::format::read_fis(&b).unwrap(),
     );
     assert_eq!(fa, fb);
-    assert_eq!(fa, anfis::io::read_fis(&data("mixed.fis")).unwrap());
+    assert_eq!(fa, anfis::format::read_fis(&data("mixed.fis")).unwrap());
     assert_eq!(std::fs::read(&a).unwrap(), std::fs::read(&b).unwrap());
 }
 
@@ -113,7 +113,7 @@ fn eval_writes_round_trip_values() {
     let text = std::fs::read_to_string(&out).unwrap();
     let mut lines = text.lines();
     assert_eq!(lines.next(), Some("tip"));
-    let fis = anfis::io::read_fis(&data("mixed.fis")).unwrap();
+    let fis = anfis::format::read_fis(&data("mixed.fis")).unwrap();
     let inputs = anfis::io::csvfmt::read_table(&data("mixed_inputs.csv")).unwrap();
     let mut ev = Evaluator::new(&fis);
     for (i, l) in lines.enumerate() {
@@ -201,7 +201,7 @@ fn train_json_and_determinism() {
         64
     );
     // The model loads and evaluates; its recorded training RMSE is reproduced by `eval`.
-    let fis = anfis::io::read_fis(&m1).unwrap();
+    let fis = anfis::format::read_fis(&m1).unwrap();
     let train = anfis::train::Dataset::read(&d).unwrap();
     let mut ev = Evaluator::new(&fis);
     let rmse = ((0..train.rows())
@@ -233,7 +233,7 @@ fn per_input_mf_counts_and_types() {
         "--quiet",
     ]);
     assert!(o.status.success(), "{}", err(&o));
-    let fis = anfis::io::read_fis(&m).unwrap();
+    let fis = anfis::format::read_fis(&m).unwrap();
     assert_eq!(fis.inputs[0].mfs.len(), 3);
     assert_eq!(fis.inputs[1].mfs.len(), 4);
     assert_eq!(fis.inputs[1].mfs[0].mf.kind.name(), "trapmf");

@@ -11,7 +11,7 @@
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
-use anfis_native::cortex_m::{self, Board, Run, M3, M4F};
+use anfis_native::cortex_m::{self, Board, Measured, M3, M4F};
 
 use crate::golden::{c_files, model_for, CFLAGS};
 use crate::support::{on_ci, stated_bounds, tmpdir, vectors};
@@ -32,7 +32,7 @@ fn tools() -> bool {
 }
 
 /// The same harness built for the host.
-fn on_host(c: &Path, vs: &[Vec<f32>], dir: &Path) -> Run {
+fn on_host(c: &Path, vs: &[Vec<f32>], dir: &Path) -> Measured {
     let stem = c.file_stem().unwrap().to_str().unwrap();
     let main = dir.join(format!("main_{stem}_host.c"));
     std::fs::write(&main, cortex_m::harness(stem, vs)).unwrap();

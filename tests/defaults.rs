@@ -1,27 +1,20 @@
-//! The committed defaults are exactly what the committed configs produce:
-//! datasets/ (byte for byte), datasets/models/ (parameters within 1e-9 relative; byte for
-//! byte on a machine whose floating point matches the one that made them) and generated/
-//! (byte for byte). `UPDATE_GOLDEN=1 cargo test --test defaults` rewrites them.
+//! The committed defaults are what the committed configs produce: datasets/ byte for byte;
+//! datasets/models/ with every parameter within 1e-9 relative (byte for byte on a machine
+//! whose SIMD kernels round as the one that made them; another machine's faer kernels may
+//! change last digits); generated/ byte for byte, or — when the models differ in last
+//! digits — byte for byte but the header line holding the model file's SHA-256.
+//! `UPDATE_GOLDEN=1 cargo test --release -p anfis-cli --test tests defaults` rewrites
+//! them.
 
 use std::path::Path;
 
 use crate::support::*;
 
 fn files(dir: &Path) -> Vec<String> {
-    let mut out = Vec::new();
-    let mut stack = vec![dir.to_path_buf()];
-    while let Some(d) = stack.pop() {
-        for e in std::fs::read_dir(&d).unwrap() {
-            let p = e.unwrap().path();
-            if p.is_dir() {
-                stack.push(p);
-            } else {
-                out.push(p.strip_prefix(dir).unwrap().to_string_lossy().into_owned());
-            }
-        }
-    }
-    out.sort();
-    out
+    files_under(dir)
+        .iter()
+        .map(|p| p.strip_prefix(dir).unwrap().to_string_lossy().into_owned())
+        .collect()
 }
 
 fn numbers(v: &serde_json::Value, out: &mut Vec<f64>) {
@@ -31,13 +24,6 @@ fn numbers(v: &serde_json::Value, out: &mut Vec<f64>) {
         serde_json::Value::Object(o) => o.values().for_each(|x| numbers(x, out)),
         _ => {}
     }
-}
-
-fn first_diff(a: &str, b: &str) -> Option<usize> {
-    a.lines()
-        .zip(b.lines())
-        .position(|(x, y)| x != y)
-        .map(|l| l + 1)
 }
 
 #[test]
@@ -53,7 +39,7 @@ fn pipeline_reproduces_the_committed_defaults() {
         "--quiet",
     ]);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-    let update = std::env::var_os("UPDATE_GOLDEN").is_some();
+    let update = crate::support::golden::updating();
     let pairs = [
         ("datasets", "datasets"),
         ("models", "datasets/models"),
@@ -106,9 +92,9 @@ fn pipeline_reproduces_the_committed_defaults() {
                     continue;
                 }
             }
+            let line = crate::support::golden::first_difference(&committed, &fresh).map(|d| d.0);
             panic!(
-                "{to}/{f} differs from what datasets/pipeline.json produces (first differing line {:?}); rerun with UPDATE_GOLDEN=1 if intended",
-                first_diff(&committed, &fresh)
+                "{to}/{f} differs from what datasets/pipeline.json produces (first differing line {line:?}); rerun with UPDATE_GOLDEN=1 if intended"
             );
         }
     }

@@ -159,7 +159,6 @@ fn golden_cases() -> Vec<(&'static str, &'static str, Vec<&'static str>)> {
 #[test]
 fn golden_outputs_match() {
     let golden = root().join("tests/golden");
-    let update = std::env::var_os("UPDATE_GOLDEN").is_some();
     let out = tmpdir("golden");
     for (file, name, flags) in golden_cases() {
         let model = root().join("tests/data").join(file);
@@ -184,25 +183,8 @@ fn golden_outputs_match() {
         let p = entry.unwrap().path();
         let file = p.file_name().unwrap().to_owned();
         let fresh = std::fs::read_to_string(&p).unwrap();
-        let g = golden.join(&file);
-        if update {
-            std::fs::write(&g, &fresh).unwrap();
-            continue;
-        }
-        let committed = std::fs::read_to_string(&g).unwrap_or_default();
-        if fresh != committed {
-            let line = committed
-                .lines()
-                .zip(fresh.lines())
-                .position(|(a, b)| a != b)
-                .map(|l| l + 1);
-            panic!(
-                "tests/golden/{} differs (first different line {line:?}):\n  committed: {:?}\n  generated: {:?}\nrerun with UPDATE_GOLDEN=1 if intended",
-                file.to_string_lossy(),
-                line.and_then(|l| committed.lines().nth(l - 1)),
-                line.and_then(|l| fresh.lines().nth(l - 1)),
-            );
-        }
+        let shown = format!("tests/golden/{}", file.to_string_lossy());
+        crate::support::golden::check(&golden.join(&file), &shown, &fresh);
     }
 }
 
@@ -230,7 +212,7 @@ pub(crate) fn model_for(c: &Path) -> anfis::fis::Fis {
         p @ ("mixed" | "single" | "hostile" | "tipper") => p,
         _ => return default_set(stem).fis,
     };
-    anfis::io::read_fis(&root().join("tests/data").join(format!("{file}.fis"))).unwrap()
+    anfis::format::read_fis(&root().join("tests/data").join(format!("{file}.fis"))).unwrap()
 }
 
 fn cc(args: &[&str]) -> std::process::Output {

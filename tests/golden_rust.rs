@@ -118,7 +118,7 @@ fn check_all<const N: usize, const M: usize>(
 
 #[test]
 fn generated_rust_matches_the_core_for_every_output() {
-    let read = |f: &str| anfis::io::read_fis(&root().join("tests/data").join(f)).unwrap();
+    let read = |f: &str| anfis::format::read_fis(&root().join("tests/data").join(f)).unwrap();
     let mamdani = read("mamdani_3out.fis");
     check_all(
         &mamdani,
@@ -194,13 +194,13 @@ fn generated_rust_matches_the_core() {
             eval,
         );
     }
-    let mixed = anfis::io::read_fis(&root().join("tests/data/mixed.fis")).unwrap();
+    let mixed = anfis::format::read_fis(&root().join("tests/data/mixed.fis")).unwrap();
     check(&mixed, "tests/golden/mixed_eval.rs", mixed_eval::eval);
     check(&mixed, "tests/golden/mixed_lut.rs", mixed_lut::eval);
-    let hostile = anfis::io::read_fis(&root().join("tests/data/hostile.fis")).unwrap();
+    let hostile = anfis::format::read_fis(&root().join("tests/data/hostile.fis")).unwrap();
     check(&hostile, "tests/golden/hostile_eval.rs", hostile_eval::eval);
     check(&hostile, "tests/golden/hostile_lut.rs", hostile_lut::eval);
-    let single = anfis::io::read_fis(&root().join("tests/data/single.fis")).unwrap();
+    let single = anfis::format::read_fis(&root().join("tests/data/single.fis")).unwrap();
     check(&single, "tests/golden/single_eval.rs", single_eval::eval);
     check(&single, "tests/golden/single_lut.rs", single_lut::eval);
 }

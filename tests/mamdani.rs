@@ -23,7 +23,7 @@ fn data(name: &str) -> PathBuf {
 }
 
 fn read(name: &str) -> Fis {
-    anfis::io::read_fis(&data(name)).unwrap()
+    anfis::format::read_fis(&data(name)).unwrap()
 }
 
 #[test]
@@ -124,7 +124,7 @@ fn export_round_trips_every_kind_through_json_and_fis() {
             text.contains("\"version\": 2") && text.contains("\"outputs\""),
             "{f}"
         );
-        assert_eq!(anfis::io::read_fis(&back).unwrap(), read(f), "{f}");
+        assert_eq!(anfis::format::read_fis(&back).unwrap(), read(f), "{f}");
     }
 }
 
@@ -229,7 +229,7 @@ fn every_mamdani_method_generates_c_that_reproduces_the_core() {
                 let tag = format!("t_{imp}_{agg}_{defuzz}");
                 let fis_path = dir.join(format!("{tag}.fis"));
                 std::fs::write(&fis_path, &text).unwrap();
-                let fis = anfis::io::read_fis(&fis_path).unwrap();
+                let fis = anfis::format::read_fis(&fis_path).unwrap();
                 let o = anfis(&[
                     "codegen",
                     "--model",

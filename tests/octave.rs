@@ -197,7 +197,7 @@ fn grid(fis: &Fis) -> Vec<Vec<f64>> {
 fn case(dir: &Path, name: &str, text: &str) -> Case {
     let file = dir.join(format!("{name}.fis"));
     std::fs::write(&file, text).unwrap();
-    let fis = anfis::io::fis_text::parse(&file, text)
+    let fis = anfis::format::fis_text::parse(&file, text)
         .unwrap_or_else(|e| panic!("{name}: anfis cannot read the MATLAB copy: {e}"));
     let inputs = grid(&fis);
     Case {

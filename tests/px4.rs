@@ -159,7 +159,7 @@ fn px4_module_matches_golden_builds_strictly_and_flies_like_the_core() {
     let got = hex_triples(&run_with_input(Command::new(&exe).args(params), input));
     assert_eq!(got.len(), ticks.len(), "one torque setpoint per sample");
 
-    let m = anfis::io::model::read(&model()).unwrap();
+    let m = anfis::format::model::read(&model()).unwrap();
     let settings = m.filter_settings(&model()).unwrap();
     let init = if m.loop_init(&model()).unwrap() == FilterInit::Zero {
         FilterInit::Zero
@@ -174,7 +174,9 @@ fn px4_module_matches_golden_builds_strictly_and_flies_like_the_core() {
     let q_d = setpoint.map(|v| v as f32 as f64);
     let mut worst = 0.0f64;
     for axis in 0..3 {
-        let fis = anfis_study::firmware::axis_model(&m, &model(), Some(axis)).unwrap();
+        let fis =
+            anfis_study::firmware::axis_model(&m, &model(), Some(anfis::Axis::ATTITUDE[axis]))
+                .unwrap();
         let mut ev = Evaluator::new(&fis);
         let eval_text = std::fs::read_to_string(
             out.join(format!("anfis_{}.cpp", ["roll", "pitch", "yaw"][axis])),

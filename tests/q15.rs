@@ -233,7 +233,7 @@ fn rust_exe(name: &str, dir: &Path) -> PathBuf {
 fn q15_c_and_rust_agree_and_meet_the_stated_bound_off_grid() {
     let dir = tmpdir("q15-run");
     for (model, name, _) in CASES {
-        let fis: Fis = anfis::io::read_fis(&root().join("tests/data").join(model)).unwrap();
+        let fis: Fis = anfis::format::read_fis(&root().join("tests/data").join(model)).unwrap();
         let n = fis.n_inputs();
         let text = std::fs::read_to_string(golden_dir().join(format!("{name}.c"))).unwrap();
         let bound = stated_bound(&text);
@@ -398,7 +398,7 @@ fn q15_runs_on_emulated_cortex_m3_and_m4f_like_the_host() {
     }
     let dir = tmpdir("q15-arm");
     for (model, name, _) in CASES {
-        let fis: Fis = anfis::io::read_fis(&root().join("tests/data").join(model)).unwrap();
+        let fis: Fis = anfis::format::read_fis(&root().join("tests/data").join(model)).unwrap();
         let n = fis.n_inputs();
         // Codes: the ends, zero, and a stride through the whole range, per input.
         let axis: Vec<i16> = [-32768i32, -32767, -1, 0, 1, 32766, 32767]

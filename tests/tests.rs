@@ -17,6 +17,7 @@ mod mamdani;
 mod octave;
 mod px4;
 mod q15;
+mod structure;
 mod support;
 mod thesis;
 mod tune;

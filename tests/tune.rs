@@ -124,10 +124,10 @@ fn tuned_controllers_work_with_every_command() {
     assert!(v["best_cost"].as_f64().unwrap() <= v["start_cost"].as_f64().unwrap());
     let att = out.join("attitude.json");
     let alt = out.join("altitude.json");
-    let m = anfis::io::read_model(&att).unwrap();
+    let m = anfis::format::read_model(&att).unwrap();
     let p = m.provenance.as_ref().unwrap();
     assert!(p.axis_gains.is_some() && p.tuning.is_some());
-    assert!(anfis::io::read_model(&alt)
+    assert!(anfis::format::read_model(&alt)
         .unwrap()
         .provenance
         .unwrap()

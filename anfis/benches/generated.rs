@@ -32,7 +32,7 @@ fn inputs(fis: &anfis::fis::Fis, n: usize) -> Vec<[f32; 2]> {
 
 fn bench(c: &mut Criterion) {
     let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../datasets/models/altitude.json");
-    let fis = anfis::io::read_fis(&path).unwrap();
+    let fis = anfis::format::read_fis(&path).unwrap();
     let xs = inputs(&fis, 1024);
     let xs64: Vec<[f64; 2]> = xs.iter().map(|x| [x[0] as f64, x[1] as f64]).collect();
     let mut g = c.benchmark_group("altitude_25_rules");

@@ -21,7 +21,7 @@ use criterion::{criterion_group, criterion_main, Criterion, Throughput};
 
 fn bench(c: &mut Criterion) {
     let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../tests/data/mamdani_3out.fis");
-    let fis = anfis::io::read_fis(&path).unwrap();
+    let fis = anfis::format::read_fis(&path).unwrap();
     let (a, b) = (fis.inputs[0].range, fis.inputs[1].range);
     let xs: Vec<[f32; 2]> = (0..1024)
         .map(|k| {

@@ -109,6 +109,18 @@ fn escaped(s: &str, max_bytes: usize, keep: &[char]) -> String {
     out
 }
 
+/// A number as a message quotes it: its shortest round-trip form when that is at most
+/// 16 characters, else in scientific notation with seven significant digits (a `1e300`
+/// read from a file is not printed as 301 digits).
+pub fn num(v: f64) -> String {
+    let s = format!("{v}");
+    if s.len() <= 16 {
+        s
+    } else {
+        format!("{v:.6e}")
+    }
+}
+
 /// At most 60 characters of `s`, unprintable ones escaped, for quoting user text in a
 /// message (a 100 MB cell is not echoed whole, a newline or a bidi override not shown).
 pub fn clip(s: &str) -> String {
@@ -213,6 +225,25 @@ impl Error {
                 },
                 message,
             },
+            other => other,
+        }
+    }
+
+    /// The field prefixed by `prefix` and a space (`attitude wn`), for errors of a flag's
+    /// value that has parts; an empty field becomes `prefix` itself.
+    pub fn within_flag(self, prefix: &str) -> Self {
+        match self {
+            Error::Input {
+                origin: Origin::Field(field),
+                message,
+            } => Error::at(
+                if field.is_empty() {
+                    prefix.to_string()
+                } else {
+                    format!("{prefix} {field}")
+                },
+                message,
+            ),
             other => other,
         }
     }

@@ -116,6 +116,22 @@ impl Bifilar {
         if self.oscillations == 0 {
             return Err(Error::at("oscillations", "must be at least 1"));
         }
+        for (name, v) in [
+            ("mass", self.mass),
+            ("g", self.g),
+            ("string_length", self.string_length),
+            ("string_distance", self.string_distance),
+        ] {
+            if v > 1e12 {
+                return Err(Error::at(
+                    name,
+                    format!(
+                        "{} is not a bench experiment (at most 1e12)",
+                        crate::error::num(v)
+                    ),
+                ));
+            }
+        }
         let t = &self.timings;
         for (axis, v) in [("x", &t.x), ("y", &t.y), ("z", &t.z)] {
             if v.is_empty() || v.len() > 1000 {
@@ -124,10 +140,29 @@ impl Bifilar {
                     "give between 1 and 1000 timings",
                 ));
             }
-            if let Some(bad) = v.iter().find(|x| !(x.is_finite() && **x > 0.0)) {
+            if let Some(bad) = v
+                .iter()
+                .find(|x| !(x.is_finite() && **x > 0.0 && **x <= 1e9))
+            {
                 return Err(Error::at(
                     format!("timings.{axis}"),
-                    format!("{bad} is not a positive time"),
+                    format!(
+                        "{} is not a positive time of at most 1e9 s",
+                        crate::error::num(*bad)
+                    ),
+                ));
+            }
+        }
+        // Every input bounded, the products can still overflow: refuse rather than print inf.
+        let i = self.inertias();
+        for (axis, a) in [("x", i.x), ("y", i.y), ("z", i.z)] {
+            if !(a.inertia.is_finite() && a.inertia > 0.0) {
+                return Err(Error::at(
+                    format!("timings.{axis}"),
+                    format!(
+                        "gives an inertia of {}: the numbers are out of any experiment's range",
+                        crate::error::num(a.inertia)
+                    ),
                 ));
             }
         }
@@ -151,6 +186,56 @@ impl Bifilar {
             x: axis(&self.timings.x),
             y: axis(&self.timings.y),
             z: axis(&self.timings.z),
+        }
+    }
+}
+
+/// One axis identified beside the thesis's parameter table.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct AxisReport {
+    /// Mean timing [s].
+    pub mean_timing_s: f64,
+    /// Period of one oscillation [s].
+    pub period_s: f64,
+    /// I [kg·m²].
+    pub inertia: f64,
+    /// The thesis's parameter table [kg·m²].
+    pub thesis_table: f64,
+    /// (inertia − table)/table.
+    pub relative_difference: f64,
+}
+
+/// What `identify bifilar --json` prints: the experiment and each axis's inertia beside
+/// the thesis's parameter table.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct BifilarReport {
+    /// The experiment as read.
+    pub experiment: Bifilar,
+    /// `ixx`, `iyy`, `izz`.
+    pub inertias: std::collections::BTreeMap<&'static str, AxisReport>,
+}
+
+impl BifilarReport {
+    /// The experiment's inertias against `table` (the thesis's parameter table).
+    pub fn new(experiment: Bifilar, table: &crate::quad::PlantParams) -> BifilarReport {
+        let i = experiment.inertias();
+        let row = |a: AxisInertia, t: f64| AxisReport {
+            mean_timing_s: a.mean_timing,
+            period_s: a.period,
+            inertia: a.inertia,
+            thesis_table: t,
+            relative_difference: (a.inertia - t) / t,
+        };
+        let inertias = [
+            ("ixx", row(i.x, table.ixx)),
+            ("iyy", row(i.y, table.iyy)),
+            ("izz", row(i.z, table.izz)),
+        ]
+        .into_iter()
+        .collect();
+        BifilarReport {
+            experiment,
+            inertias,
         }
     }
 }
@@ -184,5 +269,19 @@ mod tests {
         let mut b = Bifilar::thesis();
         b.string_length = 0.0;
         assert!(b.check().unwrap_err().to_string().contains("string_length"));
+        let mut b = Bifilar::thesis();
+        b.string_distance = 1e300;
+        let e = b.check().unwrap_err().to_string();
+        assert!(e.contains("string_distance") && e.len() < 200, "{e}");
+        let mut b = Bifilar::thesis();
+        b.mass = 1e12;
+        b.g = 1e12;
+        b.string_distance = 1e12;
+        b.string_length = 1e-300;
+        let e = b.check().unwrap_err().to_string();
+        assert!(
+            e.contains("timings.x") && e.contains("inertia of inf"),
+            "{e}"
+        );
     }
 }

@@ -19,12 +19,16 @@
 // hide the indices the doc comments refer to.
 #![allow(clippy::needless_range_loop)]
 
+pub mod axis;
 pub mod control;
 pub mod design;
 pub mod error;
 pub mod fis;
+pub mod format;
 pub mod identify;
 pub mod io;
+pub mod job;
+pub mod label;
 pub mod metrics;
 pub mod optim;
 pub mod par;
@@ -32,10 +36,8 @@ pub mod quad;
 pub mod sweep;
 pub mod train;
 
+pub use axis::Axis;
 pub use error::{Error, Result};
-
-/// Names of the four controlled axes, in the order used everywhere (z, φ, θ, ψ).
-pub const AXES: [&str; 4] = ["z", "phi", "theta", "psi"];
 
 /// The tool's version, recorded in every file it writes.
 pub const VERSION: &str = env!("CARGO_PKG_VERSION");

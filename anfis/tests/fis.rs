@@ -397,7 +397,7 @@ fn training_is_deterministic() {
         )
         .unwrap();
         let r = train(init, &data, None, &TrainOptions::default(), &mut |_| {}).unwrap();
-        anfis::io::model::to_json(&r.fis, None)
+        anfis::format::model::to_json(&r.fis, None)
     };
     assert_eq!(run(), run());
 }

@@ -4,7 +4,7 @@
 use std::path::Path;
 
 use anfis::fis::*;
-use anfis::io::{fis_text, model};
+use anfis::format::{fis_text, model};
 
 fn data(name: &str) -> std::path::PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR"))
@@ -288,7 +288,7 @@ fn type_and_consequents_must_agree() {
 
 #[test]
 fn fll_round_trips_every_kind() {
-    use anfis::io::fll;
+    use anfis::format::fll;
     for name in [
         "tipper.fis",
         "mamdani_3out.fis",
@@ -307,7 +307,7 @@ fn fll_round_trips_every_kind() {
 fn fcl_tipper_is_matlabs_tipper() {
     // tests/data/tipper.fcl writes MATLAB's tipper with FCL point lists (shoulders
     // included) and jFuzzyLogic's gauss terms: the same system, rule for rule.
-    let (fcl, warnings) = anfis::io::fcl::read(&data("tipper.fcl")).unwrap();
+    let (fcl, warnings) = anfis::format::fcl::read(&data("tipper.fcl")).unwrap();
     assert!(warnings.is_empty(), "{warnings:?}");
     assert_eq!(fcl, read("tipper.fis"));
     assert!((fcl.eval(&[1.0, 2.0]) - 5.5586).abs() < 5e-5);
@@ -316,7 +316,7 @@ fn fcl_tipper_is_matlabs_tipper() {
 #[test]
 fn what_fll_and_fcl_cannot_say_in_matlab_terms_is_refused_naming_the_line() {
     let tipper = read("tipper.fis");
-    let fll_text = anfis::io::fll::to_text(&tipper).unwrap();
+    let fll_text = anfis::format::fll::to_text(&tipper).unwrap();
     let fcl_text = std::fs::read_to_string(data("tipper.fcl")).unwrap();
     let line_of = |t: &str, needle: &str| t.lines().position(|l| l.contains(needle)).unwrap() + 1;
     let fll_cases = [
@@ -353,7 +353,7 @@ fn what_fll_and_fcl_cannot_say_in_matlab_terms_is_refused_naming_the_line() {
         ),
     ];
     for (text, at, what) in fll_cases {
-        let e = anfis::io::fll::parse(Path::new("t.fll"), &text)
+        let e = anfis::format::fll::parse(Path::new("t.fll"), &text)
             .unwrap_err()
             .to_string();
         let line = line_of(&text, at);
@@ -393,7 +393,7 @@ fn what_fll_and_fcl_cannot_say_in_matlab_terms_is_refused_naming_the_line() {
         ),
     ];
     for (text, at, what) in fcl_cases {
-        let e = anfis::io::fcl::parse(Path::new("t.fcl"), &text)
+        let e = anfis::format::fcl::parse(Path::new("t.fcl"), &text)
             .unwrap_err()
             .to_string();
         let line = line_of(&text, at);
@@ -403,7 +403,7 @@ fn what_fll_and_fcl_cannot_say_in_matlab_terms_is_refused_naming_the_line() {
         );
     }
     // A DEFAULT that is not the midpoint is read and reported as not applied.
-    let (_, w) = anfis::io::fcl::parse(
+    let (_, w) = anfis::format::fcl::parse(
         Path::new("t.fcl"),
         &fcl_text.replace("DEFAULT := 15;", "DEFAULT := 0;"),
     )

@@ -2,8 +2,16 @@
 
 use std::path::PathBuf;
 
-use anfis::train::TrainOptions;
-use clap::{Args, Parser, Subcommand, ValueEnum};
+use anfis::control::{Derivative, FilterInit};
+use anfis::format::Format;
+use anfis::train::{Method, Order, Select, TrainOptions};
+use anfis::Axis;
+use anfis_codegen::Lang;
+use anfis_study::firmware::autopilot::Autopilot;
+use anfis_study::firmware::FirmwareRun;
+use anfis_study::models::ControllerKind;
+use clap::builder::TypedValueParser as _;
+use clap::{Args, Parser, Subcommand};
 
 /// From quadcopter flight data to neuro-fuzzy (ANFIS) controllers and firmware sources.
 #[derive(Debug, Parser)]
@@ -56,21 +64,12 @@ pub struct HostArgs {
     pub sets: Vec<String>,
 }
 
-/// What `anfis tune` tunes.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
-pub enum TuneKind {
-    /// The consequents of the models in --models (and U₁'s integral gain).
-    Anfis,
-    /// The gains of the four loops (and z's integral gain).
-    Pd,
-}
-
 /// `anfis tune`.
 #[derive(Debug, Args)]
 pub struct TuneArgs {
     /// What to tune.
-    #[arg(long, value_enum)]
-    pub controller: TuneKind,
+    #[arg(long, value_parser = choice(&ControllerKind::ALL))]
+    pub controller: ControllerKind,
     /// Directory with altitude.json and attitude.json (the models to tune; for pd, whose
     /// derivative filter the PID uses).
     #[arg(long, default_value = "datasets/models")]
@@ -115,14 +114,14 @@ pub struct VerifyArgs {
     #[arg(long, default_value_t = 100)]
     pub robust: usize,
     /// Derivative discretization of the thesis PD (default tustin, as the thesis's Simulink).
-    #[arg(long, value_enum)]
-    pub derivative: Option<DerivativeArg>,
+    #[arg(long, value_parser = choice(&Derivative::ALL))]
+    pub derivative: Option<Derivative>,
     /// Filter initial state of the thesis PD (default z=error,phi=zero,theta=zero,psi=zero).
     #[arg(long)]
     pub filter_init: Option<String>,
     /// The generated runs to fly.
-    #[arg(long, value_enum, value_delimiter = ',', default_values_t = [FirmwareArg::CEval, FirmwareArg::CLut, FirmwareArg::RustEval, FirmwareArg::RustLut])]
-    pub firmware: Vec<FirmwareArg>,
+    #[arg(long, value_parser = choice(&FirmwareRun::NAMED), value_delimiter = ',', default_value = "c-eval,c-lut,rust-eval,rust-lut")]
+    pub firmware: Vec<FirmwareRun>,
     /// Where to build the generated code (default: a temporary directory).
     #[arg(long)]
     pub build_dir: Option<PathBuf>,
@@ -134,48 +133,6 @@ pub struct VerifyArgs {
     pub quiet: bool,
 }
 
-/// An attitude loop.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
-pub enum AxisArg {
-    /// Roll.
-    Phi = 0,
-    /// Pitch.
-    Theta = 1,
-    /// Yaw.
-    Psi = 2,
-}
-
-/// A generated run `verify` flies.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
-pub enum FirmwareArg {
-    /// The C eval set.
-    CEval,
-    /// The C lut set.
-    CLut,
-    /// The Rust eval set.
-    RustEval,
-    /// The Rust lut set.
-    RustLut,
-}
-
-/// Target language.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
-pub enum LangArg {
-    /// C99 (`.h` + `.c`), also valid C++.
-    C,
-    /// A no_std Rust module.
-    Rust,
-}
-
-/// Generated variant.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
-pub enum VariantArg {
-    /// Evaluate the fuzzy system.
-    Eval,
-    /// Interpolate in a precomputed table.
-    Lut,
-}
-
 /// `anfis codegen`.
 #[derive(Debug, Args)]
 pub struct CodegenArgs {
@@ -185,22 +142,22 @@ pub struct CodegenArgs {
     /// Target language (plain sources; not with --target).
     #[arg(
         long,
-        value_enum,
+        value_parser = choice(&Lang::ALL),
         required_unless_present = "target",
         conflicts_with = "target"
     )]
-    pub lang: Option<LangArg>,
+    pub lang: Option<Lang>,
     /// Direct evaluation or lookup table (with --target: of the evaluators; default eval).
-    #[arg(long, value_enum, required_unless_present = "target")]
-    pub variant: Option<VariantArg>,
+    #[arg(long, value_parser = ["eval", "lut"], required_unless_present = "target")]
+    pub variant: Option<String>,
     /// An autopilot integration instead of plain sources around the attitude model's three
     /// loops: `ardupilot` (an AC_CustomControl backend) or `px4` (an out-of-tree module).
-    #[arg(long, value_enum)]
-    pub target: Option<TargetArg>,
+    #[arg(long, value_parser = choice(&Autopilot::ALL))]
+    pub target: Option<Autopilot>,
     /// Arithmetic of the generated code: f32, or q15 (integer-only fixed point, for cores
     /// without an FPU; lut only, inputs and output as Q15 codes of their ranges).
-    #[arg(long, value_enum, default_value = "f32")]
-    pub precision: PrecisionArg,
+    #[arg(long, value_parser = ["f32", "q15"], default_value = "f32")]
+    pub precision: String,
     /// Base name of files and symbols (default: the model name).
     #[arg(long)]
     pub name: Option<String>,
@@ -219,51 +176,28 @@ pub struct CodegenArgs {
     /// Controller sample time [s] (default: from the model's provenance).
     #[arg(long, allow_negative_numbers = true, requires = "controller")]
     pub sample_time: Option<f64>,
-    /// Added to the model output (default 0: the default altitude model already includes m*g).
-    #[arg(
-        long,
-        default_value_t = 0.0,
-        allow_negative_numbers = true,
-        requires = "controller"
-    )]
-    pub feed_forward: f64,
+    /// Added to the model output [default: 0; the default altitude model already includes m*g].
+    #[arg(long, allow_negative_numbers = true, requires = "controller")]
+    pub feed_forward: Option<f64>,
     /// Output clamp LO,HI (default: the model's output range).
     #[arg(long, allow_negative_numbers = true, requires = "controller")]
     pub output_limits: Option<String>,
     /// Filter state after reset (default: the model's provenance).
-    #[arg(long, value_enum, requires = "controller")]
-    pub filter_init: Option<FilterInitArg>,
+    #[arg(long, value_parser = choice(&FilterInit::ALL), requires = "controller")]
+    pub filter_init: Option<FilterInit>,
     /// The attitude loop to generate, for a model whose tuning gave each angle its own
     /// gains (the model scaled for that loop).
-    #[arg(long, value_enum)]
-    pub axis: Option<AxisArg>,
+    #[arg(long, value_parser = choice(&Axis::ATTITUDE_NAMED))]
+    pub axis: Option<Axis>,
     /// Derivative discretization of the step (default: the model's provenance).
-    #[arg(long, value_enum, requires = "controller")]
-    pub derivative: Option<DerivativeArg>,
+    #[arg(long, value_parser = choice(&Derivative::ALL), requires = "controller")]
+    pub derivative: Option<Derivative>,
     /// Output directory.
     #[arg(long)]
     pub out_dir: PathBuf,
     /// Print a JSON summary.
     #[arg(long)]
     pub json: bool,
-}
-
-/// `--target`.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
-pub enum TargetArg {
-    /// ArduPilot's AC_CustomControl backend (C++).
-    Ardupilot,
-    /// A PX4 out-of-tree module publishing vehicle_torque_setpoint (C++).
-    Px4,
-}
-
-/// `--precision`.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
-pub enum PrecisionArg {
-    /// Single-precision floating point.
-    F32,
-    /// Q15 fixed point, integer arithmetic only.
-    Q15,
 }
 
 /// `anfis pipeline`.
@@ -278,33 +212,6 @@ pub struct PipelineArgs {
     /// No progress output.
     #[arg(long)]
     pub quiet: bool,
-}
-
-/// Learning method.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
-pub enum MethodArg {
-    /// Least squares + back-propagation (MATLAB's default).
-    Hybrid,
-    /// Back-propagation only (MATLAB's method 0).
-    Backprop,
-}
-
-/// Model selection.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
-pub enum SelectArg {
-    /// Minimum training RMSE.
-    Train,
-    /// Minimum validation RMSE.
-    Validation,
-}
-
-/// Consequent order.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
-pub enum OrderArg {
-    /// First order: p·x + r (MATLAB's default).
-    Linear,
-    /// Zero order: a constant per rule.
-    Constant,
 }
 
 /// `anfis train`.
@@ -326,8 +233,8 @@ pub struct TrainArgs {
     #[arg(long, conflicts_with_all = ["mfs", "mf_type"])]
     pub init_model: Option<PathBuf>,
     /// Consequent order.
-    #[arg(long, value_enum, default_value = "linear")]
-    pub order: OrderArg,
+    #[arg(long, value_parser = choice(&Order::ALL), default_value = "linear")]
+    pub order: Order,
     /// Epochs.
     #[arg(long, default_value_t = TrainOptions::MATLAB.epochs)]
     pub epochs: usize,
@@ -344,14 +251,14 @@ pub struct TrainArgs {
     #[arg(long, allow_negative_numbers = true, default_value_t = TrainOptions::MATLAB.increase_rate)]
     pub increase_rate: f64,
     /// Learning method.
-    #[arg(long, value_enum, default_value = "hybrid")]
-    pub method: MethodArg,
+    #[arg(long, value_parser = choice(&Method::ALL), default_value = "hybrid")]
+    pub method: Method,
     /// Ridge regularization of the least-squares pass (1e-6 equals MATLAB's RLS).
     #[arg(long, allow_negative_numbers = true, default_value_t = TrainOptions::MATLAB.ridge)]
     pub ridge: f64,
     /// Which epoch's model to save (default: validation when --validation is given, else train).
-    #[arg(long, value_enum)]
-    pub select: Option<SelectArg>,
+    #[arg(long, value_parser = choice(&Select::CHOSEN))]
+    pub select: Option<Select>,
     /// Model name (default: the output file's stem).
     #[arg(long)]
     pub name: Option<String>,
@@ -380,19 +287,8 @@ pub struct EvalArgs {
     pub out: Option<PathBuf>,
     /// The attitude loop whose view of the model to evaluate, for a model whose tuning gave
     /// each angle its own gains.
-    #[arg(long, value_enum)]
-    pub axis: Option<AxisArg>,
-}
-
-/// Export format.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
-pub enum FormatArg {
-    /// MATLAB .fis text.
-    Fis,
-    /// anfis model JSON.
-    Json,
-    /// fuzzylite FLL text.
-    Fll,
+    #[arg(long, value_parser = choice(&Axis::ATTITUDE_NAMED))]
+    pub axis: Option<Axis>,
 }
 
 /// `anfis export`.
@@ -402,15 +298,15 @@ pub struct ExportArgs {
     #[arg(long)]
     pub model: PathBuf,
     /// Output format.
-    #[arg(long, value_enum)]
-    pub format: FormatArg,
+    #[arg(long, value_parser = choice(&Format::ALL))]
+    pub format: Format,
     /// Output file.
     #[arg(long)]
     pub out: PathBuf,
     /// Export the system one attitude loop flies (its tuned gains applied), for a model
     /// whose tuning gave each angle its own gains; .fis export of such a model needs it.
-    #[arg(long, value_enum)]
-    pub axis: Option<AxisArg>,
+    #[arg(long, value_parser = choice(&Axis::ATTITUDE_NAMED))]
+    pub axis: Option<Axis>,
 }
 
 /// `anfis design`.
@@ -461,37 +357,35 @@ pub struct BifilarArgs {
     pub json: bool,
 }
 
-/// Which controller flies.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
-pub enum ControllerKind {
-    /// The thesis's PD loops (or --gains).
-    Pd,
-    /// The ANFIS altitude and attitude models in --models.
-    Anfis,
-}
+/// `simulate --derivative`: the sampled forms, and `continuous` (`None`: no sampling, the
+/// PD's filter integrated with the plant — the reference flight).
+pub const SIM_DERIVATIVES: [(SimDerivative, &str); 5] = [
+    (SimDerivative(Some(Derivative::Tustin)), "tustin"),
+    (SimDerivative(Some(Derivative::Zoh)), "zoh"),
+    (
+        SimDerivative(Some(Derivative::ForwardEuler)),
+        "forward-euler",
+    ),
+    (
+        SimDerivative(Some(Derivative::BackwardEuler)),
+        "backward-euler",
+    ),
+    (SimDerivative(None), "continuous"),
+];
 
-/// Discretization of the derivative filter N/(1 + N/s).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
-pub enum DerivativeArg {
-    /// Simulink's trapezoidal form (the default).
-    Tustin,
-    /// Exact zero-order hold, read before the update (this tool's former default).
-    Zoh,
-    /// Simulink's forward-Euler form.
-    ForwardEuler,
-    /// Simulink's backward-Euler form.
-    BackwardEuler,
-    /// No sampling: the PD's filter integrated with the plant (simulate --controller pd only).
-    Continuous,
-}
+/// A `simulate --derivative` choice (`None`: continuous).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct SimDerivative(pub Option<Derivative>);
 
-/// Derivative-filter initial state.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
-pub enum FilterInitArg {
-    /// x_f(0) = e(0): no derivative kick.
-    Error,
-    /// x_f(0) = 0: Simulink's default.
-    Zero,
+/// A parser of one of `named`'s names (the library's own spellings, so the flag and the
+/// files say the same word), giving its value.
+fn choice<T: Clone + Send + Sync + 'static>(
+    named: &'static [(T, &'static str)],
+) -> impl clap::builder::TypedValueParser<Value = T> {
+    clap::builder::PossibleValuesParser::new(named.iter().map(|(_, n)| *n)).map(move |s| {
+        let found = named.iter().find(|(_, n)| *n == s).unwrap_or(&named[0]);
+        found.0.clone()
+    })
 }
 
 /// `anfis simulate`.
@@ -505,7 +399,7 @@ pub struct SimulateArgs {
     #[arg(long, allow_negative_numbers = true, requires = "open_loop")]
     pub stage_length: Option<f64>,
     /// Controller in the loop.
-    #[arg(long, value_enum)]
+    #[arg(long, value_parser = choice(&ControllerKind::ALL))]
     pub controller: Option<ControllerKind>,
     /// Initial condition: comma-separated KEY=VALUE with keys x,y,z [m], vx,vy,vz [m/s],
     /// phi,theta,psi [deg], p,q,r [deg/s]; unnamed components are 0.
@@ -534,8 +428,8 @@ pub struct SimulateArgs {
     #[arg(long, default_value = "datasets/models")]
     pub models: PathBuf,
     /// Derivative discretization (default tustin; for --controller anfis, the models').
-    #[arg(long, value_enum)]
-    pub derivative: Option<DerivativeArg>,
+    #[arg(long, value_parser = choice(&SIM_DERIVATIVES))]
+    pub derivative: Option<SimDerivative>,
     /// Filter initial state: error, zero, or per loop z=error,phi=zero,theta=zero,psi=zero
     /// (default: that thesis preset; for --controller anfis, the models').
     #[arg(long)]

@@ -59,12 +59,25 @@ pub enum CodegenError {
 }
 
 /// Target language.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
 pub enum Lang {
     /// C99 (also valid C++).
     C,
     /// `no_std` Rust.
     Rust,
+}
+
+impl Lang {
+    /// Both languages, with their names in flags and JSON.
+    pub const ALL: [(Lang, &'static str); 2] = [(Lang::C, "c"), (Lang::Rust, "rust")];
+
+    /// Its name in flags and JSON (`c`, `rust`).
+    pub fn name(self) -> &'static str {
+        match self {
+            Lang::C => "c",
+            Lang::Rust => "rust",
+        }
+    }
 }
 
 /// How the generated code computes the output.
@@ -95,7 +108,10 @@ pub enum LutSizing {
         /// Most points per input.
         max_per_input: usize,
     },
-    /// 33 points per input for up to two inputs, fewer for more (≤ 65,536 entries).
+    /// The smallest uniform grid whose measured error is at most
+    /// [`lut::DEFAULT_ERROR_FRACTION`] of each output's span, within
+    /// [`lut::DEFAULT_MAX_ENTRIES`] entries per table (the cap itself when the target
+    /// needs more; the file and `--json` state the target and the bound reached).
     Default,
 }
 
@@ -128,11 +144,20 @@ pub struct Generated {
     pub files: Vec<(String, String)>,
     /// Table points per input (lut only).
     pub table_size: Option<Vec<usize>>,
-    /// Largest |generated − core f64| found on the probe set (lut: plus a 10 % margin),
-    /// the largest over the outputs.
+    /// Largest |generated − reference| found on the probe set (lut: plus a 10 % margin),
+    /// the largest over the outputs. The reference is the contract the variant
+    /// implements: the core's f64 evaluation for eval and lut (whose table holds the
+    /// core's values; a controller step clamps after it), the core clamped to the output
+    /// range for q15 (whose codes span that range, so its table saturates).
     pub max_abs_error: f64,
     /// The same, per output.
     pub output_errors: Vec<f64>,
+    /// The error a table was sized for, in output units (the smallest over the outputs),
+    /// when its size came from a target rather than `--lut-size`.
+    pub error_target: Option<f64>,
+    /// Per output, the share of the input box (a uniform grid of about 20,000 points)
+    /// where the core's output leaves the output range.
+    pub out_of_range_share: Vec<f64>,
     /// Number of probe points.
     pub probe_points: usize,
 }
@@ -145,9 +170,27 @@ pub fn generate(
     opts: &Options,
 ) -> Result<Generated, CodegenError> {
     names::check_name(&opts.name)?;
-    if let Variant::LutQ15(sizing) = &opts.variant {
-        return generate_q15(fis, reference, src, opts, sizing);
-    }
+    let out_of_range_share = measure::out_of_range_share(fis, &mut *reference);
+    let Variant::LutQ15(sizing) = &opts.variant else {
+        return generate_f32(fis, reference, src, opts, out_of_range_share);
+    };
+    // Q15 codes span the output range: the table saturates, so its contract is the core's
+    // output clamped to that range, and that is what it is sized and measured against.
+    let range = fis.outputs[0].range;
+    let mut clamped = |x: &[f64], y: &mut [f64]| {
+        reference(x, y);
+        y[0] = y[0].clamp(range[0], range[1]);
+    };
+    generate_q15(fis, &mut clamped, src, opts, sizing, out_of_range_share)
+}
+
+fn generate_f32(
+    fis: &SystemSpec,
+    reference: Reference,
+    src: &Source,
+    opts: &Options,
+    out_of_range_share: Vec<f64>,
+) -> Result<Generated, CodegenError> {
     let (mut model, table_size) = emit::EmitModel::build(fis, reference, opts)?;
     let (output_errors, probe_points) = match &model.kind {
         emit::EmitKind::Eval(t) => {
@@ -156,14 +199,18 @@ pub fn generate(
         emit::EmitKind::Lut(t) => measure::lut_error_of(reference, t, &model.lo, &model.hi),
     };
     let max_abs_error = output_errors.iter().copied().fold(0.0, f64::max);
-    model.header = emit::header_lines(
-        fis,
-        src,
-        opts,
-        table_size.as_deref(),
-        &output_errors,
-        probe_points,
-    );
+    let error_target = match &opts.variant {
+        Variant::Lut(sizing) => lut::target_of(fis, sizing),
+        _ => None,
+    };
+    let measured = emit::Measured {
+        size: table_size.as_deref(),
+        errors: &output_errors,
+        probes: probe_points,
+        target: error_target,
+        out_of_range: &out_of_range_share,
+    };
+    model.header = emit::header_lines(fis, src, opts, &measured);
     let files = match opts.lang {
         Lang::C => c::render(&model)?,
         Lang::Rust => rust::render(&model)?,
@@ -173,6 +220,8 @@ pub fn generate(
         table_size,
         max_abs_error,
         output_errors,
+        error_target,
+        out_of_range_share,
         probe_points,
     })
 }
@@ -186,6 +235,7 @@ fn generate_q15(
     src: &Source,
     opts: &Options,
     sizing: &LutSizing,
+    out_of_range_share: Vec<f64>,
 ) -> Result<Generated, CodegenError> {
     q15::check(fis)?;
     if opts.controller.is_some() {
@@ -199,12 +249,22 @@ fn generate_q15(
     let size = emit::lut_size(fis, reference, &lo, &hi, sizing)?;
     let table = q15::build(fis, reference, &size);
     let (max_abs_error, probe_points) = q15::error(&table, reference, Q15_PROBES);
-    let header = emit::header_lines(fis, src, opts, Some(&size), &[max_abs_error], probe_points);
+    let error_target = lut::target_of(fis, sizing);
+    let measured = emit::Measured {
+        size: Some(&size),
+        errors: &[max_abs_error],
+        probes: probe_points,
+        target: error_target,
+        out_of_range: &out_of_range_share,
+    };
+    let header = emit::header_lines(fis, src, opts, &measured);
     Ok(Generated {
         files: q15::render(&table, &opts.name, &header, opts.lang)?,
         table_size: Some(size),
         max_abs_error,
         output_errors: vec![max_abs_error],
+        error_target,
+        out_of_range_share,
         probe_points,
     })
 }

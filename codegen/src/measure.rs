@@ -144,6 +144,54 @@ pub fn eval_error(
     (worst, count)
 }
 
+/// Per output, the share of a uniform grid of about 20,000 points over the input box
+/// (both ends of each range included) where `reference` leaves the output's range.
+pub fn out_of_range_share(fis: &crate::spec::SystemSpec, reference: Reference) -> Vec<f64> {
+    let n = fis.n_inputs();
+    let m = fis.n_outputs();
+    let per = (EVAL_PROBES.powf(1.0 / n as f64).floor() as usize).clamp(2, 201);
+    let total = per
+        .checked_pow(n as u32)
+        .filter(|t| *t as f64 <= 2.0 * EVAL_PROBES);
+    let mut out = vec![0usize; m];
+    let mut x = vec![0.0f64; n];
+    let mut y = vec![0.0f64; m];
+    let mut probe = |x: &[f64], y: &mut [f64], out: &mut [usize]| {
+        reference(x, y);
+        for (j, o) in fis.outputs.iter().enumerate() {
+            if !(y[j] >= o.range[0] && y[j] <= o.range[1]) {
+                out[j] += 1;
+            }
+        }
+    };
+    let count = match total {
+        Some(total) => {
+            for idx in 0..total {
+                let mut rest = idx;
+                for i in (0..n).rev() {
+                    let r = fis.inputs[i].range;
+                    x[i] = crate::tables::grid_point(r[0], r[1], per, rest % per);
+                    rest /= per;
+                }
+                probe(&x, &mut y, &mut out);
+            }
+            total
+        }
+        None => {
+            let mut rng = Lcg::new();
+            for _ in 0..EVAL_PROBES as usize {
+                for (i, v) in x.iter_mut().enumerate() {
+                    let r = fis.inputs[i].range;
+                    *v = r[0] + (r[1] - r[0]) * rng.unit();
+                }
+                probe(&x, &mut y, &mut out);
+            }
+            EVAL_PROBES as usize
+        }
+    };
+    out.into_iter().map(|c| c as f64 / count as f64).collect()
+}
+
 /// A fixed-seed 64-bit LCG (Knuth's MMIX constants): deterministic probe points.
 pub(crate) struct Lcg(u64);
 

@@ -98,7 +98,46 @@ const KEYWORDS: &[&str] = &[
     "std",
 ];
 
-/// Checks that `name` can name files, C symbols and a Rust module.
+/// The C standard library's headers (C89 through C23), without `.h`: a generated
+/// `<name>.h` of one of these names would shadow the system header for every file
+/// compiled with the output directory on its include path.
+const C_HEADERS: &[&str] = &[
+    "assert",
+    "complex",
+    "ctype",
+    "errno",
+    "fenv",
+    "float",
+    "inttypes",
+    "iso646",
+    "limits",
+    "locale",
+    "math",
+    "setjmp",
+    "signal",
+    "stdalign",
+    "stdarg",
+    "stdatomic",
+    "stdbit",
+    "stdbool",
+    "stdckdint",
+    "stddef",
+    "stdint",
+    "stdio",
+    "stdlib",
+    "stdnoreturn",
+    "string",
+    "tgmath",
+    "threads",
+    "time",
+    "uchar",
+    "wchar",
+    "wctype",
+];
+
+/// Checks that `name` can name files, C symbols and a Rust module: a C identifier, not
+/// a keyword of C, C++ or Rust, not one C reserves (a leading `_` makes the header guard
+/// `_NAME_H`, reserved as `_` and a capital), and not the name of a C standard header.
 pub fn check_name(name: &str) -> Result<(), CodegenError> {
     let bad = |m: &str| {
         Err(CodegenError::Option {
@@ -120,10 +159,13 @@ pub fn check_name(name: &str) -> Result<(), CodegenError> {
     if KEYWORDS.contains(&name) {
         return bad("is a C, C++ or Rust keyword");
     }
-    if name.starts_with("__")
-        || (name.starts_with('_') && name.chars().nth(1).is_some_and(|c| c.is_ascii_uppercase()))
-    {
-        return bad("is reserved in C (leading __ or _ and a capital)");
+    if name.starts_with('_') {
+        return bad("starts with _: C reserves the header guard it makes (_ and a capital) and names with __");
+    }
+    if C_HEADERS.contains(&name) {
+        return bad(
+            "is the name of a C standard header: the generated .h would shadow the system header",
+        );
     }
     if name.len() > 48 {
         return bad("is longer than 48 characters");
@@ -172,8 +214,8 @@ pub fn comment_text(text: &str) -> String {
 }
 
 /// `text` made a C identifier: other characters become `_`; a leading digit, a leading
-/// `_` or an empty result gets the prefix `anfis_`; a keyword gets the suffix `_`; the
-/// result is cut to 48 characters. [`check_name`] accepts every result.
+/// `_` or an empty result gets the prefix `anfis_`; a keyword or a C header's name gets
+/// the suffix `_`; the result is cut to 48 characters. [`check_name`] accepts every result.
 pub fn c_identifier(text: &str) -> String {
     let mut s: String = text
         .chars()
@@ -189,7 +231,7 @@ pub fn c_identifier(text: &str) -> String {
         s.insert_str(0, "anfis_");
     }
     s.truncate(47);
-    if KEYWORDS.contains(&s.as_str()) {
+    if KEYWORDS.contains(&s.as_str()) || C_HEADERS.contains(&s.as_str()) {
         s.push('_');
     }
     s
@@ -210,6 +252,8 @@ mod tests {
             "fn",
             "a\nb",
             "ünïcode",
+            "math",
+            "stdint",
             &"z".repeat(80),
         ] {
             let id = c_identifier(t);
@@ -217,5 +261,11 @@ mod tests {
         }
         assert_eq!(c_identifier("altitude"), "altitude");
         assert_eq!(c_identifier("my model"), "my_model");
+        assert_eq!(c_identifier("math"), "math_");
+        for bad in [
+            "_", "_math", "_stdint", "__x", "_X", "math", "errno", "assert", "stdint",
+        ] {
+            assert!(check_name(bad).is_err(), "{bad}");
+        }
     }
 }

@@ -86,3 +86,12 @@ impl LutTable {
         &self.values[j * e..(j + 1) * e]
     }
 }
+
+/// Grid coordinate k of input i (exact at both ends).
+pub fn grid_point(lo: f64, hi: f64, size: usize, k: usize) -> f64 {
+    if k + 1 == size {
+        hi
+    } else {
+        lo + (hi - lo) * k as f64 / (size - 1) as f64
+    }
+}

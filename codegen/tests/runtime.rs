@@ -160,10 +160,14 @@ fn lut_error_target_picks_a_grid_that_meets_it() {
 
 #[test]
 fn names_must_be_identifiers() {
-    for bad in ["", "1abc", "a-b", "static", "fn", "__x", "_X", "é"] {
+    // A leading `_` makes the header guard `_X_H` (reserved: `_` and a capital), and a C
+    // standard header's name would shadow it.
+    for bad in [
+        "", "1abc", "a-b", "static", "fn", "__x", "_X", "_x", "é", "math", "stdio",
+    ] {
         assert!(names::check_name(bad).is_err(), "{bad}");
     }
-    for good in ["altitude", "alt_lut2", "_x"] {
+    for good in ["altitude", "alt_lut2", "x_", "math_"] {
         assert!(names::check_name(good).is_ok(), "{good}");
     }
 }

@@ -7,6 +7,7 @@
  * output: u in [-39.333078857326726, 58.0640103056418]
  * variant: eval (25 rules, 10 input MFs; single precision, <math.h> expf/powf/fabsf)
  * max |error| vs the core's f64 evaluation: 2.672e-5 on 33477 probe points
+ * the core leaves the range of u on 5.1 % of the input box (uniform grid)
  * controller: e = setpoint - measurement, de filtered (tustin) with N = 114.286 1/s at Ts = 0.01 s, feed-forward 0.0, output clamped to [-39.333078857326726, 58.0640103056418], reset x_f = e
  * integral action: u += Ki*s with Ki = 32.4667735609705, s += Ts*e after use, |Ki*s| <= 2.6487000000000003
  */

@@ -7,6 +7,8 @@
  * output: u in [-39.333078857326726, 58.0640103056418]
  * variant: lut 60x60 multilinear, 3600 entries (single precision)
  * interpolation error bound (max on probes off the grid, +10 %) vs the core's f64 evaluation: 4.634e-1 on 170569 probe points
+ * table sized for an error of at most 4.870e-1 (output units) within 16641 entries per table; met with 3600 entries
+ * the core leaves the range of u on 5.1 % of the input box (uniform grid)
  * controller: e = setpoint - measurement, de filtered (tustin) with N = 114.286 1/s at Ts = 0.01 s, feed-forward 0.0, output clamped to [-39.333078857326726, 58.0640103056418], reset x_f = e
  * integral action: u += Ki*s with Ki = 32.4667735609705, s += Ts*e after use, |Ki*s| <= 2.6487000000000003
  */

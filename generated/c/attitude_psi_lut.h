@@ -7,6 +7,8 @@
  * output: u in [-13.469743829773677, 14.484055614732487]
  * variant: lut 129x129 multilinear, 16641 entries (single precision)
  * interpolation error bound (max on probes off the grid, +10 %) vs the core's f64 evaluation: 5.013e-1 on 147456 probe points
+ * table sized for an error of at most 1.398e-1 (output units) within 16641 entries per table; not met: the cap was reached, the bound above is what this size gives
+ * the core leaves the range of u on 47.1 % of the input box (uniform grid)
  * controller: e = setpoint - measurement, de filtered (tustin) with N = 114.286 1/s at Ts = 0.01 s, feed-forward 0.0, output clamped to [-13.469743829773677, 14.484055614732487], reset x_f = 0
  */
 #ifndef ATTITUDE_PSI_LUT_H

@@ -7,6 +7,8 @@ use std::fmt::Write as _;
 use std::path::Path;
 use std::process::Command;
 
+use crate::error::NativeError;
+
 /// Start-up code: vector table, FPU enable through CPACR, .bss, semihosting, exit.
 pub const START_C: &str = include_str!("../arm/start.c");
 /// Linker script: code and data in SSRAM1 at 0 (QEMU loads them), stack in SSRAM2.
@@ -59,7 +61,7 @@ pub fn available() -> bool {
 
 /// What a run printed.
 #[derive(Debug, Clone, PartialEq, Eq)]
-pub struct Run {
+pub struct Measured {
     /// Output bit patterns, vector by vector, one per output.
     pub outputs: Vec<u32>,
     /// Deepest stack the evaluations used (ARM only).
@@ -69,14 +71,14 @@ pub struct Run {
 }
 
 /// Parses a harness's output.
-pub fn parse(out: &str) -> Result<Run, String> {
-    let mut r = Run {
+pub fn parse(out: &str) -> Result<Measured, NativeError> {
+    let mut r = Measured {
         outputs: Vec::new(),
         stack_bytes: None,
         instructions_per_eval: None,
     };
     for line in out.lines() {
-        let bad = || format!("unexpected harness output `{line}`");
+        let bad = || NativeError::Protocol(format!("unexpected harness output `{line}`"));
         if let Some(v) = line.strip_prefix("stack ") {
             r.stack_bytes = Some(v.trim().parse().map_err(|_| bad())?);
         } else if let Some(v) = line.strip_prefix("instructions ") {
@@ -89,17 +91,19 @@ pub fn parse(out: &str) -> Result<Run, String> {
     Ok(r)
 }
 
-fn run_command(cmd: &mut Command) -> Result<String, String> {
-    let o = cmd.output().map_err(|e| format!("{cmd:?}: {e}"))?;
+fn run_command(cmd: &mut Command) -> Result<String, NativeError> {
+    let o = cmd
+        .output()
+        .map_err(|e| NativeError::Tool(format!("{cmd:?}: {e}")))?;
     if !o.status.success() {
-        return Err(format!(
+        return Err(NativeError::Tool(format!(
             "{cmd:?} failed ({}):\n{}{}",
             o.status,
             String::from_utf8_lossy(&o.stdout),
             String::from_utf8_lossy(&o.stderr)
-        ));
+        )));
     }
-    String::from_utf8(o.stdout).map_err(|e| e.to_string())
+    String::from_utf8(o.stdout).map_err(|e| NativeError::Protocol(e.to_string()))
 }
 
 /// Builds the generated `c` (its header beside it) with [`harness`] over `vectors` for
@@ -110,11 +114,11 @@ pub fn run_on(
     vectors: &[Vec<f32>],
     scratch: &Path,
     cflags: &[&str],
-) -> Result<Run, String> {
+) -> Result<Measured, NativeError> {
     let stem = c
         .file_stem()
         .and_then(|s| s.to_str())
-        .ok_or("the C file has no name")?;
+        .ok_or_else(|| NativeError::Missing(c.to_path_buf()))?;
     parse(&run_main(
         board,
         &harness(stem, vectors),
@@ -132,17 +136,17 @@ pub fn run_main(
     c: &Path,
     scratch: &Path,
     cflags: &[&str],
-) -> Result<String, String> {
+) -> Result<String, NativeError> {
     let stem = c
         .file_stem()
         .and_then(|s| s.to_str())
-        .ok_or("the C file has no name")?;
-    std::fs::create_dir_all(scratch).map_err(|e| e.to_string())?;
+        .ok_or_else(|| NativeError::Missing(c.to_path_buf()))?;
+    std::fs::create_dir_all(scratch).map_err(|e| NativeError::io(scratch, e))?;
     let write = |name: &str, text: &str| {
         let p = scratch.join(name);
         std::fs::write(&p, text)
+            .map_err(|e| NativeError::io(&p, e))
             .map(|_| p)
-            .map_err(|e| e.to_string())
     };
     let start = write("start.c", START_C)?;
     let link = write("link.ld", LINK_LD)?;
@@ -169,6 +173,52 @@ pub fn run_main(
             .args(["-icount", "shift=0", "-kernel"])
             .arg(&elf),
     )
+}
+
+/// The probe vectors of [`profile_m4f`] over input ranges `ranges`: a grid of 9 points
+/// per input for up to two inputs, 3 for up to four, else the midpoint and each range's
+/// two ends with the other inputs at their midpoints.
+pub fn probe_grid(ranges: &[[f64; 2]]) -> Vec<Vec<f32>> {
+    let n = ranges.len();
+    let at = |i: usize, k: usize, per: usize| {
+        let r = ranges[i];
+        (r[0] + (r[1] - r[0]) * k as f64 / (per - 1) as f64) as f32
+    };
+    if n <= 4 {
+        let per: usize = if n <= 2 { 9 } else { 3 };
+        return (0..per.pow(n as u32))
+            .map(|idx| {
+                let mut rest = idx;
+                (0..n)
+                    .map(|i| {
+                        let k = rest % per;
+                        rest /= per;
+                        at(i, k, per)
+                    })
+                    .collect()
+            })
+            .collect();
+    }
+    let mid: Vec<f32> = (0..n).map(|i| at(i, 1, 3)).collect();
+    let mut v = vec![mid.clone()];
+    for i in 0..n {
+        for k in [0, 2] {
+            let mut x = mid.clone();
+            x[i] = at(i, k, 3);
+            v.push(x);
+        }
+    }
+    v
+}
+
+/// Stack and instructions per evaluation of the generated C `c` on the emulated
+/// Cortex-M4F over [`probe_grid`] of `ranges` (`-std=c99 -O2`), built in a scratch
+/// directory under the system's temporary directory that is removed afterwards.
+pub fn profile_m4f(c: &Path, ranges: &[[f64; 2]]) -> Result<Measured, NativeError> {
+    let scratch = std::env::temp_dir().join(format!("anfis-m4f-profile-{}", std::process::id()));
+    let run = run_on(&M4F, c, &probe_grid(ranges), &scratch, &["-std=c99"]);
+    let _ = std::fs::remove_dir_all(&scratch);
+    run
 }
 
 /// A C `main` for the generated `<name>.h`: `vs` as bit patterns, every output of every

@@ -4,10 +4,11 @@
 use std::io::{Read, Write};
 use std::path::Path;
 
+use crate::error::NativeError;
 use crate::library::{Controllers, Instance};
 use crate::protocol::{read_f32s, write_f32s, RESET, STEP};
 
-fn fresh(c: &Controllers) -> Result<[Instance<'_>; 4], String> {
+fn fresh(c: &Controllers) -> Result<[Instance<'_>; 4], NativeError> {
     Ok([
         c.instance(0)?,
         c.instance(1)?,
@@ -23,10 +24,10 @@ pub fn serve(
     sets: &[String; 4],
     input: &mut dyn Read,
     output: &mut dyn Write,
-) -> Result<(), String> {
+) -> Result<(), NativeError> {
     let controllers = Controllers::load(lib, sets)?;
     let mut axes = fresh(&controllers)?;
-    let io = |e: std::io::Error| format!("host pipe: {e}");
+    let io = |e: std::io::Error| NativeError::Protocol(format!("host pipe: {e}"));
     let mut op = [0u8; 1];
     loop {
         match input.read(&mut op) {
@@ -45,7 +46,11 @@ pub fn serve(
                 let u: [f32; 4] = std::array::from_fn(|k| axes[k].step(v[k], v[4 + k]));
                 write_f32s(output, &u).map_err(io)?;
             }
-            other => return Err(format!("host: unknown request {other}")),
+            other => {
+                return Err(NativeError::Protocol(format!(
+                    "host: unknown request {other}"
+                )))
+            }
         }
         output.flush().map_err(io)?;
     }

@@ -16,6 +16,7 @@
 
 pub mod compile;
 pub mod cortex_m;
+pub mod error;
 pub mod host;
 pub mod library;
 pub mod loader;
@@ -23,4 +24,5 @@ pub mod protocol;
 pub mod proxy;
 pub mod toolchain;
 
+pub use error::NativeError;
 pub use loader::NativeLoader;

@@ -7,6 +7,8 @@ use std::ffi::c_void;
 use std::path::Path;
 use std::ptr::NonNull;
 
+use crate::error::NativeError;
+
 type NewFn = unsafe extern "C" fn() -> *mut c_void;
 type StepFn = unsafe extern "C" fn(*mut c_void, f32, f32) -> f32;
 type FreeFn = unsafe extern "C" fn(*mut c_void);
@@ -30,7 +32,7 @@ pub struct Instance<'lib> {
     entry: &'lib Entry,
 }
 
-fn symbol<T: Copy>(lib: &libloading::Library, name: &str) -> Result<T, String> {
+fn symbol<T: Copy>(lib: &libloading::Library, name: &str) -> Result<T, NativeError> {
     // SAFETY: `T` is one of this module's function-pointer types, and every symbol looked
     // up here is declared with exactly that signature by the shim templates of
     // anfis-codegen (`c_ffi_shim.tmpl`, `rust_ffi_lib.tmpl`), which the library was built
@@ -38,18 +40,18 @@ fn symbol<T: Copy>(lib: &libloading::Library, name: &str) -> Result<T, String> {
     unsafe {
         lib.get::<T>(format!("{name}\0").as_bytes())
             .map(|s| *s)
-            .map_err(|e| format!("{name}: {e}"))
+            .map_err(|e| NativeError::Library(format!("{name}: {e}")))
     }
 }
 
 impl Controllers {
     /// Loads `path` and looks up the entry points of every set in `sets`.
-    pub fn load(path: &Path, sets: &[String]) -> Result<Controllers, String> {
+    pub fn load(path: &Path, sets: &[String]) -> Result<Controllers, NativeError> {
         // SAFETY: the library is one this process's parent just built from generated
         // sources and the shim; loading it runs no initializers beyond the C and Rust
         // runtimes'.
         let lib = unsafe { libloading::Library::new(path) }
-            .map_err(|e| format!("loading {}: {e}", path.display()))?;
+            .map_err(|e| NativeError::Library(format!("loading {}: {e}", path.display())))?;
         let mut entries = Vec::with_capacity(sets.len());
         for s in sets {
             entries.push(Entry {
@@ -62,11 +64,16 @@ impl Controllers {
     }
 
     /// A fresh controller of set `k` (its filter primes itself on the first step).
-    pub fn instance(&self, k: usize) -> Result<Instance<'_>, String> {
-        let entry = self.entries.get(k).ok_or("no such set")?;
+    pub fn instance(&self, k: usize) -> Result<Instance<'_>, NativeError> {
+        let entry = self
+            .entries
+            .get(k)
+            .ok_or_else(|| NativeError::Library(format!("no set {k} in the library")))?;
         // SAFETY: `new` takes nothing and returns an owned, zero-initialized state or null.
         let p = unsafe { (entry.new)() };
-        let state = NonNull::new(p).ok_or("the controller's state could not be allocated")?;
+        let state = NonNull::new(p).ok_or_else(|| {
+            NativeError::Library("the controller's state could not be allocated".into())
+        })?;
         Ok(Instance { state, entry })
     }
 }

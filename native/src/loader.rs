@@ -5,7 +5,9 @@ use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
-use anfis_study::firmware::{AxisSteps, FirmwareLoader, FirmwareRun, Lang};
+use anfis_study::firmware::{AxisSteps, FirmwareError, FirmwareLoader, FirmwareRun, Lang};
+
+use crate::error::NativeError;
 
 use crate::proxy::Hosted;
 
@@ -16,7 +18,7 @@ pub type HostCommand = Box<dyn Fn(&Path, &[String; 4]) -> Command>;
 pub struct NativeLoader {
     scratch: PathBuf,
     host: HostCommand,
-    built: BTreeMap<(PathBuf, Lang), Result<PathBuf, String>>,
+    built: BTreeMap<(PathBuf, Lang), Result<PathBuf, NativeError>>,
 }
 
 impl NativeLoader {
@@ -30,7 +32,7 @@ impl NativeLoader {
         }
     }
 
-    fn library(&mut self, generated: &Path, lang: Lang) -> Result<PathBuf, String> {
+    fn library(&mut self, generated: &Path, lang: Lang) -> Result<PathBuf, NativeError> {
         let key = (generated.to_path_buf(), lang);
         if let Some(r) = self.built.get(&key) {
             return r.clone();
@@ -51,7 +53,11 @@ impl NativeLoader {
 }
 
 impl FirmwareLoader for NativeLoader {
-    fn load(&mut self, generated: &Path, run: FirmwareRun) -> Result<Box<dyn AxisSteps>, String> {
+    fn load(
+        &mut self,
+        generated: &Path,
+        run: FirmwareRun,
+    ) -> Result<Box<dyn AxisSteps>, FirmwareError> {
         let lib = self.library(generated, run.lang)?;
         let cmd = (self.host)(&lib, &run.sets());
         Ok(Box::new(Hosted::spawn(cmd, run.name().to_string())?))

@@ -5,7 +5,7 @@
 use std::io::{BufReader, BufWriter, Write};
 use std::process::{Child, ChildStdin, ChildStdout, Command, Stdio};
 
-use anfis_study::firmware::AxisSteps;
+use anfis_study::firmware::{AxisSteps, FirmwareError};
 
 use crate::protocol::{read_f32s, write_f32s, RESET, STEP};
 
@@ -19,15 +19,16 @@ pub struct Hosted {
 
 impl Hosted {
     /// Starts `cmd` (a host process speaking [`crate::protocol`]); `what` names it in errors.
-    pub fn spawn(mut cmd: Command, what: String) -> Result<Hosted, String> {
+    pub fn spawn(mut cmd: Command, what: String) -> Result<Hosted, FirmwareError> {
         let mut child = cmd
             .stdin(Stdio::piped())
             .stdout(Stdio::piped())
             .stderr(Stdio::piped())
             .spawn()
-            .map_err(|e| format!("{what}: starting the host process: {e}"))?;
-        let to = BufWriter::new(child.stdin.take().ok_or("no stdin")?);
-        let from = BufReader::new(child.stdout.take().ok_or("no stdout")?);
+            .map_err(|e| FirmwareError::Load(format!("{what}: starting the host process: {e}")))?;
+        let piped = || FirmwareError::Load(format!("{what}: the host process has no pipes"));
+        let to = BufWriter::new(child.stdin.take().ok_or_else(piped)?);
+        let from = BufReader::new(child.stdout.take().ok_or_else(piped)?);
         let mut h = Hosted {
             child,
             to,
@@ -40,7 +41,7 @@ impl Hosted {
     }
 
     /// Why the child is gone: its exit status or signal, and what it printed.
-    fn died(&mut self, io: std::io::Error) -> String {
+    fn died(&mut self, io: std::io::Error) -> FirmwareError {
         let status = match self.child.wait() {
             Ok(s) => describe(s),
             Err(_) => "status unknown".into(),
@@ -55,10 +56,10 @@ impl Hosted {
         } else {
             format!(": {}", err.lines().take(3).collect::<Vec<_>>().join(" / "))
         };
-        format!(
+        FirmwareError::Host(format!(
             "{}: the generated code's host process {status} ({io}){err}",
             self.what
-        )
+        ))
     }
 
     fn exchange(&mut self, request: &[u8]) -> std::io::Result<()> {
@@ -96,14 +97,18 @@ fn describe(s: std::process::ExitStatus) -> String {
 }
 
 impl AxisSteps for Hosted {
-    fn reset(&mut self) -> Result<(), String> {
+    fn reset(&mut self) -> Result<(), FirmwareError> {
         let r = self
             .exchange(&[RESET])
             .and_then(|_| std::io::Read::read_exact(&mut self.from, &mut [0u8; 1]));
         r.map_err(|e| self.died(e))
     }
 
-    fn step(&mut self, setpoint: [f32; 4], measurement: [f32; 4]) -> Result<[f32; 4], String> {
+    fn step(
+        &mut self,
+        setpoint: [f32; 4],
+        measurement: [f32; 4],
+    ) -> Result<[f32; 4], FirmwareError> {
         let mut req = vec![STEP];
         let mut v = [0.0f32; 8];
         v[..4].copy_from_slice(&setpoint);

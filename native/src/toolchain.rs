@@ -63,3 +63,29 @@ pub fn cortex_m4f_size(c: &Path, scratch: &Path) -> Option<Size> {
         bss: f[2],
     })
 }
+
+/// The Cortex-M4F figures of the generated C `c` over inputs of `ranges`: its size, and
+/// with `profile` (and QEMU installed) the stack and instructions per evaluation on the
+/// emulated core; `None` when the cross-compiler is missing or the build fails.
+pub fn m4f_figures(
+    c: &Path,
+    ranges: &[[f64; 2]],
+    profile: bool,
+) -> Option<anfis_study::firmware::CortexM4f> {
+    let size = cortex_m4f_size(c, &std::env::temp_dir())?;
+    let run = (profile && crate::cortex_m::available())
+        .then(|| crate::cortex_m::profile_m4f(c, ranges).ok())
+        .flatten();
+    Some(anfis_study::firmware::CortexM4f {
+        flash_bytes: size.flash(),
+        ram_bytes: size.ram(),
+        text: size.text,
+        data: size.data,
+        bss: size.bss,
+        stack_bytes: run.as_ref().and_then(|r| r.stack_bytes),
+        instructions_per_eval: run.as_ref().and_then(|r| r.instructions_per_eval),
+        instructions_counted_by: run
+            .as_ref()
+            .map(|_| crate::cortex_m::INSTRUCTIONS_COUNTED_BY),
+    })
+}

@@ -10,16 +10,8 @@ use anfis::quad::THESIS_DURATION;
 use serde::Serialize;
 
 use crate::cases::THESIS_CASE1;
-use crate::verify::CaseReport;
-
-/// Largest deviation (z [m], angles [rad]) the generated eval code may show from the
-/// ANFIS flight it stands for.
-pub const EVAL_FIDELITY_BOUND: f64 = 1e-3;
-
-/// Longest time a flight may spend with a motor at a PWM limit and still count as within
-/// the limits [s] (the thesis's design constraint is a feasible command; the clamp makes
-/// every command feasible, so the time spent clamped is what can be judged).
-pub const MAX_SATURATED_S: f64 = 0.5;
+use crate::criteria::{EVAL_FIDELITY_BOUND, MAX_SATURATED_S};
+use crate::flight::CaseReport;
 
 /// A settling-time claim of Case I.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
@@ -151,6 +143,15 @@ impl Claims {
             c_eval_fidelity: fidelity(fid, "c-eval"),
             rust_eval_fidelity: fidelity(fid, "rust-eval"),
         }
+    }
+
+    /// How many claims were checked: the four of the thesis cases, and each fidelity
+    /// bound asked for.
+    pub fn checked(&self) -> usize {
+        let fidelity = [&self.c_eval_fidelity, &self.rust_eval_fidelity];
+        // Case I (two), Case II and the PWM limits are always checked: a case not flown
+        // is a claim not met.
+        4 + fidelity.iter().filter(|f| f.is_some()).count()
     }
 
     /// The claims not met, one line each.

@@ -14,6 +14,7 @@ use anfis::metrics::{flight_metrics, FlightMetrics};
 use anfis::quad::{simulate, Controller, Plant, SimConfig, THESIS_DURATION};
 use serde::Serialize;
 
+use crate::criteria::{BAND_FLOOR, MAX_SATURATED_S, SETTLE_BY_S};
 use crate::flight::total_itae;
 use crate::models::ControllerModels;
 use crate::sets::SetFlight;
@@ -43,24 +44,9 @@ impl Contender<'_> {
     }
 }
 
-/// Per-axis floors of the 2 % band (z [m], φ, θ, ψ [rad]): 2 % of 1 m and of 10°, so that an
-/// axis that starts and stays near its setpoint is not failed for noise-level motion.
-pub const BAND_FLOOR: [f64; 4] = [
-    0.02,
-    0.2 * std::f64::consts::PI / 180.0,
-    0.2 * std::f64::consts::PI / 180.0,
-    0.2 * std::f64::consts::PI / 180.0,
-];
-
-/// When every axis must be inside its band [s], and stay there.
-pub const SETTLE_BY_S: f64 = 10.0;
-
-/// Longest time at a PWM limit of a successful flight [s].
-pub const MAX_SATURATED_S: f64 = 0.5;
-
 /// One flight's outcome.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Outcome {
+pub struct FlightOutcome {
     /// Summed ITAE (of the rows flown).
     pub itae: f64,
     /// Left the model's domain.
@@ -76,7 +62,7 @@ pub fn fly_set_flight(
     sim: &SimConfig,
     f: &SetFlight,
     c: &mut dyn Controller,
-) -> anfis::Result<Outcome> {
+) -> anfis::Result<FlightOutcome> {
     let plant = f.perturbation.apply(nominal.params())?;
     let cfg = f.perturbation.sim_config(&SimConfig {
         duration: THESIS_DURATION,
@@ -101,7 +87,7 @@ pub fn fly_set_flight(
             .filter(|r| r.t >= SETTLE_BY_S - 1e-9)
             .all(|r| e(r) <= band)
     });
-    Ok(Outcome {
+    Ok(FlightOutcome {
         itae: total_itae(&m),
         diverged,
         success: !diverged && settled && flight.saturated_s <= MAX_SATURATED_S,
@@ -111,8 +97,8 @@ pub fn fly_set_flight(
 /// A controller's figures on a set.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct SetFigures {
-    /// Share of successful flights.
-    pub success_rate: f64,
+    /// Share of successful flights (`null`: no flight flown).
+    pub success_rate: Option<f64>,
     /// Mean summed ITAE over the flights that did not diverge (`null`: none).
     pub mean_itae: Option<f64>,
     /// Largest summed ITAE of those.
@@ -122,15 +108,16 @@ pub struct SetFigures {
 }
 
 /// Summary of outcomes.
-pub fn figures(outcomes: &[Outcome]) -> SetFigures {
+pub fn figures(outcomes: &[FlightOutcome]) -> SetFigures {
     let done: Vec<f64> = outcomes
         .iter()
         .filter(|o| !o.diverged)
         .map(|o| o.itae)
         .collect();
-    let n = outcomes.len().max(1) as f64;
+    let n = outcomes.len() as f64;
     SetFigures {
-        success_rate: outcomes.iter().filter(|o| o.success).count() as f64 / n,
+        success_rate: (!outcomes.is_empty())
+            .then(|| outcomes.iter().filter(|o| o.success).count() as f64 / n),
         mean_itae: (!done.is_empty()).then(|| done.iter().sum::<f64>() / done.len() as f64),
         worst_itae: done.iter().copied().reduce(f64::max),
         diverged: outcomes.len() - done.len(),
@@ -144,7 +131,7 @@ pub fn fly_set(
     sim: &SimConfig,
     set: &[SetFlight],
     contenders: &[&Contender],
-) -> anfis::Result<Vec<Vec<Outcome>>> {
+) -> anfis::Result<Vec<Vec<FlightOutcome>>> {
     let nf = set.len();
     let all = anfis::par::map_chunks(contenders.len() * nf, 1, |k, _| {
         let (c, f) = (k / nf, k % nf);

@@ -110,7 +110,7 @@ impl<'a> StepController<'a> {
 impl Controller for StepController<'_> {
     fn reset(&mut self, m: &Measurement) {
         if let Err(e) = self.steps.reset() {
-            self.fault.get_or_insert(e);
+            self.fault.get_or_insert(e.to_string());
         }
         self.signals.reset(m.controlled());
     }
@@ -124,7 +124,7 @@ impl Controller for StepController<'_> {
             None => match self.steps.step(sp, y.map(|v| v as f32)) {
                 Ok(u) => u.map(|v| v as f64),
                 Err(why) => {
-                    self.fault = Some(why);
+                    self.fault = Some(why.to_string());
                     [f64::NAN; 4]
                 }
             },

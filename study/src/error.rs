@@ -1,6 +1,8 @@
-//! The study's errors: the core's input errors, code-generation refusals, firmware that
-//! could not be built or loaded, and — a different kind — a verification that ran and
-//! found a claim or a fidelity bound not met.
+//! The study's errors: the core's input errors and code-generation refusals, and — a
+//! different kind — a verification that ran and found a claim or a fidelity bound not
+//! met. (Generated code that could not be built or loaded is not an error of the study:
+//! a verification records it as a failure, [`crate::firmware::FirmwareError`], and goes
+//! on.)
 
 use std::path::PathBuf;
 
@@ -11,29 +13,27 @@ pub enum Error {
     #[error(transparent)]
     Core(#[from] anfis::Error),
     /// The code generator refused a model or a request.
-    #[error("{}: {source}", path.display())]
+    // `why` is not a `#[source]`: the message already holds it, and a source would make
+    // an error chain print it twice.
+    #[error("{}: {why}", path.display())]
     Codegen {
         /// The model file.
         path: PathBuf,
         /// Why.
-        source: anfis_codegen::CodegenError,
+        why: anfis_codegen::CodegenError,
     },
-    /// Generated code could not be built, loaded or run.
-    #[error("{0}")]
-    Firmware(String),
 }
 
 /// Shorthand result type.
 pub type Result<T, E = Error> = std::result::Result<T, E>;
 
 impl Error {
-    /// Whether the user's input caused it (exit code 2 either way; kept apart so callers
-    /// can tell "fix your input" from "your machine could not run this").
-    pub fn is_input(&self) -> bool {
-        matches!(
-            self,
-            Error::Core(anfis::Error::Input { .. }) | Error::Codegen { .. }
-        )
+    /// The generator's refusal of the model at `path`.
+    pub fn codegen(path: &std::path::Path, why: anfis_codegen::CodegenError) -> Error {
+        Error::Codegen {
+            path: path.to_path_buf(),
+            why,
+        }
     }
 }
 

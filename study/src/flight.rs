@@ -1,20 +1,25 @@
-//! Flying a case and measuring it.
+//! Flying a case and measuring it: one controller's flight of a case ([`CaseRun`]) and
+//! the metrics of a case by controller ([`CaseReport`]), what the claims are measured on.
+
+use std::collections::BTreeMap;
 
 use anfis::metrics::{flight_metrics, FlightMetrics};
+use anfis::quad::InitialCondition;
 use anfis::quad::{idx, simulate, Controller, Flight, Plant, SimConfig};
+use serde::Serialize;
 
 use crate::cases::Case;
 
 /// One controller's flight of one case.
 #[derive(Debug, Clone)]
-pub struct Run {
+pub struct CaseRun {
     /// The flight (rows up to divergence, if any).
     pub flight: Flight,
     /// Its metrics.
     pub metrics: FlightMetrics,
 }
 
-impl Run {
+impl CaseRun {
     /// Why the flight stopped early, if it did.
     pub fn diverged(&self) -> Option<&str> {
         self.flight.diverged.as_ref().map(|(_, why)| why.as_str())
@@ -27,10 +32,10 @@ pub fn fly(
     cfg: &SimConfig,
     case: &Case,
     c: &mut dyn Controller,
-) -> anfis::Result<Run> {
+) -> anfis::Result<CaseRun> {
     let flight = simulate(plant, cfg, &case.init.state(), c)?;
     let metrics = flight_metrics(&flight, [0.0; 4], cfg.sample_time);
-    Ok(Run { flight, metrics })
+    Ok(CaseRun { flight, metrics })
 }
 
 /// The largest deviation over the whole flight of (z [m], φ, θ, ψ [rad]) between two runs;
@@ -51,4 +56,18 @@ pub fn deviation(a: &Flight, b: &Flight) -> f64 {
 /// Sum of the four axes' ITAE of a run (z in m·s², angles in rad·s²).
 pub fn total_itae(m: &FlightMetrics) -> f64 {
     m.axes().iter().map(|a| a.itae).sum()
+}
+
+/// Metrics of one case, by controller.
+#[derive(Debug, Clone, Serialize)]
+pub struct CaseReport {
+    /// Case name.
+    pub name: String,
+    /// Initial condition.
+    pub init: InitialCondition,
+    /// Metrics per controller.
+    pub runs: BTreeMap<String, FlightMetrics>,
+    /// Controllers whose flight stopped early, with the reason.
+    #[serde(skip_serializing_if = "BTreeMap::is_empty")]
+    pub diverged: BTreeMap<String, String>,
 }

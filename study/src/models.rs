@@ -6,8 +6,8 @@ use std::path::{Path, PathBuf};
 
 use anfis::control::{FilterSettings, Integral};
 use anfis::fis::Fis;
-use anfis::io::model::Model;
-use anfis::Error;
+use anfis::format::model::Model;
+use anfis::{Axis, Error};
 
 /// The shipped models' file names.
 pub const SHIPPED: [&str; 2] = ["altitude.json", "attitude.json"];
@@ -15,6 +15,25 @@ pub const SHIPPED: [&str; 2] = ["altitude.json", "attitude.json"];
 pub const IMITATION: [&str; 2] = ["altitude-imitation.json", "attitude-imitation.json"];
 /// The tuned PID's gains file.
 pub const TUNED_PD: &str = "pd-tuned.json";
+/// The ANFIS tuning run's record.
+pub const TUNE_ANFIS_RUN: &str = "tune-anfis.json";
+/// The PID tuning run's record.
+pub const TUNE_PD_RUN: &str = "tune-pd.json";
+
+/// Which controller a command flies or tunes.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ControllerKind {
+    /// The PD (or PID) loops.
+    Pd,
+    /// The ANFIS models.
+    Anfis,
+}
+
+impl ControllerKind {
+    /// Both, with their names (`--controller`).
+    pub const ALL: [(ControllerKind, &'static str); 2] =
+        [(ControllerKind::Pd, "pd"), (ControllerKind::Anfis, "anfis")];
+}
 
 /// The two models and the filter their data was flown with.
 #[derive(Debug, Clone)]
@@ -69,8 +88,8 @@ impl ControllerModels {
     /// Reads and checks DIR/names[0] (altitude) and DIR/names[1] (attitude).
     pub fn load_named(dir: &Path, names: [&str; 2]) -> anfis::Result<ControllerModels> {
         let paths = [dir.join(names[0]), dir.join(names[1])];
-        let altitude = anfis::io::read_model(&paths[0])?;
-        let attitude = anfis::io::read_model(&paths[1])?;
+        let altitude = anfis::format::read_model(&paths[0])?;
+        let attitude = anfis::format::read_model(&paths[1])?;
         ControllerModels::new(altitude, attitude, paths)
     }
 
@@ -93,6 +112,8 @@ impl ControllerModels {
                 ));
             }
         }
+        altitude.check_loops(&paths[0], &[Axis::Z], "the altitude model")?;
+        attitude.check_loops(&paths[1], &Axis::ATTITUDE, "the attitude model")?;
         let names = |m: &Model| {
             m.fis
                 .inputs

@@ -9,11 +9,12 @@ use std::time::Instant;
 use anfis::control::PdSet;
 use anfis::design::{design, DesignReport, LoopChoice};
 use anfis::fis::Fis;
+use anfis::job::{TrainJob, Trained};
 use anfis::sweep::{collect, write_outputs, Sweep, SweepConfig};
-use anfis::train::{CheckedTrain, TrainJob, TrainSpec, Trained};
-use anfis::Error;
+use anfis::train::{CheckedTrain, TrainSpec};
+use anfis::{Axis, Error};
 use anfis_codegen::{LutSizing, Options, Variant};
-use serde::Deserialize;
+use serde::{Deserialize, Serialize};
 
 use crate::cases::RandomSet;
 use crate::firmware::{
@@ -26,7 +27,7 @@ use crate::tune::{
 use crate::verify::{verify, VerifyConfig, VerifyReport};
 
 /// Verification settings.
-#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct VerifySection {
     /// Random initial conditions flown (as `anfis verify --random`).
@@ -40,7 +41,7 @@ impl Default for VerifySection {
 }
 
 /// The pipeline file (`datasets/pipeline.json`).
-#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct PipelineConfig {
     /// Sweep configuration, relative to the pipeline file.
@@ -120,7 +121,9 @@ pub const LUT_ERROR_FRACTION: f64 = 0.005;
 /// size, and its file states the bound it reaches.
 pub const LUT_MAX_PER_INPUT: usize = 129;
 
-/// The models the pipeline trains: (name, dataset file).
+/// The models the pipeline trains, by name; each from the sweep's dataset
+/// ([`anfis::sweep::manifest::DATASETS`]) and written under [`SHIPPED`] or [`IMITATION`]
+/// in the same order.
 pub const MODELS: [&str; 2] = ["altitude", "attitude"];
 
 /// A finished stage and its wall time.
@@ -194,9 +197,7 @@ pub fn run(
     loader: &mut dyn FirmwareLoader,
     log: &mut dyn FnMut(&Stage, &str),
 ) -> crate::Result<Outcome> {
-    if out_dir.exists() && !out_dir.is_dir() {
-        return Err(Error::file(out_dir, None, "--out-dir is a file, not a directory").into());
-    }
+    anfis::io::check_output_dir(out_dir)?;
     let sweep = &cfg.sweep;
     let design = design(&sweep.plant, &PdSet::THESIS, &[LoopChoice::Given; 4])?;
     let open_loop = crate::thesis::open_loop_flights(&sweep.plant)?;
@@ -232,13 +233,15 @@ pub fn run(
         SHIPPED
     };
     let mut trained = Vec::new();
-    for ((name, stage), file) in MODELS
+    let datasets = anfis::sweep::manifest::DATASETS;
+    for (((name, stage), file), dataset) in MODELS
         .iter()
         .zip(["train-z", "train-att"])
         .zip(trained_names)
+        .zip(datasets)
     {
         let t = Instant::now();
-        let data = data_dir.join(format!("{name}.csv"));
+        let data = data_dir.join(dataset);
         let out = models_dir.join(file);
         let job = TrainJob {
             data: &data,
@@ -248,7 +251,7 @@ pub fn run(
             name: name.to_string(),
             out: &out,
         };
-        let run = anfis::train::job::run(&job, &mut |_| {})?;
+        let run = anfis::job::run(&job, &mut |_| {})?;
         let r = &run.result;
         let detail = format!(
             "{name}: best epoch {} train RMSE {:.6}",
@@ -350,25 +353,28 @@ pub fn run(
 /// Rust modules.
 fn generate_all(models_dir: &Path, gen_dir: &Path) -> crate::Result<Vec<GeneratedSet>> {
     let mut generated = Vec::new();
-    // (model file, set name, the loop it flies: None for z, Some(k) for φ, θ, ψ).
+    // (model file, set name, the attitude loop it flies: None for z).
+    let [altitude, attitude] = SHIPPED;
     let sets = [
-        ("altitude", LOOP_SETS[0], None),
-        ("attitude", LOOP_SETS[1], Some(0)),
-        ("attitude", LOOP_SETS[2], Some(1)),
-        ("attitude", LOOP_SETS[3], Some(2)),
+        (altitude, LOOP_SETS[0], None),
+        (attitude, LOOP_SETS[1], Some(Axis::Phi)),
+        (attitude, LOOP_SETS[2], Some(Axis::Theta)),
+        (attitude, LOOP_SETS[3], Some(Axis::Psi)),
     ];
-    for (model_name, set, axis) in sets {
-        let path = models_dir.join(format!("{model_name}.json"));
-        let model = anfis::io::read_model(&path)?;
+    for (file, set, axis) in sets {
+        let path = models_dir.join(file);
+        let model = anfis::format::read_model(&path)?;
+        // An untuned attitude model flies every loop as it is.
+        let axis = axis.filter(|_| model.has_axis_gains());
         let fis = axis_model(&model, &path, axis)?;
         let controller = controller_spec_for(&model, &path, axis)?;
         let span = fis.output().range[1] - fis.output().range[0];
         // The table is the same for both languages: size it once.
         let mut lut_size: Option<Vec<usize>> = None;
         for lang in [Lang::C, Lang::Rust] {
-            let (cg_lang, dir) = match lang {
-                Lang::C => (anfis_codegen::Lang::C, gen_dir.join("c")),
-                Lang::Rust => (anfis_codegen::Lang::Rust, gen_dir.join("rust/src")),
+            let dir = match lang {
+                Lang::C => gen_dir.join("c"),
+                Lang::Rust => gen_dir.join("rust/src"),
             };
             let sizing = match &lut_size {
                 Some(s) => LutSizing::Size(s.clone()),
@@ -379,7 +385,7 @@ fn generate_all(models_dir: &Path, gen_dir: &Path) -> crate::Result<Vec<Generate
             };
             for (variant, suffix) in [(Variant::Eval, "eval"), (Variant::Lut(sizing), "lut")] {
                 let opts = Options {
-                    lang: cg_lang,
+                    lang,
                     variant,
                     name: format!("{set}_{suffix}"),
                     controller: Some(controller.clone()),
@@ -402,13 +408,8 @@ fn generate_all(models_dir: &Path, gen_dir: &Path) -> crate::Result<Vec<Generate
         .filter(|g| g.lang == Lang::Rust)
         .map(|g| g.name.clone())
         .collect();
-    let files =
-        anfis_codegen::package::rust_crate("anfis-generated", &modules).map_err(|source| {
-            crate::Error::Codegen {
-                path: gen_dir.join("rust"),
-                source,
-            }
-        })?;
+    let files = anfis_codegen::package::rust_crate("anfis-generated", &modules)
+        .map_err(|why| crate::Error::codegen(&gen_dir.join("rust"), why))?;
     let crate_dir = gen_dir.join("rust");
     std::fs::create_dir_all(crate_dir.join("src")).map_err(|e| Error::io(&crate_dir, e))?;
     let set: Vec<(PathBuf, &[u8])> = files

@@ -18,7 +18,7 @@ use anfis::quad::{idx, simulate, Flight, Plant, PlantParams, SimConfig};
 use serde::Serialize;
 
 use crate::cases::{thesis_cases, Case};
-use crate::flight::{fly, Run};
+use crate::flight::{fly, CaseRun};
 
 /// A figure: a number in the row's unit, or a statement.
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -136,7 +136,7 @@ pub fn open_loop_flights(plant: &Plant) -> anfis::Result<Vec<(f64, Flight)>> {
 /// the thesis PD, `anfis`), as verify flew them.
 pub fn fidelity(
     plant: &Plant,
-    flights: &[BTreeMap<String, Run>],
+    flights: &[BTreeMap<String, CaseRun>],
 ) -> anfis::Result<Vec<FidelityRow>> {
     let mut t = Table(Vec::new(), String::new());
     let th = PlantParams::default();
@@ -441,7 +441,7 @@ pub fn readings(plant: &Plant, sample_time: f64) -> anfis::Result<Vec<Reading>> 
                         &mut PdController::new(plant, &PdSet::THESIS, &f, [0.0; 4]),
                     )
                 })
-                .collect::<anfis::Result<Vec<Run>>>()?;
+                .collect::<anfis::Result<Vec<CaseRun>>>()?;
             let end = runs[0]
                 .flight
                 .rows

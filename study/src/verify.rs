@@ -8,8 +8,7 @@ use std::collections::BTreeMap;
 use std::path::Path;
 
 use anfis::control::{Filtering, PdController, PdSet};
-use anfis::metrics::FlightMetrics;
-use anfis::quad::{InitialCondition, SimConfig, THESIS_DURATION};
+use anfis::quad::{SimConfig, THESIS_DURATION};
 use anfis::sweep::Sweep;
 use serde::Serialize;
 
@@ -17,8 +16,9 @@ use crate::cases::{thesis_cases, RandomSet};
 use crate::claims::Claims;
 use crate::contenders::{figures, fly_set, Contender, SetFigures};
 use crate::controllers::StepController;
+use crate::criteria::{GOAL_RATIO, GOAL_SUCCESS};
 use crate::firmware::{FirmwareLoader, FirmwareRun};
-use crate::flight::{deviation, fly, Run};
+use crate::flight::{deviation, fly, CaseReport, CaseRun};
 use crate::models::ControllerModels;
 use crate::sets::{SetFlight, SetSpec};
 use crate::thesis::{FidelityRow, Reading};
@@ -45,6 +45,65 @@ pub struct VerifyConfig<'a> {
     pub tuned_pd: Option<PdSet>,
     /// The robustness set: its size and what it is drawn from.
     pub robust: RobustSpec,
+}
+
+/// What `anfis verify` is asked, before its files are read.
+#[derive(Debug, Clone)]
+pub struct VerifyRequest<'a> {
+    /// The models' directory: the shipped models, and the imitation models and the tuned
+    /// PID's gains when they are there.
+    pub models: &'a Path,
+    /// The generated sets, laid out as `generated/`.
+    pub generated: &'a Path,
+    /// The sweep configuration.
+    pub sweep: &'a Path,
+    /// Random initial conditions.
+    pub random: usize,
+    /// Robustness flights.
+    pub robust: usize,
+    /// How the thesis PD computes ė.
+    pub thesis_pd: Filtering,
+    /// The generated runs to fly.
+    pub firmware: Vec<FirmwareRun>,
+}
+
+impl VerifyRequest<'_> {
+    /// Reads every file the request names and flies everything (see [`verify`]).
+    pub fn run(&self, loader: &mut dyn FirmwareLoader) -> anfis::Result<VerifyReport> {
+        RandomSet::check(self.random)?;
+        if self.robust > crate::cases::MAX_RANDOM {
+            return Err(anfis::Error::at(
+                "robust",
+                format!("at most {} flights", crate::cases::MAX_RANDOM),
+            ));
+        }
+        let models = ControllerModels::load(self.models)?;
+        let sweep = anfis::sweep::SweepConfig::load(self.sweep)?;
+        let imitation = ControllerModels::load_imitation(self.models)?;
+        let tuned_path = self.models.join(crate::models::TUNED_PD);
+        let tuned_pd = if tuned_path.is_file() {
+            let g: PdSet = anfis::io::json::read(&tuned_path)?;
+            g.check().map_err(|e| e.in_file(&tuned_path))?;
+            Some(g)
+        } else {
+            None
+        };
+        let cfg = VerifyConfig {
+            models: &models,
+            sweep: &sweep,
+            generated: self.generated,
+            random: RandomSet::new(self.random, sweep.raw.seed)?,
+            firmware: self.firmware.clone(),
+            thesis_pd: self.thesis_pd,
+            imitation: imitation.as_ref(),
+            tuned_pd,
+            robust: RobustSpec {
+                n: self.robust,
+                ..RobustSpec::default()
+            },
+        };
+        verify(&cfg, loader)
+    }
 }
 
 /// The robustness set.
@@ -130,6 +189,41 @@ pub struct RobustReport {
     pub diverged: PerController<usize>,
 }
 
+impl Goal {
+    /// Each part of the goal missed, one line (a part not measured is missed).
+    pub fn misses(&self) -> Vec<String> {
+        let pct = |v: Option<f64>| {
+            v.map_or_else(|| "not measured".into(), |v| format!("{:.0} %", 100.0 * v))
+        };
+        let ratio = |v: Option<f64>| v.map_or_else(|| "not measured".into(), |v| format!("{v:.3}"));
+        let mut out = Vec::new();
+        for (set, r) in [
+            ("random", self.random_itae_ratio),
+            ("robustness", self.robust_itae_ratio),
+        ] {
+            if !r.is_some_and(|r| r <= GOAL_RATIO) {
+                out.push(format!(
+                    "{set} set: mean ITAE ratio to the tuned PID {} (goal ≤ {GOAL_RATIO})",
+                    ratio(r)
+                ));
+            }
+        }
+        let ok = match (self.anfis_success_rate, self.tuned_pd_success_rate) {
+            (Some(a), Some(p)) => a >= p && a >= GOAL_SUCCESS,
+            _ => false,
+        };
+        if !ok {
+            out.push(format!(
+                "robust success {} vs the tuned PID's {} (goal ≥ both {:.0} % and the PID's)",
+                pct(self.anfis_success_rate),
+                pct(self.tuned_pd_success_rate),
+                100.0 * GOAL_SUCCESS
+            ));
+        }
+        out
+    }
+}
+
 /// The tuning goal: on the random and robustness sets the shipped ANFIS's mean ITAE at
 /// most 0.8 × the tuned PID's, its robust success rate at least the tuned PID's and at
 /// least 99 %. Reported, not a verification failure: it is this project's target, not a
@@ -146,25 +240,6 @@ pub struct Goal {
     pub tuned_pd_success_rate: Option<f64>,
     /// Every part met.
     pub met: bool,
-}
-
-/// Largest ITAE ratio the goal allows.
-pub const GOAL_RATIO: f64 = 0.8;
-/// Smallest robust success rate the goal allows.
-pub const GOAL_SUCCESS: f64 = 0.99;
-
-/// Metrics of one case, by controller.
-#[derive(Debug, Clone, Serialize)]
-pub struct CaseReport {
-    /// Case name.
-    pub name: String,
-    /// Initial condition.
-    pub init: InitialCondition,
-    /// Metrics per controller.
-    pub runs: BTreeMap<String, FlightMetrics>,
-    /// Controllers whose flight stopped early, with the reason.
-    #[serde(skip_serializing_if = "BTreeMap::is_empty")]
-    pub diverged: BTreeMap<String, String>,
 }
 
 /// Which controller has the lower mean ITAE on the random set.
@@ -203,8 +278,8 @@ pub struct ExcursionRecord {
     pub case: String,
     /// Controller.
     pub run: String,
-    /// `z`, `phi`, `theta` or `psi`.
-    pub axis: &'static str,
+    /// The axis.
+    pub axis: anfis::Axis,
     /// max |e| [m or rad].
     pub max_abs_error: f64,
     /// When [s].
@@ -241,7 +316,7 @@ pub struct VerifyReport {
     pub failures: Vec<String>,
     /// The flights of each thesis case, by controller (for plots).
     #[serde(skip)]
-    pub flights: Vec<BTreeMap<String, Run>>,
+    pub flights: Vec<BTreeMap<String, CaseRun>>,
 }
 
 impl VerifyReport {
@@ -250,8 +325,7 @@ impl VerifyReport {
         let mut out = self.claims.unmet();
         for c in &self.cases {
             for (run, why) in &c.diverged {
-                // The baselines' flights are measurements; ours must not stop early.
-                if !matches!(run.as_str(), "pd" | "tuned-pd" | "anfis-imitation") {
+                if crate::criteria::is_ours(run) {
                     out.push(format!("{} / {run} stopped early: {why}", c.name));
                 }
             }
@@ -308,9 +382,9 @@ pub fn verify(cfg: &VerifyConfig, loader: &mut dyn FirmwareLoader) -> anfis::Res
     let mut cases = Vec::new();
     let mut flights = Vec::new();
     for case in thesis_cases() {
-        let mut runs: BTreeMap<String, Run> = BTreeMap::new();
+        let mut runs: BTreeMap<String, CaseRun> = BTreeMap::new();
         let mut diverged = BTreeMap::new();
-        let mut record = |name: &str, run: Run, fault: Option<&str>| {
+        let mut record = |name: &str, run: CaseRun, fault: Option<&str>| {
             let why = match (fault, run.diverged()) {
                 (Some(fault), _) => Some(format!("generated code failed: {fault}")),
                 (None, Some(why)) => Some(why.to_string()),
@@ -380,7 +454,7 @@ pub fn verify(cfg: &VerifyConfig, loader: &mut dyn FirmwareLoader) -> anfis::Res
                 excursions.push(ExcursionRecord {
                     case: case.name.clone(),
                     run: name.clone(),
-                    axis: anfis::AXES[x.axis],
+                    axis: anfis::Axis::ALL[x.axis],
                     max_abs_error: x.max_abs_error,
                     t: x.t,
                 });
@@ -552,7 +626,7 @@ fn robust_set(cfg: &VerifyConfig, best_fixed: Option<PdSet>) -> anfis::Result<Ro
         n: set.len(),
         seed,
         set: cfg.robust.spec.clone(),
-        success_rate: PerController::from_fn(|n| figs.get(n).map(|f| f.success_rate)),
+        success_rate: PerController::from_fn(|n| figs.get(n).and_then(|f| f.success_rate)),
         mean_itae: PerController::from_fn(|n| figs.get(n).and_then(|f| f.mean_itae)),
         worst_itae: PerController::from_fn(|n| figs.get(n).and_then(|f| f.worst_itae)),
         diverged: PerController::from_fn(|n| figs.get(n).map(|f| f.diverged)),

@@ -7,7 +7,7 @@ use std::path::Path;
 
 use anfis::control::ErrorSignals;
 use anfis::fis::Fis;
-use anfis_study::firmware::{AxisSteps, FirmwareLoader, FirmwareRun, Kind};
+use anfis_study::firmware::{AxisSteps, FirmwareError, FirmwareLoader, FirmwareRun, Kind};
 use anfis_study::pipeline::{run, PipelineConfig};
 use anfis_study::report::{markdown, render};
 
@@ -25,12 +25,12 @@ struct CoreSteps {
 }
 
 impl AxisSteps for CoreSteps {
-    fn reset(&mut self) -> Result<(), String> {
+    fn reset(&mut self) -> Result<(), FirmwareError> {
         self.primed = false;
         Ok(())
     }
 
-    fn step(&mut self, sp: [f32; 4], y: [f32; 4]) -> Result<[f32; 4], String> {
+    fn step(&mut self, sp: [f32; 4], y: [f32; 4]) -> Result<[f32; 4], FirmwareError> {
         let y64 = y.map(|v| v as f64);
         self.signals.setpoint = sp.map(|v| v as f64);
         // The filter primes on the first step, like the generated controller.
@@ -50,12 +50,16 @@ impl AxisSteps for CoreSteps {
 }
 
 impl FirmwareLoader for CoreFirmware {
-    fn load(&mut self, generated: &Path, run: FirmwareRun) -> Result<Box<dyn AxisSteps>, String> {
+    fn load(
+        &mut self,
+        generated: &Path,
+        run: FirmwareRun,
+    ) -> Result<Box<dyn AxisSteps>, FirmwareError> {
         if run.kind == Kind::Lut {
-            return Err("refused by the test loader".into());
+            return Err(FirmwareError::Load("refused by the test loader".into()));
         }
         let models = generated.join("../models");
-        let read = |n: &str| anfis::io::read_model(&models.join(format!("{n}.json"))).unwrap();
+        let read = |n: &str| anfis::format::read_model(&models.join(format!("{n}.json"))).unwrap();
         let (alt, att) = (read("altitude"), read("attitude"));
         let f = alt.filter_settings(Path::new("altitude.json")).unwrap();
         Ok(Box::new(CoreSteps {
@@ -91,7 +95,9 @@ fn report_of_a_small_pipeline_matches_its_golden() {
         "{:?}",
         outcome.verification.failures
     );
-    assert!(body.contains("c-lut: refused by the test loader"));
+    assert!(body.contains("c-lut: does not load: refused by the test loader"));
+    assert!(body.contains("Exit code 2: a run could not be done"));
+    assert!(full.json.contains("\"verdict\""));
     assert!(full.json.contains("\"fidelity\""));
     assert!(full.plots.iter().any(|(n, _)| n == "case-1-states.svg"));
 }

@@ -417,7 +417,7 @@ fn fuzz_codegen_under_sanitizers() {
             "the generator rarely makes a valid model"
         );
         let text = random_fis(&mut rng);
-        let Ok(fis) = anfis::io::fis_text::parse(Path::new("fz.fis"), &text) else {
+        let Ok(fis) = anfis::format::fis_text::parse(Path::new("fz.fis"), &text) else {
             continue;
         };
         let vectors = hostile_vectors(&mut rng, &fis);

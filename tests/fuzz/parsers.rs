@@ -4,7 +4,8 @@
 
 use std::path::{Path, PathBuf};
 
-use anfis::io::{csvfmt, fis_text, model};
+use anfis::format::{fis_text, model};
+use anfis::io::csvfmt;
 
 use super::{check_refusal, check_short, iterations, run};
 use crate::support::{root, tmpdir};
@@ -74,7 +75,7 @@ fn fuzz_text_format(target: &'static str, seed: u64, parse: TextParser) {
     let dir = tmpdir(&format!("fuzz-{target}"));
     let path = dir.join(format!("m.{target}"));
     run(target, seed, iterations(300_000), false, |input| {
-        let read = |p: &Path| match anfis::io::read_model(p) {
+        let read = |p: &Path| match anfis::format::read_model(p) {
             Ok(_) => Err("non-UTF-8 file accepted".to_string()),
             Err(e) => check_refusal(p, &e.to_string()),
         };
@@ -86,10 +87,10 @@ fn fuzz_text_format(target: &'static str, seed: u64, parse: TextParser) {
             Ok((fis, _)) => {
                 // A name FLL cannot hold is refused on export, naming it; anything else
                 // must read back unchanged.
-                let Ok(back) = anfis::io::fll::to_text(&fis) else {
+                let Ok(back) = anfis::format::fll::to_text(&fis) else {
                     return Ok(());
                 };
-                let (again, _) = anfis::io::fll::parse(Path::new("m.fll"), &back)
+                let (again, _) = anfis::format::fll::parse(Path::new("m.fll"), &back)
                     .map_err(|e| format!("written FLL does not read back: {e}\n{back}"))?;
                 if again != fis {
                     return Err(format!("FLL round trip changed the system:\n{back}"));
@@ -102,12 +103,12 @@ fn fuzz_text_format(target: &'static str, seed: u64, parse: TextParser) {
 
 #[test]
 fn fuzz_fll_reader() {
-    fuzz_text_format("fll", 0xF11, anfis::io::fll::parse);
+    fuzz_text_format("fll", 0xF11, anfis::format::fll::parse);
 }
 
 #[test]
 fn fuzz_fcl_reader() {
-    fuzz_text_format("fcl", 0xFC1, anfis::io::fcl::parse);
+    fuzz_text_format("fcl", 0xFC1, anfis::format::fcl::parse);
 }
 
 /// Model JSON: refusals name the file; an accepted model writes back to the same model.

@@ -130,7 +130,7 @@ pub fn stated_bound(text: &str) -> f64 {
 /// and what it evaluates.
 pub struct DefaultSet {
     /// The model file it was generated from (datasets/models/altitude.json or attitude.json).
-    pub model: anfis::io::model::Model,
+    pub model: anfis::format::model::Model,
     /// The system it evaluates: the model, or the attitude model as its axis flies it.
     pub fis: Fis,
     /// The integral its controller step adds, if any.
@@ -142,11 +142,12 @@ pub fn default_set(stem: &str) -> DefaultSet {
     let mut parts = stem.split('_');
     let name = parts.next().unwrap();
     let model =
-        anfis::io::read_model(&root().join(format!("datasets/models/{name}.json"))).unwrap();
+        anfis::format::read_model(&root().join(format!("datasets/models/{name}.json"))).unwrap();
     let prov = model.provenance.as_ref();
     let axis = parts
         .next()
-        .and_then(|p| anfis::AXES[1..].iter().position(|a| *a == p));
+        .and_then(anfis::Axis::from_name)
+        .and_then(anfis::Axis::attitude_index);
     let fis = match (axis, prov.and_then(|p| p.axis_gains)) {
         (Some(k), Some(g)) => g.apply(&model.fis).unwrap()[k].clone(),
         _ => model.fis.clone(),
@@ -159,22 +160,33 @@ pub fn default_set(stem: &str) -> DefaultSet {
     }
 }
 
+pub mod golden;
+
+/// Every file under `dir` (recursively), sorted.
+pub fn files_under(dir: &Path) -> Vec<PathBuf> {
+    let mut out = Vec::new();
+    let mut stack = vec![dir.to_path_buf()];
+    while let Some(d) = stack.pop() {
+        for e in std::fs::read_dir(&d).unwrap() {
+            let p = e.unwrap().path();
+            if p.is_dir() {
+                stack.push(p);
+            } else {
+                out.push(p);
+            }
+        }
+    }
+    out.sort();
+    out
+}
+
 /// Compares each of `files` in `fresh_dir` with `tests/golden/<sub>/` byte for byte; with
 /// `UPDATE_GOLDEN=1` rewrites the golden copies instead.
 pub fn check_golden_files(fresh_dir: &Path, files: &[String], sub: &str) {
-    let golden = root().join("tests/golden").join(sub);
+    let dir = root().join("tests/golden").join(sub);
     for f in files {
         let fresh = std::fs::read_to_string(fresh_dir.join(f)).unwrap();
-        if std::env::var_os("UPDATE_GOLDEN").is_some() {
-            std::fs::create_dir_all(&golden).unwrap();
-            std::fs::write(golden.join(f), &fresh).unwrap();
-        } else {
-            let committed = std::fs::read_to_string(golden.join(f)).unwrap_or_default();
-            assert!(
-                committed == fresh,
-                "tests/golden/{sub}/{f} differs; rerun with UPDATE_GOLDEN=1 if intended"
-            );
-        }
+        golden::check(&dir.join(f), &format!("tests/golden/{sub}/{f}"), &fresh);
     }
 }
 

@@ -20,8 +20,8 @@
 //! Simulink at 0.01 s, and the trapezoidal form at that rate reproduces it. `zoh` reads the
 //! exactly discretized filter before its update, whose gain for a slowly varying error is
 //! N·Ts/(1 − e^(−N·Ts)) ≈ 1.678 at the thesis's N and Ts: 68 % more derivative action than
-//! the thesis's controller (it was this project's default before; kept to reproduce those
-//! flights).
+//! the thesis's controller; it is kept because model files that name no discretization
+//! were flown with it.
 
 use serde::{Deserialize, Serialize};
 
@@ -83,21 +83,22 @@ pub enum FilterInit {
 }
 
 impl FilterInit {
+    /// Both states, with their names.
+    pub const ALL: [(FilterInit, &'static str); 2] =
+        [(FilterInit::Error, "error"), (FilterInit::Zero, "zero")];
+
     /// Parses `error` or `zero`.
     pub fn parse(s: &str) -> Option<FilterInit> {
-        match s.trim() {
-            "error" => Some(FilterInit::Error),
-            "zero" => Some(FilterInit::Zero),
-            _ => None,
-        }
+        let s = s.trim();
+        Self::ALL.iter().find(|(_, n)| *n == s).map(|(v, _)| *v)
     }
 
     /// The name.
     pub fn name(self) -> &'static str {
-        match self {
-            FilterInit::Error => "error",
-            FilterInit::Zero => "zero",
-        }
+        Self::ALL
+            .iter()
+            .find(|(v, _)| *v == self)
+            .map_or("", |(_, n)| n)
     }
 }
 
@@ -136,9 +137,8 @@ impl LoopInits {
             let (k, v) = part.split_once('=').ok_or_else(|| {
                 Error::at("filter_init", format!("`{part}` is not AXIS=error|zero"))
             })?;
-            let axis = crate::AXES
-                .iter()
-                .position(|a| *a == k.trim())
+            let axis = crate::Axis::from_name(k.trim())
+                .map(crate::Axis::index)
                 .ok_or_else(|| {
                     Error::at(
                         "filter_init",
@@ -166,7 +166,7 @@ impl LoopInits {
 
     /// `z=error,phi=zero,…`.
     pub fn describe(&self) -> String {
-        crate::AXES
+        crate::Axis::ALL
             .iter()
             .zip(self.0)
             .map(|(a, i)| format!("{a}={}", i.name()))
@@ -185,8 +185,8 @@ impl Serialize for LoopInits {
     fn serialize<S: serde::Serializer>(&self, s: S) -> std::result::Result<S::Ok, S::Error> {
         use serde::ser::SerializeMap;
         let mut m = s.serialize_map(Some(4))?;
-        for (axis, init) in crate::AXES.iter().zip(self.0) {
-            m.serialize_entry(axis, &init)?;
+        for (axis, init) in crate::Axis::ALL.iter().zip(self.0) {
+            m.serialize_entry(axis.name(), &init)?;
         }
         m.end()
     }
@@ -218,11 +218,13 @@ impl<'de> Deserialize<'de> for LoopInits {
                 let mut out = LoopInits::THESIS;
                 let mut seen = [false; 4];
                 while let Some(key) = m.next_key::<String>()? {
-                    let k = crate::AXES.iter().position(|a| *a == key).ok_or_else(|| {
-                        A::Error::custom(format!(
-                            "unknown loop `{key}` (expected z, phi, theta, psi)"
-                        ))
-                    })?;
+                    let k = crate::Axis::from_name(&key)
+                        .map(crate::Axis::index)
+                        .ok_or_else(|| {
+                            A::Error::custom(format!(
+                                "unknown loop `{key}` (expected z, phi, theta, psi)"
+                            ))
+                        })?;
                     if std::mem::replace(&mut seen[k], true) {
                         return Err(A::Error::custom(format!("loop `{key}` given twice")));
                     }
@@ -257,8 +259,8 @@ impl Filtering {
 }
 
 /// The derivative filter a dataset's flights used, recorded in a model's provenance so the
-/// closed loop and the firmware compute ė the same way. Files written before the
-/// `derivative` key existed used the zero-order hold, so that is what its absence means.
+/// closed loop and the firmware compute ė the same way. A file without the `derivative`
+/// key means the zero-order hold (the form such files were flown with).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct FilterSettings {

@@ -105,8 +105,8 @@ impl PdSet {
 
     /// Checks every loop.
     pub fn check(&self) -> Result<()> {
-        for (name, g) in crate::AXES.iter().zip(self.loops()) {
-            g.check(name)?;
+        for (axis, g) in crate::Axis::ALL.iter().zip(self.loops()) {
+            g.check(axis.name())?;
         }
         Ok(())
     }

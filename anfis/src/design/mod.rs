@@ -8,6 +8,7 @@
 pub mod linearize;
 pub mod locus;
 pub mod poly;
+mod spec_text;
 pub mod step;
 
 use serde::{Deserialize, Serialize};
@@ -17,6 +18,7 @@ use crate::error::{Error, Result};
 use crate::quad::Plant;
 pub use linearize::{linearize_hover, Linearization};
 pub use locus::{root_locus, Locus};
+pub use spec_text::parse_specs;
 pub use step::{tf_step_info, StepInfo};
 
 /// What to design one loop for.
@@ -262,6 +264,17 @@ pub struct DesignReport {
     pub loops: Loops,
 }
 
+/// What `anfis design --json` prints: the report, and the thesis's step-response
+/// figures beside it.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct DesignSummary<'a> {
+    /// The report.
+    #[serde(flatten)]
+    pub report: &'a DesignReport,
+    /// The thesis's Table "Step response characteristics".
+    pub thesis_step_response: ThesisStep,
+}
+
 /// The four loops by name, in JSON as `{"z": …, "phi": …, "theta": …, "psi": …}`.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Loops {
@@ -308,7 +321,7 @@ pub fn design(plant: &Plant, gains: &PdSet, choices: &[LoopChoice; 4]) -> Result
         let g = match &choices[k] {
             LoopChoice::Given => given[k],
             LoopChoice::Design(spec) => {
-                place_poles(b[k], spec).map_err(|e| prefix_field(e, crate::AXES[k]))?
+                place_poles(b[k], spec).map_err(|e| prefix_field(e, crate::Axis::ALL[k].name()))?
             }
         };
         reports.push(analyse_loop(b[k], &g)?);

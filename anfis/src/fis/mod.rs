@@ -1,17 +1,25 @@
 //! Fuzzy inference (Sugeno and Mamdani, any number of outputs): MATLAB's
-//! membership-function families and `evalfis` semantics. The one evaluator that
-//! training, code generation and closed-loop verification all go through.
+//! membership-function families ([`mf`]), the system and its parts ([`types`]), its
+//! invariants ([`validate`]), what it may hold ([`limits`]) and `evalfis` semantics
+//! ([`eval`], [`defuzz`]). The one evaluator that training, code generation and
+//! closed-loop verification all go through.
 
+pub mod defuzz;
+pub mod eval;
+pub mod limits;
 pub mod mf;
 mod scale;
-pub mod system;
+pub mod types;
+mod validate;
 
-pub use mf::{Mf, MfKind};
-pub use system::{
-    check_label, defuzzify, DEFAULT_SAMPLE_POINTS, MAX_INPUTS, MAX_MFS, MAX_NAME_CHARS,
-    MAX_OUTPUTS, MAX_RULES, MAX_SAMPLE_POINTS,
+pub use crate::label::{check_label, MAX_NAME_CHARS};
+pub use defuzz::{defuzzify, Defuzz};
+pub use eval::Evaluator;
+pub use limits::{
+    DEFAULT_SAMPLE_POINTS, MAX_INPUTS, MAX_MFS, MAX_OUTPUTS, MAX_RULES, MAX_SAMPLE_POINTS,
 };
-pub use system::{
-    AggMethod, AndMethod, Connective, Consequent, Defuzz, Evaluator, Fis, FisType, ImpMethod,
-    Input, InputMf, OrMethod, Output, OutputMf, Rule,
+pub use mf::{Mf, MfKind};
+pub use types::{
+    AggMethod, AndMethod, Connective, Consequent, Fis, FisType, ImpMethod, Input, InputMf,
+    OrMethod, Output, OutputMf, Rule,
 };

@@ -8,9 +8,15 @@
 //! z ↦ U₀ + G·(z − U₀). The last step needs the normalized firing strengths to sum to 1:
 //! weighted-average defuzzification only.
 
+use super::defuzz::Defuzz;
 use super::mf::{Mf, MfKind};
-use super::system::{Consequent, Defuzz, Fis};
+use super::types::{Consequent, Fis};
 use crate::error::{Error, Result};
+
+/// Smallest gain a loop may apply to a shared model.
+pub const MIN_GAIN: f64 = 1e-6;
+/// Largest gain a loop may apply to a shared model.
+pub const MAX_GAIN: f64 = 1e6;
 
 impl Mf {
     /// The MF of x where μ'(x) = μ(k·x), for k > 0.
@@ -60,13 +66,18 @@ impl Fis {
                 "output scaling needs weighted-average defuzzification",
             ));
         }
-        for (name, g) in std::iter::once(("output_gain", output_gain))
-            .chain(input_gains.iter().map(|g| ("input_gains", *g)))
-        {
-            if !(g.is_finite() && g > 0.0) {
+        let names = ["output_gain".to_string()]
+            .into_iter()
+            .chain((0..n).map(|i| format!("input_gains[{i}]")));
+        let gains = std::iter::once(output_gain).chain(input_gains.iter().copied());
+        for (name, g) in names.zip(gains) {
+            if !(g.is_finite() && (MIN_GAIN..=MAX_GAIN).contains(&g)) {
                 return Err(Error::at(
                     name,
-                    format!("must be a finite number > 0, got {g}"),
+                    format!(
+                        "must be a number in [{MIN_GAIN:e}, {MAX_GAIN:e}], got {}",
+                        crate::error::num(g)
+                    ),
                 ));
             }
         }
@@ -92,7 +103,14 @@ impl Fis {
             };
         }
         out.output_mut().range = [map(self.output().range[0]), map(self.output().range[1])];
-        out.validate()?;
+        // Within the gain bounds a valid system stays valid but for overflow in its
+        // consequents: said as the gains', not as an MF's parameter.
+        out.validate().map_err(|e| {
+            Error::at(
+                "output_gain",
+                format!("scales the system out of double precision ({e})"),
+            )
+        })?;
         Ok(out)
     }
 }

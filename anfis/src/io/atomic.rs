@@ -60,6 +60,22 @@ pub fn remove_temporaries() {
     }
 }
 
+/// Refuses, naming it, an output directory that exists and is not a directory — checked
+/// before any work, so that a long run does not end on it.
+pub fn check_output_dir(dir: &Path) -> Result<()> {
+    if dir.exists() && !dir.is_dir() {
+        return Err(Error::file(dir, None, "is a file, not a directory"));
+    }
+    Ok(())
+}
+
+/// Makes `dir` ready to receive an output set: [`check_output_dir`], then creates it (and
+/// its parents) when it does not exist.
+pub fn output_dir(dir: &Path) -> Result<()> {
+    check_output_dir(dir)?;
+    std::fs::create_dir_all(dir).map_err(|e| Error::io(dir, e))
+}
+
 /// Where a write goes.
 enum Target {
     /// A regular file (or none yet) at this path: replace it by rename.

@@ -137,6 +137,7 @@ fn check_header(path: &Path, header: &[String]) -> Result<()> {
             "the first row holds only numbers: the file needs a header row naming its columns (e.g. `e,de,u`)",
         ));
     }
+    let mut seen = std::collections::HashMap::with_capacity(header.len());
     for (j, h) in header.iter().enumerate() {
         if h.is_empty() {
             return Err(Error::file(
@@ -145,8 +146,10 @@ fn check_header(path: &Path, header: &[String]) -> Result<()> {
                 format!("column {} has no name", j + 1),
             ));
         }
-        crate::fis::check_label(&format!("column {}", j + 1), h).map_err(|e| e.in_file(path))?;
-        if let Some(k) = header[..j].iter().position(|g| g == h) {
+        crate::label::check_label(&format!("column {}", j + 1), h).map_err(|e| e.in_file(path))?;
+        // A set, not a scan of the columns before: a header of 10⁵ columns is read in
+        // linear time.
+        if let Some(k) = seen.insert(h.as_str(), j) {
             return Err(Error::file(
                 path,
                 Some(1),
@@ -176,7 +179,17 @@ pub fn header_line(names: &[&str]) -> String {
         .to_string()
 }
 
-/// Formats a float so that parsing it gives back the same f64 (Rust's shortest form).
-pub fn fmt_f64(v: f64) -> String {
-    format!("{v:?}")
+/// Writes one data row: `values` comma-separated, each in shortest round-trip form (what
+/// every CSV this tool writes holds).
+pub fn write_row(
+    w: &mut dyn std::io::Write,
+    values: impl IntoIterator<Item = f64>,
+) -> std::io::Result<()> {
+    for (k, v) in values.into_iter().enumerate() {
+        if k > 0 {
+            w.write_all(b",")?;
+        }
+        write!(w, "{}", super::float_text(v))?;
+    }
+    writeln!(w)
 }

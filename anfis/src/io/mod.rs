@@ -1,22 +1,21 @@
-//! File formats and safe writing: every file is written to a temporary sibling and
-//! renamed into place, so a failure never leaves a half-written output.
+//! Files in and out, knowing nothing of what they hold: bounded reads ([`read_bytes`],
+//! [`read_text`]), the strict JSON reader ([`json`]), numeric CSV ([`csvfmt`]) and safe
+//! writing ([`atomic`]: every file is written to a temporary sibling and renamed into
+//! place, so a failure never leaves a half-written output). The leaf every other module
+//! reads and writes through; the fuzzy-system formats built on it are in
+//! [`crate::format`].
 
 pub mod atomic;
 pub mod csvfmt;
-pub mod fcl;
-pub mod fis_text;
-pub mod fll;
 pub mod json;
-pub mod model;
-pub mod terms;
+pub mod kv;
 
-pub use atomic::{write_atomic, write_atomic_with};
+pub use atomic::{check_output_dir, output_dir, write_atomic, write_atomic_with};
 
 use std::io::Read;
 use std::path::Path;
 
 use crate::error::{Error, Result};
-use crate::fis::Fis;
 
 /// Largest input file read, in bytes (1 GiB): the whole file is held in memory, so the
 /// size is bounded before it is allocated — `/dev/zero` or a runaway file is refused, not
@@ -64,39 +63,15 @@ pub fn read_text(path: &Path) -> Result<String> {
     })
 }
 
-/// Reads a model from JSON (`.json`), MATLAB .fis (`.fis`), IEC 61131-7 FCL (`.fcl`) or
-/// fuzzylite FLL (`.fll`) — by extension, else by content.
-pub fn read_model(path: &Path) -> Result<model::Model> {
-    let ext = |x: &str| path.extension().is_some_and(|e| e.eq_ignore_ascii_case(x));
-    let is_fis = ext("fis");
-    let text = read_text(path)?;
-    let start = text.trim_start();
-    let other = if ext("fcl") || start.starts_with("FUNCTION_BLOCK") {
-        Some(fcl::parse(path, &text)?)
-    } else if ext("fll") || start.starts_with("Engine:") {
-        Some(fll::parse(path, &text)?)
-    } else {
-        None
-    };
-    if let Some((fis, warnings)) = other {
-        return Ok(model::Model {
-            fis,
-            provenance: None,
-            warnings,
-        });
-    }
-    if is_fis || text.trim_start().starts_with('[') {
-        let (fis, warnings) = fis_text::parse_with_warnings(path, &text)?;
-        return Ok(model::Model {
-            fis,
-            provenance: None,
-            warnings,
-        });
-    }
-    model::parse(path, &text)
+/// The SHA-256 of `bytes` as lowercase hex: what manifests, provenance records and
+/// generated headers state of the files they describe.
+pub fn sha256_hex(bytes: &[u8]) -> String {
+    use sha2::Digest;
+    format!("{:x}", sha2::Sha256::digest(bytes))
 }
 
-/// Convenience: just the system.
-pub fn read_fis(path: &Path) -> Result<Fis> {
-    Ok(read_model(path)?.fis)
+/// A float as every text file this tool writes holds it: Rust's shortest form that
+/// parses back to the same f64 (`0.1`, `1e-7`, `-0.0`).
+pub fn float_text(v: f64) -> String {
+    format!("{v:?}")
 }

@@ -130,6 +130,72 @@ impl InitialCondition {
     }
 }
 
+impl InitialCondition {
+    /// `KEY=VALUE,…` with keys x, y, z [m], vx, vy, vz [m/s], phi, theta, psi [deg],
+    /// p, q, r [deg/s]; unnamed components are 0. Checked; errors name the key.
+    pub fn parse(text: &str) -> Result<InitialCondition> {
+        let mut ic = InitialCondition::default();
+        for (k, v) in crate::io::kv::parse(text)? {
+            ic.set(&k, v)?;
+        }
+        ic.check()?;
+        Ok(ic)
+    }
+}
+
+/// A setpoint from `KEY=VALUE,…` with keys z [m], phi, theta, psi [deg] (unnamed ones 0),
+/// in (m, rad), checked by [`check_setpoint`]; errors name the key.
+pub fn parse_setpoint(text: &str) -> Result<[f64; 4]> {
+    let mut sp = [0.0; 4];
+    for (k, v) in crate::io::kv::parse(text)? {
+        match crate::Axis::from_name(&k) {
+            Some(crate::Axis::Z) => sp[0] = v,
+            Some(a) => sp[a.index()] = v.to_radians(),
+            None => {
+                return Err(Error::at(
+                    k.as_str(),
+                    "unknown key (expected z, phi, theta, psi)",
+                ))
+            }
+        }
+    }
+    check_setpoint(sp)?;
+    Ok(sp)
+}
+
+/// Checks a setpoint (z [m], φ, θ, ψ [rad]) lies where the model holds, as an initial
+/// state must: finite, |z| below the position bound, |θ| below the Euler singularity,
+/// |φ| and |ψ| within ten turns. Errors name the component (`z`, `phi`, …).
+pub fn check_setpoint(sp: [f64; 4]) -> Result<()> {
+    let names = ["z", "phi", "theta", "psi"];
+    for (k, v) in names.iter().zip(sp) {
+        if !v.is_finite() {
+            return Err(Error::at(*k, "must be finite"));
+        }
+    }
+    let mut s = [0.0; crate::quad::NX];
+    s[idx::Z] = sp[0];
+    s[idx::PHI] = sp[1];
+    s[idx::THETA] = sp[2];
+    s[idx::PSI] = sp[3];
+    if let Some(why) = runaway(&s) {
+        let k = if sp[0].abs() >= crate::quad::sim::RUNAWAY_POSITION {
+            0
+        } else if sp[2].abs() >= crate::quad::sim::RUNAWAY_PITCH {
+            2
+        } else if sp[1].abs() >= sp[3].abs() {
+            1
+        } else {
+            3
+        };
+        return Err(Error::at(
+            names[k],
+            format!("not a setpoint the model holds: {why}"),
+        ));
+    }
+    Ok(())
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

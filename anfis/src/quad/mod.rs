@@ -9,7 +9,7 @@ pub mod perturb;
 pub mod sim;
 
 pub use dynamics::{idx, NX};
-pub use init::InitialCondition;
+pub use init::{check_setpoint, parse_setpoint, InitialCondition};
 pub use params::{NoiseParams, Plant, PlantParams};
 pub use perturb::{Perturbation, PerturbationRanges};
 pub use sim::{

@@ -282,8 +282,22 @@ impl InitSpec {
     }
 }
 
-fn merge<T: Copy>(z: Option<T>, att: Option<T>, each: [Option<T>; 3]) -> [Option<T>; 4] {
-    [z, each[0].or(att), each[1].or(att), each[2].or(att)]
+/// Per loop (z, φ, θ, ψ), the value given and the key it was given under: an angle's own
+/// key wins over `attitude`, so that an error names what the user wrote.
+fn merge<T: Copy>(
+    z: Option<T>,
+    att: Option<T>,
+    each: [Option<T>; 3],
+) -> [Option<(T, &'static str)>; 4] {
+    let from = |own: Option<T>, name: &'static str| {
+        own.map(|v| (v, name)).or(att.map(|v| (v, "attitude")))
+    };
+    [
+        z.map(|v| (v, "z")),
+        from(each[0], "phi"),
+        from(each[1], "theta"),
+        from(each[2], "psi"),
+    ]
 }
 
 impl VariantSpec {
@@ -300,7 +314,7 @@ impl VariantSpec {
         if let Some(g) = &self.gains {
             let set = merge(g.z, g.attitude, [g.phi, g.theta, g.psi]);
             for k in 0..4 {
-                if let Some(v) = set[k] {
+                if let Some((v, _)) = set[k] {
                     loops[k] = v;
                 }
             }
@@ -309,9 +323,9 @@ impl VariantSpec {
             let b = linearize_hover(plant).axis_gains();
             let set = merge(d.z, d.attitude, [d.phi, d.theta, d.psi]);
             for k in 0..4 {
-                if let Some(spec) = set[k] {
+                if let Some((spec, key)) = set[k] {
                     loops[k] = place_poles(b[k], &spec)
-                        .map_err(|e| e.within(&field(&format!("design.{}", crate::AXES[k]))))?;
+                        .map_err(|e| e.within(&field(&format!("design.{key}"))))?;
                 }
             }
         }

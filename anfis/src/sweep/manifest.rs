@@ -1,5 +1,6 @@
 //! The sweep manifest (`manifest.json` beside the datasets): what was flown, with what
-//! plant and gains, and what was kept. Written and read only here.
+//! plant and gains, and what was kept. Written (with the datasets it describes, as one
+//! set: [`write_outputs`]) and read only here.
 //!
 //! ```text
 //! {"format": "anfis-sweep-manifest", "version": 1, "tool": "anfis", "tool_version": "0.1.0",
@@ -17,15 +18,14 @@ use super::run::{Collected, RunRecord, Summary};
 use super::Sweep;
 use crate::control::FilterSettings;
 use crate::error::{Error, Result};
+use crate::io::sha256_hex;
 use crate::quad::PlantParams;
-
-fn sha256(bytes: &[u8]) -> String {
-    use sha2::Digest;
-    format!("{:x}", sha2::Sha256::digest(bytes))
-}
 
 /// The manifest's file name.
 pub const FILE: &str = "manifest.json";
+/// The datasets a sweep writes beside it: the altitude loop's rows, then the attitude
+/// loops' rows pooled.
+pub const DATASETS: [&str; 2] = ["altitude.csv", "attitude.csv"];
 /// The format tag.
 pub const FORMAT: &str = "anfis-sweep-manifest";
 /// The version this build writes and reads.
@@ -83,23 +83,23 @@ impl Manifest {
         let cols = || vec!["e".to_string(), "de".into(), "u".into()];
         let mut files = BTreeMap::new();
         files.insert(
-            "altitude.csv".to_string(),
+            DATASETS[0].to_string(),
             FileInfo {
                 rows: c.summary.altitude_rows,
                 columns: cols(),
                 u: "U1 [N], including m*g".into(),
                 loops: vec!["z".into()],
-                sha256: Some(sha256(&c.altitude)),
+                sha256: Some(sha256_hex(&c.altitude)),
             },
         );
         files.insert(
-            "attitude.csv".to_string(),
+            DATASETS[1].to_string(),
             FileInfo {
                 rows: c.summary.attitude_rows,
                 columns: cols(),
                 u: "U2..U4 [N*m], phi, theta and psi pooled".into(),
                 loops: vec!["phi".into(), "theta".into(), "psi".into()],
-                sha256: Some(sha256(&c.attitude)),
+                sha256: Some(sha256_hex(&c.attitude)),
             },
         );
         Manifest {
@@ -168,7 +168,7 @@ impl Manifest {
     /// manifest describes, when the manifest lists it with a hash.
     pub fn check_file(&self, path: &Path, file: &str, bytes: &[u8]) -> Result<()> {
         match self.files.get(file).and_then(|f| f.sha256.as_deref()) {
-            Some(want) if want != sha256(bytes) => Err(Error::file(
+            Some(want) if want != sha256_hex(bytes) => Err(Error::file(
                 path,
                 None,
                 format!("does not match the {FILE} beside it (SHA-256 differs): the datasets are from an interrupted or a different `anfis collect`; run it again"),
@@ -207,4 +207,18 @@ impl Manifest {
             init: self.config.filter_init,
         })
     }
+}
+
+/// Writes DIR/altitude.csv, DIR/attitude.csv and DIR/manifest.json. All three are written
+/// to temporaries first and renamed only when every one is complete, the manifest last:
+/// it holds each dataset's SHA-256, so an interrupted rename leaves a set that training
+/// refuses rather than mixes.
+pub fn write_outputs(dir: &Path, sweep: &Sweep, c: &Collected) -> Result<()> {
+    crate::io::output_dir(dir)?;
+    let json = Manifest::new(sweep, c).to_json();
+    crate::io::atomic::write_set(&[
+        (dir.join(DATASETS[0]), &c.altitude),
+        (dir.join(DATASETS[1]), &c.attitude),
+        (dir.join(FILE), json.as_bytes()),
+    ])
 }

@@ -7,5 +7,5 @@ pub mod manifest;
 pub mod run;
 
 pub use config::{Sweep, SweepConfig};
-pub use manifest::Manifest;
-pub use run::{collect, initial_conditions, write_outputs, Collected};
+pub use manifest::{write_outputs, Manifest};
+pub use run::{collect, initial_conditions, Collected};

@@ -1,17 +1,14 @@
 //! Running a sweep: draw initial conditions, fly every variant from each, select, and
-//! write the (e, ė, U) datasets with their manifest.
-
-use std::io::Write;
-use std::path::Path;
+//! hold the (e, ė, U) datasets ([`Collected`]) that [`super::manifest::write_outputs`]
+//! writes with their manifest.
 
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use serde::{Deserialize, Serialize};
 
 use super::config::{Dist, Sweep};
-use super::manifest::Manifest;
 use crate::control::PdController;
-use crate::error::{Error, Result};
+use crate::error::Result;
 use crate::metrics::{control_effort, flight_metrics};
 use crate::quad::{simulate, Flight, InitialCondition};
 
@@ -256,22 +253,5 @@ pub fn collect(sweep: &Sweep, threads: usize, progress: &(dyn Fn() + Sync)) -> R
 }
 
 fn write_row(out: &mut Vec<u8>, e: f64, de: f64, u: f64) {
-    writeln!(out, "{e:?},{de:?},{u:?}").expect("writing to a Vec cannot fail");
-}
-
-/// Writes DIR/altitude.csv, DIR/attitude.csv and DIR/manifest.json. All three are written
-/// to temporaries first and renamed only when every one is complete, the manifest last:
-/// it holds each dataset's SHA-256, so an interrupted rename leaves a set that training
-/// refuses rather than mixes.
-pub fn write_outputs(dir: &Path, sweep: &Sweep, c: &Collected) -> Result<()> {
-    if dir.exists() && !dir.is_dir() {
-        return Err(Error::file(dir, None, "output directory is a file"));
-    }
-    std::fs::create_dir_all(dir).map_err(|e| Error::io(dir, e))?;
-    let json = Manifest::new(sweep, c).to_json();
-    crate::io::atomic::write_set(&[
-        (dir.join("altitude.csv"), &c.altitude),
-        (dir.join("attitude.csv"), &c.attitude),
-        (dir.join(super::manifest::FILE), json.as_bytes()),
-    ])
+    crate::io::csvfmt::write_row(out, [e, de, u]).expect("writing to a Vec cannot fail");
 }

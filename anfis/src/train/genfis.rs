@@ -27,6 +27,12 @@ pub enum Order {
     First,
 }
 
+impl Order {
+    /// Both orders, with MATLAB's names of their consequents.
+    pub const ALL: [(Order, &'static str); 2] =
+        [(Order::First, "linear"), (Order::Zero, "constant")];
+}
+
 /// Initial MF parameters of MATLAB's `genparam` for `kind` on [lo, hi].
 pub fn initial_mfs(kind: MfKind, n: usize, lo: f64, hi: f64) -> Result<Vec<Mf>> {
     if n < 2 {

@@ -2,15 +2,18 @@
 //! the initial grid partition ([`genfis`]), the least-squares pass ([`lse`]) and the
 //! epoch loop with MATLAB's step-size rule ([`hybrid`]). Knows nothing about quadcopters.
 
+mod forward;
 pub mod genfis;
+mod gradient;
 pub mod hybrid;
-pub mod job;
 pub mod lse;
+pub mod options;
 pub mod spec;
 
 pub use genfis::{genfis1, Order};
-pub use hybrid::{sse_gradient, train, EpochRecord, Method, Select, TrainOptions, TrainResult};
-pub use job::{TrainJob, Trained};
+pub use gradient::sse_gradient;
+pub use hybrid::train;
+pub use options::{EpochRecord, Method, Select, TrainOptions, TrainResult, MAX_UNKNOWNS};
 pub use spec::{CheckedTrain, PerInput, TrainSpec};
 
 use crate::error::{Error, Result};

@@ -5,12 +5,14 @@
 use serde::{Deserialize, Serialize};
 
 use super::genfis::Order;
-use super::hybrid::{Method, Select, TrainOptions};
+use super::options::TrainOptions;
 use crate::error::{Error, Result};
 use crate::fis::MfKind;
 
-/// Most rules a grid partition may have.
-pub const MAX_RULES: u128 = 100_000;
+/// Most rules `anfis train` builds by grid partition (genfis1): a grid that large is
+/// already beyond what one least-squares pass solves ([`super::MAX_UNKNOWNS`]); the bound
+/// keeps the product of the MF counts from being sized at all before that is said.
+pub const MAX_GRID_RULES: usize = 100_000;
 
 /// One value for every input, or one per input.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -40,9 +42,10 @@ impl<T: Clone> PerInput<T> {
     }
 }
 
-/// The training request.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields, default)]
+/// The training request: the initial structure and the options. As JSON it is one flat
+/// object (`pipeline.json`'s `train`): `mfs`, `mf_type`, `order` beside the fields of
+/// [`TrainOptions`], each optional (MATLAB's defaults), an unknown one refused.
+#[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct TrainSpec {
     /// MFs per input (2–64).
     pub mfs: PerInput<usize>,
@@ -50,41 +53,56 @@ pub struct TrainSpec {
     pub mf_type: PerInput<String>,
     /// Consequent order (`linear` or `constant`).
     pub order: Order,
-    /// Epochs.
-    pub epochs: usize,
-    /// Error goal.
-    pub error_goal: f64,
-    /// Initial step size.
-    pub step_size: f64,
-    /// Step-size decrease rate.
-    pub decrease_rate: f64,
-    /// Step-size increase rate.
-    pub increase_rate: f64,
-    /// Learning method.
-    pub method: Method,
-    /// Ridge λ of the least-squares pass (1e-6 reproduces MATLAB's RLS).
-    pub ridge: f64,
-    /// Which epoch's system to keep.
-    pub select: Select,
+    /// The options ([`TrainOptions::MATLAB`] unless given).
+    #[serde(flatten)]
+    pub options: TrainOptions,
 }
 
 impl Default for TrainSpec {
     /// MATLAB's `anfis` defaults with `genfis1`'s: 5 gbellmf per input, linear consequents.
     fn default() -> Self {
-        let o = TrainOptions::MATLAB;
         TrainSpec {
             mfs: PerInput::All(5),
             mf_type: PerInput::All(MfKind::GBell.name().into()),
             order: Order::First,
-            epochs: o.epochs,
-            error_goal: o.error_goal,
-            step_size: o.step_size,
-            decrease_rate: o.decrease_rate,
-            increase_rate: o.increase_rate,
-            method: o.method,
-            ridge: o.ridge,
-            select: o.select,
+            options: TrainOptions::MATLAB,
         }
+    }
+}
+
+/// The structure part of a `train` object.
+#[derive(Deserialize)]
+struct Structure {
+    mfs: Option<PerInput<usize>>,
+    mf_type: Option<PerInput<String>>,
+    order: Option<Order>,
+}
+
+impl<'de> Deserialize<'de> for TrainSpec {
+    /// The structure's keys are taken out, the rest laid over [`TrainOptions::MATLAB`] and
+    /// read strictly as [`TrainOptions`] (its unknown fields refused by name).
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> std::result::Result<Self, D::Error> {
+        use serde::de::Error as _;
+        let mut given = serde_json::Map::<String, serde_json::Value>::deserialize(d)?;
+        let mut structure = serde_json::Map::new();
+        for k in ["mfs", "mf_type", "order"] {
+            if let Some(v) = given.remove(k) {
+                structure.insert(k.to_string(), v);
+            }
+        }
+        let s: Structure = serde_json::from_value(structure.into()).map_err(D::Error::custom)?;
+        let mut options = match serde_json::to_value(TrainOptions::MATLAB) {
+            Ok(serde_json::Value::Object(m)) => m,
+            _ => return Err(D::Error::custom("the training defaults do not serialize")),
+        };
+        options.extend(given);
+        let d0 = TrainSpec::default();
+        Ok(TrainSpec {
+            mfs: s.mfs.unwrap_or(d0.mfs),
+            mf_type: s.mf_type.unwrap_or(d0.mf_type),
+            order: s.order.unwrap_or(d0.order),
+            options: serde_json::from_value(options.into()).map_err(D::Error::custom)?,
+        })
     }
 }
 
@@ -102,20 +120,6 @@ pub struct CheckedTrain {
 }
 
 impl TrainSpec {
-    /// The options part.
-    pub fn options(&self) -> TrainOptions {
-        TrainOptions {
-            epochs: self.epochs,
-            error_goal: self.error_goal,
-            step_size: self.step_size,
-            decrease_rate: self.decrease_rate,
-            increase_rate: self.increase_rate,
-            method: self.method,
-            ridge: self.ridge,
-            select: self.select,
-        }
-    }
-
     /// Checks everything for a system of `n_inputs` inputs; errors name the field
     /// (`mfs`, `mf_type`, `epochs`, …).
     pub fn check(&self, n_inputs: usize) -> Result<CheckedTrain> {
@@ -126,11 +130,18 @@ impl TrainSpec {
                 format!("{m}: each count must be between 2 and 64"),
             ));
         }
-        let rules: u128 = mfs.iter().map(|&m| m as u128).product();
-        if rules > MAX_RULES {
+        let rules = mfs
+            .iter()
+            .try_fold(1usize, |acc, &m| acc.checked_mul(m))
+            .filter(|r| *r <= MAX_GRID_RULES);
+        if rules.is_none() {
+            let product = mfs.iter().map(|&m| m as f64).product::<f64>();
             return Err(Error::at(
                 "mfs",
-                format!("{rules} rules is more than this tool trains ({MAX_RULES})"),
+                format!(
+                    "{} rules is more than this tool builds by grid partition ({MAX_GRID_RULES}); start from clustering (anfis genfis) for many inputs",
+                    crate::error::num(product)
+                ),
             ));
         }
         let kinds = self
@@ -143,7 +154,7 @@ impl TrainSpec {
                 })
             })
             .collect::<Result<Vec<_>>>()?;
-        let opts = self.options();
+        let opts = self.options.clone();
         opts.check()?;
         Ok(CheckedTrain {
             mfs,
@@ -176,10 +187,8 @@ mod tests {
         assert!(serde_json::from_str::<TrainSpec>(r#"{"mfss": 5}"#).is_err());
         let e = s.check(3).unwrap_err().to_string();
         assert!(e.contains("`mfs`") && e.contains("3 inputs"), "{e}");
-        let bad = TrainSpec {
-            step_size: -1.0,
-            ..TrainSpec::default()
-        };
+        let mut bad = TrainSpec::default();
+        bad.options.step_size = -1.0;
         assert!(bad
             .check(2)
             .unwrap_err()

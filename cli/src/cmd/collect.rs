@@ -7,11 +7,7 @@ use crate::progress;
 
 pub fn run(a: CollectArgs) -> anyhow::Result<()> {
     let sweep = SweepConfig::load(&a.config)?;
-    if a.out_dir.exists() && !a.out_dir.is_dir() {
-        return Err(
-            anfis::Error::file(&a.out_dir, None, "--out-dir is a file, not a directory").into(),
-        );
-    }
+    anfis::io::check_output_dir(&a.out_dir)?;
     let threads = a
         .threads
         .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));

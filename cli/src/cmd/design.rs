@@ -1,7 +1,6 @@
 //! `anfis design`.
 
-use anfis::design::{design, DesignReport, LoopReport, THESIS_STEP};
-use anfis::AXES;
+use anfis::design::{design, DesignSummary, THESIS_STEP};
 
 use crate::args::DesignArgs;
 use crate::parse;
@@ -23,67 +22,13 @@ pub fn run(a: DesignArgs) -> anyhow::Result<()> {
         anfis::io::atomic::write_set(&set)?;
     }
     if a.json {
-        let mut v = serde_json::to_value(&report)?;
-        v["thesis_step_response"] = serde_json::to_value(THESIS_STEP)?;
-        crate::out::outln!("{}", serde_json::to_string_pretty(&v)?);
+        let s = DesignSummary {
+            report: &report,
+            thesis_step_response: THESIS_STEP,
+        };
+        crate::out::outln!("{}", serde_json::to_string_pretty(&s)?);
     } else {
-        print_human(&report)?;
+        crate::out::write(&anfis_study::report::text::design(&report))?;
     }
     Ok(())
-}
-
-fn print_human(r: &DesignReport) -> anyhow::Result<()> {
-    crate::out::outln!(
-        "hover speed     {:.1} rpm (thesis: 6657.5 rpm), PWM {:.1} us",
-        r.hover_rpm,
-        r.hover_pwm
-    );
-    crate::out::outln!();
-    crate::out::outln!(
-        "{:<6} {:>10} {:>10} {:>9} {:>10} {:>10} {:>10} {:>8}  poles",
-        "loop",
-        "kp",
-        "kd",
-        "n",
-        "rise [s]",
-        "settle [s]",
-        "overshoot",
-        "peak"
-    );
-    for (name, l) in AXES.iter().zip(r.loops.all()) {
-        crate::out::outln!(
-            "{:<6} {:>10.4e} {:>10.4e} {:>9.3} {:>10.3} {:>10.3} {:>9.2}% {:>8.4}  {}",
-            name,
-            l.kp,
-            l.kd,
-            l.n,
-            l.rise_time,
-            l.settling_time,
-            l.overshoot_pct,
-            l.peak,
-            poles(l)
-        );
-    }
-    crate::out::outln!();
-    let t = THESIS_STEP;
-    crate::out::outln!(
-        "thesis (Table \"Step response characteristics\"): rise {} s, settling {} s, overshoot {} %, peak {}",
-        t.rise_time, t.settling_time, t.overshoot_pct, t.peak
-    );
-    crate::out::outln!("figures: MATLAB stepinfo definitions (10-90 % rise, 2 % settling of the largest error, overshoot vs final value).");
-    Ok(())
-}
-
-fn poles(l: &LoopReport) -> String {
-    l.poles
-        .iter()
-        .map(|p| {
-            if p[1] == 0.0 {
-                format!("{:.4}", p[0])
-            } else {
-                format!("{:.4}{:+.4}j", p[0], p[1])
-            }
-        })
-        .collect::<Vec<_>>()
-        .join(", ")
 }

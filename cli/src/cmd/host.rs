@@ -17,7 +17,7 @@ pub fn run(a: HostArgs) -> anyhow::Result<()> {
         .try_into()
         .map_err(|_| anyhow::anyhow!("--sets names four sets (z, phi, theta, psi)"))?;
     anfis_native::host::serve(&a.lib, &sets, &mut stdin.lock(), &mut stdout.lock())
-        .map_err(anyhow::Error::msg)
+        .map_err(anyhow::Error::new)
 }
 
 /// A loader that builds in `scratch` and hosts each run in a child `anfis firmware-host`.

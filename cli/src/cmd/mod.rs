@@ -14,8 +14,8 @@ pub mod tune;
 pub mod verify;
 
 /// Reads a model (JSON or .fis) and shows on stderr what reading it noticed.
-pub fn read_model(path: &std::path::Path) -> anfis::Result<anfis::io::model::Model> {
-    let m = anfis::io::read_model(path)?;
+pub fn read_model(path: &std::path::Path) -> anfis::Result<anfis::format::model::Model> {
+    let m = anfis::format::read_model(path)?;
     for w in &m.warnings {
         crate::out::noteln!("warning: {w}");
     }

@@ -1,17 +1,17 @@
-//! `anfis simulate`.
+//! `anfis simulate`: flags → [`SimulateSpec`] → one flight, its log and its metrics.
 
 use std::io::Write;
 
-use anfis::control::{ContinuousPd, Filtering, LoopInits, PdController};
-use anfis::metrics::flight_metrics;
-use anfis::quad::openloop::{SignalGenerator, THESIS_STAGE_LENGTH};
-use anfis::quad::sim::simulate_continuous;
-use anfis::quad::{simulate, Flight, SimConfig, THESIS_DURATION};
-use anfis::{Error, AXES};
-use anfis_study::controllers::AnfisController;
+use anfis::control::{Filtering, LoopInits};
+use anfis::quad::openloop::THESIS_STAGE_LENGTH;
+use anfis::quad::{Flight, SimConfig, THESIS_DURATION};
+use anfis::Error;
 use anfis_study::models::ControllerModels;
+use anfis_study::simulate::{fly, Pilot, SimulateReport, SimulateSpec};
 
-use crate::args::{ControllerKind, DerivativeArg, SimulateArgs};
+use anfis_study::models::ControllerKind;
+
+use crate::args::SimulateArgs;
 use crate::parse;
 
 /// The CSV header; the first 17 columns are fixed by the issue tracker's contract.
@@ -22,24 +22,87 @@ pub const HEADER: &str =
 /// thesis cases (40 more change z by < 1e-3 m).
 const CONTINUOUS_SUBSTEPS: usize = 20;
 
-pub fn run(a: SimulateArgs) -> anyhow::Result<()> {
-    let plant = parse::plant(a.plant.as_deref())?;
-    let init = parse::init(&a.init)?.state();
-    let setpoint = parse::setpoint(&a.setpoint)?;
-    if !a.open_loop && a.controller.is_none() {
-        return Err(Error::flag("--controller", "give --controller pd or --open-loop").into());
+fn pilot(a: &SimulateArgs) -> anyhow::Result<Pilot> {
+    let init = a
+        .filter_init
+        .as_deref()
+        .map(parse::filter_init)
+        .transpose()?;
+    let continuous = a.derivative == Some(crate::args::SimDerivative(None));
+    let derivative = a.derivative.and_then(|d| d.0);
+    if a.open_loop {
+        if a.derivative.is_some() || init.is_some() || a.gains.is_some() {
+            return Err(Error::flag(
+                "--open-loop",
+                "the signal generator has no controller: --derivative, --filter-init and --gains do not apply",
+            )
+            .into());
+        }
+        let stage_length = a.stage_length.unwrap_or(THESIS_STAGE_LENGTH);
+        if !(stage_length.is_finite() && stage_length > 0.0) {
+            return Err(Error::flag("--stage-length", "must be a finite number > 0").into());
+        }
+        return Ok(Pilot::OpenLoop { stage_length });
     }
-    let stage_length = a.stage_length.unwrap_or(THESIS_STAGE_LENGTH);
-    if !(stage_length.is_finite() && stage_length > 0.0) {
-        return Err(Error::flag("--stage-length", "must be a finite number > 0").into());
+    if a.stage_length.is_some() {
+        return Err(Error::flag(
+            "--stage-length",
+            "the stage length is the signal generator's: it applies with --open-loop",
+        )
+        .into());
     }
-    let duration = a.duration.unwrap_or(if a.open_loop {
-        4.0 * stage_length
-    } else {
-        THESIS_DURATION
+    match a.controller {
+        None => Err(Error::flag("--controller", "give --controller pd or --open-loop").into()),
+        Some(ControllerKind::Anfis) => {
+            if continuous {
+                return Err(Error::flag(
+                    "--derivative",
+                    "continuous is the PD's reference flight; an ANFIS controller is sampled",
+                )
+                .into());
+            }
+            if a.gains.is_some() {
+                return Err(Error::flag(
+                    "--gains",
+                    "PD gains do not apply to --controller anfis (its models are in --models)",
+                )
+                .into());
+            }
+            let models = ControllerModels::load(&a.models)?;
+            // The models' filter unless a flag overrides part of it.
+            let mut filter = models.filter;
+            filter.derivative = derivative.unwrap_or(filter.derivative);
+            filter.init = init.unwrap_or(filter.init);
+            filter.sample_time = a.sample_time;
+            Ok(Pilot::Anfis {
+                models: Box::new(models),
+                filter,
+            })
+        }
+        Some(ControllerKind::Pd) => {
+            let gains = parse::gains(a.gains.as_deref())?;
+            let filtering = Filtering {
+                sample_time: a.sample_time,
+                derivative: derivative.unwrap_or_default(),
+                init: init.unwrap_or(LoopInits::THESIS),
+            };
+            Ok(if continuous {
+                Pilot::ContinuousPd { gains, filtering }
+            } else {
+                Pilot::Pd { gains, filtering }
+            })
+        }
+    }
+}
+
+fn spec(a: &SimulateArgs) -> anyhow::Result<SimulateSpec> {
+    let pilot = pilot(a)?;
+    let duration = a.duration.unwrap_or(match &pilot {
+        Pilot::OpenLoop { stage_length } => 4.0 * stage_length,
+        _ => THESIS_DURATION,
     });
-    let continuous = a.derivative == Some(DerivativeArg::Continuous);
-    let cfg = SimConfig {
+    let continuous = matches!(pilot, Pilot::ContinuousPd { .. });
+    let sim = SimConfig {
         sample_time: a.sample_time,
         substeps: a.substeps.unwrap_or(if continuous {
             CONTINUOUS_SUBSTEPS
@@ -48,98 +111,32 @@ pub fn run(a: SimulateArgs) -> anyhow::Result<()> {
         }),
         duration,
     };
-    cfg.check().map_err(|e| e.as_flag(parse::flag_of))?;
-    let init_flag = a
-        .filter_init
-        .as_deref()
-        .map(parse::filter_init)
-        .transpose()?;
-    let continuous = a.derivative == Some(DerivativeArg::Continuous);
-    let derivative = a.derivative.and_then(parse::derivative);
-    if a.open_loop && (a.derivative.is_some() || init_flag.is_some()) {
-        return Err(Error::flag("--derivative", "--open-loop has no controller to filter").into());
-    }
-    let models = if a.controller == Some(ControllerKind::Anfis) {
-        if continuous {
-            return Err(Error::flag(
-                "--derivative",
-                "continuous is the PD's reference flight; an ANFIS controller is sampled",
-            )
-            .into());
-        }
-        Some(ControllerModels::load(&a.models)?)
-    } else {
-        None
-    };
-    let filtering = Filtering {
-        sample_time: a.sample_time,
-        derivative: derivative.unwrap_or_default(),
-        init: init_flag.unwrap_or(LoopInits::THESIS),
-    };
-    let flight = if a.open_loop {
-        let mut g = SignalGenerator {
-            hover_rpm: plant.hover_rpm(),
-            stage_length,
-        };
-        simulate(&plant, &cfg, &init, &mut g)?
-    } else if let Some(m) = &models {
-        // The models' filter unless a flag overrides part of it.
-        let mut f = m.filter;
-        f.derivative = derivative.unwrap_or(f.derivative);
-        f.init = init_flag.unwrap_or(f.init);
-        f.sample_time = a.sample_time;
-        let mut c = AnfisController::new(
-            [&m.altitude.fis, &m.axes[0], &m.axes[1], &m.axes[2]],
-            f,
-            0.0,
-            setpoint,
-        )
-        .with_z_integral(m.z_integral, f.sample_time);
-        simulate(&plant, &cfg, &init, &mut c)?
-    } else {
-        let gains = parse::gains(a.gains.as_deref())?;
-        if continuous {
-            let c = ContinuousPd::new(&plant, &gains, filtering.init, setpoint);
-            simulate_continuous(&plant, &cfg, &init, &c).map_err(|e| match a.plant.as_deref() {
-                Some(p) => e.in_file(p),
-                None => e,
-            })?
-        } else {
-            let mut c = PdController::new(&plant, &gains, &filtering, setpoint);
-            simulate(&plant, &cfg, &init, &mut c)?
-        }
-    };
+    sim.check().map_err(|e| e.as_flag(parse::flag_of))?;
+    Ok(SimulateSpec {
+        plant: parse::plant(a.plant.as_deref())?,
+        init: parse::init(&a.init)?,
+        setpoint: parse::setpoint(&a.setpoint)?,
+        sim,
+        pilot,
+    })
+}
+
+pub fn run(a: SimulateArgs) -> anyhow::Result<()> {
+    let spec = spec(&a)?;
+    let flight = fly(&spec).map_err(|e| match (&spec.pilot, a.plant.as_deref()) {
+        (Pilot::ContinuousPd { .. }, Some(p)) => e.in_file(p),
+        _ => e,
+    })?;
     // A diverged flight is a failure: its partial log does not replace an existing one.
     if let (Some(out), None) = (&a.out, &flight.diverged) {
         anfis::io::write_atomic_with(out, |w| write_csv(w, &flight))?;
     }
-    let m = flight_metrics(&flight, setpoint, a.sample_time);
+    let report = SimulateReport::new(&flight, spec.setpoint, a.sample_time);
     if a.json {
-        let mut v = serde_json::to_value(m)?;
-        v["rows"] = flight.rows.len().into();
-        v["diverged"] = match &flight.diverged {
-            Some((t, why)) => serde_json::json!({"t": t, "reason": why}),
-            None => serde_json::Value::Null,
-        };
-        crate::out::outln!("{}", serde_json::to_string_pretty(&v)?);
+        crate::out::outln!("{}", serde_json::to_string_pretty(&report)?);
     } else {
-        let last = flight.rows.last().expect("at least the initial row");
-        crate::out::outln!("simulated {:.2} s in {} rows", last.t, flight.rows.len());
-        for (name, axis) in AXES.iter().zip(m.axes()) {
-            crate::out::outln!(
-                "{name:<6} settling {:>7.2} s  overshoot {:>6.2} %  max|e| {:>9.4}  ITAE {:>9.4}",
-                axis.settling_time,
-                axis.overshoot_pct,
-                axis.max_abs_error,
-                axis.itae
-            );
-        }
-        crate::out::outln!(
-            "PWM {:.1}..{:.1} us, {:.2} s at a limit",
-            m.pwm_min,
-            m.pwm_max,
-            m.saturated_s
-        );
+        let flown = flight.rows.last().map_or(0.0, |r| r.t);
+        crate::out::write(&anfis_study::report::text::flight(&report, flown))?;
     }
     if let Some((t, why)) = &flight.diverged {
         let err = anyhow::Error::new(Error::Diverged {
@@ -158,11 +155,8 @@ pub fn run(a: SimulateArgs) -> anyhow::Result<()> {
 pub fn write_csv(w: &mut dyn Write, f: &Flight) -> std::io::Result<()> {
     writeln!(w, "{HEADER}")?;
     for r in &f.rows {
-        write!(w, "{:?}", r.t)?;
-        for v in r.state.iter().chain(&r.omega).chain(&r.pwm).chain(&r.u) {
-            write!(w, ",{v:?}")?;
-        }
-        writeln!(w)?;
+        let values = r.state.iter().chain(&r.omega).chain(&r.pwm).chain(&r.u);
+        anfis::io::csvfmt::write_row(w, std::iter::once(r.t).chain(values.copied()))?;
     }
     Ok(())
 }

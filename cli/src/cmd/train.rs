@@ -3,11 +3,12 @@
 
 use std::path::Path;
 
-use anfis::train::{job, EpochRecord, Method, Order, PerInput, Select, TrainJob, TrainSpec};
+use anfis::job::{self, TrainJob};
+use anfis::train::{EpochRecord, PerInput, Select, TrainOptions, TrainSpec};
 use anfis::Error;
 use anfis_codegen::names::c_identifier;
 
-use crate::args::{MethodArg, OrderArg, SelectArg, TrainArgs};
+use crate::args::TrainArgs;
 use crate::parse::flag_of;
 use crate::progress;
 
@@ -52,24 +53,16 @@ fn spec(a: &TrainArgs) -> anfis::Result<TrainSpec> {
             Some(t) => per_input("--mf-type", "a family", t, |s| Some(s.to_string()))?,
             None => d.mf_type,
         },
-        order: match a.order {
-            OrderArg::Linear => Order::First,
-            OrderArg::Constant => Order::Zero,
-        },
-        epochs: a.epochs,
-        error_goal: a.error_goal,
-        step_size: a.step_size,
-        decrease_rate: a.decrease_rate,
-        increase_rate: a.increase_rate,
-        method: match a.method {
-            MethodArg::Hybrid => Method::Hybrid,
-            MethodArg::Backprop => Method::Backprop,
-        },
-        ridge: a.ridge,
-        select: match a.select {
-            None => Select::Auto,
-            Some(SelectArg::Train) => Select::Train,
-            Some(SelectArg::Validation) => Select::Validation,
+        order: a.order,
+        options: TrainOptions {
+            epochs: a.epochs,
+            error_goal: a.error_goal,
+            step_size: a.step_size,
+            decrease_rate: a.decrease_rate,
+            increase_rate: a.increase_rate,
+            method: a.method,
+            ridge: a.ridge,
+            select: a.select.unwrap_or(Select::Auto),
         },
     })
 }
@@ -103,14 +96,8 @@ pub fn run(a: TrainArgs) -> anyhow::Result<()> {
     pb.finish_and_clear();
     let result = &trained.result;
     if a.json {
-        let v = serde_json::json!({
-            "epochs": result.epochs,
-            "best_epoch": result.best_epoch,
-            "best_train_rmse": result.best_train_rmse,
-            "best_validation_rmse": result.best_validation_rmse,
-            "model": a.out.display().to_string(),
-        });
-        crate::out::outln!("{}", serde_json::to_string_pretty(&v)?);
+        let s = trained.summary(&a.out);
+        crate::out::outln!("{}", serde_json::to_string_pretty(&s)?);
     } else if !a.quiet {
         for r in &result.epochs {
             match r.validation_rmse {

@@ -2,10 +2,10 @@
 
 use anfis::control::Filtering;
 use anfis::quad::Plant;
-use anfis_study::models::ControllerModels;
+use anfis_study::models::{ControllerKind as TuneKind, ControllerModels, SHIPPED};
 use anfis_study::tune::{self, TuneConfig};
 
-use crate::args::{TuneArgs, TuneKind};
+use crate::args::TuneArgs;
 use crate::progress;
 
 pub fn run(a: TuneArgs) -> anyhow::Result<()> {
@@ -34,11 +34,8 @@ pub fn run(a: TuneArgs) -> anyhow::Result<()> {
     let (run, files) = match (a.controller, &models) {
         (TuneKind::Anfis, Some(m)) => {
             let t = tune::tune_anfis(&cfg, &plant, m, a.budget_s, &mut report)?;
-            tune::write_anfis(&a.out_dir, ["altitude.json", "attitude.json"], m, &t, &cfg)?;
-            (
-                t.run,
-                vec!["altitude.json", "attitude.json", "tune-anfis.json"],
-            )
+            let files = tune::write_anfis(&a.out_dir, SHIPPED, m, &t, &cfg)?;
+            (t.run, files)
         }
         (TuneKind::Pd, m) => {
             // The PID computes ė as the models' data did, or as the thesis's Simulink PD.
@@ -46,22 +43,15 @@ pub fn run(a: TuneArgs) -> anyhow::Result<()> {
                 .as_ref()
                 .map_or(Filtering::THESIS, |m| m.filter.filtering());
             let t = tune::tune_pd(&cfg, &plant, &filtering, a.budget_s, &mut report)?;
-            tune::write_pd(&a.out_dir, &t, &cfg)?;
-            (t.run, vec!["pd-tuned.json", "tune-pd.json"])
+            let files = tune::write_pd(&a.out_dir, &t, &cfg)?;
+            (t.run, files)
         }
         (TuneKind::Anfis, None) => unreachable!("loaded above"),
     };
     pb.finish_and_clear();
     if a.json {
-        let v = serde_json::json!({
-            "files": files.iter().map(|f| a.out_dir.join(f).display().to_string()).collect::<Vec<_>>(),
-            "generations": run.curve.len(),
-            "stop": run.stop,
-            "start_cost": run.start_cost,
-            "best_cost": run.best_cost,
-            "flights_flown": run.flights_flown,
-        });
-        crate::out::outln!("{}", serde_json::to_string_pretty(&v)?);
+        let s = tune::TuneSummary::new(&run, files);
+        crate::out::outln!("{}", serde_json::to_string_pretty(&s)?);
     } else if !a.quiet {
         crate::out::noteln!(
             "tune: {} generations ({:?}), mean cost {:.4} → {:.4} on {} flights; wrote {}",

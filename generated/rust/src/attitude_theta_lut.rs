@@ -7,6 +7,7 @@
 // output: u in [-26.087494622637063, 28.05194632031752]
 // variant: lut 129x129 multilinear, 16641 entries (single precision)
 // interpolation error bound (max on probes off the grid, +10 %) vs the core's f64 evaluation: 9.707e-1 on 147456 probe points
+// the core leaves the range of u on 47.1 % of the input box (uniform grid)
 // controller: e = setpoint - measurement, de filtered (tustin) with N = 114.286 1/s at Ts = 0.01 s, feed-forward 0.0, output clamped to [-26.087494622637063, 28.05194632031752], reset x_f = 0
 //
 // A module for `#![no_std]` crates: no dependencies, no allocation, no unsafe.

@@ -5,9 +5,10 @@
 use std::path::{Path, PathBuf};
 
 use anfis::control::FilterInit;
-use anfis::io::model::Model;
+use anfis::format::model::Model;
 use anfis::quad::Plant;
-use anfis_codegen::autopilot::{GlueAxis, GlueSpec};
+use anfis::Axis;
+use anfis_codegen::autopilot::{BodyAxis, GlueAxis, GlueSpec};
 use anfis_codegen::{Lang, Options, Variant};
 
 use super::write::{axis_model, derivative_form, source_of};
@@ -31,6 +32,20 @@ pub enum Autopilot {
     ArduPilot,
     /// A PX4 out-of-tree module publishing `vehicle_torque_setpoint`.
     Px4,
+}
+
+impl Autopilot {
+    /// Both, with their names (`codegen --target`).
+    pub const ALL: [(Autopilot, &'static str); 2] =
+        [(Autopilot::ArduPilot, "ardupilot"), (Autopilot::Px4, "px4")];
+
+    /// Its name.
+    pub fn name(self) -> &'static str {
+        match self {
+            Autopilot::ArduPilot => "ardupilot",
+            Autopilot::Px4 => "px4",
+        }
+    }
 }
 
 /// Writes the glue for `autopilot` around the attitude `model` (read from `path`) into
@@ -58,29 +73,23 @@ pub fn write_autopilot(
         )
         .into());
     }
-    if out_dir.exists() && !out_dir.is_dir() {
-        return Err(anfis::Error::file(out_dir, None, "is a file, not a directory").into());
-    }
+    anfis::io::check_output_dir(out_dir)?;
+    model.check_loops(path, &Axis::ATTITUDE, "the autopilot glue")?;
     let settings = model.filter_settings(path)?;
     let src = source_of(path)?;
-    let per_axis = model
-        .provenance
-        .as_ref()
-        .is_some_and(|p| p.axis_gains.is_some());
+    let per_axis = model.has_axis_gains();
     let mut files: Vec<(String, String)> = Vec::new();
-    let names = ["roll", "pitch", "yaw"];
-    for (k, axis) in names.iter().enumerate() {
-        let fis = axis_model(model, path, per_axis.then_some(k))?;
+    let evaluator = |b: BodyAxis| format!("anfis_{}", b.name());
+    for (b, axis) in BodyAxis::ALL.into_iter().zip(Axis::ATTITUDE) {
+        let fis = axis_model(model, path, per_axis.then_some(axis))?;
         let opts = Options {
             lang: Lang::C,
             variant: variant.clone(),
-            name: format!("anfis_{axis}"),
+            name: evaluator(b),
             controller: None,
         };
-        let g = super::bridge::generate(&fis, &src, &opts).map_err(|source| Error::Codegen {
-            path: path.to_path_buf(),
-            source,
-        })?;
+        let g =
+            super::bridge::generate(&fis, &src, &opts).map_err(|why| Error::codegen(path, why))?;
         for (name, text) in g.files {
             // ArduPilot's build compiles C++ sources; the generated C is also valid C++.
             let name = match name.strip_suffix(".c") {
@@ -92,9 +101,9 @@ pub fn write_autopilot(
     }
     let (tmax_rp, tmax_y) = full_scale_torques(plant);
     let spec = GlueSpec {
-        axes: names.map(|a| GlueAxis {
-            axis: a.to_string(),
-            evaluator: format!("anfis_{a}"),
+        axes: BodyAxis::ALL.map(|b| GlueAxis {
+            axis: b,
+            evaluator: evaluator(b),
         }),
         filter_n: settings.n,
         derivative: derivative_form(settings.derivative),
@@ -115,12 +124,9 @@ pub fn write_autopilot(
         Autopilot::ArduPilot => anfis_codegen::autopilot::ardupilot(&spec),
         Autopilot::Px4 => anfis_codegen::autopilot::px4(&spec),
     }
-    .map_err(|source| Error::Codegen {
-        path: path.to_path_buf(),
-        source,
-    })?;
+    .map_err(|why| Error::codegen(path, why))?;
     files.extend(glue);
-    std::fs::create_dir_all(out_dir).map_err(|e| anfis::Error::io(out_dir, e))?;
+    anfis::io::output_dir(out_dir)?;
     let set: Vec<(PathBuf, &[u8])> = files
         .iter()
         .map(|(n, t)| (out_dir.join(n), t.as_bytes()))

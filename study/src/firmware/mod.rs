@@ -4,32 +4,49 @@
 
 pub mod autopilot;
 pub mod bridge;
+pub mod request;
 pub mod write;
 
 use std::path::Path;
 
+pub use anfis_codegen::Lang;
 pub use bridge::{generate, spec};
+pub use request::{
+    controller_with, default_name, CodegenSummary, ControllerOverrides, CortexM4f, TargetSummary,
+};
 pub use write::{
-    axis_model, controller_spec, controller_spec_for, derivative_form, generate_fis_to,
+    axis_model, controller_spec, controller_spec_for, derivative_form, export, generate_fis_to,
     generate_to, source_of,
 };
+
+/// Why generated code could not fly.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+pub enum FirmwareError {
+    /// The generated sources are missing or do not build.
+    #[error("does not build: {0}")]
+    Build(String),
+    /// The built library does not load or lacks an entry point.
+    #[error("does not load: {0}")]
+    Load(String),
+    /// The code's host process crashed or stopped answering (a fault in generated code).
+    #[error("{0}")]
+    Host(String),
+    /// This build has no way to load generated code.
+    #[error("{0}: no firmware loader in this build")]
+    Unavailable(&'static str),
+}
 
 /// Per-axis step functions with their own state, e.g. the generated `<name>_step`
 /// running in another process: U(z, φ, θ, ψ) from the setpoints and measurements.
 pub trait AxisSteps {
     /// Restarts every axis's state.
-    fn reset(&mut self) -> Result<(), String>;
+    fn reset(&mut self) -> Result<(), FirmwareError>;
     /// One control tick.
-    fn step(&mut self, setpoint: [f32; 4], measurement: [f32; 4]) -> Result<[f32; 4], String>;
-}
-
-/// The language of a generated set.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
-pub enum Lang {
-    /// C99.
-    C,
-    /// `no_std` Rust.
-    Rust,
+    fn step(
+        &mut self,
+        setpoint: [f32; 4],
+        measurement: [f32; 4],
+    ) -> Result<[f32; 4], FirmwareError>;
 }
 
 /// The variant of a generated set.
@@ -62,6 +79,14 @@ impl FirmwareRun {
         FirmwareRun::new(Lang::Rust, Kind::Lut),
     ];
 
+    /// The four runs with their names (`verify --firmware`).
+    pub const NAMED: [(FirmwareRun, &'static str); 4] = [
+        (FirmwareRun::ALL[0], "c-eval"),
+        (FirmwareRun::ALL[1], "c-lut"),
+        (FirmwareRun::ALL[2], "rust-eval"),
+        (FirmwareRun::ALL[3], "rust-lut"),
+    ];
+
     /// A run.
     pub const fn new(lang: Lang, kind: Kind) -> Self {
         FirmwareRun { lang, kind }
@@ -69,12 +94,10 @@ impl FirmwareRun {
 
     /// Its name in reports (`c-eval`, `rust-lut`, …).
     pub fn name(self) -> &'static str {
-        match (self.lang, self.kind) {
-            (Lang::C, Kind::Eval) => "c-eval",
-            (Lang::C, Kind::Lut) => "c-lut",
-            (Lang::Rust, Kind::Eval) => "rust-eval",
-            (Lang::Rust, Kind::Lut) => "rust-lut",
-        }
+        Self::NAMED
+            .iter()
+            .find(|(r, _)| *r == self)
+            .map_or("", |(_, n)| n)
     }
 
     /// The variant's suffix (`eval`, `lut`).
@@ -109,14 +132,22 @@ pub fn set_path(generated: &Path, lang: Lang, set: &str) -> std::path::PathBuf {
 pub trait FirmwareLoader {
     /// The controllers of `run` from the sets in `generated` (laid out as [`set_path`]),
     /// ready to fly; an error says why they cannot.
-    fn load(&mut self, generated: &Path, run: FirmwareRun) -> Result<Box<dyn AxisSteps>, String>;
+    fn load(
+        &mut self,
+        generated: &Path,
+        run: FirmwareRun,
+    ) -> Result<Box<dyn AxisSteps>, FirmwareError>;
 }
 
 /// A loader that loads nothing (for callers that fly no generated code).
 pub struct NoFirmware;
 
 impl FirmwareLoader for NoFirmware {
-    fn load(&mut self, _generated: &Path, run: FirmwareRun) -> Result<Box<dyn AxisSteps>, String> {
-        Err(format!("{}: no firmware loader in this build", run.name()))
+    fn load(
+        &mut self,
+        _generated: &Path,
+        run: FirmwareRun,
+    ) -> Result<Box<dyn AxisSteps>, FirmwareError> {
+        Err(FirmwareError::Unavailable(run.name()))
     }
 }

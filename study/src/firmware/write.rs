@@ -4,9 +4,9 @@
 use std::path::{Path, PathBuf};
 
 use anfis::control::{Derivative, FilterInit};
-use anfis::io::model::Model;
+use anfis::format::model::Model;
+use anfis::Axis;
 use anfis_codegen::{ControllerSpec, Generated, Options, Source};
-use sha2::{Digest, Sha256};
 
 use crate::error::{Error, Result};
 
@@ -18,7 +18,7 @@ pub fn source_of(path: &Path) -> Result<Source> {
             .file_name()
             .map(|f| f.to_string_lossy().into_owned())
             .unwrap_or_default(),
-        sha256: format!("{:x}", Sha256::digest(&bytes)),
+        sha256: anfis::io::sha256_hex(&bytes),
     })
 }
 
@@ -34,7 +34,7 @@ pub fn controller_spec(model: &Model, path: &Path) -> Result<ControllerSpec> {
 pub fn controller_spec_for(
     model: &Model,
     path: &Path,
-    axis: Option<usize>,
+    axis: Option<Axis>,
 ) -> Result<ControllerSpec> {
     let f = model.filter_settings(path)?;
     let fis = axis_model(model, path, axis)?;
@@ -55,29 +55,67 @@ pub fn controller_spec_for(
 }
 
 /// The system a loop flies: the model itself, or, for a model whose tuning gave each
-/// attitude loop its own gains, the model scaled for loop `axis` (0 φ, 1 θ, 2 ψ). A model
-/// with per-axis gains needs an axis: no loop flies it unscaled.
-pub fn axis_model(model: &Model, path: &Path, axis: Option<usize>) -> Result<anfis::fis::Fis> {
+/// attitude loop its own gains, the model scaled for the attitude loop `axis`. A model
+/// with per-axis gains needs an axis (no loop flies it unscaled); a model without them
+/// refuses one (every loop flies it as it is, so naming a loop would be ignored).
+pub fn axis_model(model: &Model, path: &Path, axis: Option<Axis>) -> Result<anfis::fis::Fis> {
     let gains = model.provenance.as_ref().and_then(|p| p.axis_gains);
-    match (gains, axis) {
-        (None, _) => Ok(model.fis.clone()),
+    match (gains, axis.map(|a| (a, a.attitude_index()))) {
+        (None, None) => Ok(model.fis.clone()),
+        (None, Some((a, _))) => Err(anfis::Error::flag(
+            "--axis",
+            format!(
+                "{} has no per-axis gains (every attitude loop flies it as it is); {a} would change nothing",
+                path.display()
+            ),
+        )
+        .into()),
         (Some(_), None) => Err(anfis::Error::field(
             path,
             "provenance.axis_gains",
             "tuning gave each attitude loop its own gains; choose the loop (--axis phi, theta or psi)",
         )
         .into()),
-        (Some(g), Some(k)) => {
+        (Some(_), Some((_, None))) => Err(anfis::Error::flag(
+            "--axis",
+            "must be an attitude loop: phi, theta or psi",
+        )
+        .into()),
+        (Some(g), Some((a, Some(k)))) => {
             let mut fis = g
                 .apply(&model.fis)
                 .map_err(|e| e.within("provenance.axis_gains").in_file(path))?
                 .into_iter()
                 .nth(k)
-                .ok_or_else(|| anfis::Error::flag("--axis", "must be phi, theta or psi"))?;
-            fis.name = format!("{}_{}", model.fis.name, anfis::AXES[k + 1]);
+                .expect("three attitude loops");
+            fis.name = format!("{}_{a}", model.fis.name);
             Ok(fis)
         }
     }
+}
+
+/// `model` (read from `path`) as `format`'s text, as the loop `axis` flies it when given:
+/// that loop's system stands alone (its gains applied, so none remain recorded); without
+/// an axis, JSON keeps the shared model with its per-axis gains, losslessly.
+pub fn export(
+    model: &Model,
+    path: &Path,
+    axis: Option<Axis>,
+    format: anfis::format::Format,
+) -> Result<String> {
+    let fis = match (format, axis) {
+        (anfis::format::Format::Json, None) => model.fis.clone(),
+        _ => axis_model(model, path, axis)?,
+    };
+    let mut prov = model.provenance.clone();
+    if axis.is_some() {
+        if let Some(p) = prov.as_mut() {
+            p.axis_gains = None;
+        }
+    }
+    Ok(format
+        .write(&fis, prov.as_ref())
+        .map_err(|e| e.in_file(path))?)
 }
 
 /// The generator's form of a discretization (the same equations).
@@ -109,15 +147,11 @@ pub fn generate_fis_to(
     opts: &Options,
     out_dir: &Path,
 ) -> Result<(Generated, Vec<PathBuf>)> {
-    if out_dir.exists() && !out_dir.is_dir() {
-        return Err(anfis::Error::file(out_dir, None, "is a file, not a directory").into());
-    }
+    anfis::io::check_output_dir(out_dir)?;
     let src = source_of(path)?;
-    let generated = super::bridge::generate(fis, &src, opts).map_err(|source| Error::Codegen {
-        path: path.to_path_buf(),
-        source,
-    })?;
-    std::fs::create_dir_all(out_dir).map_err(|e| anfis::Error::io(out_dir, e))?;
+    let generated =
+        super::bridge::generate(fis, &src, opts).map_err(|why| Error::codegen(path, why))?;
+    anfis::io::output_dir(out_dir)?;
     let files: Vec<(PathBuf, &[u8])> = generated
         .files
         .iter()

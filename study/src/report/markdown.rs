@@ -97,7 +97,7 @@ fn compared(o: &Outcome) -> String {
         100.0 * rb.set.perturbations.thrust_coeff,
         1e3 * rb.set.perturbations.motor_time_constant_s[0], 1e3 * rb.set.perturbations.motor_time_constant_s[1],
         rb.set.perturbations.noise_z_m[1], rb.set.perturbations.noise_angle_rad[1],
-        crate::contenders::SETTLE_BY_S, crate::contenders::MAX_SATURATED_S,
+        crate::criteria::SETTLE_BY_S, crate::criteria::MAX_SATURATED_S,
     );
     md.push_str("| controller | random: mean ITAE | robust: success | robust: mean ITAE | robust: worst ITAE | robust: diverged |\n|---|---|---|---|---|---|\n");
     let label = |n: &str| match n {
@@ -144,8 +144,8 @@ fn compared(o: &Outcome) -> String {
     let _ = writeln!(
         md,
         "\n**The tuning goal** (shipped ANFIS's mean ITAE at most {:.1} × the tuned PID's on both sets, robust success at least the tuned PID's and at least {:.0} %): {}. Random set ratio {}, robustness set ratio {}, robust success {} vs {}.{}\n",
-        crate::verify::GOAL_RATIO,
-        100.0 * crate::verify::GOAL_SUCCESS,
+        crate::criteria::GOAL_RATIO,
+        100.0 * crate::criteria::GOAL_SUCCESS,
         if g.met { "**met**" } else { "**not met**" },
         num(g.random_itae_ratio, 3),
         num(g.robust_itae_ratio, 3),
@@ -348,7 +348,7 @@ pub fn render(o: &Outcome, with_timings: bool) -> String {
     if !v.excursions.is_empty() {
         md.push_str("**Excursions** — axes whose error grew beyond where it started (|e| above |e(0)| plus the 2 % band), which a settling time alone does not show:\n\n| case | run | axis | max \\|e\\| | at |\n|---|---|---|---|---|\n");
         for x in &v.excursions {
-            let (val, unit) = if x.axis == "z" {
+            let (val, unit) = if x.axis == anfis::Axis::Z {
                 (x.max_abs_error, "m")
             } else {
                 (x.max_abs_error.to_degrees(), "°")
@@ -377,7 +377,7 @@ pub fn render(o: &Outcome, with_timings: bool) -> String {
         "| thesis (Table \"Step response characteristics\") | | | {} s | {} s | {} % | {} |",
         ts.rise_time, ts.settling_time, ts.overshoot_pct, ts.peak
     );
-    for (name, l) in anfis::AXES.iter().zip(o.design.loops.all()) {
+    for (name, l) in anfis::Axis::ALL.iter().zip(o.design.loops.all()) {
         let _ = writeln!(
             md,
             "| {name} | {:.3e} | {:.3e} | {:.3} s | {:.2} s | {:.2} % | {:.4} |",
@@ -446,21 +446,44 @@ pub fn render(o: &Outcome, with_timings: bool) -> String {
             let _ = writeln!(md, "* {f}");
         }
     }
-    let unmet = v.unmet();
-    md.push_str("\n## Verdict\n\n");
-    if unmet.is_empty() && v.failures.is_empty() {
-        md.push_str("Every claim and fidelity bound above is met.\n");
-    } else {
-        for u in unmet {
-            let _ = writeln!(md, "* not met: {u}");
+    md.push_str(&verdict(&crate::verdict::Verdict::of(v)));
+    md
+}
+
+/// The verdict section: every verdict the report holds, and what the exit code says.
+pub fn verdict(v: &crate::verdict::Verdict) -> String {
+    let mut md = String::from("\n## Verdict\n\n");
+    let part = |md: &mut String, name: &str, p: &crate::verdict::Part| {
+        let _ = writeln!(
+            md,
+            "* **{name}:** {} of {} met{}",
+            p.met,
+            p.checked,
+            if p.all_met() { "." } else { "; not met:" }
+        );
+        for u in &p.not_met {
+            let _ = writeln!(md, "  * {u}");
         }
-        if !v.failures.is_empty() {
-            let _ = writeln!(
-                md,
-                "* {} run(s) could not be done (listed above); their claims are not verified",
-                v.failures.len()
-            );
-        }
+    };
+    part(&mut md, "The thesis's headline claims, the generated code's fidelity and our flights flown to the end", &v.claims);
+    part(&mut md, "The thesis, claim by claim", &v.thesis_fidelity);
+    part(&mut md, "The tuning goal", &v.tuning_goal);
+    if !v.not_done.is_empty() {
+        let _ = writeln!(
+            md,
+            "* **Runs that could not be done:** {} (listed above); their claims are not verified.",
+            v.not_done.len()
+        );
     }
+    let _ = writeln!(
+        md,
+        "\nExit code {}: {}. The exit code stands for the first verdict only (0 all met, 1 a claim not met, 2 a run could not be done); the thesis table and the tuning goal are measurements reported here, not verification failures.",
+        v.exit_code,
+        match v.exit_code {
+            0 => "every headline claim and fidelity bound is met",
+            1 => "a headline claim or fidelity bound is not met",
+            _ => "a run could not be done",
+        }
+    );
     md
 }

@@ -15,7 +15,6 @@ use anfis::train::EpochRecord;
 use serde::Serialize;
 
 use crate::cases::{ThesisCase1, THESIS_CASE1};
-use crate::firmware::Lang;
 use crate::pipeline::Outcome;
 use crate::verify::VerifyReport;
 
@@ -65,6 +64,7 @@ struct ReportJson<'a> {
     models: Vec<ModelJson<'a>>,
     generated: Vec<GeneratedJson<'a>>,
     verify: &'a VerifyReport,
+    verdict: crate::verdict::Verdict,
     design: &'a DesignReport,
     thesis: ThesisJson,
 }
@@ -96,15 +96,13 @@ pub fn render(o: &Outcome) -> Report {
             .iter()
             .map(|g| GeneratedJson {
                 name: &g.name,
-                lang: match g.lang {
-                    Lang::C => "c",
-                    Lang::Rust => "rust",
-                },
+                lang: g.lang.name(),
                 table_size: &g.table_size,
                 max_abs_error: g.max_abs_error,
             })
             .collect(),
         verify: &o.verification,
+        verdict: crate::verdict::Verdict::of(&o.verification),
         design: &o.design,
         thesis: ThesisJson {
             step_response: THESIS_STEP,

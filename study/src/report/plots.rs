@@ -222,7 +222,7 @@ pub fn root_loci(d: &DesignReport) -> Vec<(String, String)> {
     ] {
         // (all poles, the poles within 2/s of the origin).
         let mut views = [Vec::new(), Vec::new()];
-        for (k, (name, l)) in anfis::AXES.iter().zip(d.loops.all()).enumerate() {
+        for (k, (axis, l)) in anfis::Axis::ALL.iter().zip(d.loops.all()).enumerate() {
             let g = PdGains {
                 kp: l.kp,
                 kd: l.kd,
@@ -240,7 +240,7 @@ pub fn root_loci(d: &DesignReport) -> Vec<(String, String)> {
                         color: Some(k),
                         legend: i == 0,
                         ..Series::line(
-                            *name,
+                            axis.name(),
                             br.iter()
                                 .filter(|p| keep(p))
                                 .map(|p| (p[0], p[1]))
@@ -254,7 +254,7 @@ pub fn root_loci(d: &DesignReport) -> Vec<(String, String)> {
                         legend: false,
                         markers: true,
                         ..Series::line(
-                            format!("{name} poles"),
+                            format!("{axis} poles"),
                             locus
                                 .design_poles
                                 .iter()

@@ -6,61 +6,50 @@
 
 #if AP_CUSTOMCONTROL_ANFIS_ENABLED
 
-#include <cmath>
-
 #include "AC_CustomControl_Anfis.h"
 #include "anfis_roll.h"
 #include "anfis_pitch.h"
 #include "anfis_yaw.h"
 
-// N of the derivative filter the models were trained with (1/s).
-static const float ANFIS_FILTER_N = 114.286f;
-
 const AP_Param::GroupInfo AC_CustomControl_Anfis::var_info[] = {
     // @Param: IN_SCALE
-    // @DisplayName: ANFIS error scale
+    // @DisplayName: Attitude error scale
     // @Description: Multiplies the attitude error (rad) before the model
     // @Range: 0 10
     // @User: Advanced
     AP_GROUPINFO("IN_SCALE", 1, AC_CustomControl_Anfis, _in_scale, 1.0f),
-
     // @Param: RATE_SCALE
-    // @DisplayName: ANFIS derivative scale
+    // @DisplayName: Error derivative scale
     // @Description: Multiplies the error derivative (rad/s) before the model
     // @Range: 0 10
     // @User: Advanced
     AP_GROUPINFO("RATE_SCALE", 2, AC_CustomControl_Anfis, _rate_scale, 1.0f),
-
     // @Param: OUT_GAIN
-    // @DisplayName: ANFIS output gain
+    // @DisplayName: Output gain
     // @Description: Multiplies the normalized torque
     // @Range: 0 2
     // @User: Advanced
     AP_GROUPINFO("OUT_GAIN", 3, AC_CustomControl_Anfis, _out_gain, 1.0f),
-
     // @Param: CLAMP
-    // @DisplayName: ANFIS output clamp
-    // @Description: Largest magnitude of the mixer input
+    // @DisplayName: Output clamp
+    // @Description: Largest magnitude of the normalized torque command
     // @Range: 0 1
     // @User: Advanced
     AP_GROUPINFO("CLAMP", 4, AC_CustomControl_Anfis, _clamp, 1.0f),
-
     // @Param: TMAX_RP
-    // @DisplayName: ANFIS roll/pitch full-scale torque
-    // @Description: Roll and pitch torque (N m) that maps to a mixer input of 1; default 2*l*C_T*w_max^2 of the model's airframe
+    // @DisplayName: Roll/pitch full-scale torque
+    // @Description: Roll and pitch torque (N m) that maps to 1; default 2*l*C_T*w_max^2 of the model's airframe
     // @Units: N.m
     // @User: Advanced
     AP_GROUPINFO("TMAX_RP", 5, AC_CustomControl_Anfis, _tmax_rp, 2.0916f),
-
     // @Param: TMAX_Y
-    // @DisplayName: ANFIS yaw full-scale torque
-    // @Description: Yaw torque (N m) that maps to a mixer input of 1; default 2*C_D*w_max^2 of the model's airframe
+    // @DisplayName: Yaw full-scale torque
+    // @Description: Yaw torque (N m) that maps to 1; default 2*C_D*w_max^2 of the model's airframe
     // @Units: N.m
     // @User: Advanced
     AP_GROUPINFO("TMAX_Y", 6, AC_CustomControl_Anfis, _tmax_y, 1.1608f),
-
     // @Param: DMODE
-    // @DisplayName: ANFIS derivative input
+    // @DisplayName: Derivative input
     // @Description: What the model's second input is
     // @Values: 0:Filtered error derivative (as trained),1:Negative body rate
     // @User: Advanced
@@ -74,57 +63,23 @@ AC_CustomControl_Anfis::AC_CustomControl_Anfis(AC_CustomControl& frontend, AP_AH
     _dt(dt)
 {
     AP_Param::setup_object_defaults(this, var_info);
-    // The continuous filter N/(1 + N/s) discretized at this loop's dt (tustin),
-    // as the simulator does at its sample time.
-    _gain = ANFIS_FILTER_N / (1.0f + ANFIS_FILTER_N * dt * 0.5f);
-    _a = 0.0f;
     reset();
 }
 
 float AC_CustomControl_Anfis::step_axis(int axis, float e, float rate)
 {
-    float de;
-    if (_dmode.get() == 1) {
-        de = -rate;
-    } else {
-        if (!_primed[axis]) {
-            _xf[axis] = 0.0f;
-            _primed[axis] = true;
-        }
-        de = _gain * (e - _xf[axis]);
-        _xf[axis] += _dt * de;
-    }
-    float in[2] = {_in_scale.get() * e, _rate_scale.get() * de};
-    float torque;
-    float tmax;
-    switch (axis) {
-    case 0:
-        torque = anfis_roll_eval(in);
-        tmax = _tmax_rp.get();
-        break;
-    case 1:
-        torque = anfis_pitch_eval(in);
-        tmax = _tmax_rp.get();
-        break;
-    case 2:
-        torque = anfis_yaw_eval(in);
-        tmax = _tmax_y.get();
-        break;
-    default:
+    static const anfis_eval_fn eval[3] = {anfis_roll_eval, anfis_pitch_eval, anfis_yaw_eval };
+    if (axis < 0 || axis > 2) {
         return 0.0f;
     }
-    float limit = _clamp.get();
-    if (!(limit > 0.0f) || limit > 1.0f) {
-        limit = 1.0f;
-    }
-    if (!(tmax > 0.0f)) {
-        return 0.0f;
-    }
-    float u = _out_gain.get() * torque / tmax;
-    if (std::isnan(u)) {  // the evaluator never returns NaN; a NaN parameter could
-        return 0.0f;
-    }
-    return u > limit ? limit : (u < -limit ? -limit : u);
+    struct anfis_axis_params p;
+    p.in_scale = _in_scale.get();
+    p.rate_scale = _rate_scale.get();
+    p.out_gain = _out_gain.get();
+    p.clamp = _clamp.get();
+    p.tmax = axis == 2 ? _tmax_y.get() : _tmax_rp.get();
+    p.dmode = _dmode.get();
+    return anfis_axis_step(&_filter[axis], eval[axis], &p, e, rate, _dt);
 }
 
 Vector3f AC_CustomControl_Anfis::update(void)
@@ -160,8 +115,7 @@ Vector3f AC_CustomControl_Anfis::update(void)
 void AC_CustomControl_Anfis::reset(void)
 {
     for (int i = 0; i < 3; i++) {
-        _xf[i] = 0.0f;
-        _primed[i] = false;
+        anfis_axis_reset(&_filter[i]);
     }
 }
 

@@ -14,6 +14,7 @@
 #if AP_CUSTOMCONTROL_ANFIS_ENABLED
 
 #include "AC_CustomControl_Backend.h"
+#include "anfis_axis_step.h"
 
 class AC_CustomControl_Anfis : public AC_CustomControl_Backend {
 public:
@@ -30,20 +31,17 @@ public:
     float step_axis(int axis, float e, float rate);
 
 protected:
-    AP_Float _in_scale;    // multiplies e before the model
-    AP_Float _rate_scale;  // multiplies the derivative before the model
-    AP_Float _out_gain;    // multiplies the normalized output
-    AP_Float _clamp;       // |output| limit, at most 1
-    AP_Float _tmax_rp;     // roll/pitch torque that maps to 1 (N m)
-    AP_Float _tmax_y;      // yaw torque that maps to 1 (N m)
-    AP_Int8 _dmode;        // 0: filtered error derivative (as trained), 1: -gyro
+    AP_Float _in_scale;  // Attitude error scale
+    AP_Float _rate_scale;  // Error derivative scale
+    AP_Float _out_gain;  // Output gain
+    AP_Float _clamp;  // Output clamp
+    AP_Float _tmax_rp;  // Roll/pitch full-scale torque
+    AP_Float _tmax_y;  // Yaw full-scale torque
+    AP_Int8 _dmode;  // Derivative input
 
 private:
     float _dt;
-    float _gain;           // de = _gain * (e - xf)
-    float _a;              // zoh: xf <- a*xf + (1 - a)*e
-    float _xf[3];          // derivative-filter states
-    bool _primed[3];
+    struct anfis_axis_filter _filter[3];  // derivative-filter states
 };
 
 #endif  // AP_CUSTOMCONTROL_ANFIS_ENABLED

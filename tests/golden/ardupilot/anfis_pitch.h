@@ -7,6 +7,7 @@
  * output: u in [-26.087494622637063, 28.05194632031752]
  * variant: eval (25 rules, 10 input MFs; single precision, <math.h> expf/powf/fabsf)
  * max |error| vs the core's f64 evaluation: 2.579e-4 on 31761 probe points
+ * the core leaves the range of u on 47.1 % of the input box (uniform grid)
  */
 #ifndef ANFIS_PITCH_H
 #define ANFIS_PITCH_H

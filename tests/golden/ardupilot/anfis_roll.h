@@ -7,6 +7,7 @@
  * output: u in [-81.35225966286447, 87.47825012398307]
  * variant: eval (25 rules, 10 input MFs; single precision, <math.h> expf/powf/fabsf)
  * max |error| vs the core's f64 evaluation: 9.853e-4 on 31761 probe points
+ * the core leaves the range of u on 47.1 % of the input box (uniform grid)
  */
 #ifndef ANFIS_ROLL_H
 #define ANFIS_ROLL_H

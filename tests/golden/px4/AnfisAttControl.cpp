@@ -4,14 +4,9 @@
  */
 #include "AnfisAttControl.hpp"
 
-#include <math.h>
-
 #include "anfis_roll.h"
 #include "anfis_pitch.h"
 #include "anfis_yaw.h"
-
-// N of the derivative filter the models were trained with (1/s).
-static const float ANFIS_FILTER_N = 114.286f;
 
 AnfisAttControl::AnfisAttControl() :
 	ModuleParams(nullptr),
@@ -28,69 +23,26 @@ bool AnfisAttControl::init()
 void AnfisAttControl::reset()
 {
 	for (int i = 0; i < 3; i++) {
-		_xf[i] = 0.0f;
-		_primed[i] = false;
+		anfis_axis_reset(&_filter[i]);
 	}
 }
 
 float AnfisAttControl::step_axis(int axis, float e, float rate, float dt)
 {
-	float de;
+	static const anfis_eval_fn eval[3] = {anfis_roll_eval, anfis_pitch_eval, anfis_yaw_eval };
 
-	if (_param_dmode.get() == 1) {
-		de = -rate;
-
-	} else {
-		// The continuous filter N/(1 + N/s) discretized at this sample's dt (tustin),
-		// as the simulator does at its sample time.
-		if (!_primed[axis]) {
-			_xf[axis] = 0.0f;
-			_primed[axis] = true;
-		}
-		const float gain = ANFIS_FILTER_N / (1.0f + ANFIS_FILTER_N * dt * 0.5f);
-		de = gain * (e - _xf[axis]);
-		_xf[axis] += dt * de;
-	}
-
-	const float in[2] = {_param_in_scale.get() * e, _param_rate_scale.get() * de};
-	float torque;
-	float tmax;
-
-	switch (axis) {
-	case 0:
-		torque = anfis_roll_eval(in);
-		tmax = _param_tmax_rp.get();
-		break;
-	case 1:
-		torque = anfis_pitch_eval(in);
-		tmax = _param_tmax_rp.get();
-		break;
-	case 2:
-		torque = anfis_yaw_eval(in);
-		tmax = _param_tmax_y.get();
-		break;
-
-	default:
+	if (axis < 0 || axis > 2) {
 		return 0.0f;
 	}
 
-	float limit = _param_clamp.get();
-
-	if (!(limit > 0.0f) || limit > 1.0f) {
-		limit = 1.0f;
-	}
-
-	if (!(tmax > 0.0f)) {
-		return 0.0f;
-	}
-
-	const float u = _param_out_gain.get() * torque / tmax;
-
-	if (isnan(u)) {
-		return 0.0f;
-	}
-
-	return u > limit ? limit : (u < -limit ? -limit : u);
+	struct anfis_axis_params p;
+	p.in_scale = _param_in_scale.get();
+	p.rate_scale = _param_rate_scale.get();
+	p.out_gain = _param_out_gain.get();
+	p.clamp = _param_clamp.get();
+	p.tmax = axis == 2 ? _param_tmax_y.get() : _param_tmax_rp.get();
+	p.dmode = _param_dmode.get();
+	return anfis_axis_step(&_filter[axis], eval[axis], &p, e, rate, dt);
 }
 
 void AnfisAttControl::Run()

@@ -24,6 +24,8 @@
 #include <uORB/topics/vehicle_attitude_setpoint.h>
 #include <uORB/topics/vehicle_torque_setpoint.h>
 
+#include "anfis_axis_step.h"
+
 class AnfisAttControl : public ModuleBase<AnfisAttControl>, public ModuleParams, public px4::WorkItem
 {
 public:
@@ -57,8 +59,7 @@ private:
 	bool _have_attitude{false};
 	bool _have_setpoint{false};
 	hrt_abstime _last_sample{0};
-	float _xf[3] {};
-	bool _primed[3] {};
+	struct anfis_axis_filter _filter[3] {};
 
 	DEFINE_PARAMETERS(
 		(ParamFloat<px4::params::ANFIS_IN_SCALE>) _param_in_scale,

@@ -8,6 +8,7 @@ px4_add_module(
 	SRCS
 		AnfisAttControl.cpp
 		AnfisAttControl.hpp
+		anfis_axis_step.h
 		anfis_roll.cpp
 		anfis_roll.h
 		anfis_pitch.cpp

@@ -7,6 +7,7 @@
  * output: u in [-13.469743829773677, 14.484055614732487]
  * variant: eval (25 rules, 10 input MFs; single precision, <math.h> expf/powf/fabsf)
  * max |error| vs the core's f64 evaluation: 1.613e-4 on 31695 probe points
+ * the core leaves the range of u on 47.1 % of the input box (uniform grid)
  */
 #include "anfis_yaw.h"
 

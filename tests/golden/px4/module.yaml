@@ -32,7 +32,7 @@ parameters:
       ANFIS_CLAMP:
         description:
           short: Output clamp
-          long: Largest magnitude of the normalized torque setpoint.
+          long: Largest magnitude of the normalized torque command.
         type: float
         default: 1.0
         min: 0.0

@@ -8,6 +8,7 @@
 // variant: lut-q15 9x9 multilinear, 81 entries (Q15 fixed point, integer arithmetic only)
 // Q15 codes: x_q = round((x - lo)/(hi - lo)*65535) - 32768, saturated, for each input on its range and for the output on its range
 // error bound, inputs quantized and output dequantized (max on probes off the grid, +10 %) vs the core's f64 evaluation: 8.820e-3 on 200025 probe points
+// (the core's output clamped to the output range: what Q15 codes can hold)
 //
 // A module for `#![no_std]` crates: no dependencies, no allocation, no unsafe, no floats in
 // the arithmetic (the range constants are for the caller's scaling).

@@ -9,6 +9,7 @@
  * variant: lut-q15 9x7x5 multilinear, 315 entries (Q15 fixed point, integer arithmetic only)
  * Q15 codes: x_q = round((x - lo)/(hi - lo)*65535) - 32768, saturated, for each input on its range and for the output on its range
  * error bound, inputs quantized and output dequantized (max on probes off the grid, +10 %) vs the core's f64 evaluation: 1.420e1 on 200125 probe points
+ * (the core's output clamped to the output range: what Q15 codes can hold)
  */
 #include "mixed_q15.h"
 

@@ -7,6 +7,7 @@
  * variant: lut-q15 17 multilinear, 17 entries (Q15 fixed point, integer arithmetic only)
  * Q15 codes: x_q = round((x - lo)/(hi - lo)*65535) - 32768, saturated, for each input on its range and for the output on its range
  * error bound, inputs quantized and output dequantized (max on probes off the grid, +10 %) vs the core's f64 evaluation: 1.679e-1 on 200005 probe points
+ * (the core's output clamped to the output range: what Q15 codes can hold)
  */
 #ifndef SINGLE_Q15_H
 #define SINGLE_Q15_H

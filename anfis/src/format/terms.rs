@@ -229,6 +229,33 @@ pub fn make_consequent(
     }
 }
 
+/// Refuses, naming its line, a term whose name an earlier term of the same variable
+/// `var` has: the text formats' rules name terms, and a repeated name would bind to
+/// whichever came first.
+pub fn unique_terms<'a>(
+    path: &std::path::Path,
+    var: &str,
+    terms: impl IntoIterator<Item = (usize, &'a str)>,
+) -> crate::error::Result<()> {
+    let mut seen: Vec<&str> = Vec::new();
+    for (line, name) in terms {
+        if let Some(k) = seen.iter().position(|n| *n == name) {
+            return Err(crate::error::Error::file(
+                path,
+                Some(line),
+                format!(
+                    "term `{}` is also the name of term {} of `{}`: names must be unique (a rule naming it would bind to either)",
+                    crate::error::clip(name),
+                    k + 1,
+                    crate::error::clip(var)
+                ),
+            ));
+        }
+        seen.push(name);
+    }
+    Ok(())
+}
+
 /// One side of a system's rules for the text formats: each variable's name and its MFs'
 /// names, in order, to turn clauses `variable is [not] term` into MATLAB's signed 1-based
 /// MF indices and back.

@@ -26,17 +26,17 @@ use std::path::Path;
 
 use serde::{Deserialize, Serialize};
 
+pub use super::provenance::{AxisGains, AxisScale, DataRef, Provenance, TuningRecord};
 use super::terms::{
     agg_name, and_name, defuzz_name, imp_name, make_consequent, make_mf, or_name, parse_methods,
     type_name,
 };
-use crate::control::{FilterInit, FilterSettings, Integral};
+use crate::control::{FilterInit, FilterSettings};
 use crate::error::{clip, Error, Result};
 use crate::fis::{
     AggMethod, Connective, Fis, ImpMethod, Input, InputMf, Output, OutputMf, Rule,
     DEFAULT_SAMPLE_POINTS,
 };
-use crate::train::{EpochRecord, Select, TrainOptions};
 
 /// The format tag.
 pub const FORMAT: &str = "anfis-model";
@@ -166,126 +166,6 @@ fn sum() -> String {
     "sum".into()
 }
 
-/// A data file a model was trained or validated on.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct DataRef {
-    /// File name (not the path: the same data gives the same model wherever it lives).
-    pub file: String,
-    /// Data rows.
-    pub rows: usize,
-    /// SHA-256 of the file's bytes (hex).
-    pub sha256: String,
-}
-
-/// How a trained model was made. Written with its keys sorted.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct Provenance {
-    /// `anfis`.
-    pub tool: String,
-    /// The training tool's version.
-    pub version: String,
-    /// The training data.
-    pub data: DataRef,
-    /// The validation (checking) data, if any.
-    pub validation: Option<DataRef>,
-    /// The file training started from instead of a grid partition, if any.
-    pub init_model: Option<String>,
-    /// The derivative filter of the flights the data came from (`None` when the data was
-    /// not written by `anfis collect`, or its variants used different filters).
-    pub controller: Option<FilterSettings>,
-    /// The control loops the data's rows came from (`z`; `phi`, `theta`, `psi`), when
-    /// the sweep's manifest says.
-    #[serde(default, skip_serializing_if = "Vec::is_empty")]
-    pub loops: Vec<String>,
-    /// MFs per input.
-    pub mfs: Vec<usize>,
-    /// MF family per input (MATLAB names).
-    pub mf_types: Vec<String>,
-    /// Training options.
-    pub options: TrainOptions,
-    /// Per-epoch figures.
-    pub epochs: Vec<EpochRecord>,
-    /// Epoch of the saved system.
-    pub best_epoch: usize,
-    /// Its training RMSE.
-    pub best_train_rmse: f64,
-    /// Its validation RMSE.
-    pub best_validation_rmse: Option<f64>,
-    /// What selected it.
-    pub selected_by: Select,
-    /// Integral action added to this model's output by closed-loop tuning (U = model +
-    /// Ki·∫e); the controller in the loop and the generated step apply it.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub integral: Option<Integral>,
-    /// Per-axis gains closed-loop tuning gave a model shared by several loops (the
-    /// attitude model), when it did.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub axis_gains: Option<AxisGains>,
-    /// How closed-loop tuning changed the trained model, when it did.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub tuning: Option<TuningRecord>,
-}
-
-/// Input and output gains of one loop on a shared model: that loop flies
-/// U₀ + G·(f(kₑ·e, k_ė·ė) − U₀) ([`Fis::scaled`]).
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct AxisScale {
-    /// G.
-    pub output_gain: f64,
-    /// (kₑ, k_ė).
-    pub input_gains: [f64; 2],
-}
-
-/// The attitude model's gains per angle, about its hover output U₀.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct AxisGains {
-    /// U₀ = f(0, 0) of the shared model.
-    pub level: f64,
-    /// Roll.
-    pub phi: AxisScale,
-    /// Pitch.
-    pub theta: AxisScale,
-    /// Yaw.
-    pub psi: AxisScale,
-}
-
-impl AxisGains {
-    /// The three loops' gains (φ, θ, ψ).
-    pub fn axes(&self) -> [AxisScale; 3] {
-        [self.phi, self.theta, self.psi]
-    }
-
-    /// The shared model as each loop flies it.
-    pub fn apply(&self, fis: &Fis) -> Result<[Fis; 3]> {
-        let one = |s: &AxisScale| fis.scaled(s.output_gain, &s.input_gains, self.level);
-        Ok([one(&self.phi)?, one(&self.theta)?, one(&self.psi)?])
-    }
-}
-
-/// A closed-loop tuning run (`anfis tune`): what it tuned, on which flights, how far it got.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct TuningRecord {
-    /// The parameters tuned (`consequents`, `z_integral`, …).
-    pub tuned: Vec<String>,
-    /// The tuning configuration's seed.
-    pub seed: u64,
-    /// Flights in the tuning set.
-    pub flights: usize,
-    /// Generations run.
-    pub generations: usize,
-    /// Mean cost of the start point on the tuning set.
-    pub start_cost: f64,
-    /// Mean cost of the result.
-    pub best_cost: f64,
-    /// Best cost so far after each generation.
-    pub best_cost_per_generation: Vec<f64>,
-}
-
 /// A model with its provenance.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Model {
@@ -326,16 +206,51 @@ impl Model {
         Ok(f)
     }
 
+    /// Whether tuning gave each attitude loop its own gains on this (shared) model.
+    pub fn has_axis_gains(&self) -> bool {
+        self.provenance
+            .as_ref()
+            .is_some_and(|p| p.axis_gains.is_some())
+    }
+
+    /// Checks that this model was trained for (some of) the loops `flies`: the loops its
+    /// training data came from (recorded by `anfis collect`'s manifest) must be among
+    /// them, so that an altitude model is not flown as the attitude controller or the two
+    /// swapped. A model without that record (trained elsewhere) passes.
+    pub fn check_loops(&self, path: &Path, flies: &[crate::Axis], role: &str) -> Result<()> {
+        let loops = self.provenance.as_ref().map_or(&[][..], |p| &p.loops[..]);
+        if let Some(l) = loops
+            .iter()
+            .find(|l| !flies.iter().any(|a| a.name() == l.as_str()))
+        {
+            return Err(Error::field(
+                path,
+                "provenance.loops",
+                format!(
+                    "the model was trained on the {} loop's data ({}); {role} flies {}",
+                    clip(l),
+                    loops.join(", "),
+                    flies
+                        .iter()
+                        .map(|a| a.name())
+                        .collect::<Vec<_>>()
+                        .join(", ")
+                ),
+            ));
+        }
+        Ok(())
+    }
+
     /// The initial filter state of the loops this model controls (all loops when the
     /// provenance does not name them): one state, or an error when they differ, since a
     /// generated controller step has one.
     pub fn loop_init(&self, path: &Path) -> Result<FilterInit> {
         let f = self.filter_settings(path)?;
         let loops = self.provenance.as_ref().map_or(&[][..], |p| &p.loops[..]);
-        let inits: Vec<FilterInit> = crate::AXES
+        let inits: Vec<FilterInit> = crate::Axis::ALL
             .iter()
             .zip(f.init.0)
-            .filter(|(a, _)| loops.is_empty() || loops.iter().any(|l| l == *a))
+            .filter(|(a, _)| loops.is_empty() || loops.iter().any(|l| l == a.name()))
             .map(|(_, i)| i)
             .collect();
         match inits.as_slice() {

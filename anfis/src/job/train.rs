@@ -4,16 +4,11 @@
 
 use std::path::Path;
 
-use sha2::{Digest, Sha256};
-
-use super::genfis::genfis1;
-use super::hybrid::{train, EpochRecord, TrainResult};
-use super::spec::CheckedTrain;
-use super::Dataset;
 use crate::error::{Error, Result};
 use crate::fis::Fis;
-use crate::io::model::{to_json, DataRef, Provenance};
+use crate::format::model::{to_json, DataRef, Provenance};
 use crate::sweep::Manifest;
+use crate::train::{genfis1, train, CheckedTrain, Dataset, EpochRecord, TrainResult};
 
 /// What to train and where to write it.
 #[derive(Debug, Clone)]
@@ -43,6 +38,35 @@ pub struct Trained {
     pub provenance: Provenance,
 }
 
+/// What `anfis train --json` prints.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct TrainSummary<'a> {
+    /// Per-epoch figures.
+    pub epochs: &'a [EpochRecord],
+    /// Epoch (1-based) of the saved system.
+    pub best_epoch: usize,
+    /// Its training RMSE.
+    pub best_train_rmse: f64,
+    /// Its validation RMSE, when validation data was given.
+    pub best_validation_rmse: Option<f64>,
+    /// Where the model was written.
+    pub model: &'a Path,
+}
+
+impl Trained {
+    /// The summary of this run, whose model was written to `out`.
+    pub fn summary<'a>(&'a self, out: &'a Path) -> TrainSummary<'a> {
+        let r = &self.result;
+        TrainSummary {
+            epochs: &r.epochs,
+            best_epoch: r.best_epoch,
+            best_train_rmse: r.best_train_rmse,
+            best_validation_rmse: r.best_validation_rmse,
+            model: out,
+        }
+    }
+}
+
 /// A path's file name: provenance records names and hashes, not machine-specific paths.
 fn file_name(path: &Path) -> String {
     path.file_name()
@@ -55,7 +79,7 @@ fn data_ref(path: &Path, rows: usize) -> Result<DataRef> {
     Ok(DataRef {
         file: file_name(path),
         rows,
-        sha256: format!("{:x}", Sha256::digest(&bytes)),
+        sha256: crate::io::sha256_hex(&bytes),
     })
 }
 
@@ -95,7 +119,7 @@ pub fn run(job: &TrainJob, progress: &mut dyn FnMut(&EpochRecord)) -> Result<Tra
         ));
     }
     let init = match job.init_model {
-        Some(p) => crate::io::read_fis(p)?,
+        Some(p) => crate::format::read_fis(p)?,
         None => {
             genfis1(&data, &spec.mfs, &spec.kinds, spec.order).map_err(|e| e.in_file(job.data))?
         }

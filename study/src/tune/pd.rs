@@ -1,0 +1,112 @@
+//! The PID's search space: the natural logarithms of Kp, Kd of each loop and Ki of the z
+//! loop, from the configuration's start gains.
+
+use anfis::control::{Filtering, Integral, PdController, PdGains, PdSet};
+use anfis::quad::{Controller, Plant};
+
+use super::config::CheckedTune;
+use super::search::{optimize, Candidate, Progress, TuneRun};
+use crate::sets::SetFlight;
+
+struct PdCandidate<'a> {
+    gains: PdSet,
+    plant: &'a Plant,
+    filtering: &'a Filtering,
+}
+
+impl Candidate for PdCandidate<'_> {
+    fn controller(&self, f: &SetFlight) -> Box<dyn Controller + '_> {
+        Box::new(PdController::new(
+            self.plant,
+            &self.gains,
+            self.filtering,
+            f.setpoint,
+        ))
+    }
+}
+
+/// A tuned PID.
+#[derive(Debug, Clone)]
+pub struct TunedPd {
+    /// The gains (a `--gains` file).
+    pub gains: PdSet,
+    /// The run.
+    pub run: TuneRun,
+}
+
+/// The PID's coordinates: ln of Kp, Kd per loop, then ln Ki of z when integral action is
+/// allowed.
+fn pd_point(g: &PdSet, with_ki: bool, ki: f64) -> Vec<f64> {
+    let mut x: Vec<f64> = g
+        .loops()
+        .iter()
+        .flat_map(|l| [l.kp.ln(), l.kd.ln()])
+        .collect();
+    if with_ki {
+        x.push(ki.ln());
+    }
+    x
+}
+
+fn pd_gains(x: &[f64], start: &PdSet, integral: impl Fn(f64) -> Option<Integral>) -> PdSet {
+    let l = start.loops();
+    let g = |k: usize, integral: Option<Integral>| PdGains {
+        kp: x[2 * k].exp(),
+        kd: x[2 * k + 1].exp(),
+        n: l[k].n,
+        integral,
+    };
+    PdSet {
+        z: g(0, x.get(8).and_then(|ki| integral(ki.exp()))),
+        phi: g(1, None),
+        theta: g(2, None),
+        psi: g(3, None),
+    }
+}
+
+/// Starting Ki of z [N/(m·s)]: Ki = Kp (integral time 1 s), so a 15 % weight error is
+/// worked off within the 10-s tuning flights. Starting at a tenth of that, both tuners
+/// kept an integral too slow to matter, and the flights on heavy airframes set the cost.
+pub(super) fn start_ki(kp: f64) -> f64 {
+    kp.max(1e-3)
+}
+
+/// Tunes the PID on `plant` (the nominal airframe; each flight perturbs it).
+pub fn tune_pd(
+    cfg: &CheckedTune,
+    plant: &Plant,
+    filtering: &Filtering,
+    budget_s: Option<f64>,
+    progress: &mut dyn FnMut(&Progress),
+) -> anfis::Result<TunedPd> {
+    let with_ki = cfg.raw.z_integral_limit > 0.0;
+    let start = cfg.pd_start;
+    if start.loops().iter().any(|l| l.kp <= 0.0 || l.kd <= 0.0) {
+        return Err(anfis::Error::at(
+            "pd_start",
+            "tuning works on ln Kp and ln Kd: every start gain must be > 0",
+        ));
+    }
+    let x0 = pd_point(&start, with_ki, start_ki(start.z.kp));
+    let sim = cfg.sim(filtering.sample_time);
+    let integral = |ki: f64| cfg.z_integral(plant, ki);
+    let prepare = |x: &[f64]| PdCandidate {
+        gains: pd_gains(x, &start, integral),
+        plant,
+        filtering,
+    };
+    let run = optimize(
+        cfg,
+        &cfg.raw.pd_search,
+        plant,
+        &sim,
+        x0,
+        prepare,
+        budget_s,
+        progress,
+    )?;
+    Ok(TunedPd {
+        gains: pd_gains(&run.best, &start, integral),
+        run,
+    })
+}

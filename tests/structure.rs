@@ -1,0 +1,263 @@
+//! The shape of the code, held as tests: one concern per file (no library file over 700
+//! lines before its unit tests), no module circles, a thin binary (at most 1,500 lines,
+//! clap definitions included, no untyped JSON), `unsafe` only in `anfis-native`.
+//!
+//! Module dependencies are read from the source text: a file depends on the module a
+//! `crate::a::…` or `super::…` path names. Two graphs must be acyclic in every crate:
+//! the crate root's modules (`fis`, `io`, `train`, …), and, inside each module, its
+//! sibling files (`sweep::manifest`, `sweep::run`).
+
+use std::collections::{BTreeMap, BTreeSet};
+use std::path::{Path, PathBuf};
+
+use crate::support::{files_under, root};
+
+const CRATES: [&str; 5] = [
+    "anfis/src",
+    "codegen/src",
+    "study/src",
+    "native/src",
+    "cli/src",
+];
+
+fn rust_files(dir: &Path) -> Vec<PathBuf> {
+    files_under(dir)
+        .into_iter()
+        .filter(|p| p.extension().is_some_and(|x| x == "rs"))
+        .collect()
+}
+
+/// The text before the file's unit tests, without line comments.
+fn code(path: &Path) -> String {
+    let text = std::fs::read_to_string(path).unwrap();
+    let body = text.split("#[cfg(test)]").next().unwrap_or("");
+    body.lines()
+        .map(|l| l.split("//").next().unwrap_or(""))
+        .collect::<Vec<_>>()
+        .join("\n")
+}
+
+/// The module path of a file relative to its crate's `src` (`fis/eval.rs` → [fis, eval]).
+fn module_of(rel: &Path) -> Vec<String> {
+    let mut parts: Vec<String> = rel
+        .with_extension("")
+        .components()
+        .map(|c| c.as_os_str().to_string_lossy().into_owned())
+        .collect();
+    if matches!(
+        parts.last().map(String::as_str),
+        Some("mod" | "lib" | "main")
+    ) {
+        parts.pop();
+    }
+    parts
+}
+
+fn ident_path(s: &str) -> Vec<String> {
+    let mut out = Vec::new();
+    for seg in s.split("::") {
+        let seg: String = seg
+            .chars()
+            .take_while(|c| c.is_ascii_alphanumeric() || *c == '_')
+            .collect();
+        if seg.is_empty() {
+            break;
+        }
+        out.push(seg);
+    }
+    out
+}
+
+/// Every module path a file names through `crate::` or `super::`.
+fn references(module: &[String], text: &str) -> Vec<Vec<String>> {
+    let mut refs = Vec::new();
+    for (i, _) in text.match_indices("crate::") {
+        let before = text[..i].chars().last();
+        if before.is_some_and(|c| c.is_ascii_alphanumeric() || c == '_') {
+            continue;
+        }
+        let rest = &text[i + 7..];
+        if let Some(list) = rest.strip_prefix('{') {
+            let end = list.find('}').unwrap_or(list.len());
+            for item in list[..end].split(',') {
+                refs.push(ident_path(item.trim()));
+            }
+        } else {
+            refs.push(ident_path(rest));
+        }
+    }
+    for (i, _) in text.match_indices("super::") {
+        let before = text[..i].chars().last();
+        if before.is_some_and(|c| c.is_ascii_alphanumeric() || c == '_' || c == ':') {
+            continue;
+        }
+        let mut rest = &text[i..];
+        let mut up = 0;
+        while let Some(r) = rest.strip_prefix("super::") {
+            up += 1;
+            rest = r;
+        }
+        let base = &module[..module.len().saturating_sub(up)];
+        let tail = if let Some(list) = rest.strip_prefix('{') {
+            let end = list.find('}').unwrap_or(list.len());
+            list[..end]
+                .split(',')
+                .map(|item| ident_path(item.trim()))
+                .collect()
+        } else {
+            vec![ident_path(rest)]
+        };
+        for t in tail {
+            let mut p = base.to_vec();
+            p.extend(t);
+            refs.push(p);
+        }
+    }
+    refs.into_iter().filter(|r| !r.is_empty()).collect()
+}
+
+/// The cycles (strongly connected components of more than one node) of `g`.
+fn cycles(g: &BTreeMap<String, BTreeSet<String>>) -> Vec<Vec<String>> {
+    // Reachability by depth-first search from every node: small graphs.
+    let reach = |from: &String| -> BTreeSet<String> {
+        let mut seen = BTreeSet::new();
+        let mut stack = vec![from.clone()];
+        while let Some(v) = stack.pop() {
+            for w in g.get(&v).into_iter().flatten() {
+                if seen.insert(w.clone()) {
+                    stack.push(w.clone());
+                }
+            }
+        }
+        seen
+    };
+    let nodes: BTreeSet<String> = g
+        .iter()
+        .flat_map(|(k, v)| std::iter::once(k.clone()).chain(v.iter().cloned()))
+        .collect();
+    let all: BTreeMap<String, BTreeSet<String>> =
+        nodes.iter().map(|n| (n.clone(), reach(n))).collect();
+    let mut out: Vec<Vec<String>> = Vec::new();
+    for n in &nodes {
+        let comp: Vec<String> = nodes
+            .iter()
+            .filter(|m| *m == n || (all[n].contains(*m) && all[*m].contains(n)))
+            .cloned()
+            .collect();
+        if comp.len() > 1 && !out.contains(&comp) {
+            out.push(comp);
+        }
+    }
+    out
+}
+
+#[test]
+fn no_module_circles_in_any_crate() {
+    let mut found = Vec::new();
+    for krate in CRATES {
+        let src = root().join(krate);
+        // (parent module path) → sibling → siblings it names.
+        let mut graphs: BTreeMap<Vec<String>, BTreeMap<String, BTreeSet<String>>> = BTreeMap::new();
+        for f in rust_files(&src) {
+            let module = module_of(f.strip_prefix(&src).unwrap());
+            if module.is_empty() {
+                continue;
+            }
+            for r in references(&module, &code(&f)) {
+                // The deepest common parent: the two siblings under it depend.
+                let k = module.iter().zip(&r).take_while(|(a, b)| a == b).count();
+                if k < module.len() && k < r.len() {
+                    graphs
+                        .entry(module[..k].to_vec())
+                        .or_default()
+                        .entry(module[k].clone())
+                        .or_default()
+                        .insert(r[k].clone());
+                }
+            }
+        }
+        for (parent, g) in &graphs {
+            for c in cycles(g) {
+                found.push(format!("{krate} {}: {}", parent.join("::"), c.join(" ⇄ ")));
+            }
+        }
+    }
+    assert!(found.is_empty(), "module circles:\n{}", found.join("\n"));
+}
+
+#[test]
+fn no_library_file_mixes_concerns_by_size() {
+    let mut long = Vec::new();
+    for krate in CRATES {
+        for f in rust_files(&root().join(krate)) {
+            let text = std::fs::read_to_string(&f).unwrap();
+            let lines = text
+                .split("#[cfg(test)]")
+                .next()
+                .unwrap_or("")
+                .lines()
+                .count();
+            if lines > 700 {
+                long.push(format!("{} ({lines} lines)", f.display()));
+            }
+        }
+    }
+    assert!(
+        long.is_empty(),
+        "files over 700 lines before their tests: {long:?}"
+    );
+}
+
+#[test]
+fn the_binary_is_thin() {
+    let files = rust_files(&root().join("cli/src"));
+    let lines: usize = files
+        .iter()
+        .map(|f| std::fs::read_to_string(f).unwrap().lines().count())
+        .sum();
+    assert!(
+        lines <= 1500,
+        "the binary has {lines} lines (at most 1,500)"
+    );
+    for f in &files {
+        let text = std::fs::read_to_string(f).unwrap();
+        assert!(
+            !text.contains("json!("),
+            "{}: untyped JSON output (every --json prints a typed struct)",
+            f.display()
+        );
+    }
+}
+
+#[test]
+fn unsafe_code_lives_only_in_native() {
+    for krate in ["anfis/src", "codegen/src", "study/src", "cli/src"] {
+        for f in rust_files(&root().join(krate)) {
+            let text = code(&f);
+            assert!(
+                !text.contains("unsafe {") && !text.contains("unsafe fn"),
+                "{} has unsafe code",
+                f.display()
+            );
+        }
+    }
+}
+
+#[test]
+fn the_cycle_finder_finds_a_cycle() {
+    let mut g: BTreeMap<String, BTreeSet<String>> = BTreeMap::new();
+    g.entry("a".into()).or_default().insert("b".into());
+    g.entry("b".into()).or_default().insert("a".into());
+    g.entry("b".into()).or_default().insert("c".into());
+    assert_eq!(cycles(&g), vec![vec!["a".to_string(), "b".to_string()]]);
+    let refs = references(
+        &["sweep".into(), "run".into()],
+        "use super::manifest::Manifest; use crate::{io::json, fis};",
+    );
+    assert!(refs.contains(&vec![
+        "sweep".to_string(),
+        "manifest".into(),
+        "Manifest".into()
+    ]));
+    assert!(refs.contains(&vec!["fis".to_string()]));
+}
