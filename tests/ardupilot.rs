@@ -158,7 +158,10 @@ fn ardupilot_backend_matches_golden_builds_with_its_flags_and_flies_like_the_cor
                 primed = true;
             }
             let de = filt.step(ek);
-            let u = (ev.eval(&[ek, de]) / tmax).clamp(-1.0, 1.0);
+            // The firmware's input rule (clamp to the box, NaN → midpoint) is part of the contract.
+            let mut x = [ek, de];
+            fis.firmware_inputs(&mut x);
+            let u = (ev.eval(&x) / tmax).clamp(-1.0, 1.0);
             let diff = (got[k][axis] as f64 - u).abs();
             worst = worst.max(diff);
             assert!(

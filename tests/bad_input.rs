@@ -31,6 +31,10 @@ fn case(name: &str, files: &[(&str, &str)], args: &str, expect: &[&str]) -> Case
     }
 }
 
+fn leak_str(s: String) -> &'static str {
+    Box::leak(s.into_boxed_str())
+}
+
 fn text(path: &str) -> String {
     std::fs::read_to_string(root().join(path)).unwrap()
 }
@@ -675,13 +679,53 @@ fn cases() -> Vec<Case> {
         v.push(case(name, &[], args, &[want]));
     }
     v.push(case(
-        "simulate: a diverging flight does not replace the log",
-        // A pitch inertia 1,700 times too small with a 0.2-s motor lag: the thesis PD
-        // overturns the vehicle at once.
-        &[("p.toml", "iyy = 1e-5\nmotor_time_constant = 0.2\n")],
-        "simulate --controller pd --plant @/p.toml --init theta=30 --out @/out.csv",
-        &["out.csv", "diverged"],
+        "simulate: a step beyond the loss limit",
+        &[],
+        "simulate --controller pd --setpoint z=12 --out @/out.csv",
+        &["--setpoint z", "lost from the start"],
     ));
+    for (name, perturb, want) in [
+        (
+            "simulate --perturb: unknown key",
+            "masss=1.1",
+            "--perturb masss",
+        ),
+        (
+            "simulate --perturb: zero factor",
+            "mass=0",
+            "--perturb mass",
+        ),
+        (
+            "simulate --perturb: negative factor",
+            "inertia=-1",
+            "--perturb inertia",
+        ),
+        (
+            "simulate --perturb: non-finite",
+            "thrust_coeff=inf",
+            "--perturb thrust_coeff",
+        ),
+        (
+            "simulate --perturb: lag beyond 1 s",
+            "motor_lag=2",
+            "--perturb motor_lag",
+        ),
+        (
+            "simulate --perturb: fractional seed",
+            "seed=1.5",
+            "--perturb seed",
+        ),
+        ("simulate --perturb: not KEY=VALUE", "mass", "--perturb"),
+    ] {
+        v.push(case(
+            name,
+            &[],
+            leak_str(format!(
+                "simulate --controller pd --perturb {perturb} --out @/out.csv"
+            )),
+            &[want],
+        ));
+    }
     for (name, toml, want) in [
         ("plant: unknown key", "masss = 1.0\n", "masss"),
         ("plant: negative mass", "mass = -1.0\n", "mass"),

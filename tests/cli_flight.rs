@@ -43,6 +43,80 @@ fn simulate_writes_the_contract_columns() {
 }
 
 #[test]
+fn a_lost_flight_writes_its_log_says_why_and_exits_1() {
+    let dir = tmpdir("lost");
+    let out = dir.join("flight.csv");
+    // A pitch inertia 1,700 times too small with a 0.2-s motor lag: the thesis PD overturns
+    // the vehicle at once.
+    let plant = dir.join("p.toml");
+    std::fs::write(&plant, "iyy = 1e-5\nmotor_time_constant = 0.2\n").unwrap();
+    let args = [
+        "simulate",
+        "--controller",
+        "pd",
+        "--plant",
+        plant.to_str().unwrap(),
+        "--init",
+        "theta=30",
+        "--out",
+        out.to_str().unwrap(),
+        "--json",
+    ];
+    let o = anfis(&args);
+    assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
+    assert!(stderr(&o).contains("lost at t = "), "{}", stderr(&o));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    let t = v["lost"]["t"].as_f64().unwrap();
+    assert!(
+        v["lost"]["reason"].as_str().unwrap().contains("pitch"),
+        "{v}"
+    );
+    // The log runs up to the loss.
+    let rows = std::fs::read_to_string(&out).unwrap().lines().count() - 1;
+    assert_eq!(rows, v["rows"].as_u64().unwrap() as usize);
+    assert!(
+        rows >= 1 && (rows as f64 - 1.0) * 0.01 < t + 1e-9,
+        "{rows} rows, lost at {t}"
+    );
+    // A flight that holds: no loss, exit 0, `lost` null.
+    let o = anfis(&["simulate", "--controller", "pd", "--init", "z=1", "--json"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert!(v["lost"].is_null(), "{v}");
+}
+
+#[test]
+fn perturb_flies_another_airframe_with_the_nominal_controller() {
+    let fly = |extra: &[&str]| {
+        let mut a = vec!["simulate", "--controller", "pd", "--init", "z=1", "--json"];
+        a.extend(extra);
+        let o = anfis(&a);
+        assert!(o.status.success(), "{}", stderr(&o));
+        serde_json::from_slice::<serde_json::Value>(&o.stdout).unwrap()
+    };
+    let nominal = fly(&[]);
+    let same = fly(&["--perturb", "mass=1,inertia=1,thrust_coeff=1"]);
+    assert_eq!(nominal, same, "unit factors are the nominal airframe");
+    // 15 % heavier with the nominal feed-forward: the PD (no integral) settles low, so the
+    // altitude's ITAE grows; a lag and noise change the flight again, reproducibly.
+    let heavy = fly(&["--perturb", "mass=1.15"]);
+    assert!(
+        heavy["z"]["itae"].as_f64() > nominal["z"]["itae"].as_f64(),
+        "{heavy}"
+    );
+    let a = fly(&[
+        "--perturb",
+        "motor_lag=0.03,noise_z=0.005,noise_angle=0.0017,seed=4",
+    ]);
+    let b = fly(&[
+        "--perturb",
+        "motor_lag=0.03,noise_z=0.005,noise_angle=0.0017,seed=4",
+    ]);
+    assert_eq!(a, b);
+    assert_ne!(a, nominal);
+}
+
+#[test]
 fn open_loop_runs_eight_seconds() {
     let dir = tmpdir("open");
     let out = dir.join("open.csv");

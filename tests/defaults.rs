@@ -1,12 +1,26 @@
-//! The committed defaults are what the committed configs produce: datasets/ byte for byte;
-//! datasets/models/ with every parameter within 1e-9 relative (byte for byte on a machine
-//! whose SIMD kernels round as the one that made them; another machine's faer kernels may
-//! change last digits); generated/ byte for byte, or — when the models differ in last
-//! digits — byte for byte but the header line holding the model file's SHA-256.
+//! The committed defaults are what the committed configs produce, link by link:
+//!
+//! * `datasets/` is what `datasets/sweep.json` flies, byte for byte, and the imitation
+//!   models are what `datasets/pipeline.json`'s training makes of it — every parameter
+//!   within 1e-9 relative (byte for byte on a machine whose SIMD kernels round as the one
+//!   that made them);
+//! * the shipped models and the tuned PID are what `datasets/tune.json` makes of the
+//!   imitation models: their `tune-*.json` ran exactly that configuration, its first
+//!   generation re-run here lands where the record starts, and the committed controllers
+//!   flown on the record's last tuning set cost exactly the recorded best (the full run
+//!   takes ≈ 8 minutes; README, "Reproducing the shipped models");
+//! * `generated/` is what the shipped models generate, byte for byte.
+//!
 //! `UPDATE_GOLDEN=1 cargo test --release -p anfis-cli --test tests defaults` rewrites
-//! them.
+//! `datasets/` and `generated/` (not the shipped models: they come from the full run).
 
 use std::path::Path;
+
+use anfis::quad::Plant;
+use anfis_study::models::{ControllerModels, IMITATION};
+use anfis_study::pipeline::{collect_stage, generate_all, train_stage, PipelineConfig};
+use anfis_study::tune::files::RunFile;
+use anfis_study::tune::{replay_anfis, replay_pd, TuneConfig};
 
 use crate::support::*;
 
@@ -26,76 +40,161 @@ fn numbers(v: &serde_json::Value, out: &mut Vec<f64>) {
     }
 }
 
-#[test]
-fn pipeline_reproduces_the_committed_defaults() {
-    let out = tmpdir("defaults");
-    let cfg = root().join("datasets/pipeline.json");
-    let o = anfis(&[
-        "pipeline",
-        "--config",
-        cfg.to_str().unwrap(),
-        "--out-dir",
-        out.to_str().unwrap(),
-        "--quiet",
-    ]);
-    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-    let update = crate::support::golden::updating();
-    let pairs = [
-        ("datasets", "datasets"),
-        ("models", "datasets/models"),
-        ("generated", "generated"),
-    ];
-    if update {
-        for (from, to) in pairs {
-            for f in files(&out.join(from)) {
-                let dst = root().join(to).join(&f);
-                std::fs::create_dir_all(dst.parent().unwrap()).unwrap();
-                std::fs::copy(out.join(from).join(&f), dst).unwrap();
-            }
+/// `fresh` against `committed/<same name>` for every file of `fresh`; `close` allows
+/// last-digit differences in JSON numbers.
+fn compare(fresh: &Path, committed: &Path, names: &[String], close: bool) {
+    assert!(!names.is_empty(), "{}: nothing produced", fresh.display());
+    for f in names {
+        let new = std::fs::read_to_string(fresh.join(f)).unwrap();
+        let old = std::fs::read_to_string(committed.join(f)).unwrap_or_default();
+        if new == old {
+            continue;
         }
+        if close {
+            // Tolerate last-digit differences from another machine's SIMD kernels.
+            let (mut a, mut b) = (Vec::new(), Vec::new());
+            numbers(&serde_json::from_str(&new).unwrap(), &mut a);
+            numbers(&serde_json::from_str(&old).unwrap(), &mut b);
+            assert_eq!(a.len(), b.len(), "{f}: structure differs");
+            for (x, y) in a.iter().zip(&b) {
+                assert!(
+                    (x - y).abs() <= 1e-9 * (1.0 + x.abs().max(y.abs())),
+                    "{f}: {x} vs {y}"
+                );
+            }
+            continue;
+        }
+        let line = crate::support::golden::first_difference(&old, &new).map(|d| d.0);
+        panic!(
+            "{} differs from what the committed configs produce (first differing line {line:?}); rerun with UPDATE_GOLDEN=1 if intended",
+            committed.join(f).display()
+        );
+    }
+}
+
+fn copy_into(fresh: &Path, committed: &Path, names: &[String]) {
+    for f in names {
+        let dst = committed.join(f);
+        std::fs::create_dir_all(dst.parent().unwrap()).unwrap();
+        std::fs::copy(fresh.join(f), dst).unwrap();
+    }
+}
+
+#[test]
+fn the_sweep_and_training_reproduce_the_datasets_and_imitation_models() {
+    let out = tmpdir("defaults-train");
+    let cfg = PipelineConfig::load(&root().join("datasets/pipeline.json")).unwrap();
+    let (data, models) = (out.join("datasets"), out.join("models"));
+    collect_stage(&cfg, &data).unwrap();
+    for k in 0..2 {
+        train_stage(&cfg, &data, &models, IMITATION, k).unwrap();
+    }
+    let (data_files, model_files) = (files(&data), files(&models));
+    assert_eq!(model_files.len(), 2, "{model_files:?}");
+    if crate::support::golden::updating() {
+        copy_into(&data, &root().join("datasets"), &data_files);
+        copy_into(&models, &root().join("datasets/models"), &model_files);
         return;
     }
-    let mut models_identical = true;
-    for (from, to) in pairs {
-        let fresh_files = files(&out.join(from));
-        assert!(!fresh_files.is_empty());
-        for f in fresh_files {
-            let fresh = std::fs::read_to_string(out.join(from).join(&f)).unwrap();
-            let committed = std::fs::read_to_string(root().join(to).join(&f)).unwrap_or_default();
-            if fresh == committed {
-                continue;
+    compare(&data, &root().join("datasets"), &data_files, false);
+    compare(&models, &root().join("datasets/models"), &model_files, true);
+}
+
+#[test]
+fn the_shipped_models_generate_the_committed_sources() {
+    let out = tmpdir("defaults-generated");
+    generate_all(&root().join("datasets/models"), &out).unwrap();
+    let names = files(&out);
+    let committed = root().join("generated");
+    if crate::support::golden::updating() {
+        copy_into(&out, &committed, &names);
+        return;
+    }
+    compare(&out, &committed, &names, false);
+    // And nothing committed that the models no longer generate.
+    let mut old = files(&committed);
+    old.retain(|f| !f.starts_with("rust/target") && !f.ends_with("Cargo.lock"));
+    let mut new = names.clone();
+    new.sort();
+    old.sort();
+    assert_eq!(
+        old, new,
+        "generated/ holds files the shipped models do not generate"
+    );
+}
+
+/// `datasets/tune.json` cut to its first generation (and no extra round).
+fn first_generation(dir: &Path) -> std::path::PathBuf {
+    let text = std::fs::read_to_string(root().join("datasets/tune.json")).unwrap();
+    let mut v: serde_json::Value = serde_json::from_str(&text).unwrap();
+    v["pd_search"]["generations"] = 1.into();
+    v["anfis_scale_search"]["generations"] = 1.into();
+    v["anfis_search"]["generations"] = 0.into();
+    v["rounds"]["extra"] = 0.into();
+    let p = dir.join("tune-first.json");
+    std::fs::write(&p, serde_json::to_string_pretty(&v).unwrap()).unwrap();
+    p
+}
+
+#[test]
+fn the_shipped_controllers_are_what_tune_json_makes_of_the_imitation_models() {
+    let dir = tmpdir("defaults-tune");
+    let models_dir = root().join("datasets/models");
+    let plant = Plant::default();
+    let full: TuneConfig = anfis::io::json::read(&root().join("datasets/tune.json")).unwrap();
+    let imitation = dir.join("imitation");
+    std::fs::create_dir_all(&imitation).unwrap();
+    for (from, to) in IMITATION.iter().zip(["altitude.json", "attitude.json"]) {
+        std::fs::copy(models_dir.join(from), imitation.join(to)).unwrap();
+    }
+    let cut = first_generation(&dir);
+    let shipped = ControllerModels::load(&models_dir).unwrap();
+    for controller in ["pd", "anfis"] {
+        let recorded = RunFile::load(&models_dir.join(format!("tune-{controller}.json"))).unwrap();
+        assert_eq!(
+            recorded.config, full,
+            "tune-{controller}.json ran another configuration"
+        );
+        assert!(
+            recorded.rounds.len() >= 2,
+            "{controller}: {:?}",
+            recorded.rounds
+        );
+        // The first generation again, from the imitation models and the same seeds.
+        let out = dir.join(controller);
+        let o = anfis(&[
+            "tune",
+            "--controller",
+            controller,
+            "--models",
+            imitation.to_str().unwrap(),
+            "--config",
+            cut.to_str().unwrap(),
+            "--out-dir",
+            out.to_str().unwrap(),
+            "--quiet",
+        ]);
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        let again = RunFile::load(&out.join(format!("tune-{controller}.json"))).unwrap();
+        assert_eq!(
+            again.rounds[0].start_cost, recorded.rounds[0].start_cost,
+            "{controller}"
+        );
+        assert_eq!(
+            again.best_cost_per_generation[0], recorded.best_cost_per_generation[0],
+            "{controller}: the first generation moved"
+        );
+        // The committed controller on the recorded last tuning set.
+        let cost = match controller {
+            "pd" => {
+                let gains = anfis::io::json::read(&models_dir.join("pd-tuned.json")).unwrap();
+                replay_pd(&recorded, &plant, &gains, &shipped.filter.filtering()).unwrap()
             }
-            if from == "models" {
-                // Tolerate last-digit differences from another machine's SIMD kernels.
-                let (mut a, mut b) = (Vec::new(), Vec::new());
-                numbers(&serde_json::from_str(&fresh).unwrap(), &mut a);
-                numbers(&serde_json::from_str(&committed).unwrap(), &mut b);
-                assert_eq!(a.len(), b.len(), "{to}/{f}: structure differs");
-                for (x, y) in a.iter().zip(&b) {
-                    assert!(
-                        (x - y).abs() <= 1e-9 * (1.0 + x.abs().max(y.abs())),
-                        "{to}/{f}: {x} vs {y}"
-                    );
-                }
-                models_identical = false;
-                continue;
-            }
-            if from == "generated" && !models_identical {
-                // The header carries the model's SHA-256, which changes with any last digit.
-                let strip = |s: &str| {
-                    s.lines()
-                        .filter(|l| !l.contains("SHA-256"))
-                        .collect::<Vec<_>>()
-                        .join("\n")
-                };
-                if strip(&fresh) == strip(&committed) {
-                    continue;
-                }
-            }
-            let line = crate::support::golden::first_difference(&committed, &fresh).map(|d| d.0);
-            panic!(
-                "{to}/{f} differs from what datasets/pipeline.json produces (first differing line {line:?}); rerun with UPDATE_GOLDEN=1 if intended"
-            );
-        }
+            _ => replay_anfis(&recorded, &plant, &shipped).unwrap(),
+        };
+        assert_eq!(
+            cost, recorded.best_cost,
+            "{controller}: the committed controller is not the recorded best"
+        );
     }
 }

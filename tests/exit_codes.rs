@@ -91,15 +91,13 @@ fn a_crash_in_generated_code_is_contained_and_reported() {
         // The other controllers flew every case to the end.
         assert!(case["runs"]["pd"]["pwm_max"].is_number());
         assert!(case["runs"]["anfis"]["pwm_max"].is_number());
-        assert!(case
-            .get("diverged")
-            .is_none_or(|d| d.get("anfis").is_none()));
+        assert!(case.get("lost").is_none_or(|d| d.get("anfis").is_none()));
     }
     let why = v["cases"]
         .as_array()
         .unwrap()
         .iter()
-        .filter_map(|c| c["diverged"]["c-eval"].as_str())
+        .filter_map(|c| c["lost"]["c-eval"].as_str())
         .collect::<Vec<_>>();
     assert!(!why.is_empty(), "{}", v["cases"]);
     assert!(

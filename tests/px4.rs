@@ -196,7 +196,10 @@ fn px4_module_matches_golden_builds_strictly_and_flies_like_the_core() {
                 filt.reset(e);
             }
             let de = filt.step(e);
-            let u = (ev.eval(&[e, de]) / tmax[axis]).clamp(-1.0, 1.0);
+            // The firmware's input rule (clamp to the box, NaN → midpoint) is part of the contract.
+            let mut x = [e, de];
+            fis.firmware_inputs(&mut x);
+            let u = (ev.eval(&x) / tmax[axis]).clamp(-1.0, 1.0);
             let diff = (got[k][axis] as f64 - u).abs();
             worst = worst.max(diff);
             assert!(

@@ -210,23 +210,31 @@ fn no_library_file_mixes_concerns_by_size() {
 
 #[test]
 fn the_binary_is_thin() {
+    // The clap structs (args.rs) are declarations — a flag and its help text each — and
+    // grow with every command; what must stay small is the code that does something.
     let files = rust_files(&root().join("cli/src"));
-    let lines: usize = files
-        .iter()
-        .map(|f| std::fs::read_to_string(f).unwrap().lines().count())
-        .sum();
-    assert!(
-        lines <= 1500,
-        "the binary has {lines} lines (at most 1,500)"
-    );
+    let mut code = 0;
     for f in &files {
         let text = std::fs::read_to_string(f).unwrap();
+        let lines = text.lines().count();
+        if !f.ends_with("args.rs") {
+            code += lines;
+        }
+        assert!(
+            !f.starts_with(root().join("cli/src/cmd")) || lines <= 200,
+            "{}: {lines} lines (a command is at most 200: its logic belongs in a library)",
+            f.display()
+        );
         assert!(
             !text.contains("json!("),
             "{}: untyped JSON output (every --json prints a typed struct)",
             f.display()
         );
     }
+    assert!(
+        code <= 1200,
+        "the binary has {code} lines besides its flag declarations (at most 1,200)"
+    );
 }
 
 #[test]

@@ -11,6 +11,7 @@ mod cortex_m;
 mod defaults;
 mod exit_codes;
 mod fuzz;
+mod genfis;
 mod golden;
 mod golden_rust;
 mod mamdani;

@@ -90,23 +90,8 @@ fn zoh_with_error_init_reproduces_the_earlier_flights_byte_for_byte() {
     // SHA-256 of `anfis simulate --controller pd --init … --out` written by this project's
     // previous release (commit 323c24a, whose only filter was the zero-order hold with
     // x(0) = e(0)).
-    for (init, sha) in [
-        (
-            "z=2,phi=15,theta=15,psi=15",
-            "2166716ec3b59ff5851c5569718238f1264a1b9ecc2c22e06128dff69a416890",
-        ),
-        (
-            "z=2,phi=30,theta=-30,psi=0",
-            "1ff1dc57336cfaf8c83938f791c4831f0e8de7eb65f9f8fc07f6b41296fd3c6f",
-        ),
-        (
-            "z=0,phi=70,theta=-60,psi=20",
-            "7955b60c10ed0ffbe3f81fe5041851f71564fbb166b45191b241f8913861d585",
-        ),
-    ] {
-        let dir = tmpdir("zoh");
-        let out = dir.join("f.csv");
-        let o = anfis(&[
+    let zoh = |init: &str, out: &std::path::Path| {
+        anfis(&[
             "simulate",
             "--controller",
             "pd",
@@ -118,11 +103,45 @@ fn zoh_with_error_init_reproduces_the_earlier_flights_byte_for_byte() {
             "error",
             "--out",
             out.to_str().unwrap(),
-        ]);
+        ])
+    };
+    for (init, sha) in [
+        (
+            "z=2,phi=15,theta=15,psi=15",
+            "2166716ec3b59ff5851c5569718238f1264a1b9ecc2c22e06128dff69a416890",
+        ),
+        (
+            "z=2,phi=30,theta=-30,psi=0",
+            "1ff1dc57336cfaf8c83938f791c4831f0e8de7eb65f9f8fc07f6b41296fd3c6f",
+        ),
+    ] {
+        let dir = tmpdir("zoh");
+        let out = dir.join("f.csv");
+        let o = zoh(init, &out);
         assert!(o.status.success());
         let got = format!("{:x}", Sha256::digest(std::fs::read(&out).unwrap()));
         assert_eq!(got, sha, "{init}");
     }
+    // Case II under that reading fell 42.7 m in 20 s; a flight is now lost once the
+    // altitude error passes 10 m, so it stops there (the earlier log's SHA no longer
+    // applies): exit 1, the log up to the loss, the reason on stderr.
+    let dir = tmpdir("zoh-lost");
+    let out = dir.join("f.csv");
+    let o = zoh("z=0,phi=70,theta=-60,psi=20", &out);
+    assert_eq!(o.status.code(), Some(1));
+    let e = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        e.contains("lost at t = 1.80 s") && e.contains("altitude error"),
+        "{e}"
+    );
+    let log = std::fs::read_to_string(&out).unwrap();
+    let last = log.lines().last().unwrap();
+    assert_eq!(
+        log.lines().count(),
+        181,
+        "header and the rows up to the loss"
+    );
+    assert!(last.starts_with("1.79,"), "{last}");
 }
 
 #[test]

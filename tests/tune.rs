@@ -19,7 +19,9 @@ fn tiny_config(dir: &Path, edit: impl FnOnce(&mut serde_json::Value)) -> PathBuf
     let text = std::fs::read_to_string(root().join("datasets/tune.json")).unwrap();
     let mut v: serde_json::Value = serde_json::from_str(&text).unwrap();
     v["flights"] = 4.into();
+    v["vertex_flights"] = 2.into();
     v["duration"] = 3.0.into();
+    v["rounds"] = serde_json::json!({"validation_flights": 4, "add_worst": 1, "extra": 0});
     v["pd_search"] = serde_json::json!({"generations": 3, "sigma": 0.3, "population": 6});
     v["anfis_scale_search"] = serde_json::json!({"generations": 2, "sigma": 0.3, "population": 6});
     v["anfis_search"] = serde_json::json!({"generations": 2, "sigma": 0.05, "population": 6});
@@ -121,9 +123,31 @@ fn tuned_controllers_work_with_every_command() {
     assert!(o.status.success(), "{}", err(&o));
     let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
     assert_eq!(v["generations"], 4, "{v}");
-    assert!(v["best_cost"].as_f64().unwrap() <= v["start_cost"].as_f64().unwrap());
+    assert_eq!(v["rounds"], 2, "{v}");
+    // 4 drawn + 2 on vertex airframes, then the first validation's worst flight.
+    assert_eq!(v["training_flights"], 7, "{v}");
+    let run = anfis_study::tune::files::RunFile::load(&out.join("tune-anfis.json")).unwrap();
+    assert_eq!(run.rounds.len(), 2);
+    assert_eq!(run.rounds[1].joined.len(), 1);
+    assert!(
+        run.rounds[1].joined[0].starts_with("validation0"),
+        "{:?}",
+        run.rounds[1].joined
+    );
+    for r in &run.rounds {
+        // Each round starts from the previous best, which CMA-ES never loses.
+        assert!(r.best_cost <= r.start_cost, "{r:?}");
+        assert_eq!(r.validation_flights, 4);
+    }
+    assert_eq!(run.best_cost, run.rounds[1].best_cost);
     let att = out.join("attitude.json");
     let alt = out.join("altitude.json");
+    // Monotone by construction, whatever the optimizer did.
+    for f in [&alt, &att] {
+        let fis = anfis::format::read_model(f).unwrap().fis;
+        let m = anfis_study::surface::monotonicity(&fis);
+        assert_eq!(m.share, 1.0, "{}: {m:?}", f.display());
+    }
     let m = anfis::format::read_model(&att).unwrap();
     let p = m.provenance.as_ref().unwrap();
     assert!(p.axis_gains.is_some() && p.tuning.is_some());
@@ -265,7 +289,10 @@ fn bad_tuning_input_exits_2_naming_the_field_and_writes_nothing() {
         ),
         (
             "no flights",
-            Box::new(|v| v["flights"] = 0.into()),
+            Box::new(|v| {
+                v["flights"] = 0.into();
+                v["vertex_flights"] = 0.into();
+            }),
             "flights",
         ),
         (
@@ -284,6 +311,21 @@ fn bad_tuning_input_exits_2_naming_the_field_and_writes_nothing() {
             "negative sigma",
             Box::new(|v| v["pd_search"]["sigma"] = (-0.1).into()),
             "pd_search.sigma",
+        ),
+        (
+            "more flights to add than a validation draw holds",
+            Box::new(|v| v["rounds"]["add_worst"] = 5.into()),
+            "rounds.add_worst",
+        ),
+        (
+            "CVaR share beyond 1",
+            Box::new(|v| v["cost"]["cvar_fraction"] = 1.5.into()),
+            "cost.cvar_fraction",
+        ),
+        (
+            "the old divergence penalty",
+            Box::new(|v| v["cost"]["divergence_penalty"] = 1.0.into()),
+            "divergence_penalty",
         ),
         (
             "integral limit beyond m·g",

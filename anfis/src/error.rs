@@ -67,14 +67,10 @@ pub enum Error {
         /// The operating-system error.
         error: std::io::Error,
     },
-    /// A simulated flight left the model's domain (non-finite state or runaway angle).
-    #[error("flight diverged at t = {t:.2} s: {reason}")]
-    Diverged {
-        /// Simulation time of detection.
-        t: f64,
-        /// What was detected.
-        reason: String,
-    },
+    /// A simulated flight was lost (see [`crate::quad::loss`]): when and why, as text —
+    /// the flight itself carries the typed [`crate::quad::Loss`].
+    #[error("flight {0}")]
+    Lost(String),
     /// A numerical routine failed where it should not (a bug or a degenerate problem).
     #[error("numerical failure: {0}")]
     Numeric(String),

@@ -20,6 +20,7 @@
 #![allow(clippy::needless_range_loop)]
 
 pub mod axis;
+pub mod cluster;
 pub mod control;
 pub mod design;
 pub mod error;

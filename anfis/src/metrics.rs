@@ -242,7 +242,7 @@ mod tests {
                 row(0.2, 0.03, 0.0),
             ],
             saturated_s: 0.0,
-            diverged: None,
+            lost: None,
         };
         let x = excursions(&f, [0.0; 4]);
         assert_eq!(x.len(), 1, "{x:?}");

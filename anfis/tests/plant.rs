@@ -52,13 +52,20 @@ fn hover_holds() {
 #[test]
 fn free_fall() {
     let plant = Plant::default();
+    // No setpoint is held (motors off): only the model's domain can end the flight; with
+    // the default setpoint z = 0 it would be lost at once, 100 m away.
+    let open = SimConfig {
+        z_setpoint: None,
+        ..cfg(2.0)
+    };
     let f = simulate(
         &plant,
-        &cfg(2.0),
+        &open,
         &initial_state(100.0, 0.0, 0.0, 0.0),
         &mut Fixed([0.0; 4]),
     )
     .unwrap();
+    assert!(f.lost.is_none());
     let last = f.rows.last().unwrap();
     let want = 100.0 - 0.5 * 9.81 * 2.0 * 2.0;
     assert!(
@@ -188,7 +195,7 @@ fn divergence_is_reported_without_nan_rows() {
         &mut Fixed([10_000.0, 0.0, 0.0, 10_000.0]),
     )
     .unwrap();
-    assert!(f.diverged.is_some());
+    assert!(f.lost.is_some());
     assert!(f.rows.iter().all(|r| r.state.iter().all(|v| v.is_finite())));
     assert!(f.into_result().is_err());
 }
@@ -282,4 +289,34 @@ fn bad_plant_values_are_rejected() {
         let e = p.check().unwrap_err().to_string();
         assert!(e.contains(field), "{e}");
     }
+}
+
+#[test]
+fn a_flight_is_lost_when_it_falls_and_says_when() {
+    use anfis::quad::LossReason;
+    let plant = Plant::default();
+    // Falls from its setpoint with the motors off: 10 m below after √(2·10/g) = 1.43 s.
+    let f = simulate(
+        &plant,
+        &cfg(5.0),
+        &initial_state(0.0, 0.0, 0.0, 0.0),
+        &mut Fixed([0.0; 4]),
+    )
+    .unwrap();
+    let loss = f.lost.clone().expect("lost");
+    assert!(matches!(loss.reason, LossReason::Altitude { .. }), "{loss}");
+    assert!(
+        (loss.t - (20.0f64 / 9.81).sqrt()).abs() < 0.011,
+        "{}",
+        loss.t
+    );
+    assert!(
+        f.rows.last().unwrap().t < loss.t,
+        "rows stop before the loss"
+    );
+    assert!(f
+        .into_result()
+        .unwrap_err()
+        .to_string()
+        .contains("altitude error"));
 }

@@ -35,6 +35,8 @@ pub enum Command {
     Collect(CollectArgs),
     /// Train a Sugeno ANFIS model with MATLAB's hybrid rule.
     Train(TrainArgs),
+    /// Write the initial system of a grid partition, subtractive clustering or fuzzy c-means.
+    Genfis(GenfisArgs),
     /// Generate standalone C99 or no_std Rust sources for a model.
     Codegen(CodegenArgs),
     /// Tune the ANFIS models or a PID in closed loop on perturbed airframes (CMA-ES).
@@ -212,6 +214,65 @@ pub struct PipelineArgs {
     /// No progress output.
     #[arg(long)]
     pub quiet: bool,
+}
+
+/// `anfis genfis`.
+#[derive(Debug, Args)]
+pub struct GenfisArgs {
+    /// Data CSV: header row; every column but the last is an input, the last the output.
+    #[arg(long)]
+    pub data: PathBuf,
+    /// grid (MATLAB's genfis1), subclust (genfis2) or fcm (genfis3).
+    #[arg(long, value_parser = ["grid", "subclust", "fcm"])]
+    pub method: String,
+    /// grid: MFs per input, one for all or one per input [default: 5].
+    #[arg(long)]
+    pub mfs: Option<String>,
+    /// grid: MF family for all inputs or per input [default: gbellmf].
+    #[arg(long)]
+    pub mf_type: Option<String>,
+    /// grid: consequent order.
+    #[arg(long, value_parser = choice(&Order::ALL), default_value = "linear")]
+    pub order: Order,
+    /// subclust: cluster radius in (0, 1] of the normalized box, one for all or one per column of [inputs, output].
+    #[arg(long, default_value = "0.5")]
+    pub radii: String,
+    /// subclust: the box per column of [inputs, output], `lo:hi,lo:hi,…` [default: the data's min and max].
+    #[arg(long, allow_hyphen_values = true)]
+    pub bounds: Option<String>,
+    /// subclust: squash factor (MATLAB's 1.25).
+    #[arg(long, allow_negative_numbers = true, default_value_t = 1.25)]
+    pub squash: f64,
+    /// subclust: accept ratio (MATLAB's 0.5).
+    #[arg(long, allow_negative_numbers = true, default_value_t = 0.5)]
+    pub accept: f64,
+    /// subclust: reject ratio (MATLAB's 0.15).
+    #[arg(long, allow_negative_numbers = true, default_value_t = 0.15)]
+    pub reject: f64,
+    /// fcm: number of clusters (required for fcm).
+    #[arg(long)]
+    pub clusters: Option<usize>,
+    /// fcm: partition exponent (MATLAB's 2).
+    #[arg(long, allow_negative_numbers = true, default_value_t = 2.0)]
+    pub exponent: f64,
+    /// fcm: most iterations (MATLAB's 100).
+    #[arg(long, default_value_t = 100)]
+    pub max_iterations: usize,
+    /// fcm: stop once the objective improves by less (MATLAB's 1e-5).
+    #[arg(long, allow_negative_numbers = true, default_value_t = 1e-5)]
+    pub min_improvement: f64,
+    /// fcm: seed of the initial partition.
+    #[arg(long, default_value_t = 1)]
+    pub seed: u64,
+    /// System name (default: the output file's stem).
+    #[arg(long)]
+    pub name: Option<String>,
+    /// Where to write the model JSON.
+    #[arg(long)]
+    pub out: PathBuf,
+    /// Print one JSON object.
+    #[arg(long)]
+    pub json: bool,
 }
 
 /// `anfis train`.
@@ -418,9 +479,14 @@ pub struct SimulateArgs {
     /// filter (time constant 1/N ≈ 9 ms) needs the finer step].
     #[arg(long)]
     pub substeps: Option<usize>,
-    /// Plant file (JSON or TOML).
+    /// Plant file (JSON or TOML): the airframe every controller is made for.
     #[arg(long)]
     pub plant: Option<PathBuf>,
+    /// The airframe the flight sees, off the plant: KEY=VALUE with mass, inertia, ixx,
+    /// iyy, izz, thrust_coeff (factors), motor_lag [s], noise_z [m], noise_angle [rad],
+    /// seed; controllers still believe the plant.
+    #[arg(long)]
+    pub perturb: Option<String>,
     /// PD gain file (JSON).
     #[arg(long)]
     pub gains: Option<PathBuf>,

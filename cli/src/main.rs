@@ -2,8 +2,8 @@
 //! the libraries' checked types, calls them, and writes and prints the results.
 //!
 //! Exit codes: 0 success; 1 a verification ran and found a claim or fidelity bound not
-//! met (its output is complete); 2 bad input, or something that could not be run (clap's
-//! usage errors also exit 2).
+//! met, or a simulated flight was lost (its output is complete); 2 bad input, or
+//! something that could not be run (clap's usage errors also exit 2).
 
 mod args;
 mod cmd;
@@ -25,6 +25,7 @@ fn run() -> anyhow::Result<()> {
         Command::Simulate(a) => cmd::simulate::run(a),
         Command::Collect(a) => cmd::collect::run(a),
         Command::Train(a) => cmd::train::run(a),
+        Command::Genfis(a) => cmd::genfis::run(a),
         Command::Eval(a) => cmd::eval::run(a),
         Command::Export(a) => cmd::export::run(a),
         Command::Pipeline(a) => cmd::pipeline::run(a),
@@ -48,10 +49,16 @@ fn main() -> ExitCode {
         Err(err) if out::is_broken_pipe(&err) => ExitCode::SUCCESS,
         Err(err) => {
             out::note(&format!("anfis: error: {err:#}"));
-            if err
+            // Exit 1: it ran to the end and the outcome is negative (a claim not met, a
+            // flight lost).
+            let negative = err
                 .downcast_ref::<anfis_study::VerificationFailed>()
                 .is_some()
-            {
+                || matches!(
+                    err.downcast_ref::<anfis::Error>(),
+                    Some(anfis::Error::Lost(_))
+                );
+            if negative {
                 ExitCode::from(1)
             } else {
                 ExitCode::from(2)

@@ -42,6 +42,15 @@ pub fn setpoint(text: &str) -> Result<[f64; 4]> {
     anfis::quad::parse_setpoint(text).map_err(|e| e.as_flag(|f| Some(kv_flag("--setpoint", f))))
 }
 
+/// `--perturb`: the airframe the flight sees (default: the nominal one).
+pub fn perturbation(text: Option<&str>) -> Result<anfis::quad::Perturbation> {
+    match text {
+        None => Ok(anfis::quad::Perturbation::NONE),
+        Some(t) => anfis::quad::Perturbation::parse(t)
+            .map_err(|e| e.as_flag(|f| Some(kv_flag("--perturb", f)))),
+    }
+}
+
 /// `--spec AXIS:KEY=V,…` values into per-axis design choices.
 pub fn specs(values: &[String]) -> Result<[LoopChoice; 4]> {
     anfis::design::parse_specs(values).map_err(|e| e.as_flag(|f| Some(kv_flag("--spec", f))))

@@ -1,7 +1,8 @@
 //! Tuning throughput: simulated flights per wall second while `anfis tune` searches, on
-//! the committed tuning configuration (datasets/tune.json: 10-s flights on perturbed
-//! airframes) cut to 16 flights and one generation, so one iteration is one generation
-//! of the search. Throughput is reported in flights (elements) per second.
+//! the committed tuning configuration (datasets/tune.json) cut to 16 drawn 10-s flights
+//! on perturbed airframes, one generation per round and no validation draws — the
+//! workload this bench measured before the envelope rounds, so the figures compare.
+//! Throughput is reported in flights (elements) per second.
 
 use std::path::Path;
 
@@ -14,6 +15,10 @@ fn config(plant: &Plant, pd: usize, scale: usize) -> CheckedTune {
     let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
     let mut raw: TuneConfig = anfis::io::json::read(&root.join("datasets/tune.json")).unwrap();
     raw.flights = 16;
+    raw.vertex_flights = 0;
+    raw.duration = 10.0;
+    raw.rounds.validation_flights = 0;
+    raw.rounds.add_worst = 0;
     raw.pd_search.generations = pd;
     raw.anfis_scale_search.generations = scale;
     raw.anfis_search.generations = 0;

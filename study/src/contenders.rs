@@ -11,7 +11,7 @@
 
 use anfis::control::{Filtering, PdController, PdSet};
 use anfis::metrics::{flight_metrics, FlightMetrics};
-use anfis::quad::{simulate, Controller, Plant, SimConfig, THESIS_DURATION};
+use anfis::quad::{simulate, Controller, Flight, Plant, SimConfig, THESIS_DURATION};
 use serde::Serialize;
 
 use crate::criteria::{BAND_FLOOR, MAX_SATURATED_S, SETTLE_BY_S};
@@ -49,28 +49,34 @@ impl Contender<'_> {
 pub struct FlightOutcome {
     /// Summed ITAE (of the rows flown).
     pub itae: f64,
-    /// Left the model's domain.
-    pub diverged: bool,
-    /// 20 s without divergence, every axis inside its 2 % band from 10 s on, PWM at a
+    /// The flight was lost ([`anfis::quad::loss`]).
+    pub lost: bool,
+    /// 20 s without being lost, every axis inside its 2 % band from 10 s on, PWM at a
     /// limit at most 0.5 s.
     pub success: bool,
+    /// Every axis inside its band from 10 s on.
+    pub settled: bool,
+    /// More than 0.5 s at a PWM limit.
+    pub saturated: bool,
 }
 
-/// Flies `f` with `c` on the flight's airframe (`nominal` perturbed) for 20 s.
+/// Flies `f` with `c` on the flight's airframe (`nominal` perturbed) for 20 s, its loss
+/// judged against its setpoint: the outcome and the flight.
 pub fn fly_set_flight(
     nominal: &Plant,
     sim: &SimConfig,
     f: &SetFlight,
     c: &mut dyn Controller,
-) -> anfis::Result<FlightOutcome> {
+) -> anfis::Result<(FlightOutcome, Flight)> {
     let plant = f.perturbation.apply(nominal.params())?;
     let cfg = f.perturbation.sim_config(&SimConfig {
         duration: THESIS_DURATION,
+        z_setpoint: Some(f.setpoint[0]),
         ..sim.clone()
     });
     let flight = simulate(&plant, &cfg, &f.init.state(), c)?;
     let m: FlightMetrics = flight_metrics(&flight, f.setpoint, cfg.sample_time);
-    let diverged = flight.diverged.is_some();
+    let lost = flight.lost.is_some();
     let cols = [
         anfis::quad::idx::Z,
         anfis::quad::idx::PHI,
@@ -87,31 +93,40 @@ pub fn fly_set_flight(
             .filter(|r| r.t >= SETTLE_BY_S - 1e-9)
             .all(|r| e(r) <= band)
     });
-    Ok(FlightOutcome {
+    let saturated = flight.saturated_s > MAX_SATURATED_S;
+    let o = FlightOutcome {
         itae: total_itae(&m),
-        diverged,
-        success: !diverged && settled && flight.saturated_s <= MAX_SATURATED_S,
-    })
+        lost,
+        success: !lost && settled && !saturated,
+        settled,
+        saturated,
+    };
+    Ok((o, flight))
 }
 
 /// A controller's figures on a set.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct SetFigures {
-    /// Share of successful flights (`null`: no flight flown).
+    /// Share of successful flights (`null`: no flight flown); a lost flight is a failed
+    /// one, whatever its ITAE.
     pub success_rate: Option<f64>,
-    /// Mean summed ITAE over the flights that did not diverge (`null`: none).
+    /// Mean summed ITAE over the flights not lost (`null`: none).
     pub mean_itae: Option<f64>,
     /// Largest summed ITAE of those.
     pub worst_itae: Option<f64>,
-    /// Flights that diverged.
-    pub diverged: usize,
+    /// Flights lost.
+    pub lost: usize,
+    /// Flights not lost that left their band after 10 s (or never entered it).
+    pub unsettled: usize,
+    /// Flights not lost that spent more than 0.5 s at a PWM limit.
+    pub saturated: usize,
 }
 
 /// Summary of outcomes.
 pub fn figures(outcomes: &[FlightOutcome]) -> SetFigures {
     let done: Vec<f64> = outcomes
         .iter()
-        .filter(|o| !o.diverged)
+        .filter(|o| !o.lost)
         .map(|o| o.itae)
         .collect();
     let n = outcomes.len() as f64;
@@ -120,7 +135,9 @@ pub fn figures(outcomes: &[FlightOutcome]) -> SetFigures {
             .then(|| outcomes.iter().filter(|o| o.success).count() as f64 / n),
         mean_itae: (!done.is_empty()).then(|| done.iter().sum::<f64>() / done.len() as f64),
         worst_itae: done.iter().copied().reduce(f64::max),
-        diverged: outcomes.len() - done.len(),
+        lost: outcomes.len() - done.len(),
+        unsettled: outcomes.iter().filter(|o| !o.lost && !o.settled).count(),
+        saturated: outcomes.iter().filter(|o| !o.lost && o.saturated).count(),
     }
 }
 
@@ -136,11 +153,54 @@ pub fn fly_set(
     let all = anfis::par::map_chunks(contenders.len() * nf, 1, |k, _| {
         let (c, f) = (k / nf, k % nf);
         let mut ctl = contenders[c].controller(nominal, set[f].setpoint);
-        fly_set_flight(nominal, sim, &set[f], ctl.as_mut())
+        fly_set_flight(nominal, sim, &set[f], ctl.as_mut()).map(|(o, _)| o)
     });
     let mut out = vec![Vec::with_capacity(nf); contenders.len()];
     for (k, o) in all.into_iter().enumerate() {
         out[k / nf].push(o?);
     }
     Ok(out)
+}
+
+/// One figure per compared controller (`null` when it was not flown: no tuned PID, no
+/// imitation models).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct PerController<T> {
+    /// The thesis PD.
+    pub pd: Option<T>,
+    /// The best single fixed-gain PD of the sweep.
+    #[serde(rename = "best-fixed-pd")]
+    pub best_fixed_pd: Option<T>,
+    /// The tuned PID.
+    #[serde(rename = "tuned-pd")]
+    pub tuned_pd: Option<T>,
+    /// The ANFIS models before tuning.
+    #[serde(rename = "anfis-imitation")]
+    pub anfis_imitation: Option<T>,
+    /// The shipped ANFIS models.
+    pub anfis: Option<T>,
+}
+
+impl<T: Copy> PerController<T> {
+    /// The figures of each controller by name.
+    pub fn from_fn(f: impl Fn(&str) -> Option<T>) -> Self {
+        PerController {
+            pd: f("pd"),
+            best_fixed_pd: f("best-fixed-pd"),
+            tuned_pd: f("tuned-pd"),
+            anfis_imitation: f("anfis-imitation"),
+            anfis: f("anfis"),
+        }
+    }
+
+    /// (name, value) pairs in report order.
+    pub fn entries(&self) -> [(&'static str, Option<T>); 5] {
+        [
+            ("pd", self.pd),
+            ("best-fixed-pd", self.best_fixed_pd),
+            ("tuned-pd", self.tuned_pd),
+            ("anfis-imitation", self.anfis_imitation),
+            ("anfis", self.anfis),
+        ]
+    }
 }

@@ -26,8 +26,10 @@ pub const EVAL_FIDELITY_BOUND: f64 = 1e-3;
 
 /// Largest ratio of the shipped ANFIS's mean ITAE to the tuned PID's the tuning goal allows.
 pub const GOAL_RATIO: f64 = 0.8;
-/// Smallest robust success rate the tuning goal allows.
+/// Smallest robust and envelope success rate the tuning goal allows.
 pub const GOAL_SUCCESS: f64 = 0.99;
+/// Smallest share of the grid where a shipped surface must be monotone.
+pub const GOAL_MONOTONE: f64 = 0.99;
 
 /// Whether the run of a thesis case is one a verification stands for (the shipped ANFIS
 /// and the generated code), not a baseline's (a measurement, which may stop early).

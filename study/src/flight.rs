@@ -20,9 +20,9 @@ pub struct CaseRun {
 }
 
 impl CaseRun {
-    /// Why the flight stopped early, if it did.
-    pub fn diverged(&self) -> Option<&str> {
-        self.flight.diverged.as_ref().map(|(_, why)| why.as_str())
+    /// Why and when the flight was lost, if it was.
+    pub fn lost(&self) -> Option<&anfis::quad::Loss> {
+        self.flight.lost.as_ref()
     }
 }
 
@@ -67,7 +67,7 @@ pub struct CaseReport {
     pub init: InitialCondition,
     /// Metrics per controller.
     pub runs: BTreeMap<String, FlightMetrics>,
-    /// Controllers whose flight stopped early, with the reason.
+    /// Controllers whose flight was lost (or whose generated code failed), with why.
     #[serde(skip_serializing_if = "BTreeMap::is_empty")]
-    pub diverged: BTreeMap<String, String>,
+    pub lost: BTreeMap<String, String>,
 }

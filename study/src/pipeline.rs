@@ -213,10 +213,8 @@ pub fn run(
 
     let t = Instant::now();
     let data_dir = out_dir.join("datasets");
-    let threads = std::thread::available_parallelism().map_or(1, |n| n.get());
-    let collected = collect(sweep, threads, &|| {})?;
-    write_outputs(&data_dir, sweep, &collected)?;
-    let s = &collected.summary;
+    let collected = collect_stage(cfg, &data_dir)?;
+    let s = &collected;
     finish(
         "collect",
         t,
@@ -225,7 +223,6 @@ pub fn run(
     );
 
     let models_dir = out_dir.join("models");
-    std::fs::create_dir_all(&models_dir).map_err(|e| Error::io(&models_dir, e))?;
     // With tuning, the trained (imitation) models sit beside the tuned ones that ship.
     let trained_names = if cfg.tune.is_some() {
         IMITATION
@@ -233,32 +230,16 @@ pub fn run(
         SHIPPED
     };
     let mut trained = Vec::new();
-    let datasets = anfis::sweep::manifest::DATASETS;
-    for (((name, stage), file), dataset) in MODELS
-        .iter()
-        .zip(["train-z", "train-att"])
-        .zip(trained_names)
-        .zip(datasets)
-    {
+    for (k, stage) in ["train-z", "train-att"].into_iter().enumerate() {
         let t = Instant::now();
-        let data = data_dir.join(dataset);
-        let out = models_dir.join(file);
-        let job = TrainJob {
-            data: &data,
-            validation: None,
-            init_model: None,
-            spec: cfg.train.clone(),
-            name: name.to_string(),
-            out: &out,
-        };
-        let run = anfis::job::run(&job, &mut |_| {})?;
-        let r = &run.result;
+        let run = train_stage(cfg, &data_dir, &models_dir, trained_names, k)?;
+        let r = &run.trained.result;
         let detail = format!(
-            "{name}: best epoch {} train RMSE {:.6}",
-            r.best_epoch, r.best_train_rmse
+            "{}: best epoch {} train RMSE {:.6}",
+            run.name, r.best_epoch, r.best_train_rmse
         );
         finish(stage, t, detail, &mut stages);
-        trained.push(TrainedModel { name, trained: run });
+        trained.push(run);
     }
 
     let mut tuning = None;
@@ -273,23 +254,11 @@ pub fn run(
             &mut |_| {},
         )?;
         write_pd(&models_dir, &pd, tc)?;
-        let detail = format!(
-            "PID: mean cost {:.4} → {:.4} in {} generations",
-            pd.run.start_cost,
-            pd.run.best_cost,
-            pd.run.curve.len()
-        );
-        finish("tune-pd", t, detail, &mut stages);
+        finish("tune-pd", t, tuned_detail("PID", &pd.run), &mut stages);
         let t = Instant::now();
         let an = tune_anfis(tc, &sweep.plant, &imitation, None, &mut |_| {})?;
         write_anfis(&models_dir, SHIPPED, &imitation, &an, tc)?;
-        let detail = format!(
-            "ANFIS: mean cost {:.4} → {:.4} in {} generations",
-            an.run.start_cost,
-            an.run.best_cost,
-            an.run.curve.len()
-        );
-        finish("tune-anfis", t, detail, &mut stages);
+        finish("tune-anfis", t, tuned_detail("ANFIS", &an.run), &mut stages);
         tuning = Some(Tuning {
             pd,
             anfis: an,
@@ -337,7 +306,7 @@ pub fn run(
     );
     Ok(Outcome {
         stages,
-        collected: collected.summary,
+        collected,
         trained,
         generated,
         verification,
@@ -347,11 +316,61 @@ pub fn run(
     })
 }
 
+fn tuned_detail(who: &str, run: &crate::tune::TuneRun) -> String {
+    let last = run.rounds.last();
+    format!(
+        "{who}: set cost {:.4} → {:.4} in {} generations, {} rounds, {} tuning flights; last validation lost {}",
+        run.start_cost,
+        run.best_cost,
+        run.curve.len(),
+        run.rounds.len(),
+        run.set.len(),
+        last.map_or(0, |r| r.validation_lost)
+    )
+}
+
+/// The sweep: flies it (on every core; the result does not depend on the count) and
+/// writes its datasets into `data_dir`.
+pub fn collect_stage(
+    cfg: &CheckedPipeline,
+    data_dir: &Path,
+) -> crate::Result<anfis::sweep::run::Summary> {
+    let threads = std::thread::available_parallelism().map_or(1, |n| n.get());
+    let collected = collect(&cfg.sweep, threads, &|| {})?;
+    write_outputs(data_dir, &cfg.sweep, &collected)?;
+    Ok(collected.summary)
+}
+
+/// Trains model `k` of [`MODELS`] on its dataset in `data_dir` into `models_dir` under
+/// `names[k]`.
+pub fn train_stage(
+    cfg: &CheckedPipeline,
+    data_dir: &Path,
+    models_dir: &Path,
+    names: [&str; 2],
+    k: usize,
+) -> crate::Result<TrainedModel> {
+    std::fs::create_dir_all(models_dir).map_err(|e| Error::io(models_dir, e))?;
+    let name = MODELS[k];
+    let data = data_dir.join(anfis::sweep::manifest::DATASETS[k]);
+    let out = models_dir.join(names[k]);
+    let job = TrainJob {
+        data: &data,
+        validation: None,
+        init_model: None,
+        spec: cfg.train.clone(),
+        name: name.to_string(),
+        out: &out,
+    };
+    let trained = anfis::job::run(&job, &mut |_| {})?;
+    Ok(TrainedModel { name, trained })
+}
+
 /// Generates C and Rust, eval and lut (tables sized to [`LUT_ERROR_FRACTION`] of the
 /// output span, at most [`LUT_MAX_PER_INPUT`] points per input), with controllers, for
-/// both models, and the `no_std` crate around the
-/// Rust modules.
-fn generate_all(models_dir: &Path, gen_dir: &Path) -> crate::Result<Vec<GeneratedSet>> {
+/// both shipped models in `models_dir`, and the `no_std` crate around the Rust modules,
+/// into `gen_dir` (what `generated/` holds).
+pub fn generate_all(models_dir: &Path, gen_dir: &Path) -> crate::Result<Vec<GeneratedSet>> {
     let mut generated = Vec::new();
     // (model file, set name, the attitude loop it flies: None for z).
     let [altitude, attitude] = SHIPPED;

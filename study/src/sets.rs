@@ -13,6 +13,10 @@ use serde::{Deserialize, Serialize};
 pub const TUNE_SALT: u64 = 0x7a11_0c0f_fee5;
 /// Mixed into the sweep's seed for the robustness set.
 pub const ROBUST_SALT: u64 = 0x0b05_7a57_0b05;
+/// Mixed into the sweep's seed for the envelope's sensor noise.
+pub const ENVELOPE_SALT: u64 = 0x0e17_e10b_e000;
+/// Mixed into a tuning configuration's seed for its validation draws.
+pub const VALIDATION_SALT: u64 = 0x7a11_da7e_0001;
 
 /// Ranges of the regulation flights' initial conditions.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -177,6 +181,139 @@ impl SetSpec {
     }
 }
 
+impl SetSpec {
+    /// The vertices of the perturbation box: mass, the three inertias jointly, the
+    /// thrust coefficient and the motor lag each at both ends of their ranges — 16
+    /// airframes, every one with the largest sensor noise (its seed `seed + k`).
+    pub fn vertices(&self, seed: u64) -> Vec<Perturbation> {
+        let p = &self.perturbations;
+        let both = |f: f64| [1.0 - f, 1.0 + f];
+        let mut out = Vec::with_capacity(16);
+        for mass in both(p.mass) {
+            for inertia in both(p.inertia) {
+                for thrust_coeff in both(p.thrust_coeff) {
+                    for lag in p.motor_time_constant_s {
+                        out.push(Perturbation {
+                            mass,
+                            inertia: [inertia; 3],
+                            thrust_coeff,
+                            motor_time_constant: if lag < anfis::quad::perturb::MIN_LAG_S {
+                                0.0
+                            } else {
+                                lag
+                            },
+                            noise_z: p.noise_z_m[1],
+                            noise_angle: p.noise_angle_rad[1],
+                            noise_seed: seed.wrapping_add(out.len() as u64),
+                        });
+                    }
+                }
+            }
+        }
+        out
+    }
+
+    /// The hard starts: every corner of the initial-condition ranges (z, φ, θ, ψ at
+    /// their ends: 16) and the largest setpoint step, up and down, on each axis (8).
+    pub fn hard_starts(&self) -> Vec<(InitialCondition, [f64; 4])> {
+        let i = &self.init;
+        let mut out = Vec::with_capacity(24);
+        for z in i.z_m {
+            for phi in i.phi_deg {
+                for theta in i.theta_deg {
+                    for psi in i.psi_deg {
+                        out.push((InitialCondition::attitude(z, phi, theta, psi), [0.0; 4]));
+                    }
+                }
+            }
+        }
+        for axis in 0..4 {
+            for sign in [1.0, -1.0] {
+                let mut sp = [0.0; 4];
+                sp[axis] = sign
+                    * if axis == 0 {
+                        self.steps.z_m[1]
+                    } else {
+                        self.steps.angle_deg[1].to_radians()
+                    };
+                out.push((InitialCondition::default(), sp));
+            }
+        }
+        out
+    }
+
+    /// The envelope: every vertex airframe flown from every hard start
+    /// (`envelope-<airframe>-<start>`).
+    pub fn envelope(&self, seed: u64) -> Vec<SetFlight> {
+        let starts = self.hard_starts();
+        self.vertices(seed)
+            .into_iter()
+            .enumerate()
+            .flat_map(|(a, perturbation)| {
+                starts
+                    .iter()
+                    .enumerate()
+                    .map(move |(k, (init, setpoint))| SetFlight {
+                        name: format!("envelope-{a}-{k}"),
+                        init: *init,
+                        setpoint: *setpoint,
+                        perturbation,
+                    })
+            })
+            .collect()
+    }
+
+    /// `n` flights on the vertex airframes (cycling through them), each drawn as
+    /// [`SetSpec::draw`] draws one from `seed` and then pushed into the outer half of its
+    /// ranges (every start coordinate, or the step, at ½–1 of its range's half-width from
+    /// the middle, the sign kept): how the tuning set meets the envelope's hard corners
+    /// without flying the verification's hard starts themselves.
+    pub fn draw_on_vertices(&self, prefix: &str, n: usize, seed: u64) -> Vec<SetFlight> {
+        let vertices = self.vertices(seed);
+        let outer = |x: f64, [lo, hi]: [f64; 2]| {
+            let (mid, half) = (0.5 * (lo + hi), 0.5 * (hi - lo));
+            if half <= 0.0 {
+                return x;
+            }
+            let t = ((x - mid) / half).clamp(-1.0, 1.0);
+            mid + half * t.signum() * (0.5 + 0.5 * t.abs())
+        };
+        let i = self.init;
+        let st = self.steps;
+        self.draw(prefix, n, seed)
+            .into_iter()
+            .enumerate()
+            .map(|(k, mut f)| {
+                let mut v = vertices[k % vertices.len()];
+                v.noise_seed = f.perturbation.noise_seed;
+                f.perturbation = v;
+                if f.setpoint == [0.0; 4] {
+                    let s = f.init;
+                    f.init = InitialCondition::attitude(
+                        outer(s.z, i.z_m),
+                        outer(s.phi, i.phi_deg),
+                        outer(s.theta, i.theta_deg),
+                        outer(s.psi, i.psi_deg),
+                    );
+                } else {
+                    // A step's magnitude [lo, hi] into its upper half, as a range [−hi, hi].
+                    for (axis, sp) in f.setpoint.iter_mut().enumerate() {
+                        let hi = if axis == 0 {
+                            st.z_m[1]
+                        } else {
+                            st.angle_deg[1].to_radians()
+                        };
+                        if *sp != 0.0 {
+                            *sp = outer(*sp, [-hi, hi]);
+                        }
+                    }
+                }
+                f
+            })
+            .collect()
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -191,6 +328,26 @@ mod tests {
         assert!(a
             .iter()
             .all(|x| b.iter().all(|y| x.perturbation != y.perturbation)));
+        let e = s.envelope(7);
+        assert_eq!(e.len(), 16 * 24);
+        let airframes: std::collections::BTreeSet<String> = e
+            .iter()
+            .map(|f| {
+                format!(
+                    "{:?}",
+                    (
+                        f.perturbation.mass,
+                        f.perturbation.inertia,
+                        f.perturbation.thrust_coeff,
+                        f.perturbation.motor_time_constant
+                    )
+                )
+            })
+            .collect();
+        assert_eq!(airframes.len(), 16);
+        assert!(e
+            .iter()
+            .all(|f| f.perturbation.mass == 0.85 || f.perturbation.mass == 1.15));
         let steps = a.iter().filter(|f| f.setpoint != [0.0; 4]).count();
         assert!((10..=35).contains(&steps), "{steps} steps of 60");
         for f in &a {

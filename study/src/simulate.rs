@@ -6,7 +6,7 @@ use anfis::control::{ContinuousPd, Filtering, PdController, PdSet};
 use anfis::metrics::{flight_metrics, FlightMetrics};
 use anfis::quad::openloop::SignalGenerator;
 use anfis::quad::sim::simulate_continuous;
-use anfis::quad::{simulate, Flight, InitialCondition, Plant, SimConfig};
+use anfis::quad::{simulate, Flight, InitialCondition, Perturbation, Plant, SimConfig};
 use serde::Serialize;
 
 use crate::models::ControllerModels;
@@ -44,8 +44,10 @@ pub enum Pilot {
 
 /// One flight to simulate.
 pub struct SimulateSpec {
-    /// The airframe.
+    /// The airframe every controller believes (its feed-forward, its design).
     pub plant: Plant,
+    /// The airframe the flight sees: `plant` perturbed (as the robustness set's flights).
+    pub perturbation: Perturbation,
     /// Where the flight starts.
     pub init: InitialCondition,
     /// Setpoint (z [m], φ, θ, ψ [rad]).
@@ -56,24 +58,35 @@ pub struct SimulateSpec {
     pub pilot: Pilot,
 }
 
-/// Flies `spec`.
+/// Flies `spec`: the controllers are made for the nominal plant, the flight flies its
+/// perturbed airframe, its loss judged against the setpoint's altitude.
 pub fn fly(spec: &SimulateSpec) -> anfis::Result<Flight> {
-    let (plant, cfg, init) = (&spec.plant, &spec.sim, &spec.init.state());
+    let (plant, init) = (&spec.plant, &spec.init.state());
+    let airframe = &spec.perturbation.apply(plant.params())?;
+    // The signal generator holds no setpoint: only the model's domain judges its flight.
+    let z_setpoint = match spec.pilot {
+        Pilot::OpenLoop { .. } => None,
+        _ => Some(spec.setpoint[0]),
+    };
+    let cfg = &spec.perturbation.sim_config(&SimConfig {
+        z_setpoint,
+        ..spec.sim.clone()
+    });
     match &spec.pilot {
         Pilot::OpenLoop { stage_length } => {
             let mut g = SignalGenerator {
                 hover_rpm: plant.hover_rpm(),
                 stage_length: *stage_length,
             };
-            simulate(plant, cfg, init, &mut g)
+            simulate(airframe, cfg, init, &mut g)
         }
         Pilot::Pd { gains, filtering } => {
             let mut c = PdController::new(plant, gains, filtering, spec.setpoint);
-            simulate(plant, cfg, init, &mut c)
+            simulate(airframe, cfg, init, &mut c)
         }
         Pilot::ContinuousPd { gains, filtering } => {
             let c = ContinuousPd::new(plant, gains, filtering.init, spec.setpoint);
-            simulate_continuous(plant, cfg, init, &c)
+            simulate_continuous(airframe, cfg, init, &c)
         }
         Pilot::Anfis { models, filter } => {
             let mut c = crate::controllers::AnfisController::new(
@@ -88,22 +101,13 @@ pub fn fly(spec: &SimulateSpec) -> anfis::Result<Flight> {
                 spec.setpoint,
             )
             .with_z_integral(models.z_integral, filter.sample_time);
-            simulate(plant, cfg, init, &mut c)
+            simulate(airframe, cfg, init, &mut c)
         }
     }
 }
 
-/// Why and when a flight stopped early.
-#[derive(Debug, Clone, PartialEq, Serialize)]
-pub struct Stopped {
-    /// When [s].
-    pub t: f64,
-    /// Why.
-    pub reason: String,
-}
-
-/// What `simulate --json` prints: the flight's metrics, its row count and why it stopped
-/// early (`null` when it flew to the end).
+/// What `simulate --json` prints: the flight's metrics, its row count and, for a lost
+/// flight, when and why it was lost (`null` otherwise).
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct SimulateReport {
     /// The metrics of the rows flown.
@@ -111,8 +115,8 @@ pub struct SimulateReport {
     pub metrics: FlightMetrics,
     /// Rows logged.
     pub rows: usize,
-    /// Why and when the flight stopped early.
-    pub diverged: Option<Stopped>,
+    /// `{"t", "reason"}` of a lost flight.
+    pub lost: Option<anfis::quad::Loss>,
 }
 
 impl SimulateReport {
@@ -121,10 +125,7 @@ impl SimulateReport {
         SimulateReport {
             metrics: flight_metrics(flight, setpoint, sample_time),
             rows: flight.rows.len(),
-            diverged: flight.diverged.as_ref().map(|(t, why)| Stopped {
-                t: *t,
-                reason: why.clone(),
-            }),
+            lost: flight.lost.clone(),
         }
     }
 }

@@ -1,55 +1,62 @@
-//! Control surfaces: the smoothness check of a tuned model — on a grid over its input
-//! ranges, the share of points where ∂U/∂e and ∂U/∂ė have the sign of the tuned PID's
-//! gains (both positive: more error, more correction). A surface tuned on flights that
-//! barely reach a region may grow bumps there; this shows how much of it kept a PD's
-//! shape.
+//! Control surfaces: the monotonicity check of a model. On a grid over its input box, the
+//! share of points where the surface keeps a PD's signs, ∂U/∂e ≥ 0 and ∂U/∂ė ≥ 0 (more
+//! error, more correction). A surface that turns somewhere — a trained model where its
+//! data barely reach, a tuned one where its flights never went — pushes the wrong way
+//! there; the shipped models are monotone by construction ([`crate::tune::monotone`])
+//! and this check measures it.
 
 use anfis::fis::{Evaluator, Fis};
 use serde::Serialize;
 
-/// Grid points per input.
-pub const GRID: usize = 41;
+/// Points per input of the grid.
+pub const MONOTONE_GRID: usize = 101;
 
-/// The shares for one model.
+/// The shares of the grid for one model (`report.json`'s `models[].monotone`).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
-pub struct Smoothness {
-    /// ∂U/∂e has the PID's sign.
+pub struct Monotonicity {
+    /// ∂U/∂e ≥ 0.
     pub share_e: f64,
-    /// ∂U/∂ė has the PID's sign.
+    /// ∂U/∂ė ≥ 0.
     pub share_de: f64,
-    /// Both.
-    pub share_both: f64,
+    /// Both: the model's monotone share.
+    pub share: f64,
 }
 
-/// The shares of `fis` on a [`GRID`]² grid, by central differences of 1 % of each range.
-pub fn smoothness(fis: &Fis, signs: [f64; 2]) -> Smoothness {
+/// The shares of a [`MONOTONE_GRID`]² grid over `fis`'s input box (a two-input model):
+/// each derivative by a central difference of a quarter grid step (one-sided at the
+/// box's edges), counted as ≥ 0 when it is above −10⁻⁹ of the output span per input
+/// range (rounding on a flat surface is not a slope).
+pub fn monotonicity(fis: &Fis) -> Monotonicity {
     let mut ev = Evaluator::new(fis);
     let r = [fis.inputs[0].range, fis.inputs[1].range];
-    let h = [0.01 * (r[0][1] - r[0][0]), 0.01 * (r[1][1] - r[1][0])];
+    let span = (fis.output().range[1] - fis.output().range[0])
+        .abs()
+        .max(1e-300);
+    let n = MONOTONE_GRID;
+    let at = |k: usize, i: usize| r[k][0] + (r[k][1] - r[k][0]) * i as f64 / (n - 1) as f64;
     let (mut ok_e, mut ok_de, mut ok) = (0usize, 0usize, 0usize);
-    for i in 0..GRID {
-        for j in 0..GRID {
-            let x = [
-                r[0][0] + (r[0][1] - r[0][0]) * i as f64 / (GRID - 1) as f64,
-                r[1][0] + (r[1][1] - r[1][0]) * j as f64 / (GRID - 1) as f64,
-            ];
-            let d = |k: usize, ev: &mut Evaluator| {
+    for i in 0..n {
+        for j in 0..n {
+            let x = [at(0, i), at(1, j)];
+            let mut good = |k: usize| {
+                let h = 0.25 * (r[k][1] - r[k][0]) / (n - 1) as f64;
                 let (mut a, mut b) = (x, x);
-                a[k] = (x[k] + h[k]).min(r[k][1]);
-                b[k] = (x[k] - h[k]).max(r[k][0]);
-                ev.eval(&a) - ev.eval(&b)
+                a[k] = (x[k] + h).min(r[k][1]);
+                b[k] = (x[k] - h).max(r[k][0]);
+                let width = a[k] - b[k];
+                width <= 0.0
+                    || (ev.eval(&a) - ev.eval(&b)) >= -1e-9 * span * width / (r[k][1] - r[k][0])
             };
-            let ge = d(0, &mut ev) * signs[0] > 0.0;
-            let gd = d(1, &mut ev) * signs[1] > 0.0;
+            let (ge, gd) = (good(0), good(1));
             ok_e += ge as usize;
             ok_de += gd as usize;
             ok += (ge && gd) as usize;
         }
     }
-    let n = (GRID * GRID) as f64;
-    Smoothness {
-        share_e: ok_e as f64 / n,
-        share_de: ok_de as f64 / n,
-        share_both: ok as f64 / n,
+    let total = (n * n) as f64;
+    Monotonicity {
+        share_e: ok_e as f64 / total,
+        share_de: ok_de as f64 / total,
+        share: ok as f64 / total,
     }
 }

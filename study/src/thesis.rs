@@ -113,8 +113,10 @@ fn settle(m: &FlightMetrics, axis: usize) -> f64 {
 }
 
 fn open_loop(plant: &Plant, stage: f64) -> anfis::Result<Flight> {
+    // No controller, no setpoint: the model's domain alone judges the flight.
     let cfg = SimConfig {
         duration: 4.0 * stage,
+        z_setpoint: None,
         ..SimConfig::default()
     };
     let mut g = SignalGenerator {

@@ -103,10 +103,11 @@ impl Verdict {
             decides_exit_code: false,
         };
         let g = &v.goal;
+        let misses = g.misses();
         let tuning_goal = Part {
-            checked: 3,
-            met: 3 - g.misses().len(),
-            not_met: g.misses(),
+            checked: crate::verify::Goal::PARTS,
+            met: crate::verify::Goal::PARTS.saturating_sub(misses.len()),
+            not_met: misses,
             decides_exit_code: false,
         };
         let exit_code = if !v.failures.is_empty() {

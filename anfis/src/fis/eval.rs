@@ -52,6 +52,101 @@ pub struct Evaluator<'a> {
     num: Vec<f64>,
     den: Vec<f64>,
     out: Vec<f64>,
+    /// The plain single-output Sugeno system the controllers and training fly, laid out
+    /// flat (`None` for any other): the same arithmetic in the same order, without the
+    /// general path's per-antecedent dispatch.
+    plain: Option<Plain>,
+}
+
+/// A single-output Sugeno system whose rules all AND (prod) every input with weight 1 and
+/// no NOT, each naming an output MF: per rule its inputs' MF indices into `mu`, and its
+/// consequent as coefficients.
+struct Plain {
+    /// rules × inputs indices into `mu`.
+    ante: Vec<u32>,
+    /// rules × (inputs + 1) coefficients [p₁ … pₙ r] of linear consequents.
+    coef: Vec<f64>,
+    /// Per rule: a constant consequent (then `coef`'s last entry is it).
+    constant: Vec<bool>,
+    wtsum: bool,
+}
+
+impl Plain {
+    fn of(fis: &Fis, offsets: &[usize]) -> Option<Plain> {
+        let plain = fis.is_single_sugeno()
+            && fis.and_method == AndMethod::Prod
+            && fis.rules.iter().all(|r| {
+                r.connective == Connective::And
+                    && r.weight == 1.0
+                    && r.antecedent.iter().all(|&a| a > 0)
+                    && r.consequents[0] > 0
+            });
+        if !plain {
+            return None;
+        }
+        let n = fis.n_inputs();
+        let (mut ante, mut coef, mut constant) = (Vec::new(), Vec::new(), Vec::new());
+        for r in &fis.rules {
+            for (i, &a) in r.antecedent.iter().enumerate() {
+                ante.push((offsets[i] + a as usize - 1) as u32);
+            }
+            match &fis.output().mfs[r.consequents[0] as usize - 1].consequent {
+                Consequent::Linear(p) => {
+                    coef.extend_from_slice(p);
+                    constant.push(false);
+                }
+                Consequent::Constant(c) => {
+                    coef.extend(std::iter::repeat_n(0.0, n));
+                    coef.push(*c);
+                    constant.push(true);
+                }
+                Consequent::Set(_) => return None,
+            }
+        }
+        Some(Plain {
+            ante,
+            coef,
+            constant,
+            wtsum: fis.defuzz == Defuzz::WtSum,
+        })
+    }
+
+    /// Σ wᵣzᵣ / Σ wᵣ (or Σ wᵣzᵣ) with wᵣ the product of the rule's memberships in input
+    /// order, as the general path computes it (1·w for the weight).
+    fn eval(&self, mu: &[f64], x: &[f64], midpoint: f64) -> f64 {
+        let n = x.len();
+        let (mut num, mut den) = (0.0, 0.0);
+        let rules = self
+            .ante
+            .chunks_exact(n)
+            .zip(self.coef.chunks_exact(n + 1))
+            .zip(&self.constant);
+        for ((ante, p), &constant) in rules {
+            let mut w = 1.0;
+            for &k in ante {
+                w *= mu[k as usize];
+            }
+            let (last, slopes) = (p[n], &p[..n]);
+            let z = if constant {
+                last
+            } else {
+                let mut z = last;
+                for (c, v) in slopes.iter().zip(x) {
+                    z += c * v;
+                }
+                z
+            };
+            num += w * z;
+            den += w;
+        }
+        if den == 0.0 {
+            midpoint
+        } else if self.wtsum {
+            num
+        } else {
+            num / den
+        }
+    }
 }
 
 impl<'a> Evaluator<'a> {
@@ -81,7 +176,6 @@ impl<'a> Evaluator<'a> {
         }
         Evaluator {
             fis,
-            offsets,
             mu: vec![0.0; total],
             w: vec![0.0; fis.rules.len()],
             agg: vec![
@@ -97,12 +191,25 @@ impl<'a> Evaluator<'a> {
             num: vec![0.0; fis.outputs.len()],
             den: vec![0.0; fis.outputs.len()],
             out: vec![0.0; fis.outputs.len()],
+            plain: Plain::of(fis, &offsets),
+            offsets,
         }
     }
 
     /// The first output at x — the only one of a single-output system (`x.len()` must
     /// be the number of inputs).
     pub fn eval(&mut self, x: &[f64]) -> f64 {
+        if let Some(p) = &self.plain {
+            // (`fuzzify` borrows all of self; the plain path needs only `mu`.)
+            let fis = self.fis;
+            for (i, inp) in fis.inputs.iter().enumerate() {
+                let o = self.offsets[i];
+                for (j, m) in inp.mfs.iter().enumerate() {
+                    self.mu[o + j] = m.mf.eval(x[i]);
+                }
+            }
+            return p.eval(&self.mu, x, fis.output().midpoint());
+        }
         let mut out = std::mem::take(&mut self.out);
         self.eval_all(x, &mut out);
         let y = out[0];
@@ -112,6 +219,10 @@ impl<'a> Evaluator<'a> {
 
     /// Every output at x into `out` (one per output).
     pub fn eval_all(&mut self, x: &[f64], out: &mut [f64]) {
+        if self.plain.is_some() {
+            out[0] = self.eval(x);
+            return;
+        }
         if self.fis.kind == FisType::Sugeno {
             self.fuzzify(x);
             self.sugeno(x, out);

@@ -4,7 +4,7 @@
 use serde::{Deserialize, Serialize};
 
 use super::dynamics::{idx, NX};
-use super::sim::runaway;
+use super::loss::runaway;
 use crate::error::{Error, Result};
 
 /// A flight's initial state in the units people write: position [m], world-frame
@@ -179,9 +179,9 @@ pub fn check_setpoint(sp: [f64; 4]) -> Result<()> {
     s[idx::THETA] = sp[2];
     s[idx::PSI] = sp[3];
     if let Some(why) = runaway(&s) {
-        let k = if sp[0].abs() >= crate::quad::sim::RUNAWAY_POSITION {
+        let k = if sp[0].abs() >= crate::quad::loss::RUNAWAY_POSITION {
             0
-        } else if sp[2].abs() >= crate::quad::sim::RUNAWAY_PITCH {
+        } else if sp[2].abs() >= crate::quad::loss::RUNAWAY_PITCH {
             2
         } else if sp[1].abs() >= sp[3].abs() {
             1

@@ -3,6 +3,7 @@
 
 pub mod dynamics;
 pub mod init;
+pub mod loss;
 pub mod openloop;
 pub mod params;
 pub mod perturb;
@@ -10,6 +11,7 @@ pub mod sim;
 
 pub use dynamics::{idx, NX};
 pub use init::{check_setpoint, parse_setpoint, InitialCondition};
+pub use loss::{Loss, LossReason};
 pub use params::{NoiseParams, Plant, PlantParams};
 pub use perturb::{Perturbation, PerturbationRanges};
 pub use sim::{

@@ -148,6 +148,67 @@ impl Perturbation {
         noise_seed: 0,
     };
 
+    /// `KEY=VALUE,…` (`simulate --perturb`): `mass`, `inertia` (all three), `ixx`, `iyy`,
+    /// `izz`, `thrust_coeff` — factors in (0, 10] on the nominal airframe, the per-axis
+    /// inertias applied after `inertia` —, `motor_lag` [s] in [0, 1], `noise_z` [m] and
+    /// `noise_angle` [rad] in [0, 1], `seed` (a whole number) of the noise. Unnamed ones
+    /// keep the nominal airframe. Errors name the key.
+    pub fn parse(text: &str) -> Result<Perturbation> {
+        let mut p = Perturbation::NONE;
+        let pairs = crate::io::kv::parse(text)?;
+        let factor = |k: &str, v: f64| -> Result<f64> {
+            if v > 0.0 && v <= 10.0 {
+                Ok(v)
+            } else {
+                Err(Error::at(
+                    k,
+                    format!("must be a factor in (0, 10], got {}", crate::error::num(v)),
+                ))
+            }
+        };
+        let within = |k: &str, v: f64, hi: f64| -> Result<f64> {
+            if (0.0..=hi).contains(&v) {
+                Ok(v)
+            } else {
+                Err(Error::at(
+                    k,
+                    format!("must be in [0, {hi}], got {}", crate::error::num(v)),
+                ))
+            }
+        };
+        let mut axes: Vec<(usize, f64)> = Vec::new();
+        for (k, v) in &pairs {
+            let v = *v;
+            match k.as_str() {
+                "mass" => p.mass = factor(k, v)?,
+                "inertia" => p.inertia = [factor(k, v)?; 3],
+                "ixx" | "iyy" | "izz" => {
+                    let i = ["ixx", "iyy", "izz"].iter().position(|a| a == k).unwrap_or(0);
+                    axes.push((i, factor(k, v)?));
+                }
+                "thrust_coeff" => p.thrust_coeff = factor(k, v)?,
+                "motor_lag" => p.motor_time_constant = within(k, v, 1.0)?,
+                "noise_z" => p.noise_z = within(k, v, 1.0)?,
+                "noise_angle" => p.noise_angle = within(k, v, 1.0)?,
+                "seed" if v >= 0.0 && v.fract() == 0.0 && v <= u64::MAX as f64 => {
+                    p.noise_seed = v as u64
+                }
+                "seed" => return Err(Error::at(k.as_str(), "must be a whole number >= 0")),
+                _ => return Err(Error::at(
+                    k.as_str(),
+                    "unknown key (expected mass, inertia, ixx, iyy, izz, thrust_coeff, motor_lag, noise_z, noise_angle, seed)",
+                )),
+            }
+        }
+        for (i, f) in axes {
+            p.inertia[i] = f;
+        }
+        if p.motor_time_constant > 0.0 && p.motor_time_constant < MIN_LAG_S {
+            p.motor_time_constant = 0.0;
+        }
+        Ok(p)
+    }
+
     /// The perturbed airframe of `nominal`.
     pub fn apply(&self, nominal: &PlantParams) -> Result<Plant> {
         PlantParams {

@@ -7,6 +7,7 @@ use rand_chacha::ChaCha8Rng;
 use rand_distr::{Distribution, Normal};
 
 use super::dynamics::{clip_squared, derivative, idx, mix, thrust_torques, NX};
+use super::loss::{runaway, Loss, LossReason, Watch};
 use super::params::Plant;
 use crate::error::{Error, Result};
 
@@ -23,13 +24,6 @@ pub const THESIS_DURATION: f64 = 20.0;
 /// (measured: ~1e-13). Two sub-steps rather than one keep RK4 well inside its stability
 /// region when the optional motor lag (time constants down to ~5 ms) is switched on.
 pub const DEFAULT_SUBSTEPS: usize = 2;
-
-/// |θ| beyond this is a runaway: η(Θ) is singular at θ = ±90°.
-pub const RUNAWAY_PITCH: f64 = 89.0 * std::f64::consts::PI / 180.0;
-/// |φ| or |ψ| beyond this [rad] (ten turns) is a runaway spin.
-pub const RUNAWAY_ANGLE: f64 = 20.0 * std::f64::consts::PI;
-/// |position| beyond this [m] is a runaway.
-pub const RUNAWAY_POSITION: f64 = 1.0e5;
 
 /// What the controller sees each tick.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -86,6 +80,10 @@ pub struct SimConfig {
     pub substeps: usize,
     /// Flight duration [s].
     pub duration: f64,
+    /// The altitude a controlled flight holds [m]: what its loss is judged against
+    /// ([`super::loss`]); `None` for a flight with no controller (the open-loop signal
+    /// generator), judged by the model's domain alone.
+    pub z_setpoint: Option<f64>,
 }
 
 impl Default for SimConfig {
@@ -94,6 +92,7 @@ impl Default for SimConfig {
             sample_time: THESIS_SAMPLE_TIME,
             substeps: DEFAULT_SUBSTEPS,
             duration: THESIS_DURATION,
+            z_setpoint: Some(0.0),
         }
     }
 }
@@ -109,6 +108,9 @@ impl SimConfig {
         }
         if self.substeps == 0 || self.substeps > 10_000 {
             return Err(Error::at("substeps", "must be between 1 and 10000"));
+        }
+        if self.z_setpoint.is_some_and(|z| !z.is_finite()) {
+            return Err(Error::at("z_setpoint", "must be finite"));
         }
         // A flight keeps every row in memory (about 260 bytes each): 1e7 rows ≈ 2.6 GB.
         if self.duration / self.sample_time > 1.0e7 {
@@ -152,18 +154,15 @@ pub struct Flight {
     pub rows: Vec<Row>,
     /// Time spent with any motor at a PWM limit [s].
     pub saturated_s: f64,
-    /// Set when the flight left the model's domain; rows stop before that point.
-    pub diverged: Option<(f64, String)>,
+    /// Set when the flight was lost ([`super::loss`]); rows stop before that point.
+    pub lost: Option<Loss>,
 }
 
 impl Flight {
-    /// Turns a diverged flight into an error.
+    /// Turns a lost flight into an error.
     pub fn into_result(self) -> Result<Flight> {
-        match &self.diverged {
-            Some((t, reason)) => Err(Error::Diverged {
-                t: *t,
-                reason: reason.clone(),
-            }),
+        match &self.lost {
+            Some(l) => Err(Error::Lost(l.to_string())),
             None => Ok(self),
         }
     }
@@ -228,26 +227,6 @@ fn lag_derivative(plant: &Plant, x: &[f64; NL], w_cmd: &[f64; 4]) -> [f64; NL] {
     })
 }
 
-/// Why a state is outside the model's domain, if it is.
-pub fn runaway(s: &[f64; NX]) -> Option<String> {
-    if let Some(i) = s.iter().position(|v| !v.is_finite()) {
-        return Some(format!("state component {i} is not finite"));
-    }
-    if s[idx::THETA].abs() >= RUNAWAY_PITCH {
-        return Some(format!(
-            "pitch reached {:.1}° (the Euler kinematics are singular at ±90°)",
-            s[idx::THETA].to_degrees()
-        ));
-    }
-    if s[idx::PHI].abs() >= RUNAWAY_ANGLE || s[idx::PSI].abs() >= RUNAWAY_ANGLE {
-        return Some("roll or yaw exceeded ten turns".into());
-    }
-    if s[..3].iter().any(|v| v.abs() >= RUNAWAY_POSITION) {
-        return Some("position exceeded 1e5 m".into());
-    }
-    None
-}
-
 struct Sensor {
     rng: Option<(ChaCha8Rng, Normal<f64>, Normal<f64>)>,
 }
@@ -305,9 +284,14 @@ pub fn simulate(
     let m0 = sensor.measure(0.0, &s);
     controller.reset(&m0);
     let mut omega: Option<[f64; 4]> = None;
-    let mut diverged = None;
+    let mut lost = None;
+    let mut watch = Watch::new(cfg.z_setpoint);
     for k in 0..=periods {
         let t = k as f64 * cfg.sample_time;
+        if let Some(l) = watch.check(t, &s) {
+            lost = Some(l);
+            break;
+        }
         let m = if k == 0 { m0 } else { sensor.measure(t, &s) };
         let cmd = controller.step(&m);
         let (pwm, w_cmd, sat) = actuate(plant, &cmd.actuation);
@@ -322,7 +306,10 @@ pub fn simulate(
             Actuation::Rpm(_) => thrust_torques(plant, &w_cmd.map(|v| v * v)),
         };
         if !(u.iter().chain(&cmd.e).chain(&cmd.de).all(|v| v.is_finite())) {
-            diverged = Some((t, "controller output is not finite".to_string()));
+            lost = Some(Loss {
+                t,
+                reason: LossReason::ControllerOutput,
+            });
             break;
         }
         rows.push(Row {
@@ -351,15 +338,11 @@ pub fn simulate(
                 s = rk4(&s, h, |s| derivative(plant, s, &ft));
             }
         }
-        if let Some(reason) = runaway(&s) {
-            diverged = Some((t + cfg.sample_time, reason));
-            break;
-        }
     }
     Ok(Flight {
         rows,
         saturated_s: saturated as f64 * cfg.sample_time,
-        diverged,
+        lost,
     })
 }
 
@@ -423,12 +406,21 @@ pub fn simulate_continuous(
     let periods = cfg.periods();
     let h = cfg.sample_time / cfg.substeps as f64;
     let mut rows = Vec::with_capacity(periods + 1);
-    let (mut saturated, mut diverged) = (0usize, None);
+    let (mut saturated, mut lost) = (0usize, None);
+    let mut watch = Watch::new(cfg.z_setpoint);
     for k in 0..=periods {
         let t = k as f64 * cfg.sample_time;
+        let s: [f64; NX] = std::array::from_fn(|i| x[i]);
+        if let Some(l) = watch.check(t, &s) {
+            lost = Some(l);
+            break;
+        }
         let (u, _, e, de) = controller.output(controlled(&x), &split(&x));
         if !(u.iter().chain(&e).chain(&de).all(|v| v.is_finite())) {
-            diverged = Some((t, "controller output is not finite".to_string()));
+            lost = Some(Loss {
+                t,
+                reason: LossReason::ControllerOutput,
+            });
             break;
         }
         let (pwm, w, sat) = actuate(plant, &Actuation::Forces(u));
@@ -449,15 +441,10 @@ pub fn simulate_continuous(
         for _ in 0..cfg.substeps {
             x = rk4(&x, h, rhs);
         }
-        let s: [f64; NX] = std::array::from_fn(|i| x[i]);
-        if let Some(reason) = runaway(&s) {
-            diverged = Some((t + cfg.sample_time, reason));
-            break;
-        }
     }
     Ok(Flight {
         rows,
         saturated_s: saturated as f64 * cfg.sample_time,
-        diverged,
+        lost,
     })
 }

@@ -217,7 +217,7 @@ fn bounds(name: &str) -> (f64, f64, bool) {
     match name {
         "z" => (-1e4, 1e4, true),
         "phi_deg" | "psi_deg" => (-180.0, 180.0, true),
-        // The simulator stops a flight at |θ| ≥ 89° (quad::sim::RUNAWAY_PITCH).
+        // The simulator stops a flight at |θ| ≥ 89° (quad::loss::RUNAWAY_PITCH).
         "theta_deg" => (-89.0, 89.0, false),
         "vz" => (-1e3, 1e3, true),
         _ => (-3600.0, 3600.0, true),
@@ -367,6 +367,7 @@ impl SweepConfig {
             sample_time: self.sample_time,
             substeps: self.substeps,
             duration: self.duration,
+            ..SimConfig::default()
         };
         sim.check()?;
         if self.record_every == 0 {

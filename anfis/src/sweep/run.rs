@@ -179,8 +179,8 @@ pub fn collect(sweep: &Sweep, threads: usize, progress: &(dyn Fn() + Sync)) -> R
         for v in 0..nv {
             let k = i * nv + v;
             let (f, c) = &flights[k];
-            let reason = if let Some((t, why)) = &f.diverged {
-                Some(format!("diverged at t = {t:.2} s: {why}"))
+            let reason = if let Some(l) = &f.lost {
+                Some(l.to_string())
             } else if let Some(limit) = sweep.raw.selection.as_ref().and_then(|s| s.max_saturated_s)
             {
                 (f.saturated_s > limit)

@@ -2,6 +2,7 @@
 //! the initial grid partition ([`genfis`]), the least-squares pass ([`lse`]) and the
 //! epoch loop with MATLAB's step-size rule ([`hybrid`]). Knows nothing about quadcopters.
 
+pub mod clustered;
 mod forward;
 pub mod genfis;
 mod gradient;
@@ -10,6 +11,7 @@ pub mod lse;
 pub mod options;
 pub mod spec;
 
+pub use clustered::{genfis2, genfis3};
 pub use genfis::{genfis1, Order};
 pub use gradient::sse_gradient;
 pub use hybrid::train;

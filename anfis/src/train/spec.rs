@@ -6,7 +6,7 @@ use serde::{Deserialize, Serialize};
 
 use super::genfis::Order;
 use super::options::TrainOptions;
-use crate::error::{Error, Result};
+use crate::error::{clip, Error, Result};
 use crate::fis::MfKind;
 
 /// Most rules `anfis train` builds by grid partition (genfis1): a grid that large is
@@ -22,6 +22,30 @@ pub enum PerInput<T> {
     All(T),
     /// One per input, in input order.
     Each(Vec<T>),
+}
+
+impl<T> PerInput<T> {
+    /// A comma-separated list: one value for all, or one per input (`7,6`); a value
+    /// `parse` refuses is an error of `field`.
+    pub fn parse(
+        field: &str,
+        text: &str,
+        parse: impl Fn(&str) -> Option<T>,
+    ) -> Result<PerInput<T>> {
+        let mut v = text
+            .split(',')
+            .map(|s| {
+                parse(s.trim()).ok_or_else(|| {
+                    Error::at(field, format!("`{}` is not a valid value", clip(s.trim())))
+                })
+            })
+            .collect::<Result<Vec<T>>>()?;
+        Ok(if v.len() == 1 {
+            PerInput::All(v.remove(0))
+        } else {
+            PerInput::Each(v)
+        })
+    }
 }
 
 impl<T: Clone> PerInput<T> {
@@ -120,6 +144,19 @@ pub struct CheckedTrain {
 }
 
 impl TrainSpec {
+    /// Checks the options alone, for training that starts from a given system (its MFs
+    /// and rules are the system's: no grid is built, so none is checked).
+    pub fn check_for_init(&self) -> Result<CheckedTrain> {
+        let opts = self.options.clone();
+        opts.check()?;
+        Ok(CheckedTrain {
+            mfs: Vec::new(),
+            kinds: Vec::new(),
+            order: self.order,
+            opts,
+        })
+    }
+
     /// Checks everything for a system of `n_inputs` inputs; errors name the field
     /// (`mfs`, `mf_type`, `epochs`, …).
     pub fn check(&self, n_inputs: usize) -> Result<CheckedTrain> {

@@ -5,6 +5,7 @@ pub mod collect;
 pub mod design;
 pub mod eval;
 pub mod export;
+pub mod genfis;
 pub mod host;
 pub mod identify;
 pub mod pipeline;

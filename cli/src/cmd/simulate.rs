@@ -102,6 +102,8 @@ fn spec(a: &SimulateArgs) -> anyhow::Result<SimulateSpec> {
         _ => THESIS_DURATION,
     });
     let continuous = matches!(pilot, Pilot::ContinuousPd { .. });
+    let init = parse::init(&a.init)?;
+    let setpoint = parse::setpoint(&a.setpoint)?;
     let sim = SimConfig {
         sample_time: a.sample_time,
         substeps: a.substeps.unwrap_or(if continuous {
@@ -110,12 +112,26 @@ fn spec(a: &SimulateArgs) -> anyhow::Result<SimulateSpec> {
             anfis::quad::sim::DEFAULT_SUBSTEPS
         }),
         duration,
+        z_setpoint: Some(setpoint[0]),
     };
     sim.check().map_err(|e| e.as_flag(parse::flag_of))?;
+    let step = (setpoint[0] - init.z).abs();
+    if step > anfis::quad::loss::MAX_ALTITUDE_ERROR_M {
+        return Err(Error::flag(
+            "--setpoint z",
+            format!(
+                "{} m from --init z: a flight that far off its setpoint is lost from the start (at most {} m)",
+                anfis::error::num(step),
+                anfis::quad::loss::MAX_ALTITUDE_ERROR_M
+            ),
+        )
+        .into());
+    }
     Ok(SimulateSpec {
         plant: parse::plant(a.plant.as_deref())?,
-        init: parse::init(&a.init)?,
-        setpoint: parse::setpoint(&a.setpoint)?,
+        perturbation: parse::perturbation(a.perturb.as_deref())?,
+        init,
+        setpoint,
         sim,
         pilot,
     })
@@ -127,8 +143,8 @@ pub fn run(a: SimulateArgs) -> anyhow::Result<()> {
         (Pilot::ContinuousPd { .. }, Some(p)) => e.in_file(p),
         _ => e,
     })?;
-    // A diverged flight is a failure: its partial log does not replace an existing one.
-    if let (Some(out), None) = (&a.out, &flight.diverged) {
+    // A lost flight's log is written up to the loss: the crash log is what one looks at.
+    if let Some(out) = &a.out {
         anfis::io::write_atomic_with(out, |w| write_csv(w, &flight))?;
     }
     let report = SimulateReport::new(&flight, spec.setpoint, a.sample_time);
@@ -138,17 +154,10 @@ pub fn run(a: SimulateArgs) -> anyhow::Result<()> {
         let flown = flight.rows.last().map_or(0.0, |r| r.t);
         crate::out::write(&anfis_study::report::text::flight(&report, flown))?;
     }
-    if let Some((t, why)) = &flight.diverged {
-        let err = anyhow::Error::new(Error::Diverged {
-            t: *t,
-            reason: why.clone(),
-        });
-        return Err(match &a.out {
-            Some(out) => err.context(format!("{}: not written", out.display())),
-            None => err,
-        });
+    match flight.lost {
+        Some(l) => Err(Error::Lost(l.to_string()).into()),
+        None => Ok(()),
     }
-    Ok(())
 }
 
 /// Writes the flight log: one row per control period from t = 0.

@@ -13,7 +13,7 @@ use crate::parse::flag_of;
 use crate::progress;
 
 /// The default model name: the output file's stem, made a C identifier.
-fn default_name(out: &Path) -> String {
+pub(super) fn default_name(out: &Path) -> String {
     c_identifier(
         &out.file_stem()
             .map(|s| s.to_string_lossy().into_owned())
@@ -21,36 +21,19 @@ fn default_name(out: &Path) -> String {
     )
 }
 
-fn per_input<T>(
-    flag: &str,
-    what: &str,
-    text: &str,
-    parse: impl Fn(&str) -> Option<T>,
-) -> anfis::Result<PerInput<T>> {
-    let mut v = text
-        .split(',')
-        .map(|s| {
-            parse(s.trim())
-                .ok_or_else(|| Error::flag(flag, format!("`{}` is not {what}", s.trim())))
-        })
-        .collect::<anfis::Result<Vec<T>>>()?;
-    Ok(if v.len() == 1 {
-        PerInput::All(v.remove(0))
-    } else {
-        PerInput::Each(v)
-    })
-}
-
 /// The flags as a [`TrainSpec`] (defaults: [`TrainSpec::default`]).
 fn spec(a: &TrainArgs) -> anfis::Result<TrainSpec> {
     let d = TrainSpec::default();
     Ok(TrainSpec {
         mfs: match &a.mfs {
-            Some(t) => per_input("--mfs", "a count", t, |s| s.parse().ok())?,
+            Some(t) => {
+                PerInput::parse("mfs", t, |s| s.parse().ok()).map_err(|e| e.as_flag(flag_of))?
+            }
             None => d.mfs,
         },
         mf_type: match &a.mf_type {
-            Some(t) => per_input("--mf-type", "a family", t, |s| Some(s.to_string()))?,
+            Some(t) => PerInput::parse("mf_type", t, |s| Some(s.to_string()))
+                .map_err(|e| e.as_flag(flag_of))?,
             None => d.mf_type,
         },
         order: a.order,
@@ -72,9 +55,12 @@ pub fn run(a: TrainArgs) -> anyhow::Result<()> {
     let n_inputs = anfis::io::csvfmt::read_header(&a.data)?
         .len()
         .saturating_sub(1);
-    let checked = spec(&a)?
-        .check(n_inputs.max(1))
-        .map_err(|e| e.as_flag(flag_of))?;
+    let spec = spec(&a)?;
+    let checked = match &a.init_model {
+        Some(_) => spec.check_for_init(),
+        None => spec.check(n_inputs.max(1)),
+    }
+    .map_err(|e| e.as_flag(flag_of))?;
     if checked.opts.select == Select::Validation && a.validation.is_none() {
         return Err(Error::flag("--select", "validation selection needs --validation").into());
     }
@@ -94,34 +80,11 @@ pub fn run(a: TrainArgs) -> anyhow::Result<()> {
     })
     .map_err(|e| e.as_flag(flag_of))?;
     pb.finish_and_clear();
-    let result = &trained.result;
     if a.json {
         let s = trained.summary(&a.out);
         crate::out::outln!("{}", serde_json::to_string_pretty(&s)?);
     } else if !a.quiet {
-        for r in &result.epochs {
-            match r.validation_rmse {
-                Some(v) => crate::out::noteln!(
-                    "{:>5}  train {:.9}  validation {:.9}  step {:.6}",
-                    r.epoch,
-                    r.train_rmse,
-                    v,
-                    r.step_size
-                ),
-                None => crate::out::noteln!(
-                    "{:>5}  train {:.9}  step {:.6}",
-                    r.epoch,
-                    r.train_rmse,
-                    r.step_size
-                ),
-            }
-        }
-        crate::out::noteln!(
-            "saved epoch {} (train RMSE {:.9}) to {}",
-            result.best_epoch,
-            result.best_train_rmse,
-            a.out.display()
-        );
+        crate::out::note(anfis_study::report::text::training(&trained, &a.out).trim_end());
     }
     Ok(())
 }

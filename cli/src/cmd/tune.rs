@@ -19,11 +19,12 @@ pub fn run(a: TuneArgs) -> anyhow::Result<()> {
         (TuneKind::Pd, Err(_)) => None,
         (TuneKind::Anfis, Err(e)) => return Err(e.into()),
     };
+    // The bar's length grows when an extra round runs.
     let generations = match a.controller {
         TuneKind::Anfis => {
             cfg.raw.anfis_scale_search.generations + cfg.raw.anfis_search.generations
         }
-        TuneKind::Pd => cfg.raw.pd_search.generations,
+        TuneKind::Pd => 2 * cfg.raw.pd_search.generations,
     };
     let pb = progress::bar(generations as u64, a.quiet || a.json, "tune");
     let mut report = |p: &tune::Progress| {
@@ -53,13 +54,17 @@ pub fn run(a: TuneArgs) -> anyhow::Result<()> {
         let s = tune::TuneSummary::new(&run, files);
         crate::out::outln!("{}", serde_json::to_string_pretty(&s)?);
     } else if !a.quiet {
+        let lost = run.rounds.last().map_or(0, |r| r.validation_lost);
         crate::out::noteln!(
-            "tune: {} generations ({:?}), mean cost {:.4} → {:.4} on {} flights; wrote {}",
+            "tune: {} rounds, {} generations ({:?}), set cost {:.4} → {:.4} ({} → {} tuning flights), last validation lost {lost} of {}; wrote {}",
+            run.rounds.len(),
             run.curve.len(),
             run.stop,
             run.start_cost,
             run.best_cost,
             cfg.set.len(),
+            run.set.len(),
+            run.rounds.last().map_or(0, |r| r.validation_flights),
             a.out_dir.display()
         );
     }

@@ -10,47 +10,7 @@ use crate::firmware::Lang;
 use crate::flight::total_itae;
 use crate::pipeline::Outcome;
 
-fn secs(v: f64) -> String {
-    if v.is_finite() {
-        format!("{v:.2} s")
-    } else {
-        "> 20 s (not settled)".into()
-    }
-}
-
-fn opt_secs(v: Option<f64>) -> String {
-    v.map_or_else(|| "> 20 s (not settled)".into(), |v| format!("{v:.2} s"))
-}
-
-fn yes(b: bool) -> &'static str {
-    if b {
-        "yes"
-    } else {
-        "**no**"
-    }
-}
-
-fn num(v: Option<f64>, digits: usize) -> String {
-    v.map_or_else(|| "—".into(), |v| format!("{v:.digits$}"))
-}
-
-/// A number with up to five significant digits, no trailing zeros.
-fn short(v: f64) -> String {
-    if v == 0.0 {
-        return "0".into();
-    }
-    if v.abs() >= 1e-3 && v.abs() < 1e5 {
-        let digits = (4 - v.abs().log10().floor() as i32).max(0) as usize;
-        let s = format!("{v:.digits$}");
-        if s.contains('.') {
-            s.trim_end_matches('0').trim_end_matches('.').to_string()
-        } else {
-            s
-        }
-    } else {
-        format!("{v:.3e}")
-    }
-}
+use super::fmt::{num, opt_secs, secs, short, yes};
 
 fn figure(f: &crate::thesis::Figure, unit: &str) -> String {
     match f {
@@ -76,127 +36,6 @@ fn run_row(name: &str, m: &FlightMetrics) -> String {
         m.pwm_max,
         m.saturated_s
     )
-}
-
-/// The controller comparison on the random and robustness sets, the tuning goal, the
-/// tuning runs and the smoothness of the tuned surfaces.
-fn compared(o: &Outcome) -> String {
-    let v = &o.verification;
-    let r = &v.random;
-    let rb = &v.robust;
-    let best = r.best_fixed_variant.as_deref().unwrap_or("-");
-    let mut md = String::new();
-    let _ = writeln!(
-        md,
-        "\n## Controllers compared\n\n**Random set:** {} initial conditions on the nominal airframe (seed {}, z ∈ [{}, {}] m, φ ∈ [{}°, {}°], θ ∈ [{}°, {}°], ψ ∈ [{}°, {}°]), regulation to hover. **Robustness set:** {} flights (seed {}), each on its own airframe — mass ±{:.0} %, inertias ±{:.0} %, thrust coefficient ±{:.0} %, motor lag {}–{} ms, sensor noise up to {} m and {:.4} rad — a third of them setpoint steps in z or one angle. Success: 20 s without divergence, every axis inside its 2 % band from {} s on, at most {} s at a PWM limit. ITAE: the sum over z, φ, θ, ψ (m·s², rad·s²), mean over the flights that did not diverge.\n",
-        r.set.n, r.set.seed,
-        r.set.ranges.z_m[0], r.set.ranges.z_m[1], r.set.ranges.phi[0], r.set.ranges.phi[1],
-        r.set.ranges.theta[0], r.set.ranges.theta[1], r.set.ranges.psi[0], r.set.ranges.psi[1],
-        rb.n, rb.seed,
-        100.0 * rb.set.perturbations.mass, 100.0 * rb.set.perturbations.inertia,
-        100.0 * rb.set.perturbations.thrust_coeff,
-        1e3 * rb.set.perturbations.motor_time_constant_s[0], 1e3 * rb.set.perturbations.motor_time_constant_s[1],
-        rb.set.perturbations.noise_z_m[1], rb.set.perturbations.noise_angle_rad[1],
-        crate::criteria::SETTLE_BY_S, crate::criteria::MAX_SATURATED_S,
-    );
-    md.push_str("| controller | random: mean ITAE | robust: success | robust: mean ITAE | robust: worst ITAE | robust: diverged |\n|---|---|---|---|---|---|\n");
-    let label = |n: &str| match n {
-        "pd" => "thesis PD".to_string(),
-        "best-fixed-pd" => format!("best fixed-gain PD of the sweep (`{best}`)"),
-        "tuned-pd" => "tuned PID (same optimizer, same flights)".to_string(),
-        "anfis-imitation" => "ANFIS, imitation (trained on the sweep)".to_string(),
-        _ => "ANFIS, shipped".to_string(),
-    };
-    for (((name, ri), (_, sr)), ((_, mi), ((_, wi), (_, dv)))) in r
-        .mean_itae
-        .entries()
-        .iter()
-        .zip(rb.success_rate.entries())
-        .zip(
-            rb.mean_itae
-                .entries()
-                .iter()
-                .zip(rb.worst_itae.entries().iter().zip(rb.diverged.entries())),
-        )
-    {
-        if ri.is_none() && sr.is_none() {
-            continue;
-        }
-        let _ = writeln!(
-            md,
-            "| {} | {} | {} | {} | {} | {} |",
-            label(name),
-            num(*ri, 3),
-            sr.map_or_else(|| "—".into(), |s| format!("{:.0} %", 100.0 * s)),
-            num(*mi, 3),
-            num(*wi, 3),
-            dv.map_or_else(|| "—".into(), |d| d.to_string())
-        );
-    }
-    let fid = |k: &str| v.fidelity.get(k).copied().flatten();
-    let _ = writeln!(
-        md,
-        "| generated C / Rust (eval) | flies the thesis cases: within {} / {} of the shipped ANFIS | | | | |",
-        num(fid("c-eval"), 9).trim_end_matches('0'),
-        num(fid("rust-eval"), 9).trim_end_matches('0')
-    );
-    let g = &v.goal;
-    let _ = writeln!(
-        md,
-        "\n**The tuning goal** (shipped ANFIS's mean ITAE at most {:.1} × the tuned PID's on both sets, robust success at least the tuned PID's and at least {:.0} %): {}. Random set ratio {}, robustness set ratio {}, robust success {} vs {}.{}\n",
-        crate::criteria::GOAL_RATIO,
-        100.0 * crate::criteria::GOAL_SUCCESS,
-        if g.met { "**met**" } else { "**not met**" },
-        num(g.random_itae_ratio, 3),
-        num(g.robust_itae_ratio, 3),
-        g.anfis_success_rate.map_or_else(|| "—".into(), |s| format!("{:.0} %", 100.0 * s)),
-        g.tuned_pd_success_rate.map_or_else(|| "—".into(), |s| format!("{:.0} %", 100.0 * s)),
-        if g.met || o.tuning.is_none() {
-            ""
-        } else {
-            " Tried: the gains alone, then the gains with every consequent (*Tuning* below); these ratios are what the two stages reach."
-        },
-    );
-    if let Some(t) = &o.tuning {
-        let _ = writeln!(
-            md,
-            "### Tuning\n\nCMA-ES on the tuning set (its own seed; the random and robustness sets are held out). The PID: ln Kp, ln Kd of every loop and ln Ki of z, from the sweep's `sharp` gains: mean cost {:.4} → {:.4} in {} generations. The ANFIS: first the input and output gains of the altitude model and of each angle on the shared attitude model, and ln Ki of U₁ ({} parameters), then those and every consequent coefficient: mean cost {:.4} → {:.4} in {} generations. U₁'s integral: Ki = {} (tuned PID: {}).\n\n![tuning curves](plots/tuning.svg)\n",
-            t.pd.run.start_cost, t.pd.run.best_cost, t.pd.run.curve.len(),
-            13,
-            t.anfis.run.start_cost, t.anfis.run.best_cost, t.anfis.run.curve.len(),
-            num(t.anfis.z_integral.map(|i| i.ki), 4),
-            num(t.pd.gains.z.integral.map(|i| i.ki), 4),
-        );
-        md.push_str("**Smoothness of the surfaces:** share of a 41 × 41 grid over each model's input ranges where ∂U/∂e and ∂U/∂ė have the sign of the tuned PID's gains (positive).\n\n| model | ∂U/∂e | ∂U/∂ė | both |\n|---|---|---|---|\n");
-        // φ, θ, ψ fly the shared attitude model through positive per-axis gains, which
-        // rescale its axes without changing any sign: one row stands for all three.
-        let rows: [(&str, &anfis::fis::Fis); 4] = [
-            ("altitude, imitation", &t.imitation[0]),
-            ("altitude, tuned", &t.anfis.altitude),
-            ("attitude, imitation", &t.imitation[1]),
-            ("attitude, tuned (φ, θ, ψ)", &t.anfis.attitude),
-        ];
-        let mut worst: f64 = 1.0;
-        for (name, f) in rows {
-            let sm = crate::surface::smoothness(f, [1.0, 1.0]);
-            worst = worst.min(sm.share_both);
-            let _ = writeln!(
-                md,
-                "| {name} | {:.1} % | {:.1} % | {:.1} % |",
-                100.0 * sm.share_e,
-                100.0 * sm.share_de,
-                100.0 * sm.share_both
-            );
-        }
-        if worst < 0.95 {
-            let _ = writeln!(
-                md,
-                "\nNot smooth: where a share is well below 100 % the surface has regions of the wrong slope (see the surfaces below). Grid partition spreads the MFs out to the data's extremes, where few samples constrain the consequents, and tuning moves the consequents only a little; it does not remove them."
-            );
-        }
-        md.push_str("\n![altitude surface before tuning](plots/altitude-imitation-surface.svg)\n![altitude surface after tuning](plots/altitude-surface.svg)\n![attitude surface before tuning](plots/attitude-imitation-surface.svg)\n![attitude surface after tuning](plots/attitude-surface.svg)\n\n");
-    }
-    md
 }
 
 /// The stage-time table (kept apart: it is the only part of the report that changes
@@ -324,7 +163,7 @@ pub fn render(o: &Outcome, with_timings: bool) -> String {
         );
     }
 
-    md.push_str(&compared(o));
+    md.push_str(&super::compared::render(o));
 
     md.push_str("## Thesis cases (setpoint 0, 20 s, Ts 0.01 s)\n\n");
     for case in &v.cases {
@@ -434,9 +273,9 @@ pub fn render(o: &Outcome, with_timings: bool) -> String {
             g.name, g.max_abs_error
         );
     }
-    if !v.divergences.is_empty() {
-        md.push_str("\n## Flights that stopped early\n\n");
-        for f in &v.divergences {
+    if !v.lost_flights.is_empty() {
+        md.push_str("\n## Flights lost\n\n");
+        for f in &v.lost_flights {
             let _ = writeln!(md, "* {f}");
         }
     }

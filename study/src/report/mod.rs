@@ -2,6 +2,8 @@
 //! differs and why), `OUT/report.json` (every figure) and SVG plots in `OUT/plots`.
 //! Rendering is pure: an [`Outcome`] in, the files' contents out.
 
+pub mod compared;
+mod fmt;
 pub mod markdown;
 pub mod plots;
 pub mod svg;
@@ -16,6 +18,7 @@ use serde::Serialize;
 
 use crate::cases::{ThesisCase1, THESIS_CASE1};
 use crate::pipeline::Outcome;
+use crate::surface::{monotonicity, Monotonicity};
 use crate::verify::VerifyReport;
 
 /// The report's files.
@@ -35,12 +38,20 @@ struct StageJson<'a> {
     seconds: f64,
 }
 
+/// `models[]`: a trained model's run and the monotonicity of the model that ships in its
+/// place (the tuned one, when the pipeline tunes).
 #[derive(Serialize)]
 struct ModelJson<'a> {
     name: &'a str,
     epochs: &'a [EpochRecord],
     best_epoch: usize,
     best_train_rmse: f64,
+    /// The shipped model's share of the grid where ∂U/∂e ≥ 0 and ∂U/∂ė ≥ 0.
+    monotone_share: f64,
+    /// The shipped model's shares, per derivative.
+    monotone: Monotonicity,
+    /// The trained model's.
+    trained_monotone: Monotonicity,
 }
 
 #[derive(Serialize)]
@@ -84,11 +95,23 @@ pub fn render(o: &Outcome) -> Report {
         models: o
             .trained
             .iter()
-            .map(|t| ModelJson {
-                name: t.name,
-                epochs: &t.trained.result.epochs,
-                best_epoch: t.trained.result.best_epoch,
-                best_train_rmse: t.trained.result.best_train_rmse,
+            .enumerate()
+            .map(|(k, t)| {
+                let trained = &t.trained.result.fis;
+                let shipped = o.tuning.as_ref().map_or(trained, |u| match k {
+                    0 => &u.anfis.altitude,
+                    _ => &u.anfis.attitude,
+                });
+                let monotone = monotonicity(shipped);
+                ModelJson {
+                    name: t.name,
+                    epochs: &t.trained.result.epochs,
+                    best_epoch: t.trained.result.best_epoch,
+                    best_train_rmse: t.trained.result.best_train_rmse,
+                    monotone_share: monotone.share,
+                    monotone,
+                    trained_monotone: monotonicity(trained),
+                }
             })
             .collect(),
         generated: o

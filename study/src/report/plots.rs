@@ -1,5 +1,6 @@
 //! The report's figures as SVG: each thesis case's states and motor commands, each
-//! model's MFs before and after training and its control surface.
+//! controller's worst envelope flight, each model's MFs before and after training and
+//! its control surface.
 
 use anfis::control::PdGains;
 use anfis::design::{root_locus, DesignReport};
@@ -18,6 +19,7 @@ pub fn all(o: &Outcome) -> Vec<(String, String)> {
     out.extend(root_loci(&o.design));
     out.extend(open_loop(&o.open_loop));
     states(&mut out, o);
+    envelope_worst(&mut out, o);
     for t in &o.trained {
         mfs(&mut out, t.name, &t.trained.initial, &t.trained.result.fis);
     }
@@ -28,9 +30,9 @@ pub fn all(o: &Outcome) -> Vec<(String, String)> {
             surface(&mut out, "altitude", &t.anfis.altitude);
             surface(&mut out, "attitude", &t.anfis.attitude);
             let panel = Panel {
-                title: "best mean cost on the tuning set".into(),
+                title: "best set cost on each round's tuning set (it grows between rounds)".into(),
                 x_label: "generation".into(),
-                y_label: "mean cost".into(),
+                y_label: "mean + CVaR cost".into(),
                 series: vec![
                     Series::line(
                         "tuned PID",
@@ -130,6 +132,47 @@ fn states(out: &mut Vec<(String, String)>, o: &Outcome) {
         out.push((
             format!("{}-motors.svg", case.name),
             panels(&format!("{}: motor commands", case.name), &motors, 2),
+        ));
+    }
+}
+
+/// Each controller's worst envelope flight: z, φ, θ, ψ against time (up to the loss).
+fn envelope_worst(out: &mut Vec<(String, String)>, o: &Outcome) {
+    let axes = [
+        ("z [m]", idx::Z, 1.0),
+        ("phi [deg]", idx::PHI, DEG),
+        ("theta [deg]", idx::THETA, DEG),
+        ("psi [deg]", idx::PSI, DEG),
+    ];
+    for (name, w) in &o.verification.envelope.worst {
+        let ps: Vec<Panel> = axes
+            .iter()
+            .map(|(label, i, scale)| Panel {
+                title: label.split(' ').next().unwrap_or(label).to_string(),
+                x_label: "t [s]".into(),
+                y_label: label.to_string(),
+                series: vec![Series::line(
+                    name.as_str(),
+                    w.rows
+                        .rows
+                        .iter()
+                        .map(|r| (r.t, r.state[*i] * scale))
+                        .collect(),
+                )],
+            })
+            .collect();
+        let fate = w
+            .rows
+            .lost
+            .as_ref()
+            .map_or_else(|| "not lost".into(), |l| format!("lost: {l}"));
+        out.push((
+            format!("envelope-worst-{name}.svg"),
+            panels(
+                &format!("{name}: worst envelope flight {} ({fate})", w.flight.name),
+                &ps,
+                2,
+            ),
         ));
     }
 }

@@ -52,8 +52,8 @@ pub fn summary(v: &VerifyReport) -> String {
         "claims: {}\n",
         json(serde_json::to_string(&v.claims))
     ));
-    for d in &v.divergences {
-        s.push_str(&format!("stopped early: {d}\n"));
+    for d in &v.lost_flights {
+        s.push_str(&format!("lost: {d}\n"));
     }
     let verdict = crate::verdict::Verdict::of(v);
     for (name, p) in [
@@ -178,4 +178,44 @@ pub fn flight(r: &SimulateReport, flown_s: f64) -> String {
         m.pwm_min, m.pwm_max, m.saturated_s
     );
     s
+}
+
+/// Every epoch's errors and what was saved, as `anfis train` prints them.
+pub fn training(t: &anfis::job::Trained, out: &std::path::Path) -> String {
+    let r = &t.result;
+    let mut s = String::new();
+    for e in &r.epochs {
+        let _ = match e.validation_rmse {
+            Some(v) => writeln!(
+                s,
+                "{:>5}  train {:.9}  validation {:.9}  step {:.6}",
+                e.epoch, e.train_rmse, v, e.step_size
+            ),
+            None => writeln!(
+                s,
+                "{:>5}  train {:.9}  step {:.6}",
+                e.epoch, e.train_rmse, e.step_size
+            ),
+        };
+    }
+    let _ = writeln!(
+        s,
+        "saved epoch {} (train RMSE {:.9}) to {}",
+        r.best_epoch,
+        r.best_train_rmse,
+        out.display()
+    );
+    s
+}
+
+/// What `anfis genfis` prints.
+pub fn genfis(g: &anfis::job::GenfisSummary) -> String {
+    format!(
+        "genfis {}: {} rules on {} inputs, RMSE {:.6} on its data; wrote {}\n",
+        g.method,
+        g.rules,
+        g.inputs,
+        g.rmse,
+        g.model.display()
+    )
 }

@@ -1,20 +1,24 @@
-//! The ANFIS models' search space. The point: ln G, ln kₑ, ln k_ė of the altitude model
-//! (G about its hover output U₀ = f(0, 0)); the same three for each of φ, θ, ψ on the
-//! shared attitude model; ln Ki of U₁'s integral; then, in the second stage, every
-//! consequent coefficient's change, each scaled by the median magnitude of its kind
-//! (pₑ, p_ė, r) in its model. Premises are kept: the tuned models stay the trained
-//! systems with new consequents, valid for JSON/.fis export, codegen and eval.
-
-use std::time::Instant;
+//! The ANFIS models' search space, monotone by construction ([`super::monotone`]).
+//!
+//! Both models start as the monotone structure at the trained models' linearization at
+//! hover ([`Monotone::linearized`]; the trained premises are replaced by genfis1's
+//! equal-width gaussmf grid on the same ranges). A point: ln G, ln kₑ, ln k_ė of the altitude model (G about its hover
+//! output U₀ = f(0, 0)); the same three for each of φ, θ, ψ on the shared attitude model;
+//! ln Ki of U₁'s integral; then, in the second stage, each model's change of
+//! [`Monotone::coordinates`] (ln p, ln q and its nine offsets). Every point decodes to a system with ∂U/∂e ≥ 0 and
+//! ∂U/∂ė ≥ 0 on its whole input box, valid for JSON/.fis export, codegen and eval.
 
 use anfis::control::Integral;
-use anfis::fis::{Consequent, Fis};
+use anfis::fis::Fis;
 use anfis::format::model::{AxisGains, AxisScale};
+use anfis::quad::loss::{MAX_ALTITUDE_ERROR_M, MAX_TILT_DEG};
 use anfis::quad::{Controller, Plant};
 
 use super::config::CheckedTune;
+use super::monotone::{Monotone, COORDINATES, MFS};
 use super::pd::start_ki;
-use super::search::{optimize, Candidate, Progress, Stop, TuneRun};
+use super::rounds::{run_rounds, Stage, TuneRun};
+use super::search::{Arena, Candidate, Progress};
 use crate::controllers::AnfisController;
 use crate::models::ControllerModels;
 use crate::sets::SetFlight;
@@ -39,9 +43,9 @@ impl Candidate for AnfisCandidate {
 /// Tuned ANFIS models.
 #[derive(Debug, Clone)]
 pub struct TunedAnfis {
-    /// Altitude model with tuned consequents.
+    /// Altitude model (monotone structure, its gains baked in).
     pub altitude: Fis,
-    /// Attitude model with tuned consequents (shared by φ, θ, ψ).
+    /// Attitude model (monotone structure, shared by φ, θ, ψ).
     pub attitude: Fis,
     /// The gains each angle applies to it.
     pub axis_gains: AxisGains,
@@ -51,75 +55,72 @@ pub struct TunedAnfis {
     pub run: TuneRun,
 }
 
-/// Every consequent coefficient of a model, and its scale (the median |value| of its kind
-/// in the model, so that one σ moves pₑ, p_ė and r alike).
-fn consequents(f: &Fis) -> (Vec<f64>, Vec<f64>) {
-    let n = f.n_inputs();
-    let values: Vec<Vec<f64>> = f
-        .output()
-        .mfs
-        .iter()
-        .map(|m| m.consequent.params())
-        .collect();
-    let width = values.first().map_or(0, |v| v.len());
-    let median: Vec<f64> = (0..width)
-        .map(|k| {
-            let mut v: Vec<f64> = values
-                .iter()
-                .filter_map(|p| p.get(k))
-                .map(|x| x.abs())
-                .collect();
-            v.sort_by(f64::total_cmp);
-            v.get(v.len() / 2).copied().unwrap_or(0.0).max(1e-9)
+/// Gains: altitude (3) and three attitude axes (3 each).
+const GLOBALS: usize = 12;
+
+/// One model's start: its trained system (names, output), the structure's input box,
+/// the linearized start and the scale of its offsets in the optimizer's coordinates (1 %
+/// of the output range: an offset is a rule's whole command, and at 5 % one σ = 0.2 of a
+/// tuning step moved the attitude rules by 0.2 N·m — a bias no loop could hold, so the
+/// second stage found nothing better than its start).
+struct Surface<'a> {
+    like: &'a Fis,
+    ranges: [[f64; 2]; 2],
+    start: Monotone,
+    scale: f64,
+}
+
+/// The structure's input box: the trained model's box made symmetric about 0 and
+/// stretched, both inputs by one factor, until e reaches `e_limit` — the loop's loss
+/// limit, beyond which the flight is lost anyway. The trained box holds only what the
+/// sweep's PD flights reached, and the firmware clamps every input to the box: on the
+/// trained box the altitude loop's ė saturated at 2.2 m/s, and flights from the
+/// envelope's corners fell through it.
+fn input_box(like: &Fis, e_limit: f64) -> [[f64; 2]; 2] {
+    let half = |k: usize| {
+        like.inputs[k].range[0]
+            .abs()
+            .max(like.inputs[k].range[1].abs())
+    };
+    let stretch = (e_limit / half(0)).max(1.0);
+    [0, 1].map(|k| [-half(k) * stretch, half(k) * stretch])
+}
+
+impl<'a> Surface<'a> {
+    fn new(like: &'a Fis, e_limit: f64) -> anfis::Result<Surface<'a>> {
+        let r = like.output().range;
+        let scale = (0.01 * (r[1] - r[0])).max(1e-9);
+        Ok(Surface {
+            like,
+            ranges: input_box(like, e_limit),
+            start: Monotone::linearized(like)?,
+            scale,
         })
-        .collect();
-    let mut x = Vec::new();
-    let mut s = Vec::new();
-    for p in &values {
-        for (k, v) in p.iter().enumerate() {
-            x.push(*v);
-            // Slopes move in proportion to themselves (a rule's gain, in its own units);
-            // offsets by a tenth of their kind's median, since an offset in every rule is
-            // a steady error the attitude loops cannot integrate away.
-            let slope = k < n && width == n + 1;
-            s.push(if slope {
-                v.abs().max(0.1 * median[k])
-            } else {
-                0.1 * median[k]
-            });
+    }
+
+    /// The system at coordinate change `dx` (none: the start).
+    fn fis(&self, dx: Option<&[f64]>) -> anfis::Result<Fis> {
+        match dx {
+            Some(d) => {
+                let x: Vec<f64> = (self.start.coordinates(self.scale).iter())
+                    .zip(d)
+                    .map(|(s, d)| s + d)
+                    .collect();
+                Monotone::from_coordinates(&x, self.scale)
+                    .centred(self.start.f[MFS - 1])
+                    .fis(self.like, self.ranges)
+            }
+            None => self.start.fis(self.like, self.ranges),
         }
     }
-    (x, s)
 }
 
-fn with_consequents(f: &Fis, values: &[f64]) -> Fis {
-    let mut out = f.clone();
-    let mut it = values.iter().copied();
-    for m in &mut out.output_mut().mfs {
-        m.consequent = match &m.consequent {
-            Consequent::Linear(p) => {
-                Consequent::Linear(p.iter().map(|_| it.next().unwrap_or(0.0)).collect())
-            }
-            Consequent::Constant(_) => Consequent::Constant(it.next().unwrap_or(0.0)),
-            Consequent::Set(s) => Consequent::Set(*s),
-        };
-    }
-    out
-}
-
-/// The ANFIS point: ln G, ln kₑ, ln k_ė of the altitude model (G about its hover output
-/// U₀ = f(0, 0)); the same three for each of φ, θ, ψ on the shared attitude model; ln Ki
-/// of U₁'s integral; then, in the second stage, every consequent coefficient's change in
-/// units of its kind's median.
+/// The ANFIS point (see the module's doc).
 struct AnfisSpace<'a> {
-    models: &'a ControllerModels,
-    base: [(Vec<f64>, Vec<f64>); 2],
+    surfaces: [Surface<'a>; 2],
     levels: [f64; 2],
     with_ki: bool,
 }
-
-/// Gains: altitude (3) and three attitude axes (3 each).
-const GLOBALS: usize = 12;
 
 /// A decoded point.
 struct Decoded {
@@ -134,27 +135,13 @@ impl AnfisSpace<'_> {
         GLOBALS + self.with_ki as usize
     }
 
-    fn residuals(&self) -> usize {
-        self.base[0].0.len() + self.base[1].0.len()
-    }
-
     fn decode(&self, x: &[f64], cfg: &CheckedTune, plant: &Plant) -> anfis::Result<Decoded> {
         let g = self.globals();
-        let na = self.base[0].0.len();
-        let consequents = |k: usize, res: Option<&[f64]>| -> Vec<f64> {
-            let (theta, scale) = &self.base[k];
-            match res {
-                Some(r) => theta
-                    .iter()
-                    .zip(scale)
-                    .zip(r)
-                    .map(|((t, s), y)| t + s * y)
-                    .collect(),
-                None => theta.clone(),
-            }
-        };
-        let (ra, rt) = if x.len() > g {
-            (Some(&x[g..g + na]), Some(&x[g + na..]))
+        let (da, dt) = if x.len() > g {
+            (
+                Some(&x[g..g + COORDINATES]),
+                Some(&x[g + COORDINATES..g + 2 * COORDINATES]),
+            )
         } else {
             (None, None)
         };
@@ -162,13 +149,12 @@ impl AnfisSpace<'_> {
             output_gain: x[o].exp(),
             input_gains: [x[o + 1].exp(), x[o + 2].exp()],
         };
-        let alt_scale = scale(0);
-        let altitude = with_consequents(&self.models.altitude.fis, &consequents(0, ra)).scaled(
-            alt_scale.output_gain,
-            &alt_scale.input_gains,
-            self.levels[0],
-        )?;
-        let attitude = with_consequents(&self.models.attitude.fis, &consequents(1, rt));
+        let alt = scale(0);
+        let altitude =
+            self.surfaces[0]
+                .fis(da)?
+                .scaled(alt.output_gain, &alt.input_gains, self.levels[0])?;
+        let attitude = self.surfaces[1].fis(dt)?;
         let gains = AxisGains {
             level: self.levels[1],
             phi: scale(3),
@@ -193,8 +179,8 @@ impl Candidate for anfis::Result<AnfisCandidate> {
     fn controller(&self, f: &SetFlight) -> Box<dyn Controller + '_> {
         match self {
             Ok(c) => c.controller(f),
-            // An invalid point (a gain overflowing to infinity) flies nothing sensible:
-            // a controller that commands NaN ends the flight at once, at full penalty.
+            // An invalid point (a gain outside Fis::scaled's range) flies nothing
+            // sensible: a controller that commands NaN ends the flight at once, lost.
             Err(_) => Box::new(Nan),
         }
     }
@@ -213,41 +199,10 @@ impl Controller for Nan {
     }
 }
 
-/// Tunes the ANFIS models on `plant` in two stages: first the input and output gains of
-/// both models (and U₁'s integral gain), then those together with every consequent.
-pub fn tune_anfis(
-    cfg: &CheckedTune,
-    plant: &Plant,
-    models: &ControllerModels,
-    budget_s: Option<f64>,
-    progress: &mut dyn FnMut(&Progress),
-) -> anfis::Result<TunedAnfis> {
-    let with_ki = cfg.raw.z_integral_limit > 0.0;
-    let space = AnfisSpace {
-        models,
-        base: [
-            consequents(&models.altitude.fis),
-            consequents(&models.attitude.fis),
-        ],
-        levels: [
-            models.altitude.fis.eval(&[0.0, 0.0]),
-            models
-                .attitude
-                .provenance
-                .as_ref()
-                .and_then(|p| p.axis_gains)
-                .map_or_else(|| models.attitude.fis.eval(&[0.0, 0.0]), |g| g.level),
-        ],
-        with_ki,
-    };
-    // The imitation model's local slope in e near hover stands in for Kp.
-    let ki0 = models.z_integral.map_or_else(
-        || start_ki(local_kp(&models.altitude.fis)),
-        |i| i.ki.max(1e-6),
-    );
+/// The start point's gains: the attitude model's per-axis gains when it was tuned before
+/// (the altitude model's are baked in), else 1; then ln Ki.
+fn start_point(models: &ControllerModels, with_ki: bool) -> anfis::Result<Vec<f64>> {
     let mut x0 = vec![0.0; GLOBALS];
-    // Models tuned before start where they fly: the altitude model's gains are baked in,
-    // the attitude model's per-axis gains are the start of its three.
     let prior = models
         .attitude
         .provenance
@@ -267,8 +222,50 @@ pub fn tune_anfis(
         }
     }
     if with_ki {
+        // The imitation model's local slope in e near hover stands in for Kp.
+        let ki0 = models.z_integral.map_or_else(
+            || start_ki(local_kp(&models.altitude.fis)),
+            |i| i.ki.max(1e-6),
+        );
         x0.push(ki0.ln());
     }
+    Ok(x0)
+}
+
+/// Tunes the ANFIS models on `plant` in rounds ([`super::rounds`]): first the input and
+/// output gains of both monotone models (and U₁'s integral gain), then those together
+/// with every free parameter of both surfaces.
+pub fn tune_anfis(
+    cfg: &CheckedTune,
+    plant: &Plant,
+    models: &ControllerModels,
+    budget_s: Option<f64>,
+    progress: &mut dyn FnMut(&Progress),
+) -> anfis::Result<TunedAnfis> {
+    let with_ki = cfg.raw.z_integral_limit > 0.0;
+    let surfaces = [
+        Surface::new(&models.altitude.fis, MAX_ALTITUDE_ERROR_M)?,
+        Surface::new(&models.attitude.fis, MAX_TILT_DEG.to_radians())?,
+    ];
+    let attitude_level = models
+        .attitude
+        .provenance
+        .as_ref()
+        .and_then(|p| p.axis_gains)
+        .map(|g| g.level);
+    let levels = [
+        surfaces[0].fis(None)?.eval(&[0.0, 0.0]),
+        match attitude_level {
+            Some(l) => l,
+            None => surfaces[1].fis(None)?.eval(&[0.0, 0.0]),
+        },
+    ];
+    let space = AnfisSpace {
+        surfaces,
+        levels,
+        with_ki,
+    };
+    let x0 = start_point(models, with_ki)?;
     let sim = cfg.sim(models.filter.sample_time);
     let filter = models.filter;
     let prepare = |x: &[f64]| -> anfis::Result<AnfisCandidate> {
@@ -280,56 +277,25 @@ pub fn tune_anfis(
             filter,
         })
     };
-    let start = Instant::now();
-    let left = |b: Option<f64>| b.map(|b| (b - start.elapsed().as_secs_f64()).max(0.0));
-    let mut stage1 = optimize(
-        cfg,
-        &cfg.raw.anfis_scale_search,
+    let arena = Arena {
         plant,
-        &sim,
-        x0,
-        prepare,
-        budget_s,
-        progress,
-    )?;
-    let mut run = stage1.clone();
-    if cfg.raw.anfis_search.generations > 0 && stage1.stop == Stop::Generations {
-        let mut x1 = stage1.best.clone();
-        x1.extend(std::iter::repeat_n(0.0, space.residuals()));
-        let offset = stage1.curve.len();
-        let mut p2 = |p: &Progress| {
-            progress(&Progress {
-                generation: offset + p.generation,
-                generations: offset + p.generations,
-                ..*p
-            })
-        };
-        let stage2 = optimize(
-            cfg,
-            &cfg.raw.anfis_search,
-            plant,
-            &sim,
-            x1,
-            prepare,
-            left(budget_s),
-            &mut p2,
-        )?;
-        stage1
-            .curve
-            .extend(stage2.curve.iter().map(|c| c.min(stage1.best_cost)));
-        run = TuneRun {
-            best: if stage2.best_cost < stage1.best_cost {
-                stage2.best.clone()
-            } else {
-                stage1.best.clone()
-            },
-            best_cost: stage2.best_cost.min(stage1.best_cost),
-            start_cost: stage1.start_cost,
-            curve: stage1.curve.clone(),
-            stop: stage2.stop,
-            flights_flown: stage1.flights_flown + stage2.flights_flown,
-        };
-    }
+        sim: &sim,
+        cost: &cfg.raw.cost,
+    };
+    let g = space.globals();
+    let stages = [
+        Stage {
+            name: "gains",
+            search: &cfg.raw.anfis_scale_search,
+            dims: g,
+        },
+        Stage {
+            name: "surfaces",
+            search: &cfg.raw.anfis_search,
+            dims: g + 2 * COORDINATES,
+        },
+    ];
+    let run = run_rounds(cfg, &arena, &stages, x0, prepare, budget_s, progress)?;
     let d = space.decode(&run.best, cfg, plant)?;
     Ok(TunedAnfis {
         altitude: d.altitude,

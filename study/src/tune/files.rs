@@ -5,49 +5,68 @@
 use anfis::control::Integral;
 use anfis::fis::Fis;
 use anfis::format::model::{AxisGains, Model};
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 use super::anfis::TunedAnfis;
 use super::config::{CheckedTune, TuneConfig};
 use super::pd::TunedPd;
-use super::search::{record, Stop, TuneRun};
+use super::rounds::{RoundRecord, TuneRun};
+use super::search::Stop;
+use anfis::format::model::TuningRecord;
 use std::path::{Path, PathBuf};
 
 use crate::models::{ControllerModels, TUNED_PD, TUNE_ANFIS_RUN, TUNE_PD_RUN};
 
-/// `tune-<controller>.json`: the run and the configuration it ran.
-#[derive(Debug, Clone, Serialize)]
-pub struct RunFile<'a> {
+/// `tune-<controller>.json`: the run and the configuration it ran (read back by
+/// [`super::replay`]).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RunFile {
     /// `anfis` or `pd`.
-    pub controller: &'a str,
+    pub controller: String,
     /// Why it stopped.
     pub stop: Stop,
     /// Generations run.
     pub generations: usize,
-    /// Flights simulated.
+    /// Flights simulated, validation included.
     pub flights_flown: usize,
-    /// Mean cost of the start point.
+    /// Set cost of the start point on the first round's tuning set.
     pub start_cost: f64,
-    /// Mean cost of the result.
+    /// Set cost of the result on the last round's tuning set.
     pub best_cost: f64,
-    /// Best cost after each generation.
-    pub best_cost_per_generation: &'a [f64],
+    /// Best cost after each generation, round after round.
+    pub best_cost_per_generation: Vec<f64>,
+    /// The rounds: stage, flights that joined, set sizes, costs, validation.
+    pub rounds: Vec<RoundRecord>,
     /// The configuration.
-    pub config: &'a TuneConfig,
+    pub config: TuneConfig,
+}
+
+impl RunFile {
+    /// The record of `run` under `cfg`.
+    pub fn new(controller: &str, run: &TuneRun, cfg: &CheckedTune) -> RunFile {
+        RunFile {
+            controller: controller.into(),
+            stop: run.stop,
+            generations: run.curve.len(),
+            flights_flown: run.flights_flown,
+            start_cost: run.start_cost,
+            best_cost: run.best_cost,
+            best_cost_per_generation: run.curve.clone(),
+            rounds: run.rounds.clone(),
+            config: cfg.raw.clone(),
+        }
+    }
+
+    /// Reads a `tune-*.json`; errors name the file and the field.
+    pub fn load(path: &Path) -> anfis::Result<RunFile> {
+        anfis::io::json::read(path)
+    }
 }
 
 fn run_file(controller: &str, run: &TuneRun, cfg: &CheckedTune) -> String {
-    let f = RunFile {
-        controller,
-        stop: run.stop,
-        generations: run.curve.len(),
-        flights_flown: run.flights_flown,
-        start_cost: run.start_cost,
-        best_cost: run.best_cost,
-        best_cost_per_generation: &run.curve,
-        config: &cfg.raw,
-    };
-    let mut s = serde_json::to_string_pretty(&f).expect("a run serializes");
+    let mut s = serde_json::to_string_pretty(&RunFile::new(controller, run, cfg))
+        .expect("a run serializes");
     s.push('\n');
     s
 }
@@ -55,7 +74,12 @@ fn run_file(controller: &str, run: &TuneRun, cfg: &CheckedTune) -> String {
 /// The tuned models with their provenance: the trained models' own, plus the integral
 /// action and the tuning record.
 pub fn tuned_models(models: &ControllerModels, t: &TunedAnfis, cfg: &CheckedTune) -> [Model; 2] {
-    let mut tuned = vec!["input_gains", "output_gains", "axis_gains"];
+    let mut tuned = vec![
+        "monotone_surfaces",
+        "input_gains",
+        "output_gains",
+        "axis_gains",
+    ];
     if cfg.raw.anfis_search.generations > 0 {
         tuned.push("consequents");
     }
@@ -123,6 +147,19 @@ fn write_set(dir: &Path, names: &[&str], texts: &[String]) -> anfis::Result<Vec<
     Ok(set.into_iter().map(|(p, _)| p).collect())
 }
 
+/// The tuning record a model's provenance keeps: flights are the last round's set.
+pub fn record(cfg: &CheckedTune, run: &TuneRun, tuned: &[&str]) -> TuningRecord {
+    TuningRecord {
+        tuned: tuned.iter().map(|s| s.to_string()).collect(),
+        seed: cfg.raw.seed,
+        flights: run.set.len(),
+        generations: run.curve.len(),
+        start_cost: run.start_cost,
+        best_cost: run.best_cost,
+        best_cost_per_generation: run.curve.clone(),
+    }
+}
+
 /// What `anfis tune --json` prints.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct TuneSummary {
@@ -132,12 +169,18 @@ pub struct TuneSummary {
     pub generations: usize,
     /// Why it stopped.
     pub stop: Stop,
-    /// Mean cost of the start point on the tuning set.
+    /// Set cost of the start point on the first round's tuning set.
     pub start_cost: f64,
-    /// Mean cost of the result.
+    /// Set cost of the result on the last round's tuning set.
     pub best_cost: f64,
-    /// Flights simulated.
+    /// Flights simulated, validation included.
     pub flights_flown: usize,
+    /// Rounds run.
+    pub rounds: usize,
+    /// Flights in the last round's tuning set.
+    pub training_flights: usize,
+    /// Flights the last validation draw lost.
+    pub validation_lost: usize,
 }
 
 impl TuneSummary {
@@ -150,6 +193,9 @@ impl TuneSummary {
             start_cost: run.start_cost,
             best_cost: run.best_cost,
             flights_flown: run.flights_flown,
+            rounds: run.rounds.len(),
+            training_flights: run.set.len(),
+            validation_lost: run.rounds.last().map_or(0, |r| r.validation_lost),
         }
     }
 }

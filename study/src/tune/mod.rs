@@ -1,24 +1,34 @@
 //! `anfis tune`: closed-loop tuning. A controller's parameters are moved by CMA-ES
-//! ([`anfis::optim::Cmaes`]) to minimize the mean cost of a seeded set of flights on
-//! perturbed airframes ([`crate::sets`]); the ANFIS models and a PID get the same
-//! optimizer, the same flights and the same structural allowance (integral action on U₁),
-//! so the comparison between them is fair.
+//! ([`anfis::optim::Cmaes`]) to minimize a risk-aware cost of a seeded set of flights on
+//! perturbed airframes, the envelope's vertices among them ([`crate::sets`]), in rounds
+//! that grow the set with the worst flights of validation draws; the ANFIS models and a
+//! PID get the same optimizer, the same flights, the same rounds and the same structural
+//! allowance (integral action on U₁), so the comparison between them is fair.
 //!
-//! * [`config`] — `TUNE.json` and its checks; [`cost`] — the cost of one flight;
+//! * [`config`] — `TUNE.json` and its checks; [`cost`] — the cost of a flight and a set;
 //! * [`search`] — the optimizer loop over candidates × flights, shared by both tuners;
-//! * [`pd`] — the PID's search space; [`anfis`] — the ANFIS models' search space;
-//! * [`files`] — the tuned files and the run records.
+//! * [`rounds`] — the rounds of search and validation, shared by both tuners;
+//! * [`pd`] — the PID's search space; [`anfis`] — the ANFIS models' search space, on
+//!   [`monotone`] surfaces;
+//! * [`files`] — the tuned files and the run records; [`replay`] — a recorded run
+//!   checked against the controller it shipped.
 
 pub mod anfis;
 pub mod config;
 pub mod cost;
 pub mod files;
+pub mod monotone;
 pub mod pd;
+pub mod replay;
+pub mod rounds;
 pub mod search;
 
 pub use anfis::{local_kp, tune_anfis, TunedAnfis};
 pub use config::{CheckedTune, CostSpec, SearchSpec, TuneConfig, MAX_FLIGHTS};
-pub use cost::flight_cost;
-pub use files::{tuned_models, write_anfis, write_pd, RunFile, TuneSummary};
+pub use cost::{flight_cost, set_cost, FlightCost};
+pub use files::{record, tuned_models, write_anfis, write_pd, RunFile, TuneSummary};
+pub use monotone::Monotone;
 pub use pd::{tune_pd, TunedPd};
-pub use search::{optimize, record, Candidate, Progress, Stop, TuneRun};
+pub use replay::{replay_anfis, replay_pd};
+pub use rounds::{run_rounds, RoundRecord, Stage, TuneRun};
+pub use search::{optimize, Arena, Candidate, Progress, StageRun, Stop};

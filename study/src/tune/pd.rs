@@ -5,13 +5,16 @@ use anfis::control::{Filtering, Integral, PdController, PdGains, PdSet};
 use anfis::quad::{Controller, Plant};
 
 use super::config::CheckedTune;
-use super::search::{optimize, Candidate, Progress, TuneRun};
+use super::rounds::{run_rounds, Stage, TuneRun};
+use super::search::{Arena, Candidate, Progress};
 use crate::sets::SetFlight;
 
-struct PdCandidate<'a> {
-    gains: PdSet,
-    plant: &'a Plant,
-    filtering: &'a Filtering,
+/// A PID ready to fly a set: its gains, the nominal airframe its feed-forward believes,
+/// its derivative filter.
+pub(super) struct PdCandidate<'a> {
+    pub(super) gains: PdSet,
+    pub(super) plant: &'a Plant,
+    pub(super) filtering: &'a Filtering,
 }
 
 impl Candidate for PdCandidate<'_> {
@@ -71,7 +74,8 @@ pub(super) fn start_ki(kp: f64) -> f64 {
     kp.max(1e-3)
 }
 
-/// Tunes the PID on `plant` (the nominal airframe; each flight perturbs it).
+/// Tunes the PID on `plant` (the nominal airframe; each flight perturbs it): two rounds
+/// of `pd_search` and the extra ones ([`super::rounds`]), as many as the ANFIS tuner's.
 pub fn tune_pd(
     cfg: &CheckedTune,
     plant: &Plant,
@@ -95,11 +99,20 @@ pub fn tune_pd(
         plant,
         filtering,
     };
-    let run = optimize(
-        cfg,
-        &cfg.raw.pd_search,
+    let arena = Arena {
         plant,
-        &sim,
+        sim: &sim,
+        cost: &cfg.raw.cost,
+    };
+    let stage = Stage {
+        name: "pd",
+        search: &cfg.raw.pd_search,
+        dims: x0.len(),
+    };
+    let run = run_rounds(
+        cfg,
+        &arena,
+        &[stage, stage],
         x0,
         prepare,
         budget_s,
