@@ -197,6 +197,33 @@ fn clustered_consequents_solve_the_least_squares_and_ten_inputs_go_end_to_end() 
     // measured, under a bound of 1e-3 (the golden tests hold the generated code's
     // precision on in-range systems).
     assert!(v["max_abs_error"].as_f64().unwrap() < 1e-3, "{v}");
+    // A default lookup table over 10 inputs is capped at 2 points per input; it is still
+    // written (its header states the error) but the miss is said, not left to --json.
+    let o = anfis(&[
+        "codegen",
+        "--model",
+        s(&trained),
+        "--lang",
+        "c",
+        "--variant",
+        "lut",
+        "--out-dir",
+        s(&dir.join("lut")),
+        "--json",
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert_eq!(v["table_size"], serde_json::json!(vec![2; 10]));
+    let (e, t) = (
+        v["max_abs_error"].as_f64().unwrap(),
+        v["lut_error_target"].as_f64().unwrap(),
+    );
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(
+        e > t,
+        err.contains("is above its target"),
+        "{e} vs {t}: {err}"
+    );
 }
 
 /// scikit-fuzzy's `cmeans`, when it is installed (.ci/run installs it).

@@ -302,9 +302,18 @@ impl Mf {
         }
     }
 
-    /// [`Mf::grad`] given the auxiliary value from [`Mf::eval_aux`] at the same x.
+    /// [`Mf::grad`] given μ(x) and the auxiliary value from [`Mf::eval_aux`] at the same x
+    /// (μ is exactly what [`Mf::grad`] would recompute).
     #[inline]
-    pub fn grad_aux(&self, x: f64, aux: f64, out: &mut [f64; 4]) {
+    pub fn grad_aux(&self, x: f64, mu: f64, aux: f64, out: &mut [f64; 4]) {
+        if self.kind == MfKind::Gauss {
+            // As in `grad`, with μ given instead of a second exp.
+            *out = [0.0; 4];
+            let (s, d) = (self.p[0], x - self.p[1]);
+            out[0] = mu * d * d / (s * s * s);
+            out[1] = mu * d / (s * s);
+            return;
+        }
         if self.kind != MfKind::GBell {
             return self.grad(x, out);
         }
@@ -316,8 +325,7 @@ impl Mf {
             return;
         }
         let tb = aux;
-        let y = 1.0 / (1.0 + tb);
-        let dy_dtb = -y * y;
+        let dy_dtb = -mu * mu;
         out[0] = dy_dtb * (-2.0 * b * tb / a);
         out[1] = dy_dtb * (tb * t2.ln());
         out[2] = dy_dtb * (-2.0 * b * tb / (x - c));

@@ -65,7 +65,7 @@ pub fn parse_table(path: &Path, text: &str) -> Result<Table> {
     let mut rdr = csv::ReaderBuilder::new()
         .has_headers(true)
         .flexible(true)
-        .trim(csv::Trim::All)
+        .trim(csv::Trim::Headers)
         .from_reader(text.as_bytes());
     let header: Vec<String> = rdr
         .headers()
@@ -77,14 +77,22 @@ pub fn parse_table(path: &Path, text: &str) -> Result<Table> {
         return Err(Error::file(path, Some(1), "empty header row"));
     }
     check_header(path, &header)?;
+    // One reused byte record (no allocation per row); fields are trimmed here, as
+    // `str::trim` (what the header's trim does), not by the reader.
     let mut values = Vec::new();
-    for rec in rdr.records() {
-        let rec = rec.map_err(|e| {
+    let mut rec = csv::ByteRecord::new();
+    loop {
+        let more = rdr.read_byte_record(&mut rec).map_err(|e| {
             let line = e.position().map(|p| p.line() as usize);
             Error::file(path, line, format!("unreadable row: {e}"))
         })?;
+        if !more {
+            break;
+        }
         let line = rec.position().map(|p| p.line() as usize);
-        if rec.len() == 1 && rec.get(0) == Some("") {
+        // The text is UTF-8 and fields split at ASCII bytes, so every field is UTF-8.
+        let field = |j: usize| std::str::from_utf8(&rec[j]).unwrap_or("").trim();
+        if rec.len() == 1 && field(0).is_empty() {
             continue; // blank line
         }
         if rec.len() != header.len() {
@@ -98,7 +106,8 @@ pub fn parse_table(path: &Path, text: &str) -> Result<Table> {
                 ),
             ));
         }
-        for (j, field) in rec.iter().enumerate() {
+        for j in 0..rec.len() {
+            let field = field(j);
             let v: f64 = field.parse().map_err(|_| {
                 Error::file(
                     path,

@@ -20,6 +20,9 @@ pub(super) struct Layout {
     pub(super) cons: Vec<usize>,
     pub(super) n_mfs: usize,
     pub(super) linear: bool,
+    /// With two inputs and no don't-care (the grid partition), each rule's two flat MF
+    /// indices, contiguous for the passes' inner loops; otherwise empty.
+    pub(super) pairs: Vec<[usize; 2]>,
 }
 
 pub(super) fn layout(fis: &Fis) -> Result<Layout> {
@@ -96,8 +99,15 @@ pub(super) fn layout(fis: &Fis) -> Result<Layout> {
     {
         return bad("consequents must be all linear or all constant");
     }
+    let two_full = n == 2 && ante.iter().all(|a| a.iter().all(|&i| i != usize::MAX));
+    let pairs = if two_full {
+        ante.iter().map(|a| [a[0], a[1]]).collect()
+    } else {
+        Vec::new()
+    };
     Ok(Layout {
         n,
+        pairs,
         offsets,
         ante,
         cons,
@@ -148,17 +158,17 @@ fn forward_chunk(fis: &Fis, lay: &Layout, data: &Dataset, out: &mut Forward) {
             }
         }
         let w = &mut wn[jj * nr..(jj + 1) * nr];
-        let mut s = 0.0;
-        for (r, a) in lay.ante.iter().enumerate() {
-            let mut p = 1.0;
-            for &idx in a {
-                if idx != usize::MAX {
-                    p *= m[idx];
-                }
+        let s = if !lay.pairs.is_empty() {
+            // The same products as `firing` forms (1·μ₁ is μ₁ exactly), without its branches.
+            let mut s = 0.0;
+            for (wr, &[a, b]) in w.iter_mut().zip(&lay.pairs) {
+                *wr = m[a] * m[b];
+                s += *wr;
             }
-            w[r] = p;
-            s += p;
-        }
+            s
+        } else {
+            firing(&lay.ante, m, w)
+        };
         if s > 0.0 {
             for v in w.iter_mut() {
                 *v /= s;
@@ -166,6 +176,23 @@ fn forward_chunk(fis: &Fis, lay: &Layout, data: &Dataset, out: &mut Forward) {
         }
         sum_w[jj] = s;
     }
+}
+
+/// Firing strength of every rule into `w` (the product of its memberships, don't-cares
+/// left out) and their sum.
+fn firing(ante: &[Vec<usize>], m: &[f64], w: &mut [f64]) -> f64 {
+    let mut s = 0.0;
+    for (r, a) in ante.iter().enumerate() {
+        let mut p = 1.0;
+        for &idx in a {
+            if idx != usize::MAX {
+                p *= m[idx];
+            }
+        }
+        w[r] = p;
+        s += p;
+    }
+    s
 }
 
 /// Buffers for every chunk of `data`, reused across epochs.

@@ -44,7 +44,6 @@ fn gradient_chunk(
     let mut sse = 0.0;
     let mut dmu = [0.0; 4];
     let mid = fis.default_output();
-    let two_full = n == 2 && lay.ante.iter().all(|a| a.iter().all(|&i| i != usize::MAX));
     for (jj, j) in fw.rows.clone().enumerate() {
         let x = data.row(j);
         let w = &fw.wn[jj * nr..(jj + 1) * nr];
@@ -86,12 +85,12 @@ fn gradient_chunk(
             }
         }
         de_dmu.iter_mut().for_each(|v| *v = 0.0);
-        if two_full {
+        if !lay.pairs.is_empty() {
             // Two inputs, no don't-cares (the grid partition): ∂wᵣ/∂μ₁ = μ₂ and vice versa.
-            for (r, a) in lay.ante.iter().enumerate() {
-                let g = de_dy * (f[r] - yhat) / s;
-                de_dmu[a[0]] += g * mu[a[1]];
-                de_dmu[a[1]] += g * mu[a[0]];
+            for (&fr, &[a, b]) in f.iter().zip(&lay.pairs) {
+                let g = de_dy * (fr - yhat) / s;
+                de_dmu[a] += g * mu[b];
+                de_dmu[b] += g * mu[a];
             }
         } else {
             general_de_dmu(lay, mu, &f, yhat, s, de_dy, &mut de_dmu);
@@ -100,7 +99,7 @@ fn gradient_chunk(
             if d == 0.0 {
                 continue;
             }
-            mf.grad_aux(x[input_of[m]], aux[m], &mut dmu);
+            mf.grad_aux(x[input_of[m]], mu[m], aux[m], &mut dmu);
             for k in 0..mf.kind.n_params() {
                 grad[m][k] += d * dmu[k];
             }

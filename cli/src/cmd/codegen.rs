@@ -142,6 +142,23 @@ fn target(
     Ok(())
 }
 
+/// A table sized by default is capped ([`anfis_codegen::lut::DEFAULT_MAX_ENTRIES`]); with
+/// many inputs the cap can leave it far from the default error target, which the header
+/// states but a user running without `--json` would not see.
+fn missed_target(g: &anfis_codegen::Generated) {
+    if let (Some(t), Some(size)) = (g.error_target, &g.table_size) {
+        if g.max_abs_error > t {
+            let dims: Vec<String> = size.iter().map(usize::to_string).collect();
+            crate::out::noteln!(
+                "warning: the {} table's measured error {:.4e} is above its target {:.4e}; give --lut-size or --lut-error, or use --variant eval",
+                dims.join("x"),
+                g.max_abs_error,
+                t
+            );
+        }
+    }
+}
+
 pub fn run(a: CodegenArgs) -> anyhow::Result<()> {
     let model = super::read_model(&a.model)?;
     if let Some(t) = a.target {
@@ -150,6 +167,7 @@ pub fn run(a: CodegenArgs) -> anyhow::Result<()> {
     let opts = options(&a, &model)?;
     let fis = axis_model(&model, &a.model, a.axis)?;
     let (generated, paths) = generate_fis_to(&a.model, &fis, &opts, &a.out_dir)?;
+    missed_target(&generated);
     if a.json {
         let mut s = CodegenSummary::new(&opts, &generated, paths);
         // Stack and instructions on the emulated M4F only for the float API.
