@@ -12,12 +12,13 @@ use std::path::{Path, PathBuf};
 
 use crate::support::{files_under, root};
 
-const CRATES: [&str; 5] = [
+const CRATES: [&str; 6] = [
     "anfis/src",
     "codegen/src",
     "study/src",
     "native/src",
     "cli/src",
+    "python/src",
 ];
 
 fn rust_files(dir: &Path) -> Vec<PathBuf> {
@@ -239,7 +240,13 @@ fn the_binary_is_thin() {
 
 #[test]
 fn unsafe_code_lives_only_in_native() {
-    for krate in ["anfis/src", "codegen/src", "study/src", "cli/src"] {
+    for krate in [
+        "anfis/src",
+        "codegen/src",
+        "study/src",
+        "cli/src",
+        "python/src",
+    ] {
         for f in rust_files(&root().join(krate)) {
             let text = code(&f);
             assert!(

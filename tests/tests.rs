@@ -17,6 +17,7 @@ mod golden_rust;
 mod mamdani;
 mod octave;
 mod px4;
+mod python;
 mod q15;
 mod structure;
 mod support;

@@ -9,4 +9,4 @@ pub mod train;
 
 pub use eval::{eval_csv, Evaluated};
 pub use genfis::{GenfisJob, GenfisMethod, GenfisSummary};
-pub use train::{run, TrainJob, TrainSummary, Trained};
+pub use train::{fit, provenance, run, TrainJob, TrainSummary, Trained};

@@ -8,7 +8,7 @@ use crate::error::{Error, Result};
 use crate::fis::Fis;
 use crate::format::model::{to_json, DataRef, Provenance};
 use crate::sweep::Manifest;
-use crate::train::{genfis1, train, CheckedTrain, Dataset, EpochRecord, TrainResult};
+use crate::train::{genfis1, train, CheckedTrain, Dataset, EpochRecord, TrainOptions, TrainResult};
 
 /// What to train and where to write it.
 #[derive(Debug, Clone)]
@@ -83,6 +83,67 @@ fn data_ref(path: &Path, rows: usize) -> Result<DataRef> {
     })
 }
 
+/// Trains on data in memory, from `init` or, without one, from genfis1's grid of `spec`;
+/// returns the outcome and the system training started from. What [`run`] and the Python
+/// package's `train` both execute.
+pub fn fit(
+    data: &Dataset,
+    validation: Option<&Dataset>,
+    init: Option<Fis>,
+    spec: &CheckedTrain,
+    progress: &mut dyn FnMut(&EpochRecord),
+) -> Result<(TrainResult, Fis)> {
+    let init = match init {
+        Some(f) => f,
+        None => genfis1(data, &spec.mfs, &spec.kinds, spec.order)?,
+    };
+    let result = train(init.clone(), data, validation, &spec.opts, progress)?;
+    Ok((result, init))
+}
+
+/// The provenance of a training run on `data` (and `validation`) from `init`, started
+/// from the model file `init_model` when there was one; no controller, no loops (those
+/// come from a sweep's manifest, which only [`run`] reads).
+pub fn provenance(
+    data: DataRef,
+    validation: Option<DataRef>,
+    init_model: Option<String>,
+    init: &Fis,
+    opts: &TrainOptions,
+    result: &TrainResult,
+) -> Provenance {
+    Provenance {
+        tool: "anfis".into(),
+        version: crate::VERSION.into(),
+        data,
+        validation,
+        init_model,
+        controller: None,
+        loops: Vec::new(),
+        // What training started from: the grid asked for, or the given system's own MFs.
+        mfs: init.inputs.iter().map(|i| i.mfs.len()).collect(),
+        mf_types: init
+            .inputs
+            .iter()
+            .map(|i| {
+                i.mfs
+                    .first()
+                    .map_or("none", |m| m.mf.kind.name())
+                    .to_string()
+            })
+            .collect(),
+        options: opts.clone(),
+        epochs: result.epochs.clone(),
+        best_epoch: result.best_epoch,
+        best_train_rmse: result.best_train_rmse,
+        best_validation_rmse: result.best_validation_rmse,
+        selected_by: result.selected_by,
+        integral: None,
+        axis_gains: None,
+        tuning: None,
+    }
+}
+
 /// Runs `job`; `progress` sees every epoch.
 pub fn run(job: &TrainJob, progress: &mut dyn FnMut(&EpochRecord)) -> Result<Trained> {
     if job.out.is_dir() {
@@ -134,14 +195,7 @@ pub fn run(job: &TrainJob, progress: &mut dyn FnMut(&EpochRecord)) -> Result<Tra
     }
     let controller = manifest.as_ref().and_then(|m| m.filter_settings());
     let loops = manifest.map_or_else(Vec::new, |m| m.loops_of(&file_name(job.data)));
-    let mut result = train(
-        init.clone(),
-        &data,
-        validation.as_ref(),
-        &spec.opts,
-        progress,
-    )
-    .map_err(|e| match e {
+    let (mut result, init) = fit(&data, validation.as_ref(), Some(init), spec, progress).map_err(|e| match e {
         // A numerical failure here comes from the data: say which file, and what to look at.
         Error::Numeric(m) => Error::file(
             job.data,
@@ -151,39 +205,19 @@ pub fn run(job: &TrainJob, progress: &mut dyn FnMut(&EpochRecord)) -> Result<Tra
         other => other,
     })?;
     result.fis.name = job.name.clone();
-    let provenance = Provenance {
-        tool: "anfis".into(),
-        version: crate::VERSION.into(),
-        data: data_ref(job.data, data.rows())?,
-        validation: match (job.validation, &validation) {
+    let mut provenance = provenance(
+        data_ref(job.data, data.rows())?,
+        match (job.validation, &validation) {
             (Some(p), Some(v)) => Some(data_ref(p, v.rows())?),
             _ => None,
         },
-        init_model: job.init_model.map(file_name),
-        controller,
-        loops,
-        // What training started from: the grid asked for, or the given system's own MFs.
-        mfs: init.inputs.iter().map(|i| i.mfs.len()).collect(),
-        mf_types: init
-            .inputs
-            .iter()
-            .map(|i| {
-                i.mfs
-                    .first()
-                    .map_or("none", |m| m.mf.kind.name())
-                    .to_string()
-            })
-            .collect(),
-        options: spec.opts.clone(),
-        epochs: result.epochs.clone(),
-        best_epoch: result.best_epoch,
-        best_train_rmse: result.best_train_rmse,
-        best_validation_rmse: result.best_validation_rmse,
-        selected_by: result.selected_by,
-        integral: None,
-        axis_gains: None,
-        tuning: None,
-    };
+        job.init_model.map(file_name),
+        &init,
+        &spec.opts,
+        &result,
+    );
+    provenance.controller = controller;
+    provenance.loops = loops;
     crate::io::write_atomic(job.out, to_json(&result.fis, Some(&provenance)).as_bytes())?;
     Ok(Trained {
         result,

@@ -1,10 +1,10 @@
 //! `anfis codegen`.
 
 use anfis::Error;
-use anfis_codegen::{Lang, LutSizing, Options, Variant};
+use anfis_codegen::{Lang, Options, Variant};
 use anfis_study::firmware::autopilot::{write_autopilot, Autopilot};
 use anfis_study::firmware::{
-    axis_model, controller_with, default_name, generate_fis_to, CodegenSummary,
+    axis_model, controller_with, default_name, generate_fis_to, variant_of, CodegenSummary,
     ControllerOverrides, TargetSummary,
 };
 
@@ -55,28 +55,13 @@ fn overrides(a: &CodegenArgs) -> anyhow::Result<ControllerOverrides> {
 }
 
 fn variant(a: &CodegenArgs) -> anyhow::Result<Variant> {
-    let sizing = match (&a.lut_size, a.lut_error) {
-        (Some(s), _) => LutSizing::Size(lut_size(s)?),
-        (None, Some(e)) => LutSizing::MaxError(e),
-        (None, None) => LutSizing::Default,
-    };
-    let lut = a.variant.as_deref() == Some("lut");
-    let q15 = a.precision == "q15";
-    Ok(match (lut, q15) {
-        (false, _) if a.lut_size.is_some() || a.lut_error.is_some() => {
-            return Err(Error::flag("--lut-size", "only applies to --variant lut").into())
-        }
-        (false, true) => {
-            return Err(Error::flag(
-                "--precision",
-                "q15 is a lookup table (--variant lut): a fixed-point evaluation of exp/pow-based MFs would not be honest to its error bound",
-            )
-            .into())
-        }
-        (false, false) => Variant::Eval,
-        (true, false) => Variant::Lut(sizing),
-        (true, true) => Variant::LutQ15(sizing),
-    })
+    let size = a.lut_size.as_deref().map(lut_size).transpose()?;
+    Ok(variant_of(
+        a.variant.as_deref().unwrap_or("eval"),
+        &a.precision,
+        size,
+        a.lut_error,
+    )?)
 }
 
 /// The checked request.

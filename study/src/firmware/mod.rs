@@ -12,11 +12,12 @@ use std::path::Path;
 pub use anfis_codegen::Lang;
 pub use bridge::{generate, spec};
 pub use request::{
-    controller_with, default_name, CodegenSummary, ControllerOverrides, CortexM4f, TargetSummary,
+    controller_with, default_name, variant_of, CodegenSummary, ControllerOverrides, CortexM4f,
+    TargetSummary,
 };
 pub use write::{
     axis_model, controller_spec, controller_spec_for, derivative_form, export, generate_fis_to,
-    generate_to, source_of,
+    generate_to, generate_with_source, source_of,
 };
 
 /// Why generated code could not fly.

@@ -9,11 +9,63 @@ use anfis::control::{Derivative, FilterInit};
 use anfis::format::model::Model;
 use anfis::{Axis, Error};
 use anfis_codegen::names::c_identifier;
-use anfis_codegen::{ControllerSpec, Generated, Options, Variant};
+use anfis_codegen::{ControllerSpec, Generated, LutSizing, Options, Variant};
 use serde::Serialize;
 
 use super::write::{axis_model, derivative_form};
 use crate::Result;
+
+/// The variant a request names: `variant` `eval` or `lut`, `precision` `f32` or `q15`, a
+/// table of `lut_size` points per input or sized for `lut_error` (else the default
+/// sizing; a size wins over an error target). The one check of the combinations, for
+/// `anfis codegen` and the Python package; errors name the flags (`--lut-size`, …).
+pub fn variant_of(
+    variant: &str,
+    precision: &str,
+    lut_size: Option<Vec<usize>>,
+    lut_error: Option<f64>,
+) -> anfis::Result<Variant> {
+    let lut = match variant {
+        "eval" => false,
+        "lut" => true,
+        other => {
+            return Err(Error::flag(
+                "--variant",
+                format!("`{}`: expected eval or lut", anfis::error::clip(other)),
+            ))
+        }
+    };
+    let q15 = match precision {
+        "f32" => false,
+        "q15" => true,
+        other => {
+            return Err(Error::flag(
+                "--precision",
+                format!("`{}`: expected f32 or q15", anfis::error::clip(other)),
+            ))
+        }
+    };
+    let given = lut_size.is_some() || lut_error.is_some();
+    let sizing = match (lut_size, lut_error) {
+        (Some(s), _) => LutSizing::Size(s),
+        (None, Some(e)) => LutSizing::MaxError(e),
+        (None, None) => LutSizing::Default,
+    };
+    Ok(match (lut, q15) {
+        (false, _) if given => {
+            return Err(Error::flag("--lut-size", "only applies to --variant lut"))
+        }
+        (false, true) => {
+            return Err(Error::flag(
+                "--precision",
+                "q15 is a lookup table (--variant lut): a fixed-point evaluation of exp/pow-based MFs would not be honest to its error bound",
+            ))
+        }
+        (false, false) => Variant::Eval,
+        (true, false) => Variant::Lut(sizing),
+        (true, true) => Variant::LutQ15(sizing),
+    })
+}
 
 /// What the user set of the controller step; `None` keeps the model's own setting.
 #[derive(Debug, Clone, Default, PartialEq)]

@@ -149,8 +149,21 @@ pub fn generate_fis_to(
 ) -> Result<(Generated, Vec<PathBuf>)> {
     anfis::io::check_output_dir(out_dir)?;
     let src = source_of(path)?;
+    generate_with_source(path, &src, fis, opts, out_dir)
+}
+
+/// [`generate_fis_to`] for a system whose model file is described by `src` (it may never
+/// have been written: the Python package's systems in memory); `path` names it in errors.
+pub fn generate_with_source(
+    path: &Path,
+    src: &Source,
+    fis: &anfis::fis::Fis,
+    opts: &Options,
+    out_dir: &Path,
+) -> Result<(Generated, Vec<PathBuf>)> {
+    anfis::io::check_output_dir(out_dir)?;
     let generated =
-        super::bridge::generate(fis, &src, opts).map_err(|why| Error::codegen(path, why))?;
+        super::bridge::generate(fis, src, opts).map_err(|why| Error::codegen(path, why))?;
     anfis::io::output_dir(out_dir)?;
     let files: Vec<(PathBuf, &[u8])> = generated
         .files
