@@ -10,6 +10,7 @@ mod cli_flight;
 mod cortex_m;
 mod defaults;
 mod exit_codes;
+mod flightlog;
 mod fuzz;
 mod genfis;
 mod golden;

@@ -25,6 +25,7 @@ pub mod control;
 pub mod design;
 pub mod error;
 pub mod fis;
+pub mod flightlog;
 pub mod format;
 pub mod identify;
 pub mod io;

@@ -2,5 +2,6 @@
 #![allow(clippy::needless_range_loop)]
 
 mod fis;
+mod flightlog;
 mod mamdani;
 mod plant;

@@ -47,6 +47,8 @@ pub enum Command {
     Pipeline(PipelineArgs),
     /// Evaluate a model (JSON or MATLAB .fis) on a CSV of inputs.
     Eval(EvalArgs),
+    /// Replay a flight log's rate loop through the vehicle's own PID or trained models.
+    Replay(ReplayArgs),
     /// Convert a model between anfis JSON, MATLAB .fis and fuzzylite FLL (FCL is read too).
     Export(ExportArgs),
     /// Host generated controllers for a verification (internal).
@@ -512,9 +514,28 @@ pub struct SimulateArgs {
 #[derive(Debug, Args)]
 pub struct CollectArgs {
     /// Sweep configuration (JSON).
+    #[arg(
+        long,
+        required_unless_present = "from_log",
+        conflicts_with = "from_log"
+    )]
+    pub config: Option<PathBuf>,
+    /// A flight log instead of a sweep: PX4 ULog (.ulg) or ArduPilot DataFlash (.bin).
     #[arg(long)]
-    pub config: PathBuf,
-    /// Output directory for altitude.csv, attitude.csv and manifest.json.
+    pub from_log: Option<PathBuf>,
+    /// The loop whose inputs and output to take from the log.
+    #[arg(long = "loop", value_parser = ["rate"], requires = "from_log")]
+    pub loop_: Option<String>,
+    /// Axes, comma-separated (default roll,pitch,yaw).
+    #[arg(long, requires = "from_log")]
+    pub axis: Option<String>,
+    /// `airborne` (default) or T0:T1 seconds since the log's first controller output.
+    #[arg(long, requires = "from_log")]
+    pub segment: Option<String>,
+    /// Also write chronological training/checking parts, this fraction first (e.g. 0.7).
+    #[arg(long, requires = "from_log")]
+    pub split: Option<f64>,
+    /// Output directory (sweep: altitude.csv, attitude.csv; log: rate_<axis>.csv) and manifest.json.
     #[arg(long)]
     pub out_dir: PathBuf,
     /// Worker threads (default: available cores); results do not depend on it.
@@ -524,6 +545,33 @@ pub struct CollectArgs {
     #[arg(long)]
     pub quiet: bool,
     /// Print the summary as one JSON object.
+    #[arg(long)]
+    pub json: bool,
+}
+
+/// `anfis replay`.
+#[derive(Debug, Args)]
+pub struct ReplayArgs {
+    /// The flight log: PX4 ULog (.ulg) or ArduPilot DataFlash (.bin).
+    #[arg(long)]
+    pub log: PathBuf,
+    /// The loop to replay.
+    #[arg(long = "loop", value_parser = ["rate"])]
+    pub loop_: String,
+    /// `px4` or `ardupilot` (the vehicle's own rate PID, gains from the log), or a
+    /// directory of trained models rate_roll.json, rate_pitch.json, rate_yaw.json.
+    #[arg(long)]
+    pub controller: String,
+    /// Axes, comma-separated (default roll,pitch,yaw).
+    #[arg(long)]
+    pub axis: Option<String>,
+    /// Compare only after this fraction of the airborne rows (e.g. 0.7: the held-out part).
+    #[arg(long, default_value_t = 0.0)]
+    pub from: f64,
+    /// Write logged against replayed output over time (replay.svg) into this directory.
+    #[arg(long)]
+    pub plots: Option<PathBuf>,
+    /// Print the fit as one JSON object.
     #[arg(long)]
     pub json: bool,
 }

@@ -27,6 +27,7 @@ fn run() -> anyhow::Result<()> {
         Command::Train(a) => cmd::train::run(a),
         Command::Genfis(a) => cmd::genfis::run(a),
         Command::Eval(a) => cmd::eval::run(a),
+        Command::Replay(a) => cmd::replay::run(a),
         Command::Export(a) => cmd::export::run(a),
         Command::Pipeline(a) => cmd::pipeline::run(a),
         Command::Codegen(a) => cmd::codegen::run(a),

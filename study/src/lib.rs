@@ -22,6 +22,7 @@ pub mod criteria;
 pub mod error;
 pub mod firmware;
 pub mod flight;
+pub mod logpipeline;
 pub mod models;
 pub mod pipeline;
 pub mod report;

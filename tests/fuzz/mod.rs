@@ -13,6 +13,7 @@
 //! README's long run uses 30).
 
 mod codegen;
+mod logs;
 mod mutate;
 mod parsers;
 
@@ -104,10 +105,23 @@ pub fn run(
     seed: u64,
     iters: usize,
     json: bool,
-    mut check: impl FnMut(&[u8]) -> Result<(), String>,
+    check: impl FnMut(&[u8]) -> Result<(), String>,
 ) {
     let seeds = corpus(target);
     let bodies: Vec<Vec<u8>> = seeds.iter().map(|(_, b)| b.clone()).collect();
+    run_seeds(target, &bodies, seed, iters, json, check);
+}
+
+/// [`run`] from seeds given in memory (built from files outside the project).
+pub fn run_seeds(
+    target: &str,
+    bodies: &[Vec<u8>],
+    seed: u64,
+    iters: usize,
+    json: bool,
+    mut check: impl FnMut(&[u8]) -> Result<(), String>,
+) {
+    let bodies = bodies.to_vec();
     let mut m = mutate::Mutator::new(seed);
     let mut failures = Vec::new();
     // The seeds themselves first: they must pass unchanged.

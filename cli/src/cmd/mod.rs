@@ -9,6 +9,7 @@ pub mod genfis;
 pub mod host;
 pub mod identify;
 pub mod pipeline;
+pub mod replay;
 pub mod simulate;
 pub mod train;
 pub mod tune;

@@ -1,11 +1,34 @@
 //! `anfis pipeline`.
 
+use anfis_study::logpipeline::{self, run_log, LogPipelineConfig};
 use anfis_study::pipeline::{run as run_pipeline, PipelineConfig};
 use anfis_study::report;
 
 use crate::args::PipelineArgs;
 
+/// The pipeline on a flight log: collect, train per axis, codegen, replay, report.
+fn from_log(a: &PipelineArgs) -> anyhow::Result<()> {
+    let cfg = LogPipelineConfig::load(&a.config)?;
+    let quiet = a.quiet;
+    let outcome = run_log(&cfg, &a.out_dir, &mut |line| {
+        if !quiet {
+            crate::out::noteln!("pipeline: {line}");
+        }
+    })?;
+    logpipeline::report(&outcome, &cfg, &a.out_dir)?;
+    if !quiet {
+        crate::out::noteln!(
+            "pipeline: report in {}",
+            a.out_dir.join("report.md").display()
+        );
+    }
+    Ok(())
+}
+
 pub fn run(a: PipelineArgs) -> anyhow::Result<()> {
+    if logpipeline::names_a_log(&a.config)? {
+        return from_log(&a);
+    }
     // Everything is checked before the first stage writes.
     let cfg = PipelineConfig::load(&a.config)?;
     let mut loader = super::host::loader(a.out_dir.join(".build"))?;

@@ -1,0 +1,326 @@
+//! Training data from a flight log and replays against it: what `anfis collect
+//! --from-log` and `anfis replay` execute. The rate loops come from
+//! [`crate::flightlog::rate`]; this writes them as ordinary training CSVs (columns `e`,
+//! `i`, `dw`, then `u`) with a manifest, and measures how well a controller — the
+//! vehicle's own PID, or trained models — reproduces the logged output.
+
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+
+use serde::Serialize;
+
+use crate::error::{Error, Result};
+use crate::flightlog::rate::{extract, fit, AxisRows, Fit, RateAxis, RateLog, Segment};
+use crate::flightlog::{read, Autopilot, FlightLog};
+
+/// The CSV header of every rate file: the controller's inputs, then its output.
+pub const RATE_COLUMNS: [&str; 4] = ["e", "i", "dw", "u"];
+
+/// Per axis: the rows written, and where the split fell.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct AxisSummary {
+    /// Rows in `rate_<axis>.csv`.
+    pub rows: usize,
+    /// Rows in the training part (with `--split`).
+    pub train_rows: Option<usize>,
+    /// Rows in the checking part (with `--split`).
+    pub check_rows: Option<usize>,
+    /// First and last time written [s since the log's first controller output].
+    pub t: [f64; 2],
+}
+
+/// `manifest.json` of a log collection.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct LogManifest {
+    /// The tool that wrote it.
+    pub tool: &'static str,
+    /// Its version.
+    pub version: &'static str,
+    /// The log's file name.
+    pub log: String,
+    /// Its SHA-256.
+    pub sha256: String,
+    /// `px4` or `ardupilot`.
+    pub autopilot: &'static str,
+    /// The vehicle as the log names it (PX4: `ver_hw`, `sys_name`).
+    pub vehicle: Option<String>,
+    /// The firmware version (PX4: `ver_sw_release` decoded; ArduPilot: its MSG).
+    pub firmware: Option<String>,
+    /// `airborne` or `T0:T1`.
+    pub segment: String,
+    /// How airborne rows were chosen.
+    pub airborne_rule: &'static str,
+    /// Median controller-output rate in the log [Hz].
+    pub rate_hz: f64,
+    /// Rows dropped because no rate sample matched the output.
+    pub unmatched_rows: usize,
+    /// Training fraction of `--split`.
+    pub split: Option<f64>,
+    /// The CSV columns.
+    pub columns: [&'static str; 4],
+    /// The gains found in the log's parameters.
+    pub gains: BTreeMap<String, f64>,
+    /// Per axis.
+    pub axes: BTreeMap<String, AxisSummary>,
+}
+
+/// PX4's `ver_sw_release` (0xMMmmpp TT) as `v1.15.1`.
+fn px4_version(v: &str) -> Option<String> {
+    let n = v.parse::<f64>().ok()? as u32;
+    Some(format!(
+        "v{}.{}.{}",
+        n >> 24,
+        (n >> 16) & 0xff,
+        (n >> 8) & 0xff
+    ))
+}
+
+fn identity(log: &FlightLog) -> (Option<String>, Option<String>) {
+    match log.autopilot {
+        Autopilot::Px4 => {
+            let hw = log.info.get("ver_hw").cloned();
+            let name = log.info.get("sys_name").cloned();
+            let vehicle = match (hw, name) {
+                (Some(h), Some(n)) => Some(format!("{n} on {h}")),
+                (h, n) => h.or(n),
+            };
+            let fw = log.info.get("ver_sw_release").and_then(|v| px4_version(v));
+            (vehicle, fw.map(|v| format!("PX4 {v}")))
+        }
+        Autopilot::ArduPilot => (None, log.info.get("firmware").cloned()),
+    }
+}
+
+fn csv(rows: &AxisRows, pick: &[usize]) -> String {
+    let mut out = RATE_COLUMNS.join(",").into_bytes();
+    out.push(b'\n');
+    for &k in pick {
+        // Writing to a Vec cannot fail.
+        let _ =
+            crate::io::csvfmt::write_row(&mut out, [rows.e[k], rows.i[k], rows.dw[k], rows.u[k]]);
+    }
+    String::from_utf8(out).unwrap_or_default()
+}
+
+/// What to collect.
+#[derive(Debug, Clone)]
+pub struct LogCollect<'a> {
+    /// The log.
+    pub log: &'a Path,
+    /// Axes.
+    pub axes: Vec<RateAxis>,
+    /// Part of the flight.
+    pub segment: Segment,
+    /// Chronological training fraction, 0 < F < 1.
+    pub split: Option<f64>,
+    /// Output directory.
+    pub out_dir: &'a Path,
+}
+
+/// Reads the log and its rate loops (a checked split), the first step of both jobs.
+fn load(log: &Path, axes: &[RateAxis], segment: Segment) -> Result<(FlightLog, RateLog)> {
+    let l = read(log)?;
+    let r = extract(log, &l, axes, segment)?;
+    Ok((l, r))
+}
+
+/// Writes `rate_<axis>.csv` (and with a split `.train.csv` / `.check.csv`) per axis and
+/// `manifest.json` last, as one set; returns the manifest and the files.
+pub fn collect_log(job: &LogCollect) -> Result<(LogManifest, Vec<PathBuf>)> {
+    if let Some(f) = job.split {
+        if !(f > 0.0 && f < 1.0) {
+            return Err(Error::at(
+                "split",
+                format!("must be between 0 and 1 (exclusive), got {f}"),
+            ));
+        }
+    }
+    crate::io::check_output_dir(job.out_dir)?;
+    let (l, r) = load(job.log, &job.axes, job.segment)?;
+    let bytes = crate::io::read_bytes(job.log)?;
+    let mut files: Vec<(PathBuf, String)> = Vec::new();
+    let mut axes = BTreeMap::new();
+    for (ax, rows) in &r.axes {
+        let kept: Vec<usize> = (0..rows.t.len()).filter(|&k| rows.keep[k]).collect();
+        let name = ax.name();
+        files.push((
+            job.out_dir.join(format!("rate_{name}.csv")),
+            csv(rows, &kept),
+        ));
+        let cut = job.split.map(|f| (kept.len() as f64 * f).floor() as usize);
+        if let Some(c) = cut {
+            files.push((
+                job.out_dir.join(format!("rate_{name}.train.csv")),
+                csv(rows, &kept[..c]),
+            ));
+            files.push((
+                job.out_dir.join(format!("rate_{name}.check.csv")),
+                csv(rows, &kept[c..]),
+            ));
+        }
+        let span = |k: Option<&usize>| k.map_or(0.0, |&k| rows.t[k]);
+        axes.insert(
+            name.to_string(),
+            AxisSummary {
+                rows: kept.len(),
+                train_rows: cut,
+                check_rows: cut.map(|c| kept.len() - c),
+                t: [span(kept.first()), span(kept.last())],
+            },
+        );
+    }
+    let (vehicle, firmware) = identity(&l);
+    let manifest = LogManifest {
+        tool: "anfis",
+        version: crate::VERSION,
+        log: job
+            .log
+            .file_name()
+            .map(|f| f.to_string_lossy().into_owned())
+            .unwrap_or_default(),
+        sha256: crate::io::sha256_hex(&bytes),
+        autopilot: l.autopilot.name(),
+        vehicle,
+        firmware,
+        segment: match job.segment {
+            Segment::Airborne => "airborne".into(),
+            Segment::Window(a, b) => {
+                format!("{}:{}", crate::io::float_text(a), crate::io::float_text(b))
+            }
+        },
+        airborne_rule: r.airborne_rule,
+        rate_hz: r.rate_hz,
+        unmatched_rows: r.unmatched,
+        split: job.split,
+        columns: RATE_COLUMNS,
+        gains: r.gains.iter().cloned().collect(),
+        axes,
+    };
+    let text =
+        serde_json::to_string_pretty(&manifest).map_err(|e| Error::Numeric(e.to_string()))? + "\n";
+    files.push((job.out_dir.join("manifest.json"), text));
+    crate::io::output_dir(job.out_dir)?;
+    let set: Vec<(PathBuf, &[u8])> = files
+        .iter()
+        .map(|(p, t)| (p.clone(), t.as_bytes()))
+        .collect();
+    crate::io::atomic::write_set(&set)?;
+    Ok((manifest, files.into_iter().map(|(p, _)| p).collect()))
+}
+
+/// The controller a replay runs.
+#[derive(Debug, Clone, PartialEq)]
+pub enum ReplayController {
+    /// The vehicle's own rate PID (named by its autopilot, which must be the log's).
+    Vehicle(Autopilot),
+    /// A directory of trained models `rate_<axis>.json` on inputs (e, i, dw).
+    Models(PathBuf),
+}
+
+/// What `anfis replay --json` prints.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct ReplayReport {
+    /// The log's file name.
+    pub log: String,
+    /// `px4`, `ardupilot` or the models' directory.
+    pub controller: String,
+    /// The fraction of the airborne rows after which the comparison starts.
+    pub from: f64,
+    /// Per axis.
+    pub axes: BTreeMap<String, Fit>,
+}
+
+/// Replays `controller` on the log's airborne rows after fraction `from` of them.
+pub fn replay_log(
+    log: &Path,
+    axes: &[RateAxis],
+    controller: &ReplayController,
+    from: f64,
+) -> Result<ReplayReport> {
+    if !(0.0..1.0).contains(&from) {
+        return Err(Error::at("from", format!("must be in [0, 1), got {from}")));
+    }
+    let (l, r) = load(log, axes, Segment::Airborne)?;
+    let mut out = BTreeMap::new();
+    for (ax, rows) in &r.axes {
+        let kept: Vec<usize> = (0..rows.t.len()).filter(|&k| rows.keep[k]).collect();
+        let start = (kept.len() as f64 * from).floor() as usize;
+        let mut keep = vec![false; rows.t.len()];
+        for &k in &kept[start..] {
+            keep[k] = true;
+        }
+        let y_hat = match controller {
+            ReplayController::Vehicle(a) if *a == l.autopilot => rows.replay.clone(),
+            ReplayController::Vehicle(a) => {
+                return Err(Error::at(
+                    "controller",
+                    format!(
+                        "{} is not the autopilot that wrote {} ({})",
+                        a.name(),
+                        log.display(),
+                        l.autopilot.name()
+                    ),
+                ))
+            }
+            ReplayController::Models(dir) => {
+                let path = dir.join(format!("rate_{}.json", ax.name()));
+                let fis = crate::format::read_fis(&path)?;
+                if fis.n_inputs() != 3 {
+                    return Err(Error::file(
+                        &path,
+                        None,
+                        format!("has {} inputs; a rate model takes e, i, dw", fis.n_inputs()),
+                    ));
+                }
+                let mut ev = crate::fis::Evaluator::new(&fis);
+                (0..rows.t.len())
+                    .map(|k| ev.eval(&[rows.e[k], rows.i[k], rows.dw[k]]))
+                    .collect()
+            }
+        };
+        out.insert(ax.name().to_string(), fit(&rows.u, &y_hat, &keep));
+    }
+    Ok(ReplayReport {
+        log: log
+            .file_name()
+            .map(|f| f.to_string_lossy().into_owned())
+            .unwrap_or_default(),
+        controller: match controller {
+            ReplayController::Vehicle(a) => a.name().into(),
+            ReplayController::Models(d) => d.display().to_string(),
+        },
+        from,
+        axes: out,
+    })
+}
+
+/// Rows [x₁ … xₙ 1] of a dataset, for the linear baseline.
+struct Affine<'a>(&'a crate::train::Dataset);
+
+impl crate::train::lse::Regressors for Affine<'_> {
+    fn cols(&self) -> usize {
+        self.0.n_inputs + 1
+    }
+
+    fn fill(&self, rows: std::ops::Range<usize>, at: &mut faer::Mat<f64>) {
+        let n = self.0.n_inputs;
+        for (jj, j) in rows.enumerate() {
+            let x = self.0.row(j);
+            for i in 0..n {
+                at[(i, jj)] = x[i];
+            }
+            at[(n, jj)] = 1.0;
+        }
+    }
+}
+
+/// The least-squares affine fit of `data`'s target on its inputs, [θ₁ … θₙ c] — the
+/// linear baseline a trained model is compared with on the same columns.
+pub fn linear_fit(data: &crate::train::Dataset) -> Result<Vec<f64>> {
+    crate::train::lse::ridge_solve_chunked(&Affine(data), &data.y, 0.0)
+}
+
+/// The affine model `theta` at `x`.
+pub fn linear_eval(theta: &[f64], x: &[f64]) -> f64 {
+    x.iter().zip(theta).map(|(a, b)| a * b).sum::<f64>() + theta.last().copied().unwrap_or(0.0)
+}

@@ -1,0 +1,58 @@
+//! `anfis replay`.
+
+use anfis::flightlog::rate::RateAxis;
+use anfis::flightlog::Autopilot;
+use anfis::job::logdata::{replay_log, ReplayController};
+
+use crate::args::ReplayArgs;
+
+pub fn run(a: ReplayArgs) -> anyhow::Result<()> {
+    let axes =
+        RateAxis::parse_list(a.axis.as_deref()).map_err(|e| e.as_flag(crate::parse::flag_of))?;
+    let controller = match a.controller.as_str() {
+        "px4" => ReplayController::Vehicle(Autopilot::Px4),
+        "ardupilot" => ReplayController::Vehicle(Autopilot::ArduPilot),
+        dir if std::path::Path::new(dir).is_dir() => ReplayController::Models(dir.into()),
+        other => {
+            return Err(anfis::Error::flag(
+                "--controller",
+                format!(
+                    "`{}`: expected px4, ardupilot or a directory of rate_<axis>.json models",
+                    anfis::error::clip(other)
+                ),
+            )
+            .into())
+        }
+    };
+    let r = replay_log(&a.log, &axes, &controller, a.from)
+        .map_err(|e| e.as_flag(crate::parse::flag_of))?;
+    if let Some(dir) = &a.plots {
+        let models = match &controller {
+            ReplayController::Models(d) => Some(d.as_path()),
+            ReplayController::Vehicle(_) => None,
+        };
+        let svg = anfis_study::logpipeline::replay_plot(&a.log, &axes, a.from, models)?;
+        anfis::io::output_dir(dir)?;
+        anfis::io::write_atomic(&dir.join("replay.svg"), svg.as_bytes())?;
+    }
+    if a.json {
+        crate::out::outln!("{}", serde_json::to_string_pretty(&r)?);
+    } else {
+        crate::out::outln!(
+            "replay of {} by {} (airborne rows after {:.0} %):",
+            r.log,
+            r.controller,
+            r.from * 100.0
+        );
+        for (axis, f) in &r.axes {
+            crate::out::outln!(
+                "  {axis:5}  R² {:7.4}  RMSE {:.4e}  max |error| {:.4e}  n {}",
+                f.r2,
+                f.rmse,
+                f.max_abs,
+                f.n
+            );
+        }
+    }
+    Ok(())
+}

@@ -1,0 +1,332 @@
+//! `anfis pipeline` on a flight log instead of a sweep (`{"log": {"file", "loop",
+//! "split"}, "train": {…}}`): collect the rate loops, train one model per axis on the
+//! first part, generate C for each, and measure on the held-out part the trained models
+//! beside the vehicle's own PID and a linear fit on the same columns; `report.md`,
+//! `report.json` and a plot per axis of logged against replayed output.
+
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+
+use anfis::flightlog::rate::{fit, Fit, RateAxis, Segment};
+use anfis::job::logdata::{
+    collect_log, linear_eval, linear_fit, replay_log, LogCollect, LogManifest, ReplayController,
+};
+use anfis::job::TrainJob;
+use anfis::train::{CheckedTrain, Dataset, TrainSpec};
+use anfis_codegen::{Lang, Options, Variant};
+use serde::{Deserialize, Serialize};
+
+use crate::report::svg::{panels, Panel, Series};
+
+/// The `log` section.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct LogSection {
+    /// The flight log, relative to the pipeline file.
+    pub file: PathBuf,
+    /// The loop (`rate`).
+    #[serde(rename = "loop")]
+    pub loop_: String,
+    /// Chronological training fraction (default 0.7).
+    #[serde(default = "default_split")]
+    pub split: f64,
+}
+
+fn default_split() -> f64 {
+    0.7
+}
+
+/// A pipeline file naming a log.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct LogPipelineConfig {
+    /// The log.
+    pub log: LogSection,
+    /// Training of each axis's model on (e, i, dw).
+    #[serde(default)]
+    pub train: TrainSpec,
+}
+
+/// A checked log pipeline.
+#[derive(Debug, Clone)]
+pub struct CheckedLogPipeline {
+    /// The log file.
+    pub log: PathBuf,
+    /// Training fraction.
+    pub split: f64,
+    /// Training, for three inputs.
+    pub train: CheckedTrain,
+}
+
+/// Whether the pipeline file at `path` names a log (its top-level object has `log`).
+pub fn names_a_log(path: &Path) -> anfis::Result<bool> {
+    let v: serde_json::Value = anfis::io::json::from_str(path, &anfis::io::read_text(path)?)?;
+    Ok(v.get("log").is_some())
+}
+
+impl LogPipelineConfig {
+    /// Reads and checks the file; errors name the field.
+    pub fn load(path: &Path) -> anfis::Result<CheckedLogPipeline> {
+        let cfg: LogPipelineConfig = anfis::io::json::from_str(path, &anfis::io::read_text(path)?)?;
+        if cfg.log.loop_ != "rate" {
+            return Err(anfis::Error::field(
+                path,
+                "log.loop",
+                "only the rate loop is read from logs (`rate`)",
+            ));
+        }
+        if !(cfg.log.split > 0.0 && cfg.log.split < 1.0) {
+            return Err(anfis::Error::field(
+                path,
+                "log.split",
+                "must be between 0 and 1 (exclusive)",
+            ));
+        }
+        let train = cfg
+            .train
+            .check(3)
+            .map_err(|e| e.within("train").in_file(path))?;
+        let base = path.parent().unwrap_or(Path::new("."));
+        Ok(CheckedLogPipeline {
+            log: base.join(&cfg.log.file),
+            split: cfg.log.split,
+            train,
+        })
+    }
+}
+
+/// One axis's figures on the held-out part.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct AxisResult {
+    /// The vehicle's own PID.
+    pub vehicle: Fit,
+    /// The trained model.
+    pub anfis: Fit,
+    /// Least squares on the same columns.
+    pub linear: Fit,
+    /// The trained model's best epoch and training RMSE.
+    pub best_epoch: usize,
+    /// Its training RMSE.
+    pub train_rmse: f64,
+}
+
+/// What the log pipeline found.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct LogOutcome {
+    /// The collection's manifest.
+    pub manifest: LogManifest,
+    /// Per axis.
+    pub axes: BTreeMap<String, AxisResult>,
+    /// The generated C files.
+    pub generated: Vec<PathBuf>,
+}
+
+fn rows_of(data: &Dataset) -> impl Iterator<Item = &[f64]> {
+    (0..data.rows()).map(move |j| data.row(j))
+}
+
+/// Runs the log pipeline into `out_dir`.
+pub fn run_log(
+    cfg: &CheckedLogPipeline,
+    out_dir: &Path,
+    log: &mut dyn FnMut(&str),
+) -> crate::Result<LogOutcome> {
+    anfis::io::check_output_dir(out_dir)?;
+    let axes: Vec<RateAxis> = RateAxis::ALL.iter().map(|a| a.0).collect();
+    let data_dir = out_dir.join("datasets");
+    let job = LogCollect {
+        log: &cfg.log,
+        axes: axes.clone(),
+        segment: Segment::Airborne,
+        split: Some(cfg.split),
+        out_dir: &data_dir,
+    };
+    let (manifest, _) = collect_log(&job)?;
+    log(&format!(
+        "collect: {} rows per axis from {}",
+        manifest.axes.values().map(|a| a.rows).max().unwrap_or(0),
+        manifest.log
+    ));
+    let models = out_dir.join("models");
+    anfis::io::output_dir(&models)?;
+    let mut trained = BTreeMap::new();
+    let mut generated = Vec::new();
+    for ax in &axes {
+        let name = ax.name();
+        let data = data_dir.join(format!("rate_{name}.train.csv"));
+        let out = models.join(format!("rate_{name}.json"));
+        let t = anfis::job::train::run(
+            &TrainJob {
+                data: &data,
+                validation: None,
+                init_model: None,
+                spec: cfg.train.clone(),
+                name: format!("rate_{name}"),
+                out: &out,
+            },
+            &mut |_| {},
+        )?;
+        log(&format!(
+            "train-{name}: best epoch {} train RMSE {:.4e}",
+            t.result.best_epoch, t.result.best_train_rmse
+        ));
+        let opts = Options {
+            lang: Lang::C,
+            variant: Variant::Eval,
+            name: format!("rate_{name}"),
+            controller: None,
+        };
+        let (_, files) = crate::firmware::generate_fis_to(
+            &out,
+            &t.result.fis,
+            &opts,
+            &out_dir.join("generated"),
+        )?;
+        generated.extend(files);
+        trained.insert(name, t);
+    }
+    let vehicle = replay_log(
+        &cfg.log,
+        &axes,
+        &ReplayController::Vehicle(log_autopilot(&manifest)),
+        cfg.split,
+    )?;
+    let models_fit = replay_log(
+        &cfg.log,
+        &axes,
+        &ReplayController::Models(models.clone()),
+        cfg.split,
+    )?;
+    let mut results = BTreeMap::new();
+    for ax in &axes {
+        let name = ax.name();
+        let train = Dataset::read(&data_dir.join(format!("rate_{name}.train.csv")))?;
+        let check = Dataset::read(&data_dir.join(format!("rate_{name}.check.csv")))?;
+        let theta = linear_fit(&train)?;
+        let pred: Vec<f64> = rows_of(&check).map(|x| linear_eval(&theta, x)).collect();
+        let t = &trained[name];
+        results.insert(
+            name.to_string(),
+            AxisResult {
+                vehicle: vehicle.axes[name],
+                anfis: models_fit.axes[name],
+                linear: fit(&check.y, &pred, &vec![true; check.rows()]),
+                best_epoch: t.result.best_epoch,
+                train_rmse: t.result.best_train_rmse,
+            },
+        );
+    }
+    log(&format!(
+        "replay: {} axes on the held-out {:.0} %",
+        results.len(),
+        (1.0 - cfg.split) * 100.0
+    ));
+    Ok(LogOutcome {
+        manifest,
+        axes: results,
+        generated,
+    })
+}
+
+fn log_autopilot(m: &LogManifest) -> anfis::flightlog::Autopilot {
+    if m.autopilot == "px4" {
+        anfis::flightlog::Autopilot::Px4
+    } else {
+        anfis::flightlog::Autopilot::ArduPilot
+    }
+}
+
+/// `report.md`, `report.json` and `plots/rate_fit.svg` of a log pipeline.
+pub fn report(o: &LogOutcome, cfg: &CheckedLogPipeline, out_dir: &Path) -> crate::Result<()> {
+    let m = &o.manifest;
+    let mut md = format!(
+        "# Rate loops from a flight log\n\n`{}` ({}, {}; SHA-256 `{}`), {} segment ({}), controller output logged at {:.0} Hz; first {:.0} % of the airborne rows train, the last {:.0} % are held out.\n\n",
+        m.log,
+        m.autopilot,
+        m.firmware.as_deref().unwrap_or("firmware unknown"),
+        &m.sha256[..16],
+        m.segment,
+        m.airborne_rule,
+        m.rate_hz,
+        cfg.split * 100.0,
+        (1.0 - cfg.split) * 100.0
+    );
+    md += "| axis | held-out rows | vehicle's own PID R² | ANFIS R² | linear fit R² | ANFIS RMSE | linear RMSE | ANFIS ≥ linear |\n|---|---|---|---|---|---|---|---|\n";
+    for (axis, r) in &o.axes {
+        md += &format!(
+            "| {axis} | {} | {:.4} | {:.4} | {:.4} | {:.3e} | {:.3e} | {} |\n",
+            r.anfis.n,
+            r.vehicle.r2,
+            r.anfis.r2,
+            r.linear.r2,
+            r.anfis.rmse,
+            r.linear.rmse,
+            if r.anfis.r2 >= r.linear.r2 {
+                "yes"
+            } else {
+                "**no**"
+            }
+        );
+    }
+    md += "\nThe vehicle's own PID is replayed with the gains in the log's parameters: a high R² there validates the import. ANFIS and the linear fit see the same columns (e, i, dw); the models are in `models/`, their C in `generated/`.\n\n![logged and replayed output](plots/rate_fit.svg)\n";
+    let axes: Vec<RateAxis> = RateAxis::ALL.iter().map(|a| a.0).collect();
+    let plots = replay_plot(&cfg.log, &axes, cfg.split, Some(&out_dir.join("models")))?;
+    let json =
+        serde_json::to_string_pretty(o).map_err(|e| anfis::Error::Numeric(e.to_string()))? + "\n";
+    let dir = out_dir.join("plots");
+    anfis::io::output_dir(&dir)?;
+    let set: Vec<(PathBuf, &[u8])> = vec![
+        (dir.join("rate_fit.svg"), plots.as_bytes()),
+        (out_dir.join("report.md"), md.as_bytes()),
+        (out_dir.join("report.json"), json.as_bytes()),
+    ];
+    Ok(anfis::io::atomic::write_set(&set)?)
+}
+
+/// Logged output, the vehicle's PID and (with `models`, a directory of
+/// `rate_<axis>.json`) the trained models over the airborne rows after fraction `from`,
+/// one panel per axis: what `replay --plots` and the log pipeline's report draw.
+pub fn replay_plot(
+    log_path: &Path,
+    axes: &[RateAxis],
+    from: f64,
+    models: Option<&Path>,
+) -> crate::Result<String> {
+    let log = anfis::flightlog::read(log_path)?;
+    let r = anfis::flightlog::rate::extract(log_path, &log, axes, Segment::Airborne)?;
+    let mut ps = Vec::new();
+    for (ax, rows) in &r.axes {
+        let kept: Vec<usize> = (0..rows.t.len()).filter(|&k| rows.keep[k]).collect();
+        let held = &kept[(kept.len() as f64 * from).floor() as usize..];
+        let pts =
+            |f: &dyn Fn(usize) -> f64| held.iter().map(|&k| (rows.t[k], f(k))).collect::<Vec<_>>();
+        let mut pid = Series::line("vehicle PID", pts(&|k| rows.replay[k]));
+        pid.dashed = true;
+        let mut series = vec![Series::line("logged", pts(&|k| rows.u[k])), pid];
+        if let Some(dir) = models {
+            let fis = anfis::format::read_fis(&dir.join(format!("rate_{}.json", ax.name())))?;
+            let mut ev = anfis::fis::Evaluator::new(&fis);
+            series.push(Series::line(
+                "ANFIS",
+                held.iter()
+                    .map(|&k| (rows.t[k], ev.eval(&[rows.e[k], rows.i[k], rows.dw[k]])))
+                    .collect(),
+            ));
+        }
+        ps.push(Panel {
+            title: format!(
+                "{} ({:.0} % of the airborne rows on)",
+                ax.name(),
+                from * 100.0
+            ),
+            x_label: "t [s]".into(),
+            y_label: "controller output".into(),
+            series,
+        });
+    }
+    Ok(panels(
+        "Rate controller output: logged and replayed",
+        &ps,
+        1,
+    ))
+}
