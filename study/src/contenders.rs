@@ -14,7 +14,7 @@ use anfis::metrics::{flight_metrics, FlightMetrics};
 use anfis::quad::{simulate, Controller, Flight, Plant, SimConfig, THESIS_DURATION};
 use serde::Serialize;
 
-use crate::criteria::{BAND_FLOOR, MAX_SATURATED_S, SETTLE_BY_S};
+use crate::criteria::{settle_band, MAX_SATURATED_S, SETTLE_BY_S};
 use crate::flight::total_itae;
 use crate::models::ControllerModels;
 use crate::sets::SetFlight;
@@ -86,7 +86,7 @@ pub fn fly_set_flight(
     let settled = (0..4).all(|k| {
         let e = |r: &anfis::quad::Row| (f.setpoint[k] - r.state[cols[k]]).abs();
         let e0 = flight.rows.first().map_or(0.0, e);
-        let band = (0.02 * e0.max(m.axes()[k].max_abs_error)).max(BAND_FLOOR[k]);
+        let band = settle_band(k, e0, m.axes()[k].max_abs_error);
         flight
             .rows
             .iter()

@@ -236,7 +236,7 @@ fn log_autopilot(m: &LogManifest) -> anfis::flightlog::Autopilot {
     }
 }
 
-/// `report.md`, `report.json` and `plots/rate_fit.svg` of a log pipeline.
+/// `report.md`, `report.html`, `report.json` and `plots/rate_fit.svg` of a log pipeline.
 pub fn report(o: &LogOutcome, cfg: &CheckedLogPipeline, out_dir: &Path) -> crate::Result<()> {
     let m = &o.manifest;
     let mut md = format!(
@@ -275,9 +275,15 @@ pub fn report(o: &LogOutcome, cfg: &CheckedLogPipeline, out_dir: &Path) -> crate
         serde_json::to_string_pretty(o).map_err(|e| anfis::Error::Numeric(e.to_string()))? + "\n";
     let dir = out_dir.join("plots");
     anfis::io::output_dir(&dir)?;
+    let html = crate::report::html::page(
+        "anfis: rate loops from a flight log",
+        &md,
+        &[("rate_fit.svg".into(), plots.clone())],
+    );
     let set: Vec<(PathBuf, &[u8])> = vec![
         (dir.join("rate_fit.svg"), plots.as_bytes()),
         (out_dir.join("report.md"), md.as_bytes()),
+        (out_dir.join("report.html"), html.as_bytes()),
         (out_dir.join("report.json"), json.as_bytes()),
     ];
     Ok(anfis::io::atomic::write_set(&set)?)

@@ -100,4 +100,74 @@ fn report_of_a_small_pipeline_matches_its_golden() {
     assert!(full.json.contains("\"verdict\""));
     assert!(full.json.contains("\"fidelity\""));
     assert!(full.plots.iter().any(|(n, _)| n == "case-1-states.svg"));
+    // The plots are a pure function of the report data: two of them, byte for byte.
+    for name in ["altitude-surface.svg", "case-1-states.svg"] {
+        let (_, svg) = full.plots.iter().find(|(n, _)| n == name).unwrap();
+        golden(&format!("report_small_{name}"), svg);
+    }
+    html_page(&out, &full);
+}
+
+/// `report.html` is the Markdown as one page: every plot inline, no script, no network;
+/// in a real browser it loads without console errors and every plot has a box.
+fn html_page(out: &Path, full: &anfis_study::report::Report) {
+    let images = full.markdown.matches("](plots/").count();
+    assert_eq!(
+        full.html.matches("<figure class=\"plot\"><svg").count(),
+        images
+    );
+    // No script, and nothing fetched: the only URL is the SVG namespace.
+    assert!(!full.html.contains("<script"));
+    assert_eq!(
+        full.html.matches("http").count(),
+        full.html.matches("http://www.w3.org/2000/svg").count()
+    );
+    assert!(!full.html.contains("<img") && !full.html.contains("src=\""));
+    anfis_study::report::write(out, full).unwrap();
+    let page = out.join("report.html");
+    let Some(browser) = anfis_study::report::browser::chromium() else {
+        assert!(
+            std::env::var("CI").is_err(),
+            "Chromium is missing; .ci/run installs it"
+        );
+        eprintln!("skipped: no Chromium to render report.html");
+        return;
+    };
+    let (_, log) = anfis_study::report::browser::headless(
+        &browser,
+        &page,
+        &["--enable-logging=stderr", "--v=0", "--dump-dom"],
+    )
+    .unwrap();
+    let console: Vec<&str> = log.lines().filter(|l| l.contains("CONSOLE")).collect();
+    assert!(console.is_empty(), "console messages: {console:?}");
+    // A copy that measures every plot once loaded and puts the counts in its title.
+    let probe = out.join("probe.html");
+    let script = "<script>addEventListener('load',()=>{const s=[...document.querySelectorAll('figure.plot svg')];const empty=s.filter(v=>{const r=v.getBoundingClientRect(),b=v.getBBox();return !(r.width>0&&r.height>0&&b.width>0&&b.height>0)}).length;document.title='PLOTS '+s.length+' EMPTY '+empty;});</script>";
+    std::fs::write(
+        &probe,
+        full.html.replace("</body>", &format!("{script}</body>")),
+    )
+    .unwrap();
+    let (dom, _) = anfis_study::report::browser::headless(
+        &browser,
+        &probe,
+        &["--dump-dom", "--virtual-time-budget=5000"],
+    )
+    .unwrap();
+    assert!(
+        dom.contains(&format!("<title>PLOTS {images} EMPTY 0</title>")),
+        "{}",
+        dom.lines()
+            .find(|l| l.contains("<title>"))
+            .unwrap_or("no title")
+    );
+    let png = out.join("report.png");
+    assert!(anfis_study::report::browser::screenshot(&page, &png).unwrap());
+    let bytes = std::fs::read(&png).unwrap();
+    assert!(
+        bytes.starts_with(b"\x89PNG") && bytes.len() > 10_000,
+        "{} bytes",
+        bytes.len()
+    );
 }

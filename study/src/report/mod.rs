@@ -2,8 +2,10 @@
 //! differs and why), `OUT/report.json` (every figure) and SVG plots in `OUT/plots`.
 //! Rendering is pure: an [`Outcome`] in, the files' contents out.
 
+pub mod browser;
 pub mod compared;
 mod fmt;
+pub mod html;
 pub mod markdown;
 pub mod plots;
 pub mod svg;
@@ -30,6 +32,8 @@ pub struct Report {
     pub json: String,
     /// `plots/<name>.svg`.
     pub plots: Vec<(String, String)>,
+    /// `report.html`: the Markdown as one self-contained page, plots inline.
+    pub html: String,
 }
 
 #[derive(Serialize)]
@@ -134,10 +138,13 @@ pub fn render(o: &Outcome) -> Report {
     };
     let mut json = serde_json::to_string_pretty(&json).expect("the report serializes");
     json.push('\n');
+    let markdown = markdown::render(o, true);
+    let plots = plots::all(o);
     Report {
-        markdown: markdown::render(o, true),
+        html: html::page("anfis pipeline report", &markdown, &plots),
+        markdown,
         json,
-        plots: plots::all(o),
+        plots,
     }
 }
 
@@ -152,6 +159,7 @@ pub fn write(out_dir: &Path, r: &Report) -> anfis::Result<()> {
         .map(|(name, svg)| (plots.join(name), svg.as_bytes()))
         .collect();
     set.push((out_dir.join("report.md"), r.markdown.as_bytes()));
+    set.push((out_dir.join("report.html"), r.html.as_bytes()));
     set.push((out_dir.join("report.json"), r.json.as_bytes()));
     anfis::io::atomic::write_set(&set)
 }

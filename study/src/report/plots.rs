@@ -69,6 +69,32 @@ pub fn all(o: &Outcome) -> Vec<(String, String)> {
     out
 }
 
+/// The setpoint (the thesis cases regulate to hover, 0) and the 2 % settling band of axis
+/// `k` as the success criterion computes it from the PD flight (crate::criteria).
+fn band(flight: Option<&Flight>, k: usize, i: usize, scale: f64) -> Vec<Series> {
+    let Some(f) = flight else {
+        return Vec::new();
+    };
+    let (t0, t1) = (
+        f.rows.first().map_or(0.0, |r| r.t),
+        f.rows.last().map_or(0.0, |r| r.t),
+    );
+    let e0 = f.rows.first().map_or(0.0, |r| r.state[i].abs());
+    let max = f.rows.iter().map(|r| r.state[i].abs()).fold(0.0, f64::max);
+    let b = crate::criteria::settle_band(k, e0, max) * scale;
+    let line = |name: &str, y: f64, legend: bool| Series {
+        dashed: true,
+        color: Some(7),
+        legend,
+        ..Series::line(name, vec![(t0, y), (t1, y)])
+    };
+    vec![
+        line("setpoint", 0.0, true),
+        line("2 % band", b, true),
+        line("", -b, false),
+    ]
+}
+
 fn states(out: &mut Vec<(String, String)>, o: &Outcome) {
     for (case, runs) in o.verification.cases.iter().zip(&o.verification.flights) {
         let axes = [
@@ -79,11 +105,9 @@ fn states(out: &mut Vec<(String, String)>, o: &Outcome) {
         ];
         let ps = axes
             .iter()
-            .map(|(label, i, scale)| Panel {
-                title: label.split(' ').next().unwrap_or(label).to_string(),
-                x_label: "t [s]".into(),
-                y_label: label.to_string(),
-                series: ["pd", "anfis", "c-eval"]
+            .enumerate()
+            .map(|(k, (label, i, scale))| {
+                let mut series: Vec<Series> = ["pd", "anfis", "c-eval"]
                     .iter()
                     .filter_map(|n| runs.get(*n).map(|r| (n, r)))
                     .map(|(n, r)| Series {
@@ -97,7 +121,14 @@ fn states(out: &mut Vec<(String, String)>, o: &Outcome) {
                                 .collect(),
                         )
                     })
-                    .collect(),
+                    .collect();
+                series.extend(band(runs.get("pd").map(|r| &r.flight), k, *i, *scale));
+                Panel {
+                    title: label.split(' ').next().unwrap_or(label).to_string(),
+                    x_label: "t [s]".into(),
+                    y_label: label.to_string(),
+                    series,
+                }
             })
             .collect::<Vec<_>>();
         out.push((
@@ -234,15 +265,27 @@ fn surface(out: &mut Vec<(String, String)>, name: &str, fis: &Fis) {
         .flat_map(|&y| xs.iter().map(move |&x| (x, y)))
         .map(|(x, y)| ev.eval(&[x, y]))
         .collect();
+    // The wrong-slope points by the report's one rule (crate::surface).
+    let mut slopes = crate::surface::Slopes::new(fis, n);
+    let wrong: Vec<bool> = ys
+        .iter()
+        .flat_map(|&y| xs.iter().map(move |&x| [x, y]))
+        .map(|x| {
+            let (ge, gd) = slopes.at(x);
+            !(ge && gd)
+        })
+        .collect();
     out.push((
         format!("{name}-surface.svg"),
         heatmap(
             &format!("{name}: control surface {}(e, de)", fis.output().name),
             &fis.inputs[0].name,
             &fis.inputs[1].name,
+            &fis.output().name,
             &xs,
             &ys,
             &z,
+            Some((&wrong, "hatched: wrong slope, ∂U/∂e < 0 or ∂U/∂ė < 0")),
         ),
     ));
 }

@@ -1,6 +1,8 @@
-//! Minimal deterministic SVG charts for the pipeline report: line panels and a heat map.
-//! Hand-written rather than a plotting crate: a few hundred bytes of markup per series,
-//! no fonts to find, byte-identical output for identical data.
+//! Deterministic SVG charts for the pipeline report: line panels (round 1-2-5 ticks,
+//! legends) and a heat map (viridis, a colour bar with values, hatched cells). Still
+//! hand-written rather than a plotting crate: byte-identical output for identical data
+//! (held by golden files), no fonts to find or measure, and a few hundred bytes of
+//! markup per series — plotters' SVG backend would need a font for its label layout.
 
 use std::fmt::Write as _;
 
@@ -106,12 +108,18 @@ pub fn panels(title: &str, panels: &[Panel], cols: usize) -> String {
                 y1 = y1.max(y);
             }
         }
-        let (x0, x1) = if x1 > x0 {
-            (x0, x1)
+        let (x0, x1, xticks, xstep) = if x1 > x0 {
+            let step = step_for(x1 - x0, 5.0);
+            let first = (x0 / step).ceil() * step;
+            let count = ((x1 - first) / step + 1e-9).floor().max(0.0) as usize;
+            let t = (0..=count.min(50))
+                .map(|k| first + k as f64 * step)
+                .collect();
+            (x0, x1, t, step)
         } else {
-            nice_range(x0, x1)
+            axis(x0, x1)
         };
-        let (y0, y1) = nice_range(y0, y1);
+        let (y0, y1, yticks, ystep) = axis(y0, y1);
         let sx = |x: f64| ox + (x - x0) / (x1 - x0) * PW;
         let sy = |y: f64| oy + PH - (y - y0) / (y1 - y0) * PH;
         let _ = writeln!(s, "<rect x=\"{ox:.1}\" y=\"{oy:.1}\" width=\"{PW}\" height=\"{PH}\" fill=\"none\" stroke=\"#888\"/>");
@@ -122,22 +130,29 @@ pub fn panels(title: &str, panels: &[Panel], cols: usize) -> String {
             oy - 6.0,
             esc(&p.title)
         );
-        for i in 0..=4 {
-            let f = i as f64 / 4.0;
-            let (xv, yv) = (x0 + f * (x1 - x0), y0 + f * (y1 - y0));
+        for &xv in &xticks {
             let _ = writeln!(
                 s,
                 "<text x=\"{:.1}\" y=\"{:.1}\" text-anchor=\"middle\" fill=\"#444\">{}</text>",
                 sx(xv),
                 oy + PH + 14.0,
-                tick(xv)
+                tick(xv, xstep)
             );
+            let _ = writeln!(
+                s,
+                "<line x1=\"{:.1}\" x2=\"{:.1}\" y1=\"{oy:.1}\" y2=\"{:.1}\" stroke=\"#f2f2f2\"/>",
+                sx(xv),
+                sx(xv),
+                oy + PH
+            );
+        }
+        for &yv in &yticks {
             let _ = writeln!(
                 s,
                 "<text x=\"{:.1}\" y=\"{:.1}\" text-anchor=\"end\" fill=\"#444\">{}</text>",
                 ox - 4.0,
                 sy(yv) + 4.0,
-                tick(yv)
+                tick(yv, ystep)
             );
             let _ = writeln!(
                 s,
@@ -214,35 +229,99 @@ pub fn panels(title: &str, panels: &[Panel], cols: usize) -> String {
     s
 }
 
-fn tick(v: f64) -> String {
-    let a = v.abs();
-    if a != 0.0 && !(1e-2..1e4).contains(&a) {
-        format!("{v:.1e}")
-    } else if a >= 100.0 {
-        format!("{v:.0}")
+/// A round step (1, 2 or 5 × 10ᵏ) giving about `n` intervals over `span`.
+fn step_for(span: f64, n: f64) -> f64 {
+    let raw = (span / n).abs().max(1e-300);
+    let mag = 10f64.powf(raw.log10().floor());
+    let norm = raw / mag;
+    mag * if norm <= 1.0 {
+        1.0
+    } else if norm <= 2.0 {
+        2.0
+    } else if norm <= 5.0 {
+        5.0
     } else {
-        format!("{v:.2}")
+        10.0
     }
 }
 
-/// A heat map of z over the grid xs × ys (z row-major, y slowest), blue (low) to red.
+/// The axis over [lo, hi]: widened to round ends, with round ticks (1-2-5 steps, about
+/// five) and the step their labels are written to.
+pub(crate) fn axis(lo: f64, hi: f64) -> (f64, f64, Vec<f64>, f64) {
+    let (lo, hi) = nice_range(lo, hi);
+    let step = step_for(hi - lo, 5.0);
+    let (a0, a1) = ((lo / step).floor() * step, (hi / step).ceil() * step);
+    let count = ((a1 - a0) / step).round() as usize;
+    let ticks = (0..=count.min(50)).map(|k| a0 + k as f64 * step).collect();
+    (a0, a1, ticks, step)
+}
+
+/// A tick label with as many decimals as the step needs (`-0` written `0`).
+pub(crate) fn tick(v: f64, step: f64) -> String {
+    let v = if v.abs() < step * 1e-9 { 0.0 } else { v };
+    if v != 0.0 && !(1e-3..1e5).contains(&v.abs()) {
+        return format!("{v:.1e}");
+    }
+    let decimals = (-step.log10().floor()).clamp(0.0, 6.0) as usize;
+    format!("{v:.decimals$}")
+}
+
+/// matplotlib's viridis (van der Walt & Smith), sampled at nine evenly spaced points and
+/// interpolated linearly: perceptually uniform, readable in greyscale and by the
+/// colour-blind.
+const VIRIDIS: [(u8, u8, u8); 9] = [
+    (68, 1, 84),
+    (72, 40, 120),
+    (62, 73, 137),
+    (49, 104, 142),
+    (38, 130, 142),
+    (31, 158, 137),
+    (53, 183, 121),
+    (110, 206, 88),
+    (253, 231, 37),
+];
+
+/// The viridis colour of f ∈ [0, 1].
+fn viridis(f: f64) -> String {
+    let x = f.clamp(0.0, 1.0) * 8.0;
+    let k = (x.floor() as usize).min(7);
+    let t = x - k as f64;
+    let (a, b) = (VIRIDIS[k], VIRIDIS[k + 1]);
+    let mix = |p: u8, q: u8| (p as f64 + t * (q as f64 - p as f64)).round() as u8;
+    format!(
+        "#{:02x}{:02x}{:02x}",
+        mix(a.0, b.0),
+        mix(a.1, b.1),
+        mix(a.2, b.2)
+    )
+}
+
+/// A heat map of z over the grid xs × ys (z row-major, y slowest) in viridis, with a
+/// colour bar of `z_label` values and round ticks; the cells of `mask` hatched (with a
+/// legend saying `mask_label`).
+#[allow(clippy::too_many_arguments)]
 pub fn heatmap(
     title: &str,
     x_label: &str,
     y_label: &str,
+    z_label: &str,
     xs: &[f64],
     ys: &[f64],
     z: &[f64],
+    mask: Option<(&[bool], &str)>,
 ) -> String {
-    let (w, h) = (PW + 2.0 * MARGIN + 60.0, PH * 1.6 + 2.0 * MARGIN + 30.0);
+    let (w, h) = (PW + 2.0 * MARGIN + 110.0, PH * 1.6 + 2.0 * MARGIN + 40.0);
     let (ox, oy, pw, ph) = (MARGIN + 10.0, 40.0, PW, PH * 1.6);
     let (lo, hi) = z
         .iter()
+        .filter(|v| v.is_finite())
         .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| {
             (a.min(*v), b.max(*v))
         });
+    let (z0, z1, zticks, zstep) = axis(lo, hi);
     let mut s = String::new();
     let _ = writeln!(s, "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"{w:.0}\" height=\"{h:.0}\" viewBox=\"0 0 {w:.0} {h:.0}\" font-family=\"sans-serif\" font-size=\"11\">");
+    let _ = writeln!(s, "<defs><pattern id=\"hatch\" width=\"6\" height=\"6\" patternUnits=\"userSpaceOnUse\" patternTransform=\"rotate(45)\"><line x1=\"0\" y1=\"0\" x2=\"0\" y2=\"6\" stroke=\"#fff\" stroke-width=\"2.2\"/><line x1=\"3\" y1=\"0\" x2=\"3\" y2=\"6\" stroke=\"#000\" stroke-width=\"1.2\"/></pattern></defs>");
     let _ = writeln!(s, "<rect width=\"100%\" height=\"100%\" fill=\"white\"/>");
     let _ = writeln!(
         s,
@@ -250,36 +329,59 @@ pub fn heatmap(
         w / 2.0,
         esc(title)
     );
+    let frac = |v: f64| if z1 > z0 { (v - z0) / (z1 - z0) } else { 0.5 };
     let (cw, ch) = (pw / xs.len() as f64, ph / ys.len() as f64);
-    for (j, _) in ys.iter().enumerate() {
-        for (i, _) in xs.iter().enumerate() {
-            let v = z[j * xs.len() + i];
-            let f = if hi > lo { (v - lo) / (hi - lo) } else { 0.5 };
-            let (r, g, b) = (
-                (255.0 * f) as u8,
-                (255.0 * (1.0 - (2.0 * f - 1.0).abs())) as u8,
-                (255.0 * (1.0 - f)) as u8,
-            );
-            let _ = writeln!(s, "<rect x=\"{:.1}\" y=\"{:.1}\" width=\"{:.2}\" height=\"{:.2}\" fill=\"rgb({r},{g},{b})\"/>", ox + i as f64 * cw, oy + ph - (j + 1) as f64 * ch, cw + 0.3, ch + 0.3);
+    let cell = |i: usize, j: usize| (ox + i as f64 * cw, oy + ph - (j + 1) as f64 * ch);
+    for j in 0..ys.len() {
+        for i in 0..xs.len() {
+            let (x, y) = cell(i, j);
+            let fill = viridis(frac(z[j * xs.len() + i]));
+            let _ = writeln!(s, "<rect x=\"{x:.1}\" y=\"{y:.1}\" width=\"{:.2}\" height=\"{:.2}\" fill=\"{fill}\"/>", cw + 0.3, ch + 0.3);
+        }
+    }
+    let mut masked = 0usize;
+    if let Some((m, _)) = mask {
+        for j in 0..ys.len() {
+            for i in 0..xs.len() {
+                if m.get(j * xs.len() + i).copied().unwrap_or(false) {
+                    masked += 1;
+                    let (x, y) = cell(i, j);
+                    let _ = writeln!(s, "<rect x=\"{x:.1}\" y=\"{y:.1}\" width=\"{cw:.2}\" height=\"{ch:.2}\" fill=\"url(#hatch)\" fill-opacity=\"0.8\"/>");
+                }
+            }
         }
     }
     let _ = writeln!(s, "<rect x=\"{ox:.1}\" y=\"{oy:.1}\" width=\"{pw}\" height=\"{ph}\" fill=\"none\" stroke=\"#444\"/>");
     let (x0, x1, y0, y1) = (xs[0], xs[xs.len() - 1], ys[0], ys[ys.len() - 1]);
-    for i in 0..=4 {
-        let f = i as f64 / 4.0;
+    let inside = |t: &f64, a: f64, b: f64| *t >= a.min(b) - 1e-12 && *t <= a.max(b) + 1e-12;
+    let xstep = step_for(x1 - x0, 5.0);
+    let xt: Vec<f64> = axis(x0, x1)
+        .2
+        .into_iter()
+        .filter(|t| inside(t, x0, x1))
+        .collect();
+    for t in xt {
         let _ = writeln!(
             s,
             "<text x=\"{:.1}\" y=\"{:.1}\" text-anchor=\"middle\">{}</text>",
-            ox + f * pw,
+            ox + (t - x0) / (x1 - x0) * pw,
             oy + ph + 14.0,
-            tick(x0 + f * (x1 - x0))
+            tick(t, xstep)
         );
+    }
+    let ystep = step_for(y1 - y0, 5.0);
+    let yt: Vec<f64> = axis(y0, y1)
+        .2
+        .into_iter()
+        .filter(|t| inside(t, y0, y1))
+        .collect();
+    for t in yt {
         let _ = writeln!(
             s,
             "<text x=\"{:.1}\" y=\"{:.1}\" text-anchor=\"end\">{}</text>",
             ox - 4.0,
-            oy + ph - f * ph + 4.0,
-            tick(y0 + f * (y1 - y0))
+            oy + ph - (t - y0) / (y1 - y0) * ph + 4.0,
+            tick(t, ystep)
         );
     }
     let _ = writeln!(
@@ -290,20 +392,47 @@ pub fn heatmap(
         esc(x_label)
     );
     let _ = writeln!(s, "<text x=\"{:.1}\" y=\"{:.1}\" text-anchor=\"middle\" transform=\"rotate(-90 {:.1} {:.1})\">{}</text>", ox - 40.0, oy + ph / 2.0, ox - 40.0, oy + ph / 2.0, esc(y_label));
-    let _ = writeln!(
-        s,
-        "<text x=\"{:.1}\" y=\"{:.1}\">max {}</text>",
-        ox + pw + 8.0,
-        oy + 10.0,
-        tick(hi)
-    );
-    let _ = writeln!(
-        s,
-        "<text x=\"{:.1}\" y=\"{:.1}\">min {}</text>",
-        ox + pw + 8.0,
-        oy + ph,
-        tick(lo)
-    );
+    // The colour bar: 64 bands from z0 to z1, round ticks, the quantity named.
+    let (bx, bw) = (ox + pw + 18.0, 14.0);
+    for k in 0..64 {
+        let f = k as f64 / 64.0;
+        let y = oy + ph - (f + 1.0 / 64.0) * ph;
+        let _ = writeln!(
+            s,
+            "<rect x=\"{bx:.1}\" y=\"{y:.2}\" width=\"{bw}\" height=\"{:.2}\" fill=\"{}\"/>",
+            ph / 64.0 + 0.3,
+            viridis(f + 0.5 / 64.0)
+        );
+    }
+    let _ = writeln!(s, "<rect x=\"{bx:.1}\" y=\"{oy:.1}\" width=\"{bw}\" height=\"{ph}\" fill=\"none\" stroke=\"#444\"/>");
+    for &t in &zticks {
+        let y = oy + ph - frac(t) * ph;
+        let _ = writeln!(
+            s,
+            "<line x1=\"{:.1}\" x2=\"{:.1}\" y1=\"{y:.1}\" y2=\"{y:.1}\" stroke=\"#444\"/>",
+            bx + bw,
+            bx + bw + 4.0
+        );
+        let _ = writeln!(
+            s,
+            "<text x=\"{:.1}\" y=\"{:.1}\">{}</text>",
+            bx + bw + 6.0,
+            y + 4.0,
+            tick(t, zstep)
+        );
+    }
+    let _ = writeln!(s, "<text x=\"{:.1}\" y=\"{:.1}\" text-anchor=\"middle\" transform=\"rotate(-90 {:.1} {:.1})\">{}</text>", bx + bw + 62.0, oy + ph / 2.0, bx + bw + 62.0, oy + ph / 2.0, esc(z_label));
+    if let Some((_, label)) = mask {
+        let ly = oy + ph + 44.0;
+        let _ = writeln!(s, "<rect x=\"{ox:.1}\" y=\"{:.1}\" width=\"16\" height=\"10\" fill=\"#888\"/><rect x=\"{ox:.1}\" y=\"{:.1}\" width=\"16\" height=\"10\" fill=\"url(#hatch)\"/>", ly - 9.0, ly - 9.0);
+        let share = 100.0 * masked as f64 / (xs.len() * ys.len()) as f64;
+        let _ = writeln!(
+            s,
+            "<text x=\"{:.1}\" y=\"{ly:.1}\">{} ({share:.1} % of the grid)</text>",
+            ox + 22.0,
+            esc(label)
+        );
+    }
     s.push_str("</svg>\n");
     s
 }
