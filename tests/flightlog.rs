@@ -5,7 +5,7 @@
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
-use crate::support::{anfis, on_ci, root, tmpdir};
+use crate::support::{anfis, python_has, root, tmpdir};
 
 fn log(rel: &str) -> PathBuf {
     root().join("../shared/data/logs").join(rel)
@@ -204,25 +204,9 @@ fn collected_rate_data_trains_and_replays_on_the_held_out_part() {
     );
 }
 
-/// pyulog and pymavlink, when installed (.ci/run installs them).
-fn python_readers() -> bool {
-    let ok = Command::new("python3")
-        .args(["-c", "import pyulog, pymavlink"])
-        .output()
-        .is_ok_and(|o| o.status.success());
-    assert!(
-        ok || !on_ci(),
-        "pyulog and pymavlink are missing; .ci/run installs them"
-    );
-    if !ok {
-        eprintln!("skipped: pyulog or pymavlink is not installed");
-    }
-    ok
-}
-
 #[test]
 fn readers_agree_with_pyulog_and_pymavlink() {
-    if !python_readers() {
+    if !python_has("pyulog, pymavlink") {
         return;
     }
     let dir = tmpdir("log-readers");

@@ -178,47 +178,40 @@ fn clustered_consequents_solve_the_least_squares_and_ten_inputs_go_end_to_end() 
             String::from_utf8_lossy(&o.stderr)
         );
     }
-    let o = anfis(&[
-        "codegen",
-        "--model",
-        s(&trained),
-        "--lang",
-        "c",
-        "--variant",
-        "eval",
-        "--out-dir",
-        s(&dir.join("c")),
-        "--json",
-    ]);
-    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
-    // f32 code against the f64 core over codegen's probe grid of the whole 10-D box, where
-    // the linear consequents extrapolate far beyond the output range (83 % of it): 3.9e-4
-    // measured, under a bound of 1e-3 (the golden tests hold the generated code's
-    // precision on in-range systems).
-    assert!(v["max_abs_error"].as_f64().unwrap() < 1e-3, "{v}");
+    let codegen = |lang: &str, variant: &str| {
+        let out = dir.join(format!("{lang}-{variant}"));
+        let o = anfis(&[
+            "codegen",
+            "--model",
+            s(&trained),
+            "--lang",
+            lang,
+            "--variant",
+            variant,
+            "--out-dir",
+            s(&out),
+            "--json",
+        ]);
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+        (v, String::from_utf8_lossy(&o.stderr).into_owned())
+    };
+    for lang in ["c", "rust"] {
+        let (v, _) = codegen(lang, "eval");
+        // f32 code against the f64 core over codegen's probe grid of the whole 10-D box,
+        // where the linear consequents extrapolate far beyond the output range (83 % of
+        // it): 3.9e-4 measured, under a bound of 1e-3 (the golden tests hold the generated
+        // code's precision on in-range systems).
+        assert!(v["max_abs_error"].as_f64().unwrap() < 1e-3, "{lang}: {v}");
+    }
     // A default lookup table over 10 inputs is capped at 2 points per input; it is still
     // written (its header states the error) but the miss is said, not left to --json.
-    let o = anfis(&[
-        "codegen",
-        "--model",
-        s(&trained),
-        "--lang",
-        "c",
-        "--variant",
-        "lut",
-        "--out-dir",
-        s(&dir.join("lut")),
-        "--json",
-    ]);
-    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    let (v, err) = codegen("c", "lut");
     assert_eq!(v["table_size"], serde_json::json!(vec![2; 10]));
     let (e, t) = (
         v["max_abs_error"].as_f64().unwrap(),
         v["lut_error_target"].as_f64().unwrap(),
     );
-    let err = String::from_utf8_lossy(&o.stderr);
     assert_eq!(
         e > t,
         err.contains("is above its target"),
@@ -226,25 +219,9 @@ fn clustered_consequents_solve_the_least_squares_and_ten_inputs_go_end_to_end() 
     );
 }
 
-/// scikit-fuzzy's `cmeans`, when it is installed (.ci/run installs it).
-fn skfuzzy() -> bool {
-    let ok = Command::new("python3")
-        .args(["-c", "import skfuzzy"])
-        .output()
-        .is_ok_and(|o| o.status.success());
-    assert!(
-        ok || !on_ci(),
-        "scikit-fuzzy is missing; .ci/run installs it"
-    );
-    if !ok {
-        eprintln!("skipped: scikit-fuzzy is not installed");
-    }
-    ok
-}
-
 #[test]
 fn fcm_centres_match_scikit_fuzzy_on_separated_clusters() {
-    if !skfuzzy() {
+    if !python_has("skfuzzy") {
         return;
     }
     let dir = tmpdir("genfis-fcm");

@@ -7,23 +7,7 @@
 use std::path::Path;
 use std::process::Command;
 
-use crate::support::{on_ci, root};
-
-/// The interpreter has what building and testing the package needs.
-fn python_ready() -> bool {
-    let ok = Command::new("python3")
-        .args(["-c", "import maturin, pytest, numpy, sklearn, venv"])
-        .output()
-        .is_ok_and(|o| o.status.success());
-    assert!(
-        ok || !on_ci(),
-        "python3 with maturin, pytest, numpy and scikit-learn is missing; .ci/run installs them"
-    );
-    if !ok {
-        eprintln!("skipped: python3 with maturin, pytest, numpy and scikit-learn is not installed");
-    }
-    ok
-}
+use crate::support::{python_has, root};
 
 fn run(cmd: &mut Command, what: &str) {
     let o = cmd.output().unwrap_or_else(|e| panic!("{what}: {e}"));
@@ -38,7 +22,7 @@ fn run(cmd: &mut Command, what: &str) {
 
 #[test]
 fn the_python_package_installs_and_passes_its_tests() {
-    if !python_ready() {
+    if !python_has("maturin, pytest, numpy, sklearn, venv") {
         return;
     }
     let root = root();

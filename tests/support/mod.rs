@@ -12,6 +12,24 @@ pub fn on_ci() -> bool {
     std::env::var("CI").is_ok_and(|v| v == "true" || v == "1")
 }
 
+/// Whether python3 imports every one of `modules` (`"pyulog, pymavlink"`): under CI=true
+/// a missing one fails the test (`.ci/run` installs them); elsewhere the test skips with
+/// a note.
+pub fn python_has(modules: &str) -> bool {
+    let ok = std::process::Command::new("python3")
+        .args(["-c", &format!("import {modules}")])
+        .output()
+        .is_ok_and(|o| o.status.success());
+    assert!(
+        ok || !on_ci(),
+        "python3 lacks {modules}; .ci/run installs them"
+    );
+    if !ok {
+        eprintln!("skipped: python3 lacks {modules}");
+    }
+    ok
+}
+
 /// The workspace root.
 pub fn root() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("..")

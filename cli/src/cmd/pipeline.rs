@@ -7,17 +7,11 @@ use anfis_study::report;
 use crate::args::PipelineArgs;
 
 /// `report.png` beside `report.html`, when a Chromium is installed.
-fn screenshot(a: &PipelineArgs) -> anyhow::Result<()> {
-    let (page, png) = (a.out_dir.join("report.html"), a.out_dir.join("report.png"));
-    match anfis_study::report::browser::screenshot(&page, &png) {
-        Ok(true) => {}
-        Ok(false) if !a.quiet => {
-            crate::out::noteln!("pipeline: no Chromium found; report.png not written")
-        }
-        Ok(false) => {}
-        Err(e) => crate::out::noteln!("pipeline: report.png not written: {e}"),
+fn screenshot(a: &PipelineArgs) {
+    match anfis_study::report::browser::report_png(&a.out_dir) {
+        Some(why) if !a.quiet => crate::out::noteln!("pipeline: {why}"),
+        _ => {}
     }
-    Ok(())
 }
 
 /// The pipeline on a flight log: collect, train per axis, codegen, replay, report.
@@ -30,7 +24,7 @@ fn from_log(a: &PipelineArgs) -> anyhow::Result<()> {
         }
     })?;
     logpipeline::report(&outcome, &cfg, &a.out_dir)?;
-    screenshot(a)?;
+    screenshot(a);
     if !quiet {
         crate::out::noteln!(
             "pipeline: report in {}",
@@ -54,7 +48,7 @@ pub fn run(a: PipelineArgs) -> anyhow::Result<()> {
         }
     })?;
     report::write(&a.out_dir, &report::render(&outcome))?;
-    screenshot(&a)?;
+    screenshot(&a);
     if !a.quiet {
         crate::out::noteln!(
             "pipeline: report in {}",

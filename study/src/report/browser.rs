@@ -68,3 +68,13 @@ pub fn screenshot(page: &Path, png: &Path) -> std::io::Result<bool> {
     std::fs::rename(&tmp, png)?;
     Ok(true)
 }
+
+/// `report.png` beside `out_dir/report.html`; what to tell the user when it could not be
+/// written (no browser, or the browser failed), `None` when it was.
+pub fn report_png(out_dir: &Path) -> Option<String> {
+    match screenshot(&out_dir.join("report.html"), &out_dir.join("report.png")) {
+        Ok(true) => None,
+        Ok(false) => Some("no Chromium found; report.png not written".into()),
+        Err(e) => Some(format!("report.png not written: {e}")),
+    }
+}

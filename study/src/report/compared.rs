@@ -203,7 +203,7 @@ fn surfaces(o: &Outcome) -> String {
             100.0 * m.share
         );
     }
-    md.push_str("\n![altitude surface before tuning](plots/altitude-imitation-surface.svg)\n![altitude surface after tuning](plots/altitude-surface.svg)\n![attitude surface before tuning](plots/attitude-imitation-surface.svg)\n![attitude surface after tuning](plots/attitude-surface.svg)\n\n");
+    md.push_str("\n![altitude surface before tuning](plots/altitude-imitation-surface.svg)\n![altitude surface after tuning](plots/altitude-surface.svg)\n![attitude surface before tuning](plots/attitude-imitation-surface.svg)\n![attitude surface after tuning](plots/attitude-surface.svg)\n![altitude surface after tuning, 3-D](plots/altitude-surface3d.svg)\n![attitude surface after tuning, 3-D](plots/attitude-surface3d.svg)\n\n");
     md
 }
 

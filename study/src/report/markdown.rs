@@ -251,7 +251,7 @@ pub fn render(o: &Outcome, with_timings: bool) -> String {
     for t in &o.trained {
         let _ = writeln!(
             md,
-            "![{0} MFs](plots/{0}-mfs.svg)\n![{0} surface](plots/{0}-surface.svg)\n",
+            "![{0} MFs](plots/{0}-mfs.svg)\n![{0} surface](plots/{0}-surface.svg)\n![{0} surface, 3-D](plots/{0}-surface3d.svg)\n",
             t.name
         );
     }

@@ -7,7 +7,7 @@ use anfis::design::{root_locus, DesignReport};
 use anfis::fis::{Evaluator, Fis};
 use anfis::quad::{idx, Flight};
 
-use super::svg::{heatmap, panels, Panel, Series};
+use super::svg::{heatmap, panels, surface3d, Panel, Series};
 use crate::pipeline::Outcome;
 
 /// Degrees per radian.
@@ -275,17 +275,46 @@ fn surface(out: &mut Vec<(String, String)>, name: &str, fis: &Fis) {
             !(ge && gd)
         })
         .collect();
+    let title = format!("{name}: control surface {}(e, de)", fis.output().name);
+    let (e, de, u) = (&fis.inputs[0].name, &fis.inputs[1].name, &fis.output().name);
     out.push((
         format!("{name}-surface.svg"),
         heatmap(
-            &format!("{name}: control surface {}(e, de)", fis.output().name),
-            &fis.inputs[0].name,
-            &fis.inputs[1].name,
-            &fis.output().name,
+            &title,
+            e,
+            de,
+            u,
             &xs,
             &ys,
             &z,
             Some((&wrong, "hatched: wrong slope, ∂U/∂e < 0 or ∂U/∂ė < 0")),
+        ),
+    ));
+    // gensurf's view on a coarser mesh (every other point: 21 × 21).
+    let pick = |v: &[f64]| v.iter().step_by(2).copied().collect::<Vec<_>>();
+    let (cx, cy) = (pick(&xs), pick(&ys));
+    let sub = |v: &[f64]| -> Vec<f64> {
+        (0..n)
+            .step_by(2)
+            .flat_map(|j| (0..n).step_by(2).map(move |i| v[j * n + i]))
+            .collect()
+    };
+    let wrong_sub: Vec<bool> = (0..n)
+        .step_by(2)
+        .flat_map(|j| (0..n).step_by(2).map(move |i| (j, i)))
+        .map(|(j, i)| wrong[j * n + i])
+        .collect();
+    out.push((
+        format!("{name}-surface3d.svg"),
+        surface3d(
+            &title,
+            e,
+            de,
+            u,
+            &cx,
+            &cy,
+            &sub(&z),
+            Some((&wrong_sub, "outlined: wrong slope, ∂U/∂e < 0 or ∂U/∂ė < 0")),
         ),
     ));
 }
