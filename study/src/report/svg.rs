@@ -610,11 +610,11 @@ pub fn surface3d(
     );
     if let Some((m, text)) = mask {
         let share = 100.0 * m.iter().filter(|b| **b).count() as f64 / m.len().max(1) as f64;
-        let _ = writeln!(s, "<rect x=\"20\" y=\"{:.1}\" width=\"16\" height=\"10\" fill=\"none\" stroke=\"#d62728\" stroke-width=\"1.5\"/>", h - 24.0);
+        // Top left, clear of the floor's tick labels.
+        let _ = writeln!(s, "<rect x=\"20\" y=\"40\" width=\"16\" height=\"10\" fill=\"none\" stroke=\"#d62728\" stroke-width=\"1.5\"/>");
         let _ = writeln!(
             s,
-            "<text x=\"42\" y=\"{:.1}\">{} ({share:.1} % of the grid)</text>",
-            h - 15.0,
+            "<text x=\"42\" y=\"49\">{} ({share:.1} % of the grid)</text>",
             esc(text)
         );
     }
