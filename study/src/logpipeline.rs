@@ -320,6 +320,7 @@ pub fn replay_plot(
             ));
         }
         ps.push(Panel {
+            log_y: false,
             title: format!(
                 "{} ({:.0} % of the airborne rows on)",
                 ax.name(),

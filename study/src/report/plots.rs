@@ -30,6 +30,7 @@ pub fn all(o: &Outcome) -> Vec<(String, String)> {
             surface(&mut out, "altitude", &t.anfis.altitude);
             surface(&mut out, "attitude", &t.anfis.attitude);
             let panel = Panel {
+                log_y: true,
                 title: "best set cost on each round's tuning set (it grows between rounds)".into(),
                 x_label: "generation".into(),
                 y_label: "mean + CVaR cost".into(),
@@ -124,6 +125,7 @@ fn states(out: &mut Vec<(String, String)>, o: &Outcome) {
                     .collect();
                 series.extend(band(runs.get("pd").map(|r| &r.flight), k, *i, *scale));
                 Panel {
+                    log_y: false,
                     title: label.split(' ').next().unwrap_or(label).to_string(),
                     x_label: "t [s]".into(),
                     y_label: label.to_string(),
@@ -143,6 +145,7 @@ fn states(out: &mut Vec<(String, String)>, o: &Outcome) {
             .iter()
             .filter_map(|n| runs.get(*n).map(|r| (n, r)))
             .map(|(n, r)| Panel {
+                log_y: false,
                 title: format!("{n}: motor commands"),
                 x_label: "t [s]".into(),
                 y_label: "PWM [us]".into(),
@@ -179,6 +182,7 @@ fn envelope_worst(out: &mut Vec<(String, String)>, o: &Outcome) {
         let ps: Vec<Panel> = axes
             .iter()
             .map(|(label, i, scale)| Panel {
+                log_y: false,
                 title: label.split(' ').next().unwrap_or(label).to_string(),
                 x_label: "t [s]".into(),
                 y_label: label.to_string(),
@@ -230,6 +234,7 @@ fn mfs(out: &mut Vec<(String, String)>, name: &str, initial: &Fis, trained: &Fis
                 }
             }
             Panel {
+                log_y: false,
                 title: format!("input {} ({})", i + 1, trained.inputs[i].name),
                 x_label: trained.inputs[i].name.clone(),
                 y_label: "membership".into(),
@@ -383,6 +388,7 @@ pub fn root_loci(d: &DesignReport) -> Vec<(String, String)> {
         }
         let [all, near] = views;
         let panel = |title: &str, series| Panel {
+            log_y: false,
             title: title.into(),
             x_label: "real axis [1/s]".into(),
             y_label: "imaginary axis [1/s]".into(),
@@ -400,6 +406,7 @@ pub fn open_loop(flights: &[(f64, Flight)]) -> Vec<(String, String)> {
         .iter()
         .map(|(stage, f)| {
             let panel = |title: &str, unit: &str, cols: [(usize, &str); 3], scale: f64| Panel {
+                log_y: false,
                 title: title.into(),
                 x_label: "t [s]".into(),
                 y_label: unit.into(),

@@ -53,6 +53,9 @@ pub struct Panel {
     pub y_label: String,
     /// The lines.
     pub series: Vec<Series>,
+    /// A log y axis where the values are positive and span more than a decade (a cost
+    /// curve); a linear one otherwise.
+    pub log_y: bool,
 }
 
 fn nice_range(lo: f64, hi: f64) -> (f64, f64) {
@@ -119,9 +122,17 @@ pub fn panels(title: &str, panels: &[Panel], cols: usize) -> String {
         } else {
             axis(x0, x1)
         };
-        let (y0, y1, yticks, ystep) = axis(y0, y1);
+        let log = p.log_y && y0 > 0.0 && y1 / y0 > 10.0;
+        let (y0, y1, yticks, ystep) = if log { log_axis(y0, y1) } else { axis(y0, y1) };
         let sx = |x: f64| ox + (x - x0) / (x1 - x0) * PW;
-        let sy = |y: f64| oy + PH - (y - y0) / (y1 - y0) * PH;
+        let sy = |y: f64| {
+            let f = if log {
+                (y.log10() - y0.log10()) / (y1.log10() - y0.log10())
+            } else {
+                (y - y0) / (y1 - y0)
+            };
+            oy + PH - f * PH
+        };
         let _ = writeln!(s, "<rect x=\"{ox:.1}\" y=\"{oy:.1}\" width=\"{PW}\" height=\"{PH}\" fill=\"none\" stroke=\"#888\"/>");
         let _ = writeln!(
             s,
@@ -152,7 +163,7 @@ pub fn panels(title: &str, panels: &[Panel], cols: usize) -> String {
                 "<text x=\"{:.1}\" y=\"{:.1}\" text-anchor=\"end\" fill=\"#444\">{}</text>",
                 ox - 4.0,
                 sy(yv) + 4.0,
-                tick(yv, ystep)
+                tick(yv, if log { yv } else { ystep })
             );
             let _ = writeln!(
                 s,
@@ -169,7 +180,7 @@ pub fn panels(title: &str, panels: &[Panel], cols: usize) -> String {
             oy + PH + 30.0,
             esc(&p.x_label)
         );
-        let _ = writeln!(s, "<text x=\"{:.1}\" y=\"{:.1}\" text-anchor=\"middle\" transform=\"rotate(-90 {:.1} {:.1})\">{}</text>", ox - 48.0, oy + PH / 2.0, ox - 48.0, oy + PH / 2.0, esc(&p.y_label));
+        let _ = writeln!(s, "<text x=\"{:.1}\" y=\"{:.1}\" text-anchor=\"middle\" transform=\"rotate(-90 {:.1} {:.1})\">{}</text>", ox - 48.0, oy + PH / 2.0, ox - 48.0, oy + PH / 2.0, esc(&format!("{}{}", p.y_label, if log { " (log)" } else { "" })));
         let mut legend_row = 0.0;
         for (j, ser) in p.series.iter().enumerate() {
             let step = (ser.points.len() / 600).max(1);
@@ -248,12 +259,43 @@ fn step_for(span: f64, n: f64) -> f64 {
 /// The axis over [lo, hi]: widened to round ends, with round ticks (1-2-5 steps, about
 /// five) and the step their labels are written to.
 pub(crate) fn axis(lo: f64, hi: f64) -> (f64, f64, Vec<f64>, f64) {
-    let (lo, hi) = nice_range(lo, hi);
+    // Rounding the ends out to the step is the margin; only a flat or missing range is
+    // widened first.
+    let (lo, hi) = if lo.is_finite() && hi.is_finite() && hi - lo >= 1e-12 {
+        (lo, hi)
+    } else {
+        nice_range(lo, hi)
+    };
     let step = step_for(hi - lo, 5.0);
     let (a0, a1) = ((lo / step).floor() * step, (hi / step).ceil() * step);
     let count = ((a1 - a0) / step).round() as usize;
     let ticks = (0..=count.min(50)).map(|k| a0 + k as f64 * step).collect();
     (a0, a1, ticks, step)
+}
+
+/// A log axis over [lo, hi] (both > 0): whole decades, with ticks at 1, 2 and 5 × 10ᵏ
+/// when it spans at most three decades, else at the decades.
+fn log_axis(lo: f64, hi: f64) -> (f64, f64, Vec<f64>, f64) {
+    let (d0, d1) = (
+        lo.log10().floor() as i32,
+        hi.log10().ceil().max(lo.log10().floor() + 1.0) as i32,
+    );
+    let fine = d1 - d0 <= 3;
+    let mut ticks = Vec::new();
+    for d in d0..=d1 {
+        let base = 10f64.powi(d);
+        for m in if fine {
+            &[1.0, 2.0, 5.0][..]
+        } else {
+            &[1.0][..]
+        } {
+            let t = m * base;
+            if t <= 10f64.powi(d1) * (1.0 + 1e-12) {
+                ticks.push(t);
+            }
+        }
+    }
+    (10f64.powi(d0), 10f64.powi(d1), ticks, 0.0)
 }
 
 /// A tick label with as many decimals as the step needs (`-0` written `0`).
@@ -620,4 +662,60 @@ pub fn surface3d(
     }
     s.push_str("</svg>\n");
     s
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn axes_have_round_ticks() {
+        let (a0, a1, t, step) = axis(0.13, 9.7);
+        assert_eq!((a0, a1, step), (0.0, 10.0, 2.0));
+        assert_eq!(t, [0.0, 2.0, 4.0, 6.0, 8.0, 10.0]);
+        let (_, _, t, step) = axis(-0.0049, 0.0031);
+        assert_eq!(step, 0.002);
+        assert_eq!(tick(t[0], step), "-0.006");
+        assert_eq!(tick(-1e-18, 0.5), "0.0");
+        assert_eq!(tick(47.0, 20.0), "47");
+        let (l0, l1, t, _) = log_axis(3.0, 225.0);
+        assert_eq!((l0, l1), (1.0, 1000.0));
+        assert_eq!(
+            t,
+            [1.0, 2.0, 5.0, 10.0, 20.0, 50.0, 100.0, 200.0, 500.0, 1000.0]
+        );
+    }
+
+    #[test]
+    fn viridis_ends_and_middle() {
+        assert_eq!(viridis(0.0), "#440154");
+        assert_eq!(viridis(1.0), "#fde725");
+        assert_eq!(viridis(0.5), "#26828e");
+        assert_eq!(viridis(-3.0), viridis(0.0));
+    }
+
+    #[test]
+    fn a_cost_spanning_decades_gets_a_log_axis() {
+        let p = Panel {
+            title: "t".into(),
+            x_label: "generation".into(),
+            y_label: "cost".into(),
+            series: vec![Series::line(
+                "c",
+                vec![(1.0, 3.0), (2.0, 225.0), (3.0, 4.0)],
+            )],
+            log_y: true,
+        };
+        let svg = panels("x", &[p], 1);
+        assert!(svg.contains("cost (log)"), "{svg}");
+        assert!(svg.contains(">1000<") && svg.contains(">200<"), "{svg}");
+        let q = Panel {
+            title: "t".into(),
+            x_label: "t".into(),
+            y_label: "z".into(),
+            series: vec![Series::line("c", vec![(1.0, 3.0), (2.0, 250.0)])],
+            log_y: false,
+        };
+        assert!(!panels("x", &[q], 1).contains("(log)"));
+    }
 }
