@@ -338,6 +338,46 @@ fn viridis(f: f64) -> String {
     )
 }
 
+/// A vertical viridis colour bar at (x, top, height) over the axis (z0, z1, ticks, step):
+/// 64 bands, round ticks with their values, the quantity named beside it.
+fn colour_bar(
+    s: &mut String,
+    (bx, by, bh): (f64, f64, f64),
+    (z0, z1, ticks, step): (f64, f64, &[f64], f64),
+    label: &str,
+) {
+    let bw = 14.0;
+    for k in 0..64 {
+        let f = k as f64 / 64.0;
+        let y = by + bh - (f + 1.0 / 64.0) * bh;
+        let _ = writeln!(
+            s,
+            "<rect x=\"{bx:.1}\" y=\"{y:.2}\" width=\"{bw}\" height=\"{:.2}\" fill=\"{}\"/>",
+            bh / 64.0 + 0.3,
+            viridis(f + 0.5 / 64.0)
+        );
+    }
+    let _ = writeln!(s, "<rect x=\"{bx:.1}\" y=\"{by:.1}\" width=\"{bw}\" height=\"{bh}\" fill=\"none\" stroke=\"#444\"/>");
+    let frac = |v: f64| if z1 > z0 { (v - z0) / (z1 - z0) } else { 0.5 };
+    for &t in ticks {
+        let y = by + bh - frac(t) * bh;
+        let _ = writeln!(
+            s,
+            "<line x1=\"{:.1}\" x2=\"{:.1}\" y1=\"{y:.1}\" y2=\"{y:.1}\" stroke=\"#444\"/>",
+            bx + bw,
+            bx + bw + 4.0
+        );
+        let _ = writeln!(
+            s,
+            "<text x=\"{:.1}\" y=\"{:.1}\">{}</text>",
+            bx + bw + 6.0,
+            y + 4.0,
+            tick(t, step)
+        );
+    }
+    let _ = writeln!(s, "<text x=\"{:.1}\" y=\"{:.1}\" text-anchor=\"middle\" transform=\"rotate(-90 {:.1} {:.1})\">{}</text>", bx + bw + 62.0, by + bh / 2.0, bx + bw + 62.0, by + bh / 2.0, esc(label));
+}
+
 /// A heat map of z over the grid xs × ys (z row-major, y slowest) in viridis, with a
 /// colour bar of `z_label` values and round ticks; the cells of `mask` hatched (with a
 /// legend saying `mask_label`).
@@ -434,36 +474,12 @@ pub fn heatmap(
         esc(x_label)
     );
     let _ = writeln!(s, "<text x=\"{:.1}\" y=\"{:.1}\" text-anchor=\"middle\" transform=\"rotate(-90 {:.1} {:.1})\">{}</text>", ox - 40.0, oy + ph / 2.0, ox - 40.0, oy + ph / 2.0, esc(y_label));
-    // The colour bar: 64 bands from z0 to z1, round ticks, the quantity named.
-    let (bx, bw) = (ox + pw + 18.0, 14.0);
-    for k in 0..64 {
-        let f = k as f64 / 64.0;
-        let y = oy + ph - (f + 1.0 / 64.0) * ph;
-        let _ = writeln!(
-            s,
-            "<rect x=\"{bx:.1}\" y=\"{y:.2}\" width=\"{bw}\" height=\"{:.2}\" fill=\"{}\"/>",
-            ph / 64.0 + 0.3,
-            viridis(f + 0.5 / 64.0)
-        );
-    }
-    let _ = writeln!(s, "<rect x=\"{bx:.1}\" y=\"{oy:.1}\" width=\"{bw}\" height=\"{ph}\" fill=\"none\" stroke=\"#444\"/>");
-    for &t in &zticks {
-        let y = oy + ph - frac(t) * ph;
-        let _ = writeln!(
-            s,
-            "<line x1=\"{:.1}\" x2=\"{:.1}\" y1=\"{y:.1}\" y2=\"{y:.1}\" stroke=\"#444\"/>",
-            bx + bw,
-            bx + bw + 4.0
-        );
-        let _ = writeln!(
-            s,
-            "<text x=\"{:.1}\" y=\"{:.1}\">{}</text>",
-            bx + bw + 6.0,
-            y + 4.0,
-            tick(t, zstep)
-        );
-    }
-    let _ = writeln!(s, "<text x=\"{:.1}\" y=\"{:.1}\" text-anchor=\"middle\" transform=\"rotate(-90 {:.1} {:.1})\">{}</text>", bx + bw + 62.0, oy + ph / 2.0, bx + bw + 62.0, oy + ph / 2.0, esc(z_label));
+    colour_bar(
+        &mut s,
+        (ox + pw + 18.0, oy, ph),
+        (z0, z1, &zticks, zstep),
+        z_label,
+    );
     if let Some((_, label)) = mask {
         let ly = oy + ph + 44.0;
         let _ = writeln!(s, "<rect x=\"{ox:.1}\" y=\"{:.1}\" width=\"16\" height=\"10\" fill=\"#888\"/><rect x=\"{ox:.1}\" y=\"{:.1}\" width=\"16\" height=\"10\" fill=\"url(#hatch)\"/>", ly - 9.0, ly - 9.0);
@@ -620,35 +636,11 @@ pub fn surface3d(
         }
         s += &label(outward(at(0.0), 30.0), name, "middle");
     }
-    // The colour bar, as the heat map's.
-    let (bx, by, bw, bh) = (w - 110.0, 50.0, 14.0, PH * 1.4);
-    for k in 0..64 {
-        let f = k as f64 / 64.0;
-        let y = by + bh - (f + 1.0 / 64.0) * bh;
-        let _ = writeln!(
-            s,
-            "<rect x=\"{bx:.1}\" y=\"{y:.2}\" width=\"{bw}\" height=\"{:.2}\" fill=\"{}\"/>",
-            bh / 64.0 + 0.3,
-            viridis(f + 0.5 / 64.0)
-        );
-    }
-    let _ = writeln!(s, "<rect x=\"{bx:.1}\" y=\"{by:.1}\" width=\"{bw}\" height=\"{bh}\" fill=\"none\" stroke=\"#444\"/>");
-    for &t in &zticks {
-        let y = by + bh - frac(t) * bh;
-        let _ = writeln!(
-            s,
-            "<text x=\"{:.1}\" y=\"{:.1}\">{}</text>",
-            bx + bw + 6.0,
-            y + 4.0,
-            tick(t, zstep)
-        );
-    }
-    let _ = writeln!(
-        s,
-        "<text x=\"{:.1}\" y=\"{:.1}\" text-anchor=\"middle\">{}</text>",
-        bx + bw / 2.0,
-        by + bh + 18.0,
-        esc(z_label)
+    colour_bar(
+        &mut s,
+        (w - 110.0, 50.0, PH * 1.4),
+        (z0, z1, &zticks, zstep),
+        z_label,
     );
     if let Some((m, text)) = mask {
         let share = 100.0 * m.iter().filter(|b| **b).count() as f64 / m.len().max(1) as f64;
