@@ -378,9 +378,57 @@ fn colour_bar(
     let _ = writeln!(s, "<text x=\"{:.1}\" y=\"{:.1}\" text-anchor=\"middle\" transform=\"rotate(-90 {:.1} {:.1})\">{}</text>", bx + bw + 62.0, by + bh / 2.0, bx + bw + 62.0, by + bh / 2.0, esc(label));
 }
 
-/// A heat map of z over the grid xs × ys (z row-major, y slowest) in viridis, with a
-/// colour bar of `z_label` values and round ticks; the cells of `mask` hatched (with a
-/// legend saying `mask_label`).
+/// Contour lines of z (nx × ny, row-major, y slowest) at each `level` strictly inside its
+/// range, by marching squares with linear interpolation along cell edges; `at(i, j)` maps
+/// a (fractional) grid position to the page. Drawn thin and white over the colours, so the
+/// levels of the colour bar can be followed across the map.
+fn contours(
+    s: &mut String,
+    nx: usize,
+    ny: usize,
+    z: &[f64],
+    levels: &[f64],
+    at: impl Fn(f64, f64) -> (f64, f64),
+) {
+    let mut d = String::new();
+    for &level in levels {
+        for j in 0..ny.saturating_sub(1) {
+            for i in 0..nx.saturating_sub(1) {
+                // Corners counter-clockwise from (i, j), and the edges between them.
+                let c = [(i, j), (i + 1, j), (i + 1, j + 1), (i, j + 1)];
+                let v = c.map(|(a, b)| z[b * nx + a]);
+                let mut cross = Vec::with_capacity(4);
+                for e in 0..4 {
+                    let (p, q) = (e, (e + 1) % 4);
+                    if (v[p] > level) != (v[q] > level) {
+                        let t = (level - v[p]) / (v[q] - v[p]);
+                        let (a, b) = (c[p].0 as f64, c[p].1 as f64);
+                        let (a2, b2) = (c[q].0 as f64, c[q].1 as f64);
+                        cross.push(at(a + t * (a2 - a), b + t * (b2 - b)));
+                    }
+                }
+                for pair in cross.chunks_exact(2) {
+                    let _ = write!(
+                        d,
+                        "M{:.1},{:.1}L{:.1},{:.1}",
+                        pair[0].0, pair[0].1, pair[1].0, pair[1].1
+                    );
+                }
+            }
+        }
+    }
+    if !d.is_empty() {
+        let _ = writeln!(
+            s,
+            "<path d=\"{d}\" fill=\"none\" stroke=\"#fff\" stroke-opacity=\"0.75\" stroke-width=\"0.8\"/>"
+        );
+    }
+}
+
+/// A heat map of z over the grid xs × ys (z row-major, y slowest) in viridis, with
+/// contour lines at the colour bar's ticks (the contour view), a colour bar of `z_label`
+/// values and round ticks; the cells of `mask` hatched (with a legend saying
+/// `mask_label`).
 #[allow(clippy::too_many_arguments)]
 pub fn heatmap(
     title: &str,
@@ -421,6 +469,9 @@ pub fn heatmap(
             let _ = writeln!(s, "<rect x=\"{x:.1}\" y=\"{y:.1}\" width=\"{:.2}\" height=\"{:.2}\" fill=\"{fill}\"/>", cw + 0.3, ch + 0.3);
         }
     }
+    contours(&mut s, xs.len(), ys.len(), z, &zticks, |i, j| {
+        (ox + (i + 0.5) * cw, oy + ph - (j + 0.5) * ch)
+    });
     let mut masked = 0usize;
     if let Some((m, _)) = mask {
         for j in 0..ys.len() {
@@ -676,6 +727,20 @@ mod tests {
             t,
             [1.0, 2.0, 5.0, 10.0, 20.0, 50.0, 100.0, 200.0, 500.0, 1000.0]
         );
+    }
+
+    #[test]
+    fn contours_of_a_plane_are_straight() {
+        // z = i on a 3 × 3 grid: the 0.5 level is the line i = 0.5, one segment per row of
+        // cells; a level outside the range draws nothing.
+        let z = [0.0, 1.0, 2.0, 0.0, 1.0, 2.0, 0.0, 1.0, 2.0];
+        let mut s = String::new();
+        contours(&mut s, 3, 3, &z, &[0.5, 5.0], |i, j| (i, j));
+        assert_eq!(s.matches('M').count(), 2, "{s}");
+        assert!(s.contains("M0.5,0.0L0.5,1.0M0.5,1.0L0.5,2.0"), "{s}");
+        let mut none = String::new();
+        contours(&mut none, 3, 3, &z, &[5.0], |i, j| (i, j));
+        assert!(none.is_empty());
     }
 
     #[test]
