@@ -9,6 +9,7 @@ pub mod html;
 pub mod markdown;
 pub mod plots;
 pub mod svg;
+pub mod svg3d;
 pub mod text;
 
 use std::path::{Path, PathBuf};

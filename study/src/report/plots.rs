@@ -7,7 +7,8 @@ use anfis::design::{root_locus, DesignReport};
 use anfis::fis::{Evaluator, Fis};
 use anfis::quad::{idx, Flight};
 
-use super::svg::{heatmap, panels, surface3d, Panel, Series};
+use super::svg::{heatmap, panels, Panel, Series};
+use super::svg3d::surface3d;
 use crate::pipeline::Outcome;
 
 /// Degrees per radian.
