@@ -89,58 +89,16 @@ fn ardupilot_log_reads_and_its_pid_replay_is_measured() {
     }
 }
 
-/// Least squares of u on [e, i, dw, 1] from `train`, its R² on `check`.
+/// Least squares of u on [e, i, dw, 1] from `train` (the core's linear baseline), its R²
+/// on `check`.
 fn linear_r2(train: &Path, check: &Path) -> f64 {
-    let read = |p: &Path| -> Vec<[f64; 4]> {
-        std::fs::read_to_string(p)
-            .unwrap()
-            .lines()
-            .skip(1)
-            .map(|l| {
-                let v: Vec<f64> = l.split(',').map(|x| x.parse().unwrap()).collect();
-                [v[0], v[1], v[2], v[3]]
-            })
-            .collect()
-    };
-    let (tr, te) = (read(train), read(check));
-    let mut a = [[0.0; 4]; 4];
-    let mut b = [0.0; 4];
-    for r in &tr {
-        let x = [r[0], r[1], r[2], 1.0];
-        for i in 0..4 {
-            for j in 0..4 {
-                a[i][j] += x[i] * x[j];
-            }
-            b[i] += x[i] * r[3];
-        }
-    }
-    // Gaussian elimination with partial pivoting on the 4×4 normal equations.
-    for c in 0..4 {
-        let p = (c..4)
-            .max_by(|&i, &j| a[i][c].abs().total_cmp(&a[j][c].abs()))
-            .unwrap();
-        a.swap(c, p);
-        b.swap(c, p);
-        for r in c + 1..4 {
-            let f = a[r][c] / a[c][c];
-            for k in c..4 {
-                a[r][k] -= f * a[c][k];
-            }
-            b[r] -= f * b[c];
-        }
-    }
-    let mut th = [0.0; 4];
-    for c in (0..4).rev() {
-        th[c] = (b[c] - (c + 1..4).map(|k| a[c][k] * th[k]).sum::<f64>()) / a[c][c];
-    }
-    let mean = te.iter().map(|r| r[3]).sum::<f64>() / te.len() as f64;
-    let (mut res, mut tot) = (0.0, 0.0);
-    for r in &te {
-        let p = th[0] * r[0] + th[1] * r[1] + th[2] * r[2] + th[3];
-        res += (r[3] - p).powi(2);
-        tot += (r[3] - mean).powi(2);
-    }
-    1.0 - res / tot
+    use anfis::job::logdata::{linear_eval, linear_fit};
+    let theta = linear_fit(&anfis::train::Dataset::read(train).unwrap()).unwrap();
+    let te = anfis::train::Dataset::read(check).unwrap();
+    let pred: Vec<f64> = (0..te.rows())
+        .map(|j| linear_eval(&theta, te.row(j)))
+        .collect();
+    anfis::flightlog::rate::fit(&te.y, &pred, &vec![true; te.rows()]).r2
 }
 
 #[test]

@@ -6,7 +6,7 @@ use std::path::{Path, PathBuf};
 use std::sync::Mutex;
 
 use anfis::fis::{Evaluator, Fis};
-use anfis::format::model::{Model, Provenance};
+use anfis::format::model::Provenance;
 use anfis_codegen::{Options, Source};
 use numpy::ndarray::Array2;
 use numpy::{IntoPyArray, PyUntypedArrayMethods};
@@ -244,17 +244,13 @@ impl PyFis {
             .transpose()?;
         let variant = anfis_study::firmware::variant_of(variant, precision, lut_size, lut_error)
             .map_err(to_py)?;
-        let model = Model {
-            fis: self.fis.clone(),
-            provenance: None,
-            warnings: Vec::new(),
-        };
         let src = self.source();
         let label = PathBuf::from(&src.file);
         let opts = Options {
             lang,
             variant,
-            name: name.unwrap_or_else(|| anfis_study::firmware::default_name(&model, &label, None)),
+            // `anfis codegen`'s default: the system's name made a C identifier.
+            name: name.unwrap_or_else(|| anfis_codegen::names::c_identifier(&self.fis.name)),
             controller: None,
         };
         let fis = &self.fis;

@@ -7,9 +7,10 @@
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
-use anfis::flightlog::rate::{fit, Fit, RateAxis, Segment};
+use anfis::flightlog::rate::{fit, Fit, RateAxis, RateLog, Segment};
 use anfis::job::logdata::{
-    collect_log, linear_eval, linear_fit, replay_log, LogCollect, LogManifest, ReplayController,
+    collect_loaded, linear_eval, linear_fit, load, model_outputs, replay_loaded, LogCollect,
+    LogManifest, ReplayController,
 };
 use anfis::job::TrainJob;
 use anfis::train::{CheckedTrain, Dataset, TrainSpec};
@@ -119,6 +120,9 @@ pub struct LogOutcome {
     pub axes: BTreeMap<String, AxisResult>,
     /// The generated C files.
     pub generated: Vec<PathBuf>,
+    /// The log's rate loops, for the plot (not in report.json).
+    #[serde(skip)]
+    pub rates: RateLog,
 }
 
 fn rows_of(data: &Dataset) -> impl Iterator<Item = &[f64]> {
@@ -141,7 +145,8 @@ pub fn run_log(
         split: Some(cfg.split),
         out_dir: &data_dir,
     };
-    let (manifest, _) = collect_log(&job)?;
+    let loaded = load(&cfg.log, &axes, Segment::Airborne)?;
+    let (manifest, _) = collect_loaded(&job, &loaded)?;
     log(&format!(
         "collect: {} rows per axis from {}",
         manifest.axes.values().map(|a| a.rows).max().unwrap_or(0),
@@ -185,15 +190,13 @@ pub fn run_log(
         generated.extend(files);
         trained.insert(name, t);
     }
-    let vehicle = replay_log(
-        &cfg.log,
-        &axes,
-        &ReplayController::Vehicle(log_autopilot(&manifest)),
+    let vehicle = replay_loaded(
+        &loaded,
+        &ReplayController::Vehicle(loaded.flight.autopilot),
         cfg.split,
     )?;
-    let models_fit = replay_log(
-        &cfg.log,
-        &axes,
+    let models_fit = replay_loaded(
+        &loaded,
         &ReplayController::Models(models.clone()),
         cfg.split,
     )?;
@@ -225,15 +228,8 @@ pub fn run_log(
         manifest,
         axes: results,
         generated,
+        rates: loaded.rates,
     })
-}
-
-fn log_autopilot(m: &LogManifest) -> anfis::flightlog::Autopilot {
-    if m.autopilot == "px4" {
-        anfis::flightlog::Autopilot::Px4
-    } else {
-        anfis::flightlog::Autopilot::ArduPilot
-    }
 }
 
 /// `report.md`, `report.html`, `report.json` and `plots/rate_fit.svg` of a log pipeline.
@@ -269,8 +265,7 @@ pub fn report(o: &LogOutcome, cfg: &CheckedLogPipeline, out_dir: &Path) -> crate
         );
     }
     md += "\nThe vehicle's own PID is replayed with the gains in the log's parameters: a high R² there validates the import. ANFIS and the linear fit see the same columns (e, i, dw); the models are in `models/`, their C in `generated/`.\n\n![logged and replayed output](plots/rate_fit.svg)\n";
-    let axes: Vec<RateAxis> = RateAxis::ALL.iter().map(|a| a.0).collect();
-    let plots = replay_plot(&cfg.log, &axes, cfg.split, Some(&out_dir.join("models")))?;
+    let plots = replay_plot(&o.rates, cfg.split, Some(&out_dir.join("models")))?;
     let json =
         serde_json::to_string_pretty(o).map_err(|e| anfis::Error::Numeric(e.to_string()))? + "\n";
     let dir = out_dir.join("plots");
@@ -292,32 +287,18 @@ pub fn report(o: &LogOutcome, cfg: &CheckedLogPipeline, out_dir: &Path) -> crate
 /// Logged output, the vehicle's PID and (with `models`, a directory of
 /// `rate_<axis>.json`) the trained models over the airborne rows after fraction `from`,
 /// one panel per axis: what `replay --plots` and the log pipeline's report draw.
-pub fn replay_plot(
-    log_path: &Path,
-    axes: &[RateAxis],
-    from: f64,
-    models: Option<&Path>,
-) -> crate::Result<String> {
-    let log = anfis::flightlog::read(log_path)?;
-    let r = anfis::flightlog::rate::extract(log_path, &log, axes, Segment::Airborne)?;
+pub fn replay_plot(rates: &RateLog, from: f64, models: Option<&Path>) -> crate::Result<String> {
     let mut ps = Vec::new();
-    for (ax, rows) in &r.axes {
-        let kept: Vec<usize> = (0..rows.t.len()).filter(|&k| rows.keep[k]).collect();
-        let held = &kept[(kept.len() as f64 * from).floor() as usize..];
+    for (ax, rows) in &rates.axes {
+        let held = rows.kept_after(from);
         let pts =
             |f: &dyn Fn(usize) -> f64| held.iter().map(|&k| (rows.t[k], f(k))).collect::<Vec<_>>();
         let mut pid = Series::line("vehicle PID", pts(&|k| rows.replay[k]));
         pid.dashed = true;
         let mut series = vec![Series::line("logged", pts(&|k| rows.u[k])), pid];
         if let Some(dir) = models {
-            let fis = anfis::format::read_fis(&dir.join(format!("rate_{}.json", ax.name())))?;
-            let mut ev = anfis::fis::Evaluator::new(&fis);
-            series.push(Series::line(
-                "ANFIS",
-                held.iter()
-                    .map(|&k| (rows.t[k], ev.eval(&[rows.e[k], rows.i[k], rows.dw[k]])))
-                    .collect(),
-            ));
+            let y = model_outputs(dir, *ax, rows)?;
+            series.push(Series::line("ANFIS", pts(&|k| y[k])));
         }
         ps.push(Panel {
             log_y: false,

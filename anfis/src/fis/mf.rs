@@ -127,6 +127,25 @@ fn sig(a: f64, c: f64, x: f64) -> f64 {
     1.0 / (1.0 + (-a * (x - c)).exp())
 }
 
+/// gbellmf's ∂μ/∂(a, b, c) at x, given t² = ((x − c)/a)² ≠ 0, μ and tb = (t²)ᵇ: with
+/// ∂μ/∂tb = −μ², ∂tb/∂a = −2b·tb/a, ∂tb/∂b = tb·ln t², ∂tb/∂c = −2b·tb/(x − c).
+#[inline]
+fn gbell_grad(p: &[f64], x: f64, t2: f64, mu: f64, tb: f64, out: &mut [f64; 4]) {
+    let (a, b, c) = (p[0], p[1], p[2]);
+    let dy_dtb = -mu * mu;
+    out[0] = dy_dtb * (-2.0 * b * tb / a);
+    out[1] = dy_dtb * (tb * t2.ln());
+    out[2] = dy_dtb * (-2.0 * b * tb / (x - c));
+}
+
+/// gaussmf's ∂μ/∂(σ, c) at x given μ: μ·d²/σ³ and μ·d/σ², d = x − c.
+#[inline]
+fn gauss_grad(s: f64, c: f64, x: f64, mu: f64, out: &mut [f64; 4]) {
+    let d = x - c;
+    out[0] = mu * d * d / (s * s * s);
+    out[1] = mu * d / (s * s);
+}
+
 #[inline]
 fn gauss(s: f64, c: f64, x: f64) -> f64 {
     let t = (x - c) / s;
@@ -306,29 +325,18 @@ impl Mf {
     /// (μ is exactly what [`Mf::grad`] would recompute).
     #[inline]
     pub fn grad_aux(&self, x: f64, mu: f64, aux: f64, out: &mut [f64; 4]) {
-        if self.kind == MfKind::Gauss {
-            // As in `grad`, with μ given instead of a second exp.
-            *out = [0.0; 4];
-            let (s, d) = (self.p[0], x - self.p[1]);
-            out[0] = mu * d * d / (s * s * s);
-            out[1] = mu * d / (s * s);
-            return;
-        }
-        if self.kind != MfKind::GBell {
-            return self.grad(x, out);
-        }
         *out = [0.0; 4];
-        let (a, b, c) = (self.p[0], self.p[1], self.p[2]);
-        let t = (x - c) / a;
-        let t2 = t * t;
-        if t2 == 0.0 {
-            return;
+        let p = &self.p;
+        match self.kind {
+            MfKind::Gauss => gauss_grad(p[0], p[1], x, mu, out),
+            MfKind::GBell => {
+                let t = (x - p[2]) / p[0];
+                if t * t != 0.0 {
+                    gbell_grad(p, x, t * t, mu, aux, out);
+                }
+            }
+            _ => self.grad(x, out),
         }
-        let tb = aux;
-        let dy_dtb = -mu * mu;
-        out[0] = dy_dtb * (-2.0 * b * tb / a);
-        out[1] = dy_dtb * (tb * t2.ln());
-        out[2] = dy_dtb * (-2.0 * b * tb / (x - c));
     }
 
     /// ∂μ/∂pₖ at x for each parameter, written to `out[..n_params]`.
@@ -337,27 +345,15 @@ impl Mf {
         let p = &self.p;
         match self.kind {
             MfKind::GBell => {
-                let (a, b, c) = (p[0], p[1], p[2]);
-                let t = (x - c) / a;
+                let t = (x - p[2]) / p[0];
                 let t2 = t * t;
                 if t2 == 0.0 {
                     return; // flat top: every derivative is 0 (b > 0)
                 }
-                let tb = if b == 2.0 { t2 * t2 } else { t2.powf(b) };
-                let y = 1.0 / (1.0 + tb);
-                let dy_dtb = -y * y;
-                // tb = (t²)^b: ∂/∂a = 2b·tb/a·(−1), ∂/∂c = −2b·tb/(x−c), ∂/∂b = tb·ln t².
-                out[0] = dy_dtb * (-2.0 * b * tb / a);
-                out[1] = dy_dtb * (tb * t2.ln());
-                out[2] = dy_dtb * (-2.0 * b * tb / (x - c));
+                let tb = if p[1] == 2.0 { t2 * t2 } else { t2.powf(p[1]) };
+                gbell_grad(p, x, t2, 1.0 / (1.0 + tb), tb, out);
             }
-            MfKind::Gauss => {
-                let (s, c) = (p[0], p[1]);
-                let y = gauss(s, c, x);
-                let d = x - c;
-                out[0] = y * d * d / (s * s * s);
-                out[1] = y * d / (s * s);
-            }
+            MfKind::Gauss => gauss_grad(p[0], p[1], x, gauss(p[0], p[1], x), out),
             MfKind::Gauss2 => {
                 let l = if x >= p[1] { 1.0 } else { gauss(p[0], p[1], x) };
                 let r = if x <= p[3] { 1.0 } else { gauss(p[2], p[3], x) };

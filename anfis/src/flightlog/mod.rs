@@ -98,11 +98,15 @@ impl FlightLog {
 
 /// Reads a ULog (`ULog` magic) or DataFlash (`0xA3 0x95` message headers) file.
 pub fn read(path: &Path) -> Result<FlightLog> {
-    let bytes = crate::io::read_bytes(path)?;
+    parse(path, &crate::io::read_bytes(path)?)
+}
+
+/// [`read`] of a file's bytes already in memory (`path` names it in messages).
+pub fn parse(path: &Path, bytes: &[u8]) -> Result<FlightLog> {
     if bytes.starts_with(ulog::MAGIC) {
-        ulog::parse(path, &bytes)
+        ulog::parse(path, bytes)
     } else if bytes.starts_with(&dataflash::HEAD) {
-        dataflash::parse(path, &bytes)
+        dataflash::parse(path, bytes)
     } else {
         Err(Error::file(
             path,

@@ -135,6 +135,24 @@ pub struct AxisRows {
     pub keep: Vec<bool>,
 }
 
+impl AxisRows {
+    /// The rows in the segment asked for, in log order.
+    pub fn kept(&self) -> Vec<usize> {
+        (0..self.t.len()).filter(|&k| self.keep[k]).collect()
+    }
+
+    /// The kept rows after fraction `from` of them (the chronological split's second part).
+    pub fn kept_after(&self, from: f64) -> Vec<usize> {
+        let kept = self.kept();
+        kept[split_point(kept.len(), from)..].to_vec()
+    }
+}
+
+/// Where fraction `f` of `n` chronological rows ends: the first row of the second part.
+pub fn split_point(n: usize, f: f64) -> usize {
+    ((n as f64 * f).floor() as usize).min(n)
+}
+
 /// A log's rate loops.
 #[derive(Debug, Clone, PartialEq)]
 pub struct RateLog {

@@ -10,8 +10,10 @@ use std::path::{Path, PathBuf};
 use serde::Serialize;
 
 use crate::error::{Error, Result};
-use crate::flightlog::rate::{extract, fit, AxisRows, Fit, RateAxis, RateLog, Segment};
-use crate::flightlog::{read, Autopilot, FlightLog};
+use crate::flightlog::rate::{
+    extract, fit, split_point, AxisRows, Fit, RateAxis, RateLog, Segment,
+};
+use crate::flightlog::{parse, Autopilot, FlightLog};
 
 /// The CSV header of every rate file: the controller's inputs, then its output.
 pub const RATE_COLUMNS: [&str; 4] = ["e", "i", "dw", "u"];
@@ -117,16 +119,34 @@ pub struct LogCollect<'a> {
     pub out_dir: &'a Path,
 }
 
-/// Reads the log and its rate loops (a checked split), the first step of both jobs.
-fn load(log: &Path, axes: &[RateAxis], segment: Segment) -> Result<(FlightLog, RateLog)> {
-    let l = read(log)?;
-    let r = extract(log, &l, axes, segment)?;
-    Ok((l, r))
+/// A flight log read once: its topics, its rate loops on a segment, and its SHA-256.
+#[derive(Debug, Clone, PartialEq)]
+pub struct LoadedLog {
+    /// The log file.
+    pub path: PathBuf,
+    /// What the log holds.
+    pub flight: FlightLog,
+    /// Its rate loops.
+    pub rates: RateLog,
+    /// The file's SHA-256.
+    pub sha256: String,
 }
 
-/// Writes `rate_<axis>.csv` (and with a split `.train.csv` / `.check.csv`) per axis and
-/// `manifest.json` last, as one set; returns the manifest and the files.
-pub fn collect_log(job: &LogCollect) -> Result<(LogManifest, Vec<PathBuf>)> {
+/// Reads `log` once and takes its rate loops on `segment`: the first step of every job
+/// here, shared by the log pipeline's stages.
+pub fn load(log: &Path, axes: &[RateAxis], segment: Segment) -> Result<LoadedLog> {
+    let bytes = crate::io::read_bytes(log)?;
+    let flight = parse(log, &bytes)?;
+    let rates = extract(log, &flight, axes, segment)?;
+    Ok(LoadedLog {
+        path: log.to_path_buf(),
+        flight,
+        rates,
+        sha256: crate::io::sha256_hex(&bytes),
+    })
+}
+
+fn check_collect(job: &LogCollect) -> Result<()> {
     if let Some(f) = job.split {
         if !(f > 0.0 && f < 1.0) {
             return Err(Error::at(
@@ -135,19 +155,34 @@ pub fn collect_log(job: &LogCollect) -> Result<(LogManifest, Vec<PathBuf>)> {
             ));
         }
     }
-    crate::io::check_output_dir(job.out_dir)?;
-    let (l, r) = load(job.log, &job.axes, job.segment)?;
-    let bytes = crate::io::read_bytes(job.log)?;
+    crate::io::check_output_dir(job.out_dir)
+}
+
+/// Writes `rate_<axis>.csv` (and with a split `.train.csv` / `.check.csv`) per axis and
+/// `manifest.json` last, as one set; returns the manifest and the files.
+pub fn collect_log(job: &LogCollect) -> Result<(LogManifest, Vec<PathBuf>)> {
+    check_collect(job)?;
+    write_collection(job, &load(job.log, &job.axes, job.segment)?)
+}
+
+/// [`collect_log`] of a log already loaded (its segment and axes, not the job's).
+pub fn collect_loaded(job: &LogCollect, log: &LoadedLog) -> Result<(LogManifest, Vec<PathBuf>)> {
+    check_collect(job)?;
+    write_collection(job, log)
+}
+
+fn write_collection(job: &LogCollect, log: &LoadedLog) -> Result<(LogManifest, Vec<PathBuf>)> {
+    let (l, r) = (&log.flight, &log.rates);
     let mut files: Vec<(PathBuf, String)> = Vec::new();
     let mut axes = BTreeMap::new();
     for (ax, rows) in &r.axes {
-        let kept: Vec<usize> = (0..rows.t.len()).filter(|&k| rows.keep[k]).collect();
+        let kept = rows.kept();
         let name = ax.name();
         files.push((
             job.out_dir.join(format!("rate_{name}.csv")),
             csv(rows, &kept),
         ));
-        let cut = job.split.map(|f| (kept.len() as f64 * f).floor() as usize);
+        let cut = job.split.map(|f| split_point(kept.len(), f));
         if let Some(c) = cut {
             files.push((
                 job.out_dir.join(format!("rate_{name}.train.csv")),
@@ -169,7 +204,7 @@ pub fn collect_log(job: &LogCollect) -> Result<(LogManifest, Vec<PathBuf>)> {
             },
         );
     }
-    let (vehicle, firmware) = identity(&l);
+    let (vehicle, firmware) = identity(l);
     let manifest = LogManifest {
         tool: "anfis",
         version: crate::VERSION,
@@ -178,7 +213,7 @@ pub fn collect_log(job: &LogCollect) -> Result<(LogManifest, Vec<PathBuf>)> {
             .file_name()
             .map(|f| f.to_string_lossy().into_owned())
             .unwrap_or_default(),
-        sha256: crate::io::sha256_hex(&bytes),
+        sha256: log.sha256.clone(),
         autopilot: l.autopilot.name(),
         vehicle,
         firmware,
@@ -230,6 +265,14 @@ pub struct ReplayReport {
     pub axes: BTreeMap<String, Fit>,
 }
 
+fn check_from(from: f64) -> Result<()> {
+    if (0.0..1.0).contains(&from) {
+        Ok(())
+    } else {
+        Err(Error::at("from", format!("must be in [0, 1), got {from}")))
+    }
+}
+
 /// Replays `controller` on the log's airborne rows after fraction `from` of them.
 pub fn replay_log(
     log: &Path,
@@ -237,16 +280,50 @@ pub fn replay_log(
     controller: &ReplayController,
     from: f64,
 ) -> Result<ReplayReport> {
-    if !(0.0..1.0).contains(&from) {
-        return Err(Error::at("from", format!("must be in [0, 1), got {from}")));
+    Ok(replay_keeping_log(log, axes, controller, from)?.0)
+}
+
+/// [`replay_log`], returning the loaded log too (for a plot of the same rows).
+pub fn replay_keeping_log(
+    log: &Path,
+    axes: &[RateAxis],
+    controller: &ReplayController,
+    from: f64,
+) -> Result<(ReplayReport, LoadedLog)> {
+    check_from(from)?;
+    let loaded = load(log, axes, Segment::Airborne)?;
+    Ok((replay_loaded(&loaded, controller, from)?, loaded))
+}
+
+/// The trained model `rate_<axis>.json` of `dir` on every row of `rows` (inputs e, i, dw).
+pub fn model_outputs(dir: &Path, axis: RateAxis, rows: &AxisRows) -> Result<Vec<f64>> {
+    let path = dir.join(format!("rate_{}.json", axis.name()));
+    let fis = crate::format::read_fis(&path)?;
+    if fis.n_inputs() != 3 {
+        return Err(Error::file(
+            &path,
+            None,
+            format!("has {} inputs; a rate model takes e, i, dw", fis.n_inputs()),
+        ));
     }
-    let (l, r) = load(log, axes, Segment::Airborne)?;
+    let mut ev = crate::fis::Evaluator::new(&fis);
+    Ok((0..rows.t.len())
+        .map(|k| ev.eval(&[rows.e[k], rows.i[k], rows.dw[k]]))
+        .collect())
+}
+
+/// [`replay_log`] of a log already loaded (its airborne segment).
+pub fn replay_loaded(
+    log: &LoadedLog,
+    controller: &ReplayController,
+    from: f64,
+) -> Result<ReplayReport> {
+    check_from(from)?;
+    let (l, r) = (&log.flight, &log.rates);
     let mut out = BTreeMap::new();
     for (ax, rows) in &r.axes {
-        let kept: Vec<usize> = (0..rows.t.len()).filter(|&k| rows.keep[k]).collect();
-        let start = (kept.len() as f64 * from).floor() as usize;
         let mut keep = vec![false; rows.t.len()];
-        for &k in &kept[start..] {
+        for k in rows.kept_after(from) {
             keep[k] = true;
         }
         let y_hat = match controller {
@@ -257,31 +334,18 @@ pub fn replay_log(
                     format!(
                         "{} is not the autopilot that wrote {} ({})",
                         a.name(),
-                        log.display(),
+                        log.path.display(),
                         l.autopilot.name()
                     ),
                 ))
             }
-            ReplayController::Models(dir) => {
-                let path = dir.join(format!("rate_{}.json", ax.name()));
-                let fis = crate::format::read_fis(&path)?;
-                if fis.n_inputs() != 3 {
-                    return Err(Error::file(
-                        &path,
-                        None,
-                        format!("has {} inputs; a rate model takes e, i, dw", fis.n_inputs()),
-                    ));
-                }
-                let mut ev = crate::fis::Evaluator::new(&fis);
-                (0..rows.t.len())
-                    .map(|k| ev.eval(&[rows.e[k], rows.i[k], rows.dw[k]]))
-                    .collect()
-            }
+            ReplayController::Models(dir) => model_outputs(dir, *ax, rows)?,
         };
         out.insert(ax.name().to_string(), fit(&rows.u, &y_hat, &keep));
     }
     Ok(ReplayReport {
         log: log
+            .path
             .file_name()
             .map(|f| f.to_string_lossy().into_owned())
             .unwrap_or_default(),

@@ -2,7 +2,7 @@
 
 use anfis::flightlog::rate::RateAxis;
 use anfis::flightlog::Autopilot;
-use anfis::job::logdata::{replay_log, ReplayController};
+use anfis::job::logdata::{replay_keeping_log, ReplayController};
 
 use crate::args::ReplayArgs;
 
@@ -24,14 +24,14 @@ pub fn run(a: ReplayArgs) -> anyhow::Result<()> {
             .into())
         }
     };
-    let r = replay_log(&a.log, &axes, &controller, a.from)
+    let (r, log) = replay_keeping_log(&a.log, &axes, &controller, a.from)
         .map_err(|e| e.as_flag(crate::parse::flag_of))?;
     if let Some(dir) = &a.plots {
         let models = match &controller {
             ReplayController::Models(d) => Some(d.as_path()),
             ReplayController::Vehicle(_) => None,
         };
-        let svg = anfis_study::logpipeline::replay_plot(&a.log, &axes, a.from, models)?;
+        let svg = anfis_study::logpipeline::replay_plot(&log.rates, a.from, models)?;
         anfis::io::output_dir(dir)?;
         anfis::io::write_atomic(&dir.join("replay.svg"), svg.as_bytes())?;
     }
