@@ -170,6 +170,51 @@ fn design_json_reproduces_thesis_figures() {
     assert!((z["peak"].as_f64().unwrap() - 1.12).abs() < 0.005);
 }
 
+/// The width and height in a PNG file's IHDR chunk.
+fn png_size(bytes: &[u8]) -> (u32, u32) {
+    assert!(bytes.starts_with(b"\x89PNG\r\n\x1a\n") && &bytes[12..16] == b"IHDR");
+    let be = |k: usize| u32::from_be_bytes(bytes[k..k + 4].try_into().unwrap());
+    (be(16), be(20))
+}
+
+#[test]
+fn design_plots_come_as_svg_or_png_of_one_size() {
+    let dir = tmpdir("design-plots");
+    let _ = std::fs::remove_dir_all(&dir);
+    let d = dir.to_str().unwrap();
+    for format in ["svg", "png"] {
+        let o = anfis(&["design", "--plots", d, "--plots-format", format]);
+        assert!(o.status.success(), "{}", stderr(&o));
+    }
+    for name in ["root-locus-open", "root-locus-pd"] {
+        let svg = std::fs::read_to_string(dir.join(format!("{name}.svg"))).unwrap();
+        let (w, h) = png_size(&std::fs::read(dir.join(format!("{name}.png"))).unwrap());
+        assert!(
+            svg.starts_with(&format!("<svg width=\"{w}\" height=\"{h}\"")),
+            "{name}"
+        );
+        // Every branch is in the legend, with the axis names.
+        for axis in ["z", "phi", "theta", "psi"] {
+            assert!(
+                svg.contains(&format!("\n{axis}\n</text>")),
+                "{name}: {axis}"
+            );
+        }
+    }
+    // An unknown format is refused before anything is written.
+    let other = dir.join("other");
+    let o = anfis(&[
+        "design",
+        "--plots",
+        other.to_str().unwrap(),
+        "--plots-format",
+        "gif",
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("--plots-format"), "{}", stderr(&o));
+    assert!(!other.exists());
+}
+
 #[test]
 fn design_from_specs_places_poles() {
     let o = anfis(&[

@@ -286,6 +286,37 @@ fn malformed_logs_exit_2_naming_the_offset_and_write_nothing() {
 }
 
 #[test]
+fn replay_plots_in_either_format() {
+    let dir = tmpdir("replay-plots");
+    let _ = std::fs::remove_dir_all(&dir);
+    for format in ["svg", "png"] {
+        let o = anfis(&[
+            "replay",
+            "--log",
+            s(&log("px4/battery_brownout.ulg")),
+            "--loop",
+            "rate",
+            "--controller",
+            "px4",
+            "--plots",
+            s(&dir),
+            "--plots-format",
+            format,
+        ]);
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    }
+    let svg = std::fs::read_to_string(dir.join("replay.svg")).unwrap();
+    let png = std::fs::read(dir.join("replay.png")).unwrap();
+    assert!(png.starts_with(b"\x89PNG\r\n\x1a\n") && &png[12..16] == b"IHDR");
+    let be = |k: usize| u32::from_be_bytes(png[k..k + 4].try_into().unwrap());
+    let size = format!("<svg width=\"{}\" height=\"{}\"", be(16), be(20));
+    assert!(svg.starts_with(&size), "{size}");
+    for text in ["logged", "vehicle PID", "roll", "pitch", "yaw", "t [s]"] {
+        assert!(svg.contains(text), "{text}");
+    }
+}
+
+#[test]
 fn the_pipeline_runs_on_a_log_and_reports_every_figure() {
     let out = tmpdir("log-pipeline");
     let _ = std::fs::remove_dir_all(&out);

@@ -10,6 +10,7 @@ use anfis_codegen::Lang;
 use anfis_study::firmware::autopilot::Autopilot;
 use anfis_study::firmware::FirmwareRun;
 use anfis_study::models::ControllerKind;
+use anfis_study::plot::ImageFormat;
 use clap::builder::TypedValueParser as _;
 use clap::{Args, Parser, Subcommand};
 
@@ -216,6 +217,9 @@ pub struct PipelineArgs {
     /// No progress output.
     #[arg(long)]
     pub quiet: bool,
+    /// The report's plots as svg (inline in report.html) or png (embedded as data).
+    #[arg(long, value_parser = choice(&ImageFormat::ALL), default_value = "svg")]
+    pub plots_format: ImageFormat,
 }
 
 /// `anfis genfis`.
@@ -388,9 +392,12 @@ pub struct DesignArgs {
     /// Print one JSON object instead of the human report.
     #[arg(long)]
     pub json: bool,
-    /// Also write the root loci (uncompensated and with the PD) as SVG into this directory.
+    /// Also write the root loci (uncompensated and with the PD) into this directory.
     #[arg(long)]
     pub plots: Option<PathBuf>,
+    /// The plots' file format.
+    #[arg(long, value_parser = choice(&ImageFormat::ALL), default_value = "svg")]
+    pub plots_format: ImageFormat,
 }
 
 /// `anfis identify`.
@@ -568,9 +575,12 @@ pub struct ReplayArgs {
     /// Compare only after this fraction of the airborne rows (e.g. 0.7: the held-out part).
     #[arg(long, default_value_t = 0.0)]
     pub from: f64,
-    /// Write logged against replayed output over time (replay.svg) into this directory.
+    /// Write logged against replayed output over time (replay.svg or .png) into this directory.
     #[arg(long)]
     pub plots: Option<PathBuf>,
+    /// The plots' file format.
+    #[arg(long, value_parser = choice(&ImageFormat::ALL), default_value = "svg")]
+    pub plots_format: ImageFormat,
     /// Print the fit as one JSON object.
     #[arg(long)]
     pub json: bool,

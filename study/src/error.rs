@@ -22,6 +22,9 @@ pub enum Error {
         /// Why.
         why: anfis_codegen::CodegenError,
     },
+    /// A figure could not be drawn.
+    #[error(transparent)]
+    Plot(#[from] crate::plot::PlotError),
 }
 
 /// Shorthand result type.

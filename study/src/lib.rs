@@ -25,6 +25,7 @@ pub mod flight;
 pub mod logpipeline;
 pub mod models;
 pub mod pipeline;
+pub mod plot;
 pub mod report;
 pub mod sets;
 pub mod simulate;

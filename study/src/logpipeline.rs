@@ -17,7 +17,7 @@ use anfis::train::{CheckedTrain, Dataset, TrainSpec};
 use anfis_codegen::{Lang, Options, Variant};
 use serde::{Deserialize, Serialize};
 
-use crate::report::svg::{panels, Panel, Series};
+use crate::plot::{Figure, ImageFormat, Panel, Series};
 
 /// The `log` section.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -232,8 +232,14 @@ pub fn run_log(
     })
 }
 
-/// `report.md`, `report.html`, `report.json` and `plots/rate_fit.svg` of a log pipeline.
-pub fn report(o: &LogOutcome, cfg: &CheckedLogPipeline, out_dir: &Path) -> crate::Result<()> {
+/// `report.md`, `report.html`, `report.json` and `plots/rate_fit.svg` (or `.png`, by
+/// `format`) of a log pipeline.
+pub fn report(
+    o: &LogOutcome,
+    cfg: &CheckedLogPipeline,
+    out_dir: &Path,
+    format: ImageFormat,
+) -> crate::Result<()> {
     let m = &o.manifest;
     let mut md = format!(
         "# Rate loops from a flight log\n\n`{}` ({}, {}; SHA-256 `{}`), {} segment ({}), controller output logged at {:.0} Hz; first {:.0} % of the airborne rows train, the last {:.0} % are held out.\n\n",
@@ -265,29 +271,30 @@ pub fn report(o: &LogOutcome, cfg: &CheckedLogPipeline, out_dir: &Path) -> crate
         );
     }
     md += "\nThe vehicle's own PID is replayed with the gains in the log's parameters: a high R² there validates the import. ANFIS and the linear fit see the same columns (e, i, dw); the models are in `models/`, their C in `generated/`.\n\n![logged and replayed output](plots/rate_fit.svg)\n";
-    let plots = replay_plot(&o.rates, cfg.split, Some(&out_dir.join("models")))?;
+    let md = crate::report::with_format(&md, format);
+    let figure = replay_plot(&o.rates, cfg.split, Some(&out_dir.join("models")))?;
+    let plots = crate::report::render_all(vec![("rate_fit".into(), figure)], format)?;
     let json =
         serde_json::to_string_pretty(o).map_err(|e| anfis::Error::Numeric(e.to_string()))? + "\n";
     let dir = out_dir.join("plots");
     anfis::io::output_dir(&dir)?;
-    let html = crate::report::html::page(
-        "anfis: rate loops from a flight log",
-        &md,
-        &[("rate_fit.svg".into(), plots.clone())],
-    );
-    let set: Vec<(PathBuf, &[u8])> = vec![
-        (dir.join("rate_fit.svg"), plots.as_bytes()),
+    let html = crate::report::html::page("anfis: rate loops from a flight log", &md, &plots);
+    let mut set: Vec<(PathBuf, &[u8])> = plots
+        .iter()
+        .map(|(name, bytes)| (dir.join(name), &bytes[..]))
+        .collect();
+    set.extend([
         (out_dir.join("report.md"), md.as_bytes()),
         (out_dir.join("report.html"), html.as_bytes()),
         (out_dir.join("report.json"), json.as_bytes()),
-    ];
+    ]);
     Ok(anfis::io::atomic::write_set(&set)?)
 }
 
 /// Logged output, the vehicle's PID and (with `models`, a directory of
 /// `rate_<axis>.json`) the trained models over the airborne rows after fraction `from`,
 /// one panel per axis: what `replay --plots` and the log pipeline's report draw.
-pub fn replay_plot(rates: &RateLog, from: f64, models: Option<&Path>) -> crate::Result<String> {
+pub fn replay_plot(rates: &RateLog, from: f64, models: Option<&Path>) -> crate::Result<Figure> {
     let mut ps = Vec::new();
     for (ax, rows) in &rates.axes {
         let held = rows.kept_after(from);
@@ -300,21 +307,20 @@ pub fn replay_plot(rates: &RateLog, from: f64, models: Option<&Path>) -> crate::
             let y = model_outputs(dir, *ax, rows)?;
             series.push(Series::line("ANFIS", pts(&|k| y[k])));
         }
-        ps.push(Panel {
-            log_y: false,
-            title: format!(
+        ps.push(Panel::new(
+            format!(
                 "{} ({:.0} % of the airborne rows on)",
                 ax.name(),
                 from * 100.0
             ),
-            x_label: "t [s]".into(),
-            y_label: "controller output".into(),
+            "t [s]",
+            "controller output",
             series,
-        });
+        ));
     }
-    Ok(panels(
-        "Rate controller output: logged and replayed",
-        &ps,
-        1,
-    ))
+    Ok(Figure::Panels {
+        title: "Rate controller output: logged and replayed".into(),
+        panels: ps,
+        cols: 1,
+    })
 }

@@ -9,6 +9,7 @@ use anfis::control::ErrorSignals;
 use anfis::fis::Fis;
 use anfis_study::firmware::{AxisSteps, FirmwareError, FirmwareLoader, FirmwareRun, Kind};
 use anfis_study::pipeline::{run, PipelineConfig};
+use anfis_study::plot::ImageFormat;
 use anfis_study::report::{markdown, render};
 
 use crate::{golden, root, tmpdir};
@@ -86,7 +87,7 @@ fn report_of_a_small_pipeline_matches_its_golden() {
     let body = markdown::render(&outcome, false);
     golden("report_small.md", &body);
     // The full report adds only the stage timings, and lists what could not be run.
-    let full = render(&outcome);
+    let full = render(&outcome, ImageFormat::Svg).unwrap();
     assert!(full.markdown.contains("| stage | seconds |"));
     assert!(!body.contains("| stage | seconds |"));
     assert_eq!(
@@ -103,9 +104,69 @@ fn report_of_a_small_pipeline_matches_its_golden() {
     // The plots are a pure function of the report data: two of them, byte for byte.
     for name in ["altitude-surface.svg", "case-1-states.svg"] {
         let (_, svg) = full.plots.iter().find(|(n, _)| n == name).unwrap();
-        golden(&format!("report_small_{name}"), svg);
+        golden(
+            &format!("report_small_{name}"),
+            std::str::from_utf8(svg).unwrap(),
+        );
     }
     html_page(&out, &full);
+    png_report(&outcome, &full);
+}
+
+/// `--plots-format png`: the same figures as PNG files of the SVGs' size, the same bytes
+/// on a second render, linked from the Markdown and embedded in the page as data.
+fn png_report(outcome: &anfis_study::pipeline::Outcome, svg: &anfis_study::report::Report) {
+    let png = render(outcome, ImageFormat::Png).unwrap();
+    assert_eq!(png.plots.len(), svg.plots.len());
+    assert_eq!(
+        png,
+        render(outcome, ImageFormat::Png).unwrap(),
+        "PNG output is deterministic"
+    );
+    for ((pn, pb), (sn, sb)) in png.plots.iter().zip(&svg.plots) {
+        assert_eq!(pn.strip_suffix(".png"), sn.strip_suffix(".svg"));
+        let info = png::Decoder::new(std::io::Cursor::new(&pb[..]))
+            .read_info()
+            .unwrap()
+            .info()
+            .clone();
+        let svg = std::str::from_utf8(sb).unwrap();
+        let size = format!("width=\"{}\" height=\"{}\"", info.width, info.height);
+        assert!(svg.starts_with(&format!("<svg {size}")), "{pn}: {size}");
+    }
+    // Every pixel row is drawn: not a blank image, and text is rasterised (dark pixels).
+    let (_, surface) = png
+        .plots
+        .iter()
+        .find(|(n, _)| n == "altitude-surface.png")
+        .unwrap();
+    let mut reader = png::Decoder::new(std::io::Cursor::new(&surface[..]))
+        .read_info()
+        .unwrap();
+    let mut buf = vec![0; reader.output_buffer_size().unwrap()];
+    reader.next_frame(&mut buf).unwrap();
+    let dark = buf.chunks(3).filter(|p| p.iter().all(|c| *c < 60)).count();
+    let white = buf
+        .chunks(3)
+        .filter(|p| p.iter().all(|c| *c == 255))
+        .count();
+    assert!(
+        dark > 500 && white > buf.len() / 3 / 10,
+        "dark {dark}, white {white}"
+    );
+    let images = png.markdown.matches("](plots/").count();
+    assert_eq!(images, png.markdown.matches(".png)").count());
+    assert_eq!(png.markdown.matches(".svg)").count(), 0);
+    assert_eq!(
+        png.html.matches("<img alt=\"").count(),
+        images,
+        "every plot embedded"
+    );
+    assert_eq!(
+        png.html.matches("src=\"data:image/png;base64,").count(),
+        images
+    );
+    assert!(!png.html.contains("http") && !png.html.contains("<script"));
 }
 
 /// `report.html` is the Markdown as one page: every plot inline, no script, no network;
@@ -123,6 +184,8 @@ fn html_page(out: &Path, full: &anfis_study::report::Report) {
         full.html.matches("http://www.w3.org/2000/svg").count()
     );
     assert!(!full.html.contains("<img") && !full.html.contains("src=\""));
+    // plotters writes no ids: several inline SVGs cannot clash in one page.
+    assert!(!full.html.contains(" id=\""));
     anfis_study::report::write(out, full).unwrap();
     let page = out.join("report.html");
     let Some(browser) = anfis_study::report::browser::chromium() else {

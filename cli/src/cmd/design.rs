@@ -11,15 +11,8 @@ pub fn run(a: DesignArgs) -> anyhow::Result<()> {
     let choices = parse::specs(&a.specs)?;
     let report = design(&plant, &gains, &choices)?;
     if let Some(dir) = &a.plots {
-        std::fs::create_dir_all(dir).map_err(|e| anfis::Error::io(dir, e))?;
-        let files: Vec<(std::path::PathBuf, Vec<u8>)> =
-            anfis_study::report::plots::root_loci(&report)
-                .into_iter()
-                .map(|(name, svg)| (dir.join(name), svg.into_bytes()))
-                .collect();
-        let set: Vec<(std::path::PathBuf, &[u8])> =
-            files.iter().map(|(p, b)| (p.clone(), &b[..])).collect();
-        anfis::io::atomic::write_set(&set)?;
+        let figures = anfis_study::report::plots::root_loci(&report);
+        anfis_study::report::write_figures(dir, figures, a.plots_format)?;
     }
     if a.json {
         let s = DesignSummary {

@@ -23,7 +23,7 @@ fn from_log(a: &PipelineArgs) -> anyhow::Result<()> {
             crate::out::noteln!("pipeline: {line}");
         }
     })?;
-    logpipeline::report(&outcome, &cfg, &a.out_dir)?;
+    logpipeline::report(&outcome, &cfg, &a.out_dir, a.plots_format)?;
     screenshot(a);
     if !quiet {
         crate::out::noteln!(
@@ -47,7 +47,7 @@ pub fn run(a: PipelineArgs) -> anyhow::Result<()> {
             crate::out::noteln!("pipeline: {:<9} {:>7.2} s  {detail}", s.name, s.seconds);
         }
     })?;
-    report::write(&a.out_dir, &report::render(&outcome))?;
+    report::write(&a.out_dir, &report::render(&outcome, a.plots_format)?)?;
     screenshot(&a);
     if !a.quiet {
         crate::out::noteln!(

@@ -31,9 +31,8 @@ pub fn run(a: ReplayArgs) -> anyhow::Result<()> {
             ReplayController::Models(d) => Some(d.as_path()),
             ReplayController::Vehicle(_) => None,
         };
-        let svg = anfis_study::logpipeline::replay_plot(&log.rates, a.from, models)?;
-        anfis::io::output_dir(dir)?;
-        anfis::io::write_atomic(&dir.join("replay.svg"), svg.as_bytes())?;
+        let figure = anfis_study::logpipeline::replay_plot(&log.rates, a.from, models)?;
+        anfis_study::report::write_figures(dir, vec![("replay".into(), figure)], a.plots_format)?;
     }
     if a.json {
         crate::out::outln!("{}", serde_json::to_string_pretty(&r)?);

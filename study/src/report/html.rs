@@ -1,22 +1,21 @@
-//! `report.html`: the report's Markdown as one self-contained page — every plot's SVG
-//! inline, no script, no network, styled for a phone's width too. Raw HTML in the
-//! Markdown (a model or input name can be anything a file says) is written as text.
+//! `report.html`: the report's Markdown as one self-contained page — every plot inline
+//! (SVG as markup, PNG as a data: URI), no script, no network, styled for a phone's width
+//! too. Raw HTML in the Markdown (a model or input name can be anything a file says) is
+//! written as text.
 
+use base64::Engine as _;
 use pulldown_cmark::{html, Event, Options, Parser, Tag};
 
-/// The page for `markdown`, whose images `plots/NAME.svg` are replaced by `plots`' SVG.
-pub fn page(title: &str, markdown: &str, plots: &[(String, String)]) -> String {
-    let mut k = 0usize;
+/// The page for `markdown`, whose images `plots/NAME.svg|png` are replaced by `plots`'
+/// contents (file name, bytes).
+pub fn page(title: &str, markdown: &str, plots: &[(String, Vec<u8>)]) -> String {
     let events = Parser::new_ext(markdown, Options::ENABLE_TABLES).map(|e| match e {
         // Names from user files reach the Markdown: never let them become markup.
         Event::Html(t) | Event::InlineHtml(t) => Event::Text(t),
         Event::Start(Tag::Image { dest_url, .. }) => {
             let name = dest_url.trim_start_matches("plots/");
             match plots.iter().find(|(n, _)| n == name) {
-                Some((_, svg)) => {
-                    k += 1;
-                    Event::InlineHtml(figure(svg, k).into())
-                }
+                Some((n, bytes)) => Event::InlineHtml(figure(n, bytes).into()),
                 None => Event::Text(format!("[missing plot {dest_url}]").into()),
             }
         }
@@ -44,13 +43,18 @@ pub fn page(title: &str, markdown: &str, plots: &[(String, String)]) -> String {
     )
 }
 
-/// An inline SVG figure; its ids made unique in the page (each heat map defines a
-/// `hatch` pattern).
-fn figure(svg: &str, k: usize) -> String {
-    let svg = svg
-        .replace("id=\"hatch\"", &format!("id=\"hatch-{k}\""))
-        .replace("url(#hatch)", &format!("url(#hatch-{k})"));
-    format!("<figure class=\"plot\">{}</figure>", svg.trim_end())
+/// A figure: an SVG file's markup inline (plotters writes no ids, so several can share a
+/// page), any other image as a PNG data: URI named by its file.
+fn figure(name: &str, bytes: &[u8]) -> String {
+    if name.ends_with(".svg") {
+        let svg = String::from_utf8_lossy(bytes);
+        return format!("<figure class=\"plot\">{}</figure>", svg.trim_end());
+    }
+    format!(
+        "<figure class=\"plot\"><img alt=\"{}\" src=\"data:image/png;base64,{}\"></figure>",
+        escape(name).replace('"', "&quot;"),
+        base64::engine::general_purpose::STANDARD.encode(bytes)
+    )
 }
 
 fn escape(s: &str) -> String {
@@ -67,5 +71,5 @@ th,td{border:1px solid #ccc;padding:3px 7px;text-align:left;vertical-align:top}
 th{background:#f4f4f4}
 code{background:#f4f4f4;padding:0 3px;border-radius:3px}
 figure.plot{margin:10px 0;overflow-x:auto}
-figure.plot svg{max-width:100%;height:auto;display:block}
+figure.plot svg,figure.plot img{max-width:100%;height:auto;display:block}
 ";

@@ -1,6 +1,7 @@
 //! The pipeline report: `OUT/report.md` (tables, the thesis's figures beside ours, what
-//! differs and why), `OUT/report.json` (every figure) and SVG plots in `OUT/plots`.
-//! Rendering is pure: an [`Outcome`] in, the files' contents out.
+//! differs and why), `OUT/report.json` (every figure), `OUT/report.html` and the plots
+//! (SVG or PNG) in `OUT/plots`. Rendering is pure: an [`Outcome`] in, the files' contents
+//! out.
 
 pub mod browser;
 pub mod compared;
@@ -8,8 +9,6 @@ mod fmt;
 pub mod html;
 pub mod markdown;
 pub mod plots;
-pub mod svg;
-pub mod svg3d;
 pub mod text;
 
 use std::path::{Path, PathBuf};
@@ -21,6 +20,7 @@ use serde::Serialize;
 
 use crate::cases::{ThesisCase1, THESIS_CASE1};
 use crate::pipeline::Outcome;
+use crate::plot::{Figure, ImageFormat};
 use crate::surface::{monotonicity, Monotonicity};
 use crate::verify::VerifyReport;
 
@@ -31,8 +31,8 @@ pub struct Report {
     pub markdown: String,
     /// `report.json`.
     pub json: String,
-    /// `plots/<name>.svg`.
-    pub plots: Vec<(String, String)>,
+    /// `plots/<name>.svg` or `.png`: file name and contents.
+    pub plots: Vec<(String, Vec<u8>)>,
     /// `report.html`: the Markdown as one self-contained page, plots inline.
     pub html: String,
 }
@@ -85,8 +85,8 @@ struct ReportJson<'a> {
     thesis: ThesisJson,
 }
 
-/// Renders the report of `o`.
-pub fn render(o: &Outcome) -> Report {
+/// Renders the report of `o`, its plots in `format`.
+pub fn render(o: &Outcome, format: ImageFormat) -> crate::Result<Report> {
     let json = ReportJson {
         stages: o
             .stages
@@ -139,14 +139,68 @@ pub fn render(o: &Outcome) -> Report {
     };
     let mut json = serde_json::to_string_pretty(&json).expect("the report serializes");
     json.push('\n');
-    let markdown = markdown::render(o, true);
-    let plots = plots::all(o);
-    Report {
+    let markdown = with_format(&markdown::render(o, true), format);
+    let plots = render_all(plots::all(o), format)?;
+    Ok(Report {
         html: html::page("anfis pipeline report", &markdown, &plots),
         markdown,
         json,
         plots,
+    })
+}
+
+/// Each (stem, figure) rendered: (file name with the format's extension, contents).
+pub fn render_all(
+    figures: Vec<(String, Figure)>,
+    format: ImageFormat,
+) -> crate::Result<Vec<(String, Vec<u8>)>> {
+    figures
+        .into_iter()
+        .map(|(stem, f)| Ok((format!("{stem}.{}", format.ext()), f.render(format)?)))
+        .collect()
+}
+
+/// Writes `figures` into `dir` as `format` files, all replaced together; their paths.
+pub fn write_figures(
+    dir: &Path,
+    figures: Vec<(String, Figure)>,
+    format: ImageFormat,
+) -> crate::Result<Vec<PathBuf>> {
+    let files = render_all(figures, format)?;
+    anfis::io::output_dir(dir)?;
+    let set: Vec<(PathBuf, &[u8])> = files
+        .iter()
+        .map(|(name, bytes)| (dir.join(name), &bytes[..]))
+        .collect();
+    anfis::io::atomic::write_set(&set)?;
+    Ok(set.into_iter().map(|(p, _)| p).collect())
+}
+
+/// The Markdown's plot links (written `](plots/NAME.svg)`) pointed at `format`'s files.
+pub fn with_format(markdown: &str, format: ImageFormat) -> String {
+    if format == ImageFormat::Svg {
+        return markdown.to_string();
     }
+    let mut out = String::with_capacity(markdown.len());
+    let mut rest = markdown;
+    while let Some(k) = rest.find("](plots/") {
+        let (head, tail) = rest.split_at(k);
+        out.push_str(head);
+        let end = tail.find(')').map_or(tail.len(), |e| e + 1);
+        let link = &tail[..end];
+        match link.strip_suffix(".svg)") {
+            Some(stem) => {
+                out.push_str(stem);
+                out.push('.');
+                out.push_str(format.ext());
+                out.push(')');
+            }
+            None => out.push_str(link),
+        }
+        rest = &tail[end..];
+    }
+    out.push_str(rest);
+    out
 }
 
 /// Writes the report into `out_dir` (`report.md`, `report.json`, `plots/`), all files
@@ -157,10 +211,25 @@ pub fn write(out_dir: &Path, r: &Report) -> anfis::Result<()> {
     let mut set: Vec<(PathBuf, &[u8])> = r
         .plots
         .iter()
-        .map(|(name, svg)| (plots.join(name), svg.as_bytes()))
+        .map(|(name, bytes)| (plots.join(name), &bytes[..]))
         .collect();
     set.push((out_dir.join("report.md"), r.markdown.as_bytes()));
     set.push((out_dir.join("report.html"), r.html.as_bytes()));
     set.push((out_dir.join("report.json"), r.json.as_bytes()));
     anfis::io::atomic::write_set(&set)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn plot_links_follow_the_format() {
+        let md = "a.svg) ![x](plots/a.svg)\n![y](plots/b.svg) [z](plots/c.txt) ![w](plots/d.svg";
+        assert_eq!(with_format(md, ImageFormat::Svg), md);
+        assert_eq!(
+            with_format(md, ImageFormat::Png),
+            "a.svg) ![x](plots/a.png)\n![y](plots/b.png) [z](plots/c.txt) ![w](plots/d.svg"
+        );
+    }
 }

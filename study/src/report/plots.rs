@@ -1,21 +1,21 @@
-//! The report's figures as SVG: each thesis case's states and motor commands, each
-//! controller's worst envelope flight, each model's MFs before and after training and
-//! its control surface.
+//! The report's figures, as data for [`crate::plot`]: each thesis case's states and motor
+//! commands, each controller's worst envelope flight, each model's MFs before and after
+//! training (one panel per input, as `plotmf`) and its control surface (a heat map with
+//! contours, and the `gensurf` view).
 
 use anfis::control::PdGains;
 use anfis::design::{root_locus, DesignReport};
 use anfis::fis::{Evaluator, Fis};
 use anfis::quad::{idx, Flight};
 
-use super::svg::{heatmap, panels, Panel, Series};
-use super::svg3d::surface3d;
 use crate::pipeline::Outcome;
+use crate::plot::{Figure, Grid, Panel, Series};
 
 /// Degrees per radian.
 const DEG: f64 = 180.0 / std::f64::consts::PI;
 
-/// (file name, SVG) of every figure.
-pub fn all(o: &Outcome) -> Vec<(String, String)> {
+/// (file stem, figure) of every figure.
+pub fn all(o: &Outcome) -> Vec<(String, Figure)> {
     let mut out = Vec::new();
     out.extend(root_loci(&o.design));
     out.extend(open_loop(&o.open_loop));
@@ -30,12 +30,11 @@ pub fn all(o: &Outcome) -> Vec<(String, String)> {
             surface(&mut out, "attitude-imitation", &t.imitation[1]);
             surface(&mut out, "altitude", &t.anfis.altitude);
             surface(&mut out, "attitude", &t.anfis.attitude);
-            let panel = Panel {
-                log_y: true,
-                title: "best set cost on each round's tuning set (it grows between rounds)".into(),
-                x_label: "generation".into(),
-                y_label: "mean + CVaR cost".into(),
-                series: vec![
+            let mut panel = Panel::new(
+                "best set cost on each round's tuning set (it grows between rounds)",
+                "generation",
+                "mean + CVaR cost",
+                vec![
                     Series::line(
                         "tuned PID",
                         t.pd.run
@@ -56,10 +55,11 @@ pub fn all(o: &Outcome) -> Vec<(String, String)> {
                             .collect(),
                     ),
                 ],
-            };
+            );
+            panel.log_y = true;
             out.push((
-                "tuning.svg".into(),
-                panels("Closed-loop tuning (CMA-ES)", &[panel], 1),
+                "tuning".into(),
+                panels("Closed-loop tuning (CMA-ES)", vec![panel], 1),
             ));
         }
         None => {
@@ -69,6 +69,33 @@ pub fn all(o: &Outcome) -> Vec<(String, String)> {
         }
     }
     out
+}
+
+/// The units of (e, ė, U) of the pipeline's two models: the sweep's datasets hold the
+/// altitude loop's error in m, its derivative in m/s and the thrust U1 in N, the attitude
+/// loops' errors in rad, rad/s and the torques U2..U4 in N·m (anfis::sweep::run, the
+/// thesis's model). Other models' units are not known here.
+fn units(model: &str) -> Option<[&'static str; 3]> {
+    if model.starts_with("altitude") {
+        Some(["m", "m/s", "N"])
+    } else if model.starts_with("attitude") {
+        Some(["rad", "rad/s", "N·m"])
+    } else {
+        None
+    }
+}
+
+/// `name [unit]`, or the name alone when the unit is not known.
+fn labelled(name: &str, unit: Option<&str>) -> String {
+    unit.map_or_else(|| name.to_string(), |u| format!("{name} [{u}]"))
+}
+
+fn panels(title: &str, panels: Vec<Panel>, cols: usize) -> Figure {
+    Figure::Panels {
+        title: title.to_string(),
+        panels,
+        cols,
+    }
 }
 
 /// The setpoint (the thesis cases regulate to hover, 0) and the 2 % settling band of axis
@@ -84,20 +111,20 @@ fn band(flight: Option<&Flight>, k: usize, i: usize, scale: f64) -> Vec<Series> 
     let e0 = f.rows.first().map_or(0.0, |r| r.state[i].abs());
     let max = f.rows.iter().map(|r| r.state[i].abs()).fold(0.0, f64::max);
     let b = crate::criteria::settle_band(k, e0, max) * scale;
-    let line = |name: &str, y: f64, legend: bool| Series {
+    let line = |name: &str, y: f64, color: usize, legend: bool| Series {
         dashed: true,
-        color: Some(7),
+        color: Some(color),
         legend,
         ..Series::line(name, vec![(t0, y), (t1, y)])
     };
     vec![
-        line("setpoint", 0.0, true),
-        line("2 % band", b, true),
-        line("", -b, false),
+        line("setpoint", 0.0, 7, true),
+        line("2 % band", b, 5, true),
+        line("", -b, 5, false),
     ]
 }
 
-fn states(out: &mut Vec<(String, String)>, o: &Outcome) {
+fn states(out: &mut Vec<(String, Figure)>, o: &Outcome) {
     for (case, runs) in o.verification.cases.iter().zip(&o.verification.flights) {
         let axes = [
             ("z [m]", idx::Z, 1.0),
@@ -125,54 +152,54 @@ fn states(out: &mut Vec<(String, String)>, o: &Outcome) {
                     })
                     .collect();
                 series.extend(band(runs.get("pd").map(|r| &r.flight), k, *i, *scale));
-                Panel {
-                    log_y: false,
-                    title: label.split(' ').next().unwrap_or(label).to_string(),
-                    x_label: "t [s]".into(),
-                    y_label: label.to_string(),
+                Panel::new(
+                    label.split(' ').next().unwrap_or(label),
+                    "t [s]",
+                    *label,
                     series,
-                }
+                )
             })
             .collect::<Vec<_>>();
         out.push((
-            format!("{}-states.svg", case.name),
+            format!("{}-states", case.name),
             panels(
                 &format!("{}: z, phi, theta, psi against time", case.name),
-                &ps,
+                ps,
                 2,
             ),
         ));
         let motors = ["pd", "anfis"]
             .iter()
             .filter_map(|n| runs.get(*n).map(|r| (n, r)))
-            .map(|(n, r)| Panel {
-                log_y: false,
-                title: format!("{n}: motor commands"),
-                x_label: "t [s]".into(),
-                y_label: "PWM [us]".into(),
-                series: (0..4)
-                    .map(|k| {
-                        Series::line(
-                            format!("motor {}", k + 1),
-                            r.flight
-                                .rows
-                                .iter()
-                                .map(|row| (row.t, row.pwm[k]))
-                                .collect(),
-                        )
-                    })
-                    .collect(),
+            .map(|(n, r)| {
+                Panel::new(
+                    format!("{n}: motor commands"),
+                    "t [s]",
+                    "PWM [us]",
+                    (0..4)
+                        .map(|k| {
+                            Series::line(
+                                format!("motor {}", k + 1),
+                                r.flight
+                                    .rows
+                                    .iter()
+                                    .map(|row| (row.t, row.pwm[k]))
+                                    .collect(),
+                            )
+                        })
+                        .collect(),
+                )
             })
             .collect::<Vec<_>>();
         out.push((
-            format!("{}-motors.svg", case.name),
-            panels(&format!("{}: motor commands", case.name), &motors, 2),
+            format!("{}-motors", case.name),
+            panels(&format!("{}: motor commands", case.name), motors, 2),
         ));
     }
 }
 
 /// Each controller's worst envelope flight: z, φ, θ, ψ against time (up to the loss).
-fn envelope_worst(out: &mut Vec<(String, String)>, o: &Outcome) {
+fn envelope_worst(out: &mut Vec<(String, Figure)>, o: &Outcome) {
     let axes = [
         ("z [m]", idx::Z, 1.0),
         ("phi [deg]", idx::PHI, DEG),
@@ -182,19 +209,20 @@ fn envelope_worst(out: &mut Vec<(String, String)>, o: &Outcome) {
     for (name, w) in &o.verification.envelope.worst {
         let ps: Vec<Panel> = axes
             .iter()
-            .map(|(label, i, scale)| Panel {
-                log_y: false,
-                title: label.split(' ').next().unwrap_or(label).to_string(),
-                x_label: "t [s]".into(),
-                y_label: label.to_string(),
-                series: vec![Series::line(
-                    name.as_str(),
-                    w.rows
-                        .rows
-                        .iter()
-                        .map(|r| (r.t, r.state[*i] * scale))
-                        .collect(),
-                )],
+            .map(|(label, i, scale)| {
+                Panel::new(
+                    label.split(' ').next().unwrap_or(label),
+                    "t [s]",
+                    *label,
+                    vec![Series::line(
+                        name.as_str(),
+                        w.rows
+                            .rows
+                            .iter()
+                            .map(|r| (r.t, r.state[*i] * scale))
+                            .collect(),
+                    )],
+                )
             })
             .collect();
         let fate = w
@@ -203,17 +231,19 @@ fn envelope_worst(out: &mut Vec<(String, String)>, o: &Outcome) {
             .as_ref()
             .map_or_else(|| "not lost".into(), |l| format!("lost: {l}"));
         out.push((
-            format!("envelope-worst-{name}.svg"),
+            format!("envelope-worst-{name}"),
             panels(
                 &format!("{name}: worst envelope flight {} ({fate})", w.flight.name),
-                &ps,
+                ps,
                 2,
             ),
         ));
     }
 }
 
-fn mfs(out: &mut Vec<(String, String)>, name: &str, initial: &Fis, trained: &Fis) {
+/// MATLAB's `plotmf`, one panel per input: each MF over the input's range, its name at
+/// its peak, membership on [0, 1]; before training dashed, after solid.
+fn mfs(out: &mut Vec<(String, Figure)>, name: &str, initial: &Fis, trained: &Fis) {
     let ps = (0..trained.n_inputs())
         .map(|i| {
             let r = trained.inputs[i].range;
@@ -221,39 +251,54 @@ fn mfs(out: &mut Vec<(String, String)>, name: &str, initial: &Fis, trained: &Fis
                 .map(|k| r[0] + (r[1] - r[0]) * k as f64 / 300.0)
                 .collect();
             let mut series = Vec::new();
+            let mut notes = Vec::new();
             for (fis, dashed) in [(initial, true), (trained, false)] {
                 for (j, m) in fis.inputs[i].mfs.iter().enumerate() {
+                    let points: Vec<(f64, f64)> = xs.iter().map(|&x| (x, m.mf.eval(x))).collect();
+                    if !dashed {
+                        let peak =
+                            points
+                                .iter()
+                                .copied()
+                                .fold(
+                                    (r[0], f64::NEG_INFINITY),
+                                    |a, p| if p.1 > a.1 { p } else { a },
+                                );
+                        notes.push((peak.0, peak.1.clamp(0.0, 1.0), m.name.clone()));
+                    }
+                    // The names at the peaks are the legend, as in plotmf; the title says
+                    // which curves are dashed.
                     series.push(Series {
                         dashed,
                         color: Some(j),
-                        legend: !dashed,
-                        ..Series::line(
-                            format!("MF {}", j + 1),
-                            xs.iter().map(|&x| (x, m.mf.eval(x))).collect(),
-                        )
+                        legend: false,
+                        ..Series::line(m.name.as_str(), points)
                     });
                 }
             }
-            Panel {
-                log_y: false,
-                title: format!("input {} ({})", i + 1, trained.inputs[i].name),
-                x_label: trained.inputs[i].name.clone(),
-                y_label: "membership".into(),
+            let input = &trained.inputs[i].name;
+            let mut p = Panel::new(
+                format!("input {} ({input})", i + 1),
+                labelled(input, units(name).and_then(|u| (i < 2).then(|| u[i]))),
+                "degree of membership",
                 series,
-            }
+            );
+            p.y_range = Some((0.0, 1.1));
+            p.notes = notes;
+            p
         })
         .collect::<Vec<_>>();
     out.push((
-        format!("{name}-mfs.svg"),
+        format!("{name}-mfs"),
         panels(
             &format!("{name}: membership functions before (dashed) and after training"),
-            &ps,
+            ps,
             2,
         ),
     ));
 }
 
-fn surface(out: &mut Vec<(String, String)>, name: &str, fis: &Fis) {
+fn surface(out: &mut Vec<(String, Figure)>, name: &str, fis: &Fis) {
     if fis.n_inputs() != 2 {
         return;
     }
@@ -282,23 +327,17 @@ fn surface(out: &mut Vec<(String, String)>, name: &str, fis: &Fis) {
         })
         .collect();
     let title = format!("{name}: control surface {}(e, de)", fis.output().name);
-    let (e, de, u) = (&fis.inputs[0].name, &fis.inputs[1].name, &fis.output().name);
-    out.push((
-        format!("{name}-surface.svg"),
-        heatmap(
-            &title,
-            e,
-            de,
-            u,
-            &xs,
-            &ys,
-            &z,
-            Some((&wrong, "hatched: wrong slope, ∂U/∂e < 0 or ∂U/∂ė < 0")),
-        ),
-    ));
+    let grid = |xs: Vec<f64>, ys: Vec<f64>, z: Vec<f64>, mask: Vec<bool>, how: &str| Grid {
+        x_label: labelled(&fis.inputs[0].name, units(name).map(|u| u[0])),
+        y_label: labelled(&fis.inputs[1].name, units(name).map(|u| u[1])),
+        z_label: labelled(&fis.output().name, units(name).map(|u| u[2])),
+        xs,
+        ys,
+        z,
+        mask: Some((mask, format!("{how}: wrong slope, ∂U/∂e < 0 or ∂U/∂ė < 0"))),
+    };
     // gensurf's view on a coarser mesh (every other point: 21 × 21).
     let pick = |v: &[f64]| v.iter().step_by(2).copied().collect::<Vec<_>>();
-    let (cx, cy) = (pick(&xs), pick(&ys));
     let sub = |v: &[f64]| -> Vec<f64> {
         (0..n)
             .step_by(2)
@@ -310,33 +349,35 @@ fn surface(out: &mut Vec<(String, String)>, name: &str, fis: &Fis) {
         .flat_map(|j| (0..n).step_by(2).map(move |i| (j, i)))
         .map(|(j, i)| wrong[j * n + i])
         .collect();
+    let coarse = grid(pick(&xs), pick(&ys), sub(&z), wrong_sub, "outlined");
     out.push((
-        format!("{name}-surface3d.svg"),
-        surface3d(
-            &title,
-            e,
-            de,
-            u,
-            &cx,
-            &cy,
-            &sub(&z),
-            Some((&wrong_sub, "outlined: wrong slope, ∂U/∂e < 0 or ∂U/∂ė < 0")),
-        ),
+        format!("{name}-surface"),
+        Figure::Map {
+            title: title.clone(),
+            grid: grid(xs, ys, z, wrong, "hatched"),
+        },
+    ));
+    out.push((
+        format!("{name}-surface3d"),
+        Figure::Surface {
+            title,
+            grid: coarse,
+        },
     ));
 }
 
 /// The thesis's two root-locus figures: the uncompensated loops K·b/s² and the loops
 /// with their PD, K from 1e-3 to 1e3 (the designed loop at K = 1 marked by its poles).
-pub fn root_loci(d: &DesignReport) -> Vec<(String, String)> {
+pub fn root_loci(d: &DesignReport) -> Vec<(String, Figure)> {
     let mut out = Vec::new();
     for (file, title, with_pd) in [
         (
-            "root-locus-open.svg",
+            "root-locus-open",
             "Root locus of the open-loop transfer functions K·b/s² (K from 0.001 to 10)",
             false,
         ),
         (
-            "root-locus-pd.svg",
+            "root-locus-pd",
             "Root locus of the PD-controlled loops K·C(s)·b/s² (K from 0.001 to 10; dots: K = 1)",
             true,
         ),
@@ -388,40 +429,36 @@ pub fn root_loci(d: &DesignReport) -> Vec<(String, String)> {
             }
         }
         let [all, near] = views;
-        let panel = |title: &str, series| Panel {
-            log_y: false,
-            title: title.into(),
-            x_label: "real axis [1/s]".into(),
-            y_label: "imaginary axis [1/s]".into(),
-            series,
+        let panel = |title: &str, series| {
+            Panel::new(title, "real axis [1/s]", "imaginary axis [1/s]", series)
         };
-        let ps = [panel("all poles", all), panel("near the origin", near)];
-        out.push((file.to_string(), panels(title, &ps, 2)));
+        let ps = vec![panel("all poles", all), panel("near the origin", near)];
+        out.push((file.to_string(), panels(title, ps, 2)));
     }
     out
 }
 
 /// The open-loop experiment under both readings (x, y, z and the Euler angles).
-pub fn open_loop(flights: &[(f64, Flight)]) -> Vec<(String, String)> {
+pub fn open_loop(flights: &[(f64, Flight)]) -> Vec<(String, Figure)> {
     flights
         .iter()
         .map(|(stage, f)| {
-            let panel = |title: &str, unit: &str, cols: [(usize, &str); 3], scale: f64| Panel {
-                log_y: false,
-                title: title.into(),
-                x_label: "t [s]".into(),
-                y_label: unit.into(),
-                series: cols
-                    .iter()
-                    .map(|(i, n)| {
-                        Series::line(
-                            *n,
-                            f.rows.iter().map(|r| (r.t, r.state[*i] * scale)).collect(),
-                        )
-                    })
-                    .collect(),
+            let panel = |title: &str, unit: &str, cols: [(usize, &str); 3], scale: f64| {
+                Panel::new(
+                    title,
+                    "t [s]",
+                    unit,
+                    cols.iter()
+                        .map(|(i, n)| {
+                            Series::line(
+                                *n,
+                                f.rows.iter().map(|r| (r.t, r.state[*i] * scale)).collect(),
+                            )
+                        })
+                        .collect(),
+                )
             };
-            let ps = [
+            let ps = vec![
                 panel(
                     "position",
                     "[m]",
@@ -436,13 +473,13 @@ pub fn open_loop(flights: &[(f64, Flight)]) -> Vec<(String, String)> {
                 ),
             ];
             let name = if *stage == anfis::quad::openloop::THESIS_STAGE_LENGTH {
-                "open-loop-2s.svg"
+                "open-loop-2s"
             } else {
-                "open-loop-0.5s.svg"
+                "open-loop-0.5s"
             };
             (
                 name.to_string(),
-                panels(&format!("Open loop, {stage} s stages"), &ps, 2),
+                panels(&format!("Open loop, {stage} s stages"), ps, 2),
             )
         })
         .collect()
