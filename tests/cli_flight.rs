@@ -2,7 +2,7 @@
 
 use std::path::{Path, PathBuf};
 
-use crate::support::{anfis, tmpdir};
+use crate::support::{anfis, png_size, svg_size, tmpdir};
 use std::process::Output;
 
 fn stderr(o: &Output) -> String {
@@ -170,13 +170,6 @@ fn design_json_reproduces_thesis_figures() {
     assert!((z["peak"].as_f64().unwrap() - 1.12).abs() < 0.005);
 }
 
-/// The width and height in a PNG file's IHDR chunk.
-fn png_size(bytes: &[u8]) -> (u32, u32) {
-    assert!(bytes.starts_with(b"\x89PNG\r\n\x1a\n") && &bytes[12..16] == b"IHDR");
-    let be = |k: usize| u32::from_be_bytes(bytes[k..k + 4].try_into().unwrap());
-    (be(16), be(20))
-}
-
 #[test]
 fn design_plots_come_as_svg_or_png_of_one_size() {
     let dir = tmpdir("design-plots");
@@ -188,11 +181,8 @@ fn design_plots_come_as_svg_or_png_of_one_size() {
     }
     for name in ["root-locus-open", "root-locus-pd"] {
         let svg = std::fs::read_to_string(dir.join(format!("{name}.svg"))).unwrap();
-        let (w, h) = png_size(&std::fs::read(dir.join(format!("{name}.png"))).unwrap());
-        assert!(
-            svg.starts_with(&format!("<svg width=\"{w}\" height=\"{h}\"")),
-            "{name}"
-        );
+        let png = std::fs::read(dir.join(format!("{name}.png"))).unwrap();
+        assert_eq!(png_size(&png), svg_size(&svg), "{name}");
         // Every branch is in the legend, with the axis names.
         for axis in ["z", "phi", "theta", "psi"] {
             assert!(

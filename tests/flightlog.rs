@@ -5,7 +5,7 @@
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
-use crate::support::{anfis, python_has, root, tmpdir};
+use crate::support::{anfis, png_size, python_has, root, svg_size, tmpdir};
 
 fn log(rel: &str) -> PathBuf {
     root().join("../shared/data/logs").join(rel)
@@ -307,10 +307,7 @@ fn replay_plots_in_either_format() {
     }
     let svg = std::fs::read_to_string(dir.join("replay.svg")).unwrap();
     let png = std::fs::read(dir.join("replay.png")).unwrap();
-    assert!(png.starts_with(b"\x89PNG\r\n\x1a\n") && &png[12..16] == b"IHDR");
-    let be = |k: usize| u32::from_be_bytes(png[k..k + 4].try_into().unwrap());
-    let size = format!("<svg width=\"{}\" height=\"{}\"", be(16), be(20));
-    assert!(svg.starts_with(&size), "{size}");
+    assert_eq!(png_size(&png), svg_size(&svg));
     for text in ["logged", "vehicle PID", "roll", "pitch", "yaw", "t [s]"] {
         assert!(svg.contains(text), "{text}");
     }
@@ -361,4 +358,28 @@ fn the_pipeline_runs_on_a_log_and_reports_every_figure() {
     }
     let svg = std::fs::read_to_string(out.join("plots/rate_fit.svg")).unwrap();
     assert!(svg.starts_with("<svg") && svg.contains("vehicle PID") && svg.contains("ANFIS"));
+    // The same report with PNG plots: linked from the Markdown, embedded in the page.
+    let png_out = tmpdir("log-pipeline-png");
+    let _ = std::fs::remove_dir_all(&png_out);
+    let o = anfis(&[
+        "pipeline",
+        "--config",
+        s(&cfg),
+        "--out-dir",
+        s(&png_out),
+        "--quiet",
+        "--plots-format",
+        "png",
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let png = std::fs::read(png_out.join("plots/rate_fit.png")).unwrap();
+    assert_eq!(png_size(&png), svg_size(&svg));
+    assert!(!png_out.join("plots/rate_fit.svg").exists());
+    let md = std::fs::read_to_string(png_out.join("report.md")).unwrap();
+    assert!(md.contains("](plots/rate_fit.png)"), "{md}");
+    let html = std::fs::read_to_string(png_out.join("report.html")).unwrap();
+    assert_eq!(html.matches("src=\"data:image/png;base64,").count(), 1);
+    // The figures are the same run's: only the output directory differs.
+    let json = |dir: &Path| std::fs::read_to_string(dir.join("report.json")).unwrap();
+    assert_eq!(json(&png_out).replace(s(&png_out), s(&out)), json(&out));
 }

@@ -239,3 +239,20 @@ pub fn hex_triples(out: &str) -> Vec<[f32; 3]> {
         })
         .collect()
 }
+
+/// The width and height in a PNG file's IHDR chunk (asserting it is a PNG).
+pub fn png_size(bytes: &[u8]) -> (u32, u32) {
+    assert!(bytes.starts_with(b"\x89PNG\r\n\x1a\n") && &bytes[12..16] == b"IHDR");
+    let be = |k: usize| u32::from_be_bytes(bytes[k..k + 4].try_into().unwrap());
+    (be(16), be(20))
+}
+
+/// The width and height an SVG document's root element states.
+pub fn svg_size(svg: &str) -> (u32, u32) {
+    let attr = |name: &str| -> u32 {
+        let root = &svg[..svg.find('>').unwrap_or(svg.len())];
+        let v = root.split(&format!(" {name}=\"")).nth(1).unwrap();
+        v[..v.find('"').unwrap()].parse().unwrap()
+    };
+    (attr("width"), attr("height"))
+}

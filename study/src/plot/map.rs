@@ -42,19 +42,64 @@ fn rgb(f: f64) -> RGBColor {
     RGBColor(r, g, b)
 }
 
+/// A grid figure's parts under its title: the plot, the colour bar's strip at the right,
+/// the legend's strip below, and the value axis (ends, ticks, step) the bar shows.
+pub(super) struct Frame<DB: DrawingBackend> {
+    pub main: DrawingArea<DB, Shift>,
+    pub bar: DrawingArea<DB, Shift>,
+    pub foot: DrawingArea<DB, Shift>,
+    pub z: (f64, f64, Vec<f64>, f64),
+}
+
+impl<DB: DrawingBackend> Frame<DB> {
+    /// The frame of `g` under `title`; `None` (the title alone) when `g` cannot be drawn.
+    pub fn of(
+        root: &DrawingArea<DB, Shift>,
+        title: &str,
+        g: &Grid,
+    ) -> Result<Option<Self>, String> {
+        let body = root.titled(title, (FONT, 19)).map_err(text)?;
+        if !g.drawable() {
+            return Ok(None);
+        }
+        let (main, bar) = body.split_horizontally(body.dim_in_pixel().0 - BAR);
+        let (main, foot) = main.split_vertically(main.dim_in_pixel().1 - 30);
+        Ok(Some(Frame {
+            main,
+            bar,
+            foot,
+            z: value_axis(&g.z),
+        }))
+    }
+
+    /// Where v falls on the value axis, 0 to 1 (½ on a flat one).
+    pub fn frac(&self, v: f64) -> f64 {
+        let (z0, z1) = (self.z.0, self.z.1);
+        if z1 > z0 {
+            (v - z0) / (z1 - z0)
+        } else {
+            0.5
+        }
+    }
+
+    /// The colour bar of the value axis, named `label`.
+    pub fn colour_bar(&self, label: &str) -> Drawn {
+        let (z0, z1, ticks, step) = &self.z;
+        colour_bar(&self.bar, (*z0, *z1, ticks, *step), label)
+    }
+}
+
 pub(super) fn draw<DB: DrawingBackend>(
     root: &DrawingArea<DB, Shift>,
     title: &str,
     g: &Grid,
 ) -> Drawn {
-    let body = root.titled(title, (FONT, 19)).map_err(text)?;
-    if !g.drawable() {
+    let Some(fr) = Frame::of(root, title, g)? else {
         return Ok(());
-    }
-    let (main, bar) = body.split_horizontally(body.dim_in_pixel().0 - BAR);
-    let (main, foot) = main.split_vertically(main.dim_in_pixel().1 - 30);
-    let (z0, z1, zticks, zstep) = value_axis(&g.z);
-    let frac = |v: f64| if z1 > z0 { (v - z0) / (z1 - z0) } else { 0.5 };
+    };
+    let (main, foot) = (&fr.main, &fr.foot);
+    let zticks = &fr.z.2;
+    let frac = |v: f64| fr.frac(v);
     let (ex, ey) = (edges(&g.xs), edges(&g.ys));
     let (nx, ny) = (g.xs.len(), g.ys.len());
     let inside = |v: &[f64], e: &[f64]| {
@@ -68,7 +113,7 @@ pub(super) fn draw<DB: DrawingBackend>(
         )
     };
     let ((xt, xstep), (yt, ystep)) = (inside(&g.xs, &ex), inside(&g.ys, &ey));
-    let mut chart = ChartBuilder::on(&main)
+    let mut chart = ChartBuilder::on(main)
         .margin(10)
         .x_label_area_size(42)
         .y_label_area_size(64)
@@ -95,7 +140,7 @@ pub(super) fn draw<DB: DrawingBackend>(
         .map_err(text)?;
     // Contour lines thin and white over the colours, so the colour bar's levels can be
     // followed across the map.
-    let lines = contours(nx, ny, &g.z, &zticks);
+    let lines = contours(nx, ny, &g.z, zticks);
     let white = WHITE.mix(0.75).stroke_width(1);
     chart
         .draw_series(lines.iter().map(|[a, b]| {
@@ -113,9 +158,9 @@ pub(super) fn draw<DB: DrawingBackend>(
         for (i, j) in hatched {
             hatch(&mut chart, [ex[i], ex[i + 1]], [ey[j], ey[j + 1]])?;
         }
-        legend(&foot, label, g.masked_percent())?;
+        legend(foot, label, g.masked_percent())?;
     }
-    colour_bar(&bar, (z0, z1, &zticks, zstep), &g.z_label)
+    fr.colour_bar(&g.z_label)
 }
 
 /// Diagonal hatching over one cell: a stroke corner to corner, white under black so it
@@ -157,7 +202,7 @@ fn legend<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, label: &str, share:
 
 /// A vertical viridis colour bar over the value axis (z0, z1, ticks, step): 64 bands,
 /// round ticks with their values, the quantity named beside it.
-pub(super) fn colour_bar<DB: DrawingBackend>(
+fn colour_bar<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,
     (z0, z1, ticks, step): (f64, f64, &[f64], f64),
     label: &str,

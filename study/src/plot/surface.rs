@@ -7,7 +7,7 @@ use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 
 use super::axes::{axis, tick};
-use super::map::{colour_bar, value_axis, BAR};
+use super::map::Frame;
 use super::{text, ticked, Drawn, Grid, FONT};
 
 /// The 3-D view's size in pixels.
@@ -23,14 +23,11 @@ pub(super) fn draw<DB: DrawingBackend>(
     title: &str,
     g: &Grid,
 ) -> Drawn {
-    let body = root.titled(title, (FONT, 19)).map_err(text)?;
-    if !g.drawable() {
+    let Some(fr) = Frame::of(root, title, g)? else {
         return Ok(());
-    }
-    let (main, bar) = body.split_horizontally(body.dim_in_pixel().0 - BAR);
-    let (main, foot) = main.split_vertically(main.dim_in_pixel().1 - 30);
-    let (z0, z1, zticks, zstep) = value_axis(&g.z);
-    let frac = |v: f64| if z1 > z0 { (v - z0) / (z1 - z0) } else { 0.5 };
+    };
+    let (z0, z1, zticks, zstep) = fr.z.clone();
+    let frac = |v: f64| fr.frac(v);
     let (nx, ny) = (g.xs.len(), g.ys.len());
     let (x0, x1) = (g.xs[0], g.xs[nx - 1]);
     let (y0, y1) = (g.ys[0], g.ys[ny - 1]);
@@ -42,7 +39,7 @@ pub(super) fn draw<DB: DrawingBackend>(
             .collect()
     };
     // plotters' 3-D frame: x across, y up, z in depth; the inputs go on x and z.
-    let mut chart = ChartBuilder::on(&main)
+    let mut chart = ChartBuilder::on(&fr.main)
         .margin(16)
         .build_cartesian_3d(
             ticked(x0..x1, within(xt, x0, x1)),
@@ -133,17 +130,19 @@ pub(super) fn draw<DB: DrawingBackend>(
         .map_err(text)?;
     if let Some((_, label)) = &g.mask {
         let (x, y) = (20, 6);
-        foot.draw(&Rectangle::new(
-            [(x, y), (x + 16, y + 12)],
-            RGBColor(0xd6, 0x27, 0x28).stroke_width(2),
-        ))
-        .map_err(text)?;
-        foot.draw(&Text::new(
-            format!("{label} ({:.1} % of the grid)", g.masked_percent()),
-            (x + 24, y),
-            (FONT, 14),
-        ))
-        .map_err(text)?;
+        fr.foot
+            .draw(&Rectangle::new(
+                [(x, y), (x + 16, y + 12)],
+                RGBColor(0xd6, 0x27, 0x28).stroke_width(2),
+            ))
+            .map_err(text)?;
+        fr.foot
+            .draw(&Text::new(
+                format!("{label} ({:.1} % of the grid)", g.masked_percent()),
+                (x + 24, y),
+                (FONT, 14),
+            ))
+            .map_err(text)?;
     }
-    colour_bar(&bar, (z0, z1, &zticks, zstep), &g.z_label)
+    fr.colour_bar(&g.z_label)
 }
