@@ -2,7 +2,7 @@
 
 use std::path::{Path, PathBuf};
 
-use crate::support::{anfis, tmpdir};
+use crate::support::{anfis, png_size, svg_size, tmpdir};
 use std::process::Output;
 
 use anfis::fis::{Connective, Evaluator};
@@ -210,6 +210,89 @@ fn train_json_and_determinism() {
         / train.rows() as f64)
         .sqrt();
     assert!((rmse - v["best_train_rmse"].as_f64().unwrap()).abs() < 1e-12);
+}
+
+#[test]
+fn train_plots_are_matlabs_views_of_the_model() {
+    let dir = tmpdir("train-plots");
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    let (d, c) = (dir.join("train.csv"), dir.join("check.csv"));
+    write_sinc(&d, 9, 0.0);
+    write_sinc(&c, 7, 0.3);
+    let plots = dir.join("plots");
+    let train = |format: &str, plots: &Path, out: &Path| {
+        anfis(&[
+            "train",
+            "--data",
+            s(&d),
+            "--validation",
+            s(&c),
+            "--epochs",
+            "6",
+            "--mfs",
+            "3",
+            "--out",
+            s(out),
+            "--json",
+            "--quiet",
+            "--plots",
+            s(plots),
+            "--plots-format",
+            format,
+        ])
+    };
+    let o = train("svg", &plots, &dir.join("sinc.json"));
+    assert!(o.status.success(), "{}", err(&o));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    let best = v["best_epoch"].as_u64().unwrap();
+    let svg = |name: &str| std::fs::read_to_string(plots.join(name)).unwrap();
+    let curve = svg("sinc-training.svg");
+    for text in [
+        "training RMSE",
+        "validation RMSE",
+        &format!("saved (epoch {best})"),
+    ] {
+        assert!(curve.contains(text), "{text}");
+    }
+    // plotmf: one panel per input, each MF named at its peak.
+    let mfs = svg("sinc-mfs.svg");
+    for text in [
+        "input 1 (x)",
+        "input 2 (y)",
+        "in1mf1",
+        "in1mf3",
+        "in2mf3",
+        "degree of membership",
+    ] {
+        assert!(mfs.contains(text), "{text}");
+    }
+    assert!(svg("sinc-surface.svg").contains("sinc: output surface z(x, y)"));
+    assert!(svg("sinc-surface3d.svg").starts_with("<svg"));
+    let o = train("png", &plots, &dir.join("sinc.json"));
+    assert!(o.status.success(), "{}", err(&o));
+    for name in [
+        "sinc-mfs",
+        "sinc-training",
+        "sinc-surface",
+        "sinc-surface3d",
+    ] {
+        let png = std::fs::read(plots.join(format!("{name}.png"))).unwrap();
+        assert_eq!(
+            png_size(&png),
+            svg_size(&svg(&format!("{name}.svg"))),
+            "{name}"
+        );
+    }
+    // A plots directory that is a file is refused before training: no model written.
+    let model = dir.join("not-written.json");
+    let o = train("svg", &d, &model);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(
+        err(&o).contains("train.csv") && !model.exists(),
+        "{}",
+        err(&o)
+    );
 }
 
 #[test]

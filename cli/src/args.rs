@@ -338,6 +338,13 @@ pub struct TrainArgs {
     /// No progress output.
     #[arg(long)]
     pub quiet: bool,
+    /// Also write MATLAB's views of the model into this directory: the MFs before and
+    /// after (plotmf), the error per epoch, the output surface (gensurf).
+    #[arg(long)]
+    pub plots: Option<PathBuf>,
+    /// The plots' file format.
+    #[arg(long, value_parser = choice(&ImageFormat::ALL), default_value = "svg")]
+    pub plots_format: ImageFormat,
 }
 
 /// `anfis eval`.

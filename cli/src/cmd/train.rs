@@ -64,6 +64,9 @@ pub fn run(a: TrainArgs) -> anyhow::Result<()> {
     if checked.opts.select == Select::Validation && a.validation.is_none() {
         return Err(Error::flag("--select", "validation selection needs --validation").into());
     }
+    if let Some(dir) = &a.plots {
+        anfis::io::check_output_dir(dir)?;
+    }
     let name = a.name.clone().unwrap_or_else(|| default_name(&a.out));
     let job = TrainJob {
         data: &a.data,
@@ -80,6 +83,10 @@ pub fn run(a: TrainArgs) -> anyhow::Result<()> {
     })
     .map_err(|e| e.as_flag(flag_of))?;
     pb.finish_and_clear();
+    if let Some(dir) = &a.plots {
+        let figures = anfis_study::report::model::training(&job.name, &trained);
+        anfis_study::report::write_figures(dir, figures, a.plots_format)?;
+    }
     if a.json {
         let s = trained.summary(&a.out);
         crate::out::outln!("{}", serde_json::to_string_pretty(&s)?);

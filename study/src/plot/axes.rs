@@ -71,11 +71,22 @@ pub(crate) fn log_axis(lo: f64, hi: f64) -> (f64, f64, Vec<f64>, f64) {
     (10f64.powi(d0), 10f64.powi(d1), ticks, 0.0)
 }
 
-/// A tick label with as many decimals as the step needs (`-0` written `0`).
+/// A tick label with as many digits as the step needs (`-0` written `0`). Steps below
+/// 10⁻³ and values from 10⁵ on are written in scientific notation, 0 as `0`, so that one
+/// axis does not mix `0.00005` with `1.5e-4`.
 pub(crate) fn tick(v: f64, step: f64) -> String {
-    let v = if v.abs() < step * 1e-9 { 0.0 } else { v };
-    if v != 0.0 && !(1e-3..1e5).contains(&v.abs()) {
-        return format!("{v:.1e}");
+    let v = if v.abs() < step.abs() * 1e-9 { 0.0 } else { v };
+    let step = if step.is_finite() && step > 0.0 {
+        step
+    } else {
+        v.abs().max(1.0)
+    };
+    if step < 1e-3 || v.abs() >= 1e5 {
+        if v == 0.0 {
+            return "0".into();
+        }
+        let digits = (v.abs().log10().floor() - step.log10().floor()).clamp(0.0, 6.0) as usize;
+        return format!("{v:.digits$e}");
     }
     let decimals = (-step.log10().floor()).clamp(0.0, 6.0) as usize;
     format!("{v:.decimals$}")
@@ -170,6 +181,13 @@ mod tests {
         assert_eq!(tick(t[0], step), "-0.006");
         assert_eq!(tick(-1e-18, 0.5), "0.0");
         assert_eq!(tick(47.0, 20.0), "47");
+        // A small step: every label scientific, to the step's digit.
+        let (_, _, t, step) = axis(0.0, 1.4e-4);
+        assert_eq!(step, 5e-5);
+        let labels: Vec<String> = t.iter().map(|v| tick(*v, step)).collect();
+        assert_eq!(labels, ["0", "5e-5", "1.0e-4", "1.5e-4"]);
+        assert_eq!(tick(2.5e6, 5e5), "2.5e6");
+        assert_eq!(tick(0.2, 0.2), "0.2");
         let (l0, l1, t, _) = log_axis(3.0, 225.0);
         assert_eq!((l0, l1), (1.0, 1000.0));
         assert_eq!(

@@ -8,6 +8,7 @@ pub mod compared;
 mod fmt;
 pub mod html;
 pub mod markdown;
+pub mod model;
 pub mod plots;
 pub mod text;
 

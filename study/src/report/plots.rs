@@ -5,7 +5,7 @@
 
 use anfis::control::PdGains;
 use anfis::design::{root_locus, DesignReport};
-use anfis::fis::{Evaluator, Fis};
+use anfis::fis::Fis;
 use anfis::quad::{idx, Flight};
 
 use crate::pipeline::Outcome;
@@ -75,7 +75,7 @@ pub fn all(o: &Outcome) -> Vec<(String, Figure)> {
 /// altitude loop's error in m, its derivative in m/s and the thrust U1 in N, the attitude
 /// loops' errors in rad, rad/s and the torques U2..U4 in N·m (anfis::sweep::run, the
 /// thesis's model). Other models' units are not known here.
-fn units(model: &str) -> Option<[&'static str; 3]> {
+pub(super) fn units(model: &str) -> Option<[&'static str; 3]> {
     if model.starts_with("altitude") {
         Some(["m", "m/s", "N"])
     } else if model.starts_with("attitude") {
@@ -86,7 +86,7 @@ fn units(model: &str) -> Option<[&'static str; 3]> {
 }
 
 /// `name [unit]`, or the name alone when the unit is not known.
-fn labelled(name: &str, unit: Option<&str>) -> String {
+pub(super) fn labelled(name: &str, unit: Option<&str>) -> String {
     unit.map_or_else(|| name.to_string(), |u| format!("{name} [{u}]"))
 }
 
@@ -241,60 +241,10 @@ fn envelope_worst(out: &mut Vec<(String, Figure)>, o: &Outcome) {
     }
 }
 
-/// MATLAB's `plotmf`, one panel per input: each MF over the input's range, its name at
-/// its peak, membership on [0, 1]; before training dashed, after solid.
 fn mfs(out: &mut Vec<(String, Figure)>, name: &str, initial: &Fis, trained: &Fis) {
-    let ps = (0..trained.n_inputs())
-        .map(|i| {
-            let r = trained.inputs[i].range;
-            let xs: Vec<f64> = (0..=300)
-                .map(|k| r[0] + (r[1] - r[0]) * k as f64 / 300.0)
-                .collect();
-            let mut series = Vec::new();
-            let mut notes = Vec::new();
-            for (fis, dashed) in [(initial, true), (trained, false)] {
-                for (j, m) in fis.inputs[i].mfs.iter().enumerate() {
-                    let points: Vec<(f64, f64)> = xs.iter().map(|&x| (x, m.mf.eval(x))).collect();
-                    if !dashed {
-                        let peak =
-                            points
-                                .iter()
-                                .copied()
-                                .fold(
-                                    (r[0], f64::NEG_INFINITY),
-                                    |a, p| if p.1 > a.1 { p } else { a },
-                                );
-                        notes.push((peak.0, peak.1.clamp(0.0, 1.0), m.name.clone()));
-                    }
-                    // The names at the peaks are the legend, as in plotmf; the title says
-                    // which curves are dashed.
-                    series.push(Series {
-                        dashed,
-                        color: Some(j),
-                        legend: false,
-                        ..Series::line(m.name.as_str(), points)
-                    });
-                }
-            }
-            let input = &trained.inputs[i].name;
-            let mut p = Panel::new(
-                format!("input {} ({input})", i + 1),
-                labelled(input, units(name).and_then(|u| (i < 2).then(|| u[i]))),
-                "degree of membership",
-                series,
-            );
-            p.y_range = Some((0.0, 1.1));
-            p.notes = notes;
-            p
-        })
-        .collect::<Vec<_>>();
     out.push((
         format!("{name}-mfs"),
-        panels(
-            &format!("{name}: membership functions before (dashed) and after training"),
-            ps,
-            2,
-        ),
+        super::model::plotmf(name, Some(initial), trained, units(name)),
     ));
 }
 
@@ -303,19 +253,9 @@ fn surface(out: &mut Vec<(String, Figure)>, name: &str, fis: &Fis) {
         return;
     }
     let n = 41;
-    let grid = |k: usize| {
-        let r = fis.inputs[k].range;
-        (0..n)
-            .map(|i| r[0] + (r[1] - r[0]) * i as f64 / (n - 1) as f64)
-            .collect::<Vec<_>>()
+    let Some((xs, ys, z)) = super::model::gensurf_grid(fis, n) else {
+        return;
     };
-    let (xs, ys) = (grid(0), grid(1));
-    let mut ev = Evaluator::new(fis);
-    let z: Vec<f64> = ys
-        .iter()
-        .flat_map(|&y| xs.iter().map(move |&x| (x, y)))
-        .map(|(x, y)| ev.eval(&[x, y]))
-        .collect();
     // The wrong-slope points by the report's one rule (crate::surface).
     let mut slopes = crate::surface::Slopes::new(fis, n);
     let wrong: Vec<bool> = ys
@@ -337,19 +277,14 @@ fn surface(out: &mut Vec<(String, Figure)>, name: &str, fis: &Fis) {
         mask: Some((mask, format!("{how}: wrong slope, ∂U/∂e < 0 or ∂U/∂ė < 0"))),
     };
     // gensurf's view on a coarser mesh (every other point: 21 × 21).
-    let pick = |v: &[f64]| v.iter().step_by(2).copied().collect::<Vec<_>>();
-    let sub = |v: &[f64]| -> Vec<f64> {
-        (0..n)
-            .step_by(2)
-            .flat_map(|j| (0..n).step_by(2).map(move |i| v[j * n + i]))
-            .collect()
-    };
-    let wrong_sub: Vec<bool> = (0..n)
-        .step_by(2)
-        .flat_map(|j| (0..n).step_by(2).map(move |i| (j, i)))
-        .map(|(j, i)| wrong[j * n + i])
-        .collect();
-    let coarse = grid(pick(&xs), pick(&ys), sub(&z), wrong_sub, "outlined");
+    let (cx, cy, cz) = super::model::every_other(&xs, &ys, &z);
+    let coarse = grid(
+        cx,
+        cy,
+        cz,
+        super::model::every_other(&xs, &ys, &wrong).2,
+        "outlined",
+    );
     out.push((
         format!("{name}-surface"),
         Figure::Map {
