@@ -6,11 +6,29 @@
 use anfis::fis::{Evaluator, Fis};
 use anfis::job::Trained;
 
-use super::plots::labelled;
 use crate::plot::{Figure, Grid, Panel, Series};
 
 /// Points per input of the heat map; the 3-D view takes every other one (21 × 21).
 const GRID: usize = 41;
+
+/// The units of (e, ė, U) of the pipeline's two models: the sweep's datasets hold the
+/// altitude loop's error in m, its derivative in m/s and the thrust U1 in N, the attitude
+/// loops' errors in rad, rad/s and the torques U2..U4 in N·m (anfis::sweep::run, the
+/// thesis's model). Other models' units are not known here.
+pub fn units(model: &str) -> Option<[&'static str; 3]> {
+    if model.starts_with("altitude") {
+        Some(["m", "m/s", "N"])
+    } else if model.starts_with("attitude") {
+        Some(["rad", "rad/s", "N·m"])
+    } else {
+        None
+    }
+}
+
+/// `name [unit]`, or the name alone when the unit is not known.
+pub fn labelled(name: &str, unit: Option<&str>) -> String {
+    unit.map_or_else(|| name.to_string(), |u| format!("{name} [{u}]"))
+}
 
 /// MATLAB's `plotmf`, one panel per input of `fis`: each MF over the input's range, its
 /// name at its peak, membership on [0, 1]; with `initial`, its MFs dashed beside them.

@@ -8,6 +8,7 @@ use anfis::design::{root_locus, DesignReport};
 use anfis::fis::Fis;
 use anfis::quad::{idx, Flight};
 
+use super::model::{labelled, units};
 use crate::pipeline::Outcome;
 use crate::plot::{Figure, Grid, Panel, Series};
 
@@ -69,25 +70,6 @@ pub fn all(o: &Outcome) -> Vec<(String, Figure)> {
         }
     }
     out
-}
-
-/// The units of (e, ė, U) of the pipeline's two models: the sweep's datasets hold the
-/// altitude loop's error in m, its derivative in m/s and the thrust U1 in N, the attitude
-/// loops' errors in rad, rad/s and the torques U2..U4 in N·m (anfis::sweep::run, the
-/// thesis's model). Other models' units are not known here.
-pub(super) fn units(model: &str) -> Option<[&'static str; 3]> {
-    if model.starts_with("altitude") {
-        Some(["m", "m/s", "N"])
-    } else if model.starts_with("attitude") {
-        Some(["rad", "rad/s", "N·m"])
-    } else {
-        None
-    }
-}
-
-/// `name [unit]`, or the name alone when the unit is not known.
-pub(super) fn labelled(name: &str, unit: Option<&str>) -> String {
-    unit.map_or_else(|| name.to_string(), |u| format!("{name} [{u}]"))
 }
 
 fn panels(title: &str, panels: Vec<Panel>, cols: usize) -> Figure {
