@@ -46,7 +46,15 @@ pub(super) fn draw<DB: DrawingBackend>(
             ticked(z0..z1, zticks.clone()),
             // Reversed, so that the corner nearest the viewer is (min e, min ė) as in
             // MATLAB's view(3): e rising to the right, ė rising to the back left.
-            ticked(y1..y0, within(yt, y0, y1)),
+            // Its tick at the nearest corner is left to e's, which stands on the same
+            // spot: two labels there would overprint each other.
+            ticked(y1..y0, {
+                let corner = |t: &f64| (t - y0).abs() <= 1e-9 * (y1 - y0).abs();
+                within(yt, y0, y1)
+                    .into_iter()
+                    .filter(|t| !corner(t))
+                    .collect()
+            }),
         )
         .map_err(text)?;
     chart.with_projection(|mut p| {
