@@ -19,6 +19,9 @@ use crate::errors::{guarded, study_to_py, to_py};
 /// Rows per evaluation task: below two tasks' worth a batch runs on the calling thread.
 const EVAL_CHUNK: usize = 4096;
 
+/// The largest `gensurf` grid per side: 2,000² evaluations, 32 MB per array.
+const MAX_GENSURF_GRID: usize = 2000;
+
 /// A fuzzy inference system (Sugeno or Mamdani, any number of inputs and outputs), as
 /// MATLAB's Fuzzy Logic Toolbox holds it.
 ///
@@ -191,6 +194,43 @@ impl PyFis {
                 .map_err(|e| pyo3::exceptions::PyRuntimeError::new_err(e.to_string()))?;
             Ok(a.into_pyarray(py).into_any())
         }
+    }
+
+    /// MATLAB `[X, Y, Z] = gensurf(fis)`: the first output over an `n` × `n` grid of the
+    /// first two inputs' ranges, every other input at the midpoint of its range (MATLAB's
+    /// default reference inputs); three arrays of shape (n, n), rows along the second
+    /// input as `meshgrid` lays them out. `n` defaults to 15, MATLAB's grid.
+    ///
+    /// >>> import anfis
+    /// >>> X, Y, Z = anfis.read("tests/data/tipper.fis").gensurf(n=3)
+    /// >>> X.shape, float(X[0, 2]), float(Y[2, 0])
+    /// ((3, 3), 10.0, 10.0)
+    #[pyo3(signature = (n = 15))]
+    #[allow(clippy::type_complexity)]
+    fn gensurf<'py>(
+        &self,
+        py: Python<'py>,
+        n: usize,
+    ) -> PyResult<(Bound<'py, PyAny>, Bound<'py, PyAny>, Bound<'py, PyAny>)> {
+        if !(2..=MAX_GENSURF_GRID).contains(&n) {
+            return Err(pyo3::exceptions::PyValueError::new_err(format!(
+                "n: {n} grid points; expected 2 to {MAX_GENSURF_GRID}"
+            )));
+        }
+        let fis = &self.fis;
+        let surface = py.detach(|| guarded(|| Ok(anfis::fis::gensurf(fis, n))))?;
+        let Some(s) = surface else {
+            return Err(pyo3::exceptions::PyValueError::new_err(format!(
+                "gensurf needs two inputs or more; the system has {}",
+                fis.n_inputs()
+            )));
+        };
+        let grid =
+            |f: &dyn Fn(usize, usize) -> f64| Array2::from_shape_fn((n, n), |(j, i)| f(j, i));
+        let x = grid(&|_, i| s.xs[i]).into_pyarray(py).into_any();
+        let y = grid(&|j, _| s.ys[j]).into_pyarray(py).into_any();
+        let z = grid(&|j, i| s.z[j * n + i]).into_pyarray(py).into_any();
+        Ok((x, y, z))
     }
 
     /// Writes the system by `path`'s extension: `.fis` (MATLAB), `.json` (anfis model,

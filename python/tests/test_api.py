@@ -72,6 +72,29 @@ def test_evalfis_shapes_for_one_and_many_outputs(repo):
     assert out.shape == (4, 3)
 
 
+def test_gensurf_is_matlabs_grid(repo, sinc):
+    tipper = anfis.read(repo / "tests/data/tipper.fis")
+    X, Y, Z = tipper.gensurf()
+    assert X.shape == Y.shape == Z.shape == (15, 15)
+    # meshgrid's layout: X varies along a row, Y down a column, over the inputs' ranges.
+    assert np.allclose(X[3], np.linspace(0, 10, 15), rtol=0, atol=1e-12)
+    assert np.allclose(Y[:, 4], np.linspace(0, 10, 15), rtol=0, atol=1e-12)
+    mesh = np.column_stack([X.ravel(), Y.ravel()])
+    assert np.array_equal(Z.ravel(), tipper.evalfis(mesh))
+    # A third input is held at the midpoint of its range.
+    mixed = anfis.read(repo / "tests/data/mixed.fis")
+    X, Y, Z = mixed.gensurf(n=6)
+    third = mixed.inputs[2]["range"]
+    rows = np.column_stack([X.ravel(), Y.ravel(), np.full(36, (third[0] + third[1]) / 2)])
+    assert np.array_equal(Z.ravel(), mixed.evalfis(rows))
+    with pytest.raises(ValueError, match="n: 1 grid points"):
+        tipper.gensurf(n=1)
+    x, y = sinc
+    one = anfis.train(x[:, :1], y, epochs=1)
+    with pytest.raises(ValueError, match="two inputs or more"):
+        one.gensurf()
+
+
 def test_read_write_round_trip_every_format(repo, tmp_path):
     for src in ["tipper.fis", "mamdani_3out.fis", "sugeno_2out.fis", "mixed.fis", "tipper.fcl"]:
         fis = anfis.read(repo / "tests/data" / src)
@@ -128,7 +151,7 @@ def test_doctests(repo, monkeypatch):
     monkeypatch.chdir(repo)
     import anfis._sklearn
 
-    for obj in [anfis, anfis.Fis, anfis.Fis.evalfis, anfis._sklearn.ANFISRegressor]:
+    for obj in [anfis, anfis.Fis, anfis.Fis.evalfis, anfis.Fis.gensurf, anfis._sklearn.ANFISRegressor]:
         finder = doctest.DocTestFinder(recurse=False)
         runner = doctest.DocTestRunner()
         tests = finder.find(obj, getattr(obj, "__name__", "anfis"), globs={})

@@ -100,35 +100,10 @@ pub fn plotmf(name: &str, initial: Option<&Fis>, fis: &Fis, units: Option<[&str;
     }
 }
 
-/// The grid `gensurf` evaluates by default: the first output over n points of each of
-/// the first two inputs' ranges, every other input at the midpoint of its range
-/// (MATLAB's default reference inputs). (xs, ys, z with z[j·n + i] at (xs[i], ys[j])), or
+/// The grid `gensurf` evaluates by default ([`anfis::fis::gensurf`]) as (xs, ys, z), or
 /// `None` for fewer than two inputs.
 pub fn gensurf_grid(fis: &Fis, n: usize) -> Option<(Vec<f64>, Vec<f64>, Vec<f64>)> {
-    if fis.n_inputs() < 2 || n < 2 {
-        return None;
-    }
-    let axis = |k: usize| {
-        let r = fis.inputs[k].range;
-        (0..n)
-            .map(|i| r[0] + (r[1] - r[0]) * i as f64 / (n - 1) as f64)
-            .collect::<Vec<_>>()
-    };
-    let (xs, ys) = (axis(0), axis(1));
-    let mut x: Vec<f64> = fis
-        .inputs
-        .iter()
-        .map(|v| (v.range[0] + v.range[1]) / 2.0)
-        .collect();
-    let mut ev = Evaluator::new(fis);
-    let mut z = Vec::with_capacity(n * n);
-    for &b in &ys {
-        for &a in &xs {
-            (x[0], x[1]) = (a, b);
-            z.push(ev.eval(&x));
-        }
-    }
-    Some((xs, ys, z))
+    anfis::fis::gensurf(fis, n).map(|s| (s.xs, s.ys, s.z))
 }
 
 /// `anfis train --plots`: `<name>-mfs` (before and after), `<name>-training` (the error
