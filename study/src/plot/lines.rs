@@ -20,12 +20,13 @@ pub(super) fn draw<DB: DrawingBackend>(
     title: &str,
     panels: &[Panel],
     cols: usize,
+    raster: bool,
 ) -> Drawn {
     let body = root.titled(title, (FONT, 20)).map_err(text)?;
     let cols = cols.clamp(1, panels.len().max(1));
     let rows = panels.len().div_ceil(cols).max(1);
     for (p, area) in panels.iter().zip(body.split_evenly((rows, cols))) {
-        panel(&area, p)?;
+        panel(&area, p, raster)?;
     }
     Ok(())
 }
@@ -123,7 +124,7 @@ impl Axis {
     }
 }
 
-fn panel<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, p: &Panel) -> Drawn {
+fn panel<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, p: &Panel, raster: bool) -> Drawn {
     let finite = || {
         p.series
             .iter()
@@ -164,7 +165,7 @@ fn panel<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, p: &Panel) -> Drawn 
             .filter(|(x, y)| x.is_finite() && y.is_finite())
             .map(|&(x, y)| (xa.to_chart(x), ya.to_chart(y)))
             .collect();
-        labelled |= series(&mut chart, s, colour(s.color.unwrap_or(j)), pts)?;
+        labelled |= series(&mut chart, s, colour(s.color.unwrap_or(j)), pts, raster)?;
     }
     chart
         .draw_series(
@@ -193,22 +194,31 @@ fn panel<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, p: &Panel) -> Drawn 
     Ok(())
 }
 
-/// Draws one series; whether it went into the legend.
+/// Draws one series; whether it went into the legend. On a bitmap, a line is drawn as
+/// separate segments: plotters' bitmap backend joins a thick polyline with unbounded
+/// miters, which spike far out of the chart where a noisy signal turns sharply (a
+/// flight log's controller output); single segments have no joins. Dashes stay one
+/// pixel wide there for the same reason.
 fn series<DB: DrawingBackend>(
     chart: &mut Chart2d<'_, DB>,
     s: &Series,
     c: RGBColor,
     pts: Vec<(f64, f64)>,
+    raster: bool,
 ) -> Result<bool, String> {
     let style = c.stroke_width(if s.markers { 1 } else { 2 });
+    let dash = c.stroke_width(if raster { 1 } else { 2 });
     let anno = if s.markers {
         chart
             .draw_series(pts.into_iter().map(|q| Circle::new(q, 3, c.filled())))
             .map_err(text)?
     } else if s.dashed {
         chart
-            .draw_series(DashedLineSeries::new(pts, 6, 4, style))
+            .draw_series(DashedLineSeries::new(pts, 6, 4, dash))
             .map_err(text)?
+    } else if raster {
+        let segments = pts.windows(2).map(|w| PathElement::new(w.to_vec(), style));
+        chart.draw_series(segments).map_err(text)?
     } else {
         chart
             .draw_series(LineSeries::new(pts, style))
@@ -222,7 +232,7 @@ fn series<DB: DrawingBackend>(
         anno.legend(move |(x, y)| Circle::new((x + 10, y), 3, c.filled()));
     } else if s.dashed {
         anno.legend(move |(x, y)| {
-            plotters::element::DashedPathElement::new(vec![(x, y), (x + 20, y)], 5, 3, style)
+            plotters::element::DashedPathElement::new(vec![(x, y), (x + 20, y)], 5, 3, dash)
         });
     } else {
         anno.legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], style));

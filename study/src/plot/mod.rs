@@ -283,28 +283,35 @@ impl Figure {
         match format {
             ImageFormat::Svg => {
                 let mut s = String::new();
-                self.draw(SVGBackend::with_string(&mut s, (w, h)).into_drawing_area())
-                    .map_err(err)?;
+                self.draw(
+                    SVGBackend::with_string(&mut s, (w, h)).into_drawing_area(),
+                    false,
+                )
+                .map_err(err)?;
                 s.push('\n');
                 Ok(s.into_bytes())
             }
             ImageFormat::Png => {
                 let mut rgb = vec![255u8; w as usize * h as usize * 3];
-                self.draw(BitMapBackend::with_buffer(&mut rgb, (w, h)).into_drawing_area())
-                    .map_err(err)?;
+                self.draw(
+                    BitMapBackend::with_buffer(&mut rgb, (w, h)).into_drawing_area(),
+                    true,
+                )
+                .map_err(err)?;
                 encode_png(&rgb, w, h).map_err(err)
             }
         }
     }
 
-    fn draw<DB: DrawingBackend>(&self, root: DrawingArea<DB, Shift>) -> Drawn {
+    /// Draws the figure; `raster` for the bitmap backend (see [`lines`] on thick lines).
+    fn draw<DB: DrawingBackend>(&self, root: DrawingArea<DB, Shift>, raster: bool) -> Drawn {
         root.fill(&WHITE).map_err(|e| e.to_string())?;
         match self {
             Figure::Panels {
                 title,
                 panels,
                 cols,
-            } => lines::draw(&root, title, panels, *cols)?,
+            } => lines::draw(&root, title, panels, *cols, raster)?,
             Figure::Map { title, grid } => map::draw(&root, title, grid)?,
             Figure::Surface { title, grid } => surface::draw(&root, title, grid)?,
         }
@@ -444,6 +451,40 @@ mod tests {
             f.render(ImageFormat::Png).unwrap(),
             f.render(ImageFormat::Png).unwrap()
         );
+    }
+
+    /// A sharply turning signal drawn on a bitmap stays inside its chart (plotters'
+    /// thick polylines spike out at sharp joins; see `lines::series`).
+    #[test]
+    fn a_zigzag_stays_inside_its_chart_on_a_bitmap() {
+        let zigzag = (0..600)
+            .map(|k| (k as f64, if k % 2 == 0 { -1.0 } else { 1.0 }))
+            .collect();
+        let mut series = Series::line("z", zigzag);
+        series.legend = false;
+        let f = Figure::Panels {
+            title: String::new(),
+            panels: vec![Panel::new("", "t", "u", vec![series])],
+            cols: 1,
+        };
+        let png = f.render(ImageFormat::Png).unwrap();
+        let mut reader = png::Decoder::new(std::io::Cursor::new(&png[..]))
+            .read_info()
+            .unwrap();
+        let mut buf = vec![0; reader.output_buffer_size().unwrap()];
+        reader.next_frame(&mut buf).unwrap();
+        let (w, _) = f.size();
+        let blue = |p: &[u8]| p[2] > 150 && p[0] < 100;
+        // The axis ends are rounded past ±1 (to ±1.5 here): the top 40 rows, above the
+        // chart's ceiling, hold no line.
+        let spiked = buf
+            .chunks(3)
+            .enumerate()
+            .filter(|(k, p)| k / w as usize <= 40 && blue(p))
+            .count();
+        assert_eq!(spiked, 0);
+        let drawn = buf.chunks(3).filter(|p| blue(p)).count();
+        assert!(drawn > 10_000, "{drawn}");
     }
 
     #[test]
