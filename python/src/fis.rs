@@ -199,7 +199,8 @@ impl PyFis {
     /// MATLAB `[X, Y, Z] = gensurf(fis)`: the first output over an `n` × `n` grid of the
     /// first two inputs' ranges, every other input at the midpoint of its range (MATLAB's
     /// default reference inputs); three arrays of shape (n, n), rows along the second
-    /// input as `meshgrid` lays them out. `n` defaults to 15, MATLAB's grid.
+    /// input as `meshgrid` lays them out. `n` defaults to 15, MATLAB's grid (and the Octave
+    /// fuzzy-logic-toolkit's `gensurf`, `grids = [15 15]`).
     ///
     /// >>> import anfis
     /// >>> X, Y, Z = anfis.read("tests/data/tipper.fis").gensurf(n=3)
