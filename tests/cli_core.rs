@@ -284,6 +284,24 @@ fn train_plots_are_matlabs_views_of_the_model() {
             "{name}"
         );
     }
+    // A name with a path in it names the figures inside the directory, never beside it.
+    let o = anfis(&[
+        "train",
+        "--data",
+        s(&d),
+        "--epochs",
+        "1",
+        "--name",
+        "../evil",
+        "--out",
+        s(&dir.join("evil.json")),
+        "--quiet",
+        "--plots",
+        s(&plots),
+    ]);
+    assert!(o.status.success(), "{}", err(&o));
+    assert!(plots.join("_evil-mfs.svg").exists() && !dir.join("evil-mfs.svg").exists());
+    assert!(svg("_evil-mfs.svg").contains("../evil: membership functions"));
     // A plots directory that is a file is refused before training: no model written.
     let model = dir.join("not-written.json");
     let o = train("svg", &d, &model);

@@ -150,15 +150,44 @@ pub fn render(o: &Outcome, format: ImageFormat) -> crate::Result<Report> {
     })
 }
 
-/// Each (stem, figure) rendered: (file name with the format's extension, contents).
+/// Each (stem, figure) rendered: (file name with the format's extension, contents). A
+/// stem that is not a plain file name (a separator, a leading dot) is refused: figures are
+/// written into one directory and nowhere else.
 pub fn render_all(
     figures: Vec<(String, Figure)>,
     format: ImageFormat,
 ) -> crate::Result<Vec<(String, Vec<u8>)>> {
     figures
         .into_iter()
-        .map(|(stem, f)| Ok((format!("{stem}.{}", format.ext()), f.render(format)?)))
+        .map(|(stem, f)| {
+            if file_stem(&stem) != stem {
+                return Err(crate::plot::PlotError {
+                    figure: stem,
+                    why: "not a plain file name".into(),
+                }
+                .into());
+            }
+            Ok((format!("{stem}.{}", format.ext()), f.render(format)?))
+        })
         .collect()
+}
+
+/// `name` as a file stem: ASCII letters, digits, `_`, `-` and `.` kept, anything else
+/// (path separators among them) `_`, no leading dot; `figure` if nothing is left.
+pub fn file_stem(name: &str) -> String {
+    let s: String = name
+        .chars()
+        .map(|c| match c {
+            'a'..='z' | 'A'..='Z' | '0'..='9' | '_' | '-' | '.' => c,
+            _ => '_',
+        })
+        .collect();
+    let s = s.trim_start_matches('.');
+    if s.is_empty() {
+        "figure".into()
+    } else {
+        s.to_string()
+    }
 }
 
 /// Writes `figures` into `dir` as `format` files, all replaced together; their paths.
@@ -223,6 +252,23 @@ pub fn write(out_dir: &Path, r: &Report) -> anfis::Result<()> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn figure_files_stay_in_their_directory() {
+        assert_eq!(file_stem("altitude-surface3d"), "altitude-surface3d");
+        assert_eq!(file_stem("../../etc/x"), "_.._etc_x");
+        assert_eq!(file_stem("..."), "figure");
+        assert_eq!(file_stem("a b\\c"), "a_b_c");
+        let fig = || Figure::Panels {
+            title: "t".into(),
+            panels: Vec::new(),
+            cols: 1,
+        };
+        assert!(render_all(vec![("../x".into(), fig())], ImageFormat::Svg).is_err());
+        assert!(render_all(vec![(".hidden".into(), fig())], ImageFormat::Svg).is_err());
+        let ok = render_all(vec![("x-1".into(), fig())], ImageFormat::Svg).unwrap();
+        assert_eq!(ok[0].0, "x-1.svg");
+    }
 
     #[test]
     fn plot_links_follow_the_format() {

@@ -111,6 +111,16 @@ pub fn gensurf_grid(fis: &Fis, n: usize) -> Option<(Vec<f64>, Vec<f64>, Vec<f64>
 /// `<name>-surface` and `<name>-surface3d` for two or more inputs, `<name>-surface` as
 /// a curve for one.
 pub fn training(name: &str, t: &Trained) -> Vec<(String, Figure)> {
+    let out = training_figures(name, t);
+    // The name is the user's (`--name`): the files are named by a safe stem of it, the
+    // figures' titles by the name itself.
+    let stem = super::file_stem(name);
+    out.into_iter()
+        .map(|(file, f)| (format!("{stem}{}", &file[name.len()..]), f))
+        .collect()
+}
+
+fn training_figures(name: &str, t: &Trained) -> Vec<(String, Figure)> {
     let fis = &t.result.fis;
     let mut out = vec![(
         format!("{name}-mfs"),
