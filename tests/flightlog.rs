@@ -358,6 +358,17 @@ fn the_pipeline_runs_on_a_log_and_reports_every_figure() {
     }
     let svg = std::fs::read_to_string(out.join("plots/rate_fit.svg")).unwrap();
     assert!(svg.starts_with("<svg") && svg.contains("vehicle PID") && svg.contains("ANFIS"));
+    // Each model as plotmf and gensurf show it: three inputs, dw held at its midpoint.
+    for axis in ["roll", "pitch", "yaw"] {
+        let mfs = std::fs::read_to_string(out.join(format!("plots/rate_{axis}-mfs.svg"))).unwrap();
+        assert!(mfs.contains("input 3 (dw)"), "{axis}");
+        let surface =
+            std::fs::read_to_string(out.join(format!("plots/rate_{axis}-surface.svg"))).unwrap();
+        assert!(
+            surface.contains("u(e, i), other inputs at their ranges"),
+            "{axis}"
+        );
+    }
     // The same report with PNG plots: linked from the Markdown, embedded in the page.
     let png_out = tmpdir("log-pipeline-png");
     let _ = std::fs::remove_dir_all(&png_out);
@@ -378,7 +389,13 @@ fn the_pipeline_runs_on_a_log_and_reports_every_figure() {
     let md = std::fs::read_to_string(png_out.join("report.md")).unwrap();
     assert!(md.contains("](plots/rate_fit.png)"), "{md}");
     let html = std::fs::read_to_string(png_out.join("report.html")).unwrap();
-    assert_eq!(html.matches("src=\"data:image/png;base64,").count(), 1);
+    let images = md.matches("](plots/").count();
+    assert_eq!(
+        images,
+        1 + 3 * 3,
+        "the fit, and each axis's MFs and two surfaces"
+    );
+    assert_eq!(html.matches("src=\"data:image/png;base64,").count(), images);
     // The figures are the same run's: only the output directory differs.
     let json = |dir: &Path| std::fs::read_to_string(dir.join("report.json")).unwrap();
     assert_eq!(json(&png_out).replace(s(&png_out), s(&out)), json(&out));

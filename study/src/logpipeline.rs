@@ -271,9 +271,26 @@ pub fn report(
         );
     }
     md += "\nThe vehicle's own PID is replayed with the gains in the log's parameters: a high R² there validates the import. ANFIS and the linear fit see the same columns (e, i, dw); the models are in `models/`, their C in `generated/`.\n\n![logged and replayed output](plots/rate_fit.svg)\n";
+    let mut figures = vec![(
+        "rate_fit".to_string(),
+        replay_plot(&o.rates, cfg.split, Some(&out_dir.join("models")))?,
+    )];
+    // Each axis's model as the Fuzzy Logic Toolbox shows it: its MFs and its surface over
+    // (e, i), dw at its range's midpoint.
+    md += "\n## The trained models\n\n";
+    for axis in o.axes.keys() {
+        let name = format!("rate_{axis}");
+        let path = out_dir.join("models").join(format!("{name}.json"));
+        let fis = anfis::format::read_model(&path)?.fis;
+        figures.push((
+            format!("{name}-mfs"),
+            crate::report::model::plotmf(&name, None, &fis, None),
+        ));
+        figures.extend(crate::report::model::surfaces(&name, &fis));
+        md += &format!("![{name} MFs](plots/{name}-mfs.svg)\n![{name} surface](plots/{name}-surface.svg)\n![{name} surface, 3-D](plots/{name}-surface3d.svg)\n\n");
+    }
     let md = crate::report::with_format(&md, format);
-    let figure = replay_plot(&o.rates, cfg.split, Some(&out_dir.join("models")))?;
-    let plots = crate::report::render_all(vec![("rate_fit".into(), figure)], format)?;
+    let plots = crate::report::render_all(figures, format)?;
     let json =
         serde_json::to_string_pretty(o).map_err(|e| anfis::Error::Numeric(e.to_string()))? + "\n";
     let dir = out_dir.join("plots");

@@ -173,10 +173,21 @@ fn panel<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, p: &Panel, raster: b
                 .iter()
                 .filter(|n| n.0.is_finite() && n.1.is_finite())
                 .map(|(x, y, t)| {
+                    // Centred over its point, but kept inside the chart near an end (an
+                    // MF peaking at the range's edge would cover the axis' labels).
+                    let f = (x - xa.lo) / (xa.hi - xa.lo);
+                    let h = if f < 0.1 {
+                        HPos::Left
+                    } else if f > 0.9 {
+                        HPos::Right
+                    } else {
+                        HPos::Center
+                    };
+                    let at = (xa.to_chart(*x), ya.to_chart(*y));
                     Text::new(
                         t.clone(),
-                        (xa.to_chart(*x), ya.to_chart(*y)),
-                        TextStyle::from((FONT, 13)).pos(Pos::new(HPos::Center, VPos::Bottom)),
+                        at,
+                        TextStyle::from((FONT, 13)).pos(Pos::new(h, VPos::Bottom)),
                     )
                 }),
         )

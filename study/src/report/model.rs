@@ -127,6 +127,15 @@ fn training_figures(name: &str, t: &Trained) -> Vec<(String, Figure)> {
         plotmf(name, Some(&t.initial), fis, None),
     )];
     out.push((format!("{name}-training"), error_curve(name, t)));
+    out.extend(surfaces(name, fis));
+    out
+}
+
+/// `gensurf`'s views of `fis` named `NAME-surface` (heat map with contours) and
+/// `NAME-surface3d` for two or more inputs (the others at their ranges' midpoints), or
+/// `NAME-surface` as a curve for one input.
+pub fn surfaces(name: &str, fis: &Fis) -> Vec<(String, Figure)> {
+    let mut out = Vec::new();
     let output = &fis.output().name;
     if let Some((xs, ys, z)) = gensurf_grid(fis, GRID) {
         let others = if fis.n_inputs() > 2 {
