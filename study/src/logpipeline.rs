@@ -7,10 +7,11 @@
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
+use anfis::fis::Fis;
 use anfis::flightlog::rate::{fit, Fit, RateAxis, RateLog, Segment};
 use anfis::job::logdata::{
-    collect_loaded, linear_eval, linear_fit, load, model_outputs, replay_loaded, LogCollect,
-    LogManifest, ReplayController,
+    collect_loaded, linear_eval, linear_fit, load, rate_model_outputs, read_rate_model,
+    replay_loaded, LogCollect, LogManifest, ReplayController,
 };
 use anfis::job::TrainJob;
 use anfis::train::{CheckedTrain, Dataset, TrainSpec};
@@ -271,22 +272,21 @@ pub fn report(
         );
     }
     md += "\nThe vehicle's own PID is replayed with the gains in the log's parameters: a high R² there validates the import. ANFIS and the linear fit see the same columns (e, i, dw); the models are in `models/`, their C in `generated/`.\n\n![logged and replayed output](plots/rate_fit.svg)\n";
+    let models = read_rate_models(&out_dir.join("models"), &o.rates)?;
     let mut figures = vec![(
         "rate_fit".to_string(),
-        replay_plot(&o.rates, cfg.split, Some(&out_dir.join("models")))?,
+        replay_plot(&o.rates, cfg.split, &models),
     )];
     // Each axis's model as the Fuzzy Logic Toolbox shows it: its MFs and its surface over
     // (e, i), dw at its range's midpoint.
     md += "\n## The trained models\n\n";
-    for axis in o.axes.keys() {
-        let name = format!("rate_{axis}");
-        let path = out_dir.join("models").join(format!("{name}.json"));
-        let fis = anfis::format::read_model(&path)?.fis;
+    for (axis, fis) in &models {
+        let name = format!("rate_{}", axis.name());
         figures.push((
             format!("{name}-mfs"),
-            crate::report::model::plotmf(&name, None, &fis, None),
+            crate::report::model::plotmf(&name, None, fis, None),
         ));
-        figures.extend(crate::report::model::surfaces(&name, &fis));
+        figures.extend(crate::report::model::surfaces(&name, fis));
         md += &format!("![{name} MFs](plots/{name}-mfs.svg)\n![{name} surface](plots/{name}-surface.svg)\n![{name} surface, 3-D](plots/{name}-surface3d.svg)\n\n");
     }
     let md = crate::report::with_format(&md, format);
@@ -308,10 +308,20 @@ pub fn report(
     Ok(anfis::io::atomic::write_set(&set)?)
 }
 
-/// Logged output, the vehicle's PID and (with `models`, a directory of
-/// `rate_<axis>.json`) the trained models over the airborne rows after fraction `from`,
-/// one panel per axis: what `replay --plots` and the log pipeline's report draw.
-pub fn replay_plot(rates: &RateLog, from: f64, models: Option<&Path>) -> crate::Result<Figure> {
+/// The trained model of each axis of `rates` in `dir` (`rate_<axis>.json`), read once for
+/// every figure that shows it.
+pub fn read_rate_models(dir: &Path, rates: &RateLog) -> crate::Result<BTreeMap<RateAxis, Fis>> {
+    let mut out = BTreeMap::new();
+    for (ax, _) in &rates.axes {
+        out.insert(*ax, read_rate_model(dir, *ax)?);
+    }
+    Ok(out)
+}
+
+/// Logged output, the vehicle's PID and the trained models in `models` (none: the vehicle
+/// alone) over the airborne rows after fraction `from`, one panel per axis: what
+/// `replay --plots` and the log pipeline's report draw.
+pub fn replay_plot(rates: &RateLog, from: f64, models: &BTreeMap<RateAxis, Fis>) -> Figure {
     let mut ps = Vec::new();
     for (ax, rows) in &rates.axes {
         let held = rows.kept_after(from);
@@ -320,8 +330,8 @@ pub fn replay_plot(rates: &RateLog, from: f64, models: Option<&Path>) -> crate::
         let mut pid = Series::line("vehicle PID", pts(&|k| rows.replay[k]));
         pid.dashed = true;
         let mut series = vec![Series::line("logged", pts(&|k| rows.u[k])), pid];
-        if let Some(dir) = models {
-            let y = model_outputs(dir, *ax, rows)?;
+        if let Some(fis) = models.get(ax) {
+            let y = rate_model_outputs(fis, rows);
             series.push(Series::line("ANFIS", pts(&|k| y[k])));
         }
         ps.push(Panel::new(
@@ -335,9 +345,9 @@ pub fn replay_plot(rates: &RateLog, from: f64, models: Option<&Path>) -> crate::
             series,
         ));
     }
-    Ok(Figure::Panels {
+    Figure::Panels {
         title: "Rate controller output: logged and replayed".into(),
         panels: ps,
         cols: 1,
-    })
+    }
 }

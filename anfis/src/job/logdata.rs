@@ -10,6 +10,7 @@ use std::path::{Path, PathBuf};
 use serde::Serialize;
 
 use crate::error::{Error, Result};
+use crate::fis::Fis;
 use crate::flightlog::rate::{
     extract, fit, split_point, AxisRows, Fit, RateAxis, RateLog, Segment,
 };
@@ -295,8 +296,8 @@ pub fn replay_keeping_log(
     Ok((replay_loaded(&loaded, controller, from)?, loaded))
 }
 
-/// The trained model `rate_<axis>.json` of `dir` on every row of `rows` (inputs e, i, dw).
-pub fn model_outputs(dir: &Path, axis: RateAxis, rows: &AxisRows) -> Result<Vec<f64>> {
+/// The trained model `rate_<axis>.json` of `dir`, refused unless it takes (e, i, dw).
+pub fn read_rate_model(dir: &Path, axis: RateAxis) -> Result<Fis> {
     let path = dir.join(format!("rate_{}.json", axis.name()));
     let fis = crate::format::read_fis(&path)?;
     if fis.n_inputs() != 3 {
@@ -306,10 +307,20 @@ pub fn model_outputs(dir: &Path, axis: RateAxis, rows: &AxisRows) -> Result<Vec<
             format!("has {} inputs; a rate model takes e, i, dw", fis.n_inputs()),
         ));
     }
-    let mut ev = crate::fis::Evaluator::new(&fis);
-    Ok((0..rows.t.len())
+    Ok(fis)
+}
+
+/// A rate model on every row of `rows` (inputs e, i, dw).
+pub fn rate_model_outputs(fis: &Fis, rows: &AxisRows) -> Vec<f64> {
+    let mut ev = crate::fis::Evaluator::new(fis);
+    (0..rows.t.len())
         .map(|k| ev.eval(&[rows.e[k], rows.i[k], rows.dw[k]]))
-        .collect())
+        .collect()
+}
+
+/// The trained model `rate_<axis>.json` of `dir` on every row of `rows`.
+pub fn model_outputs(dir: &Path, axis: RateAxis, rows: &AxisRows) -> Result<Vec<f64>> {
+    Ok(rate_model_outputs(&read_rate_model(dir, axis)?, rows))
 }
 
 /// [`replay_log`] of a log already loaded (its airborne segment).

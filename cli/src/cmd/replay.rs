@@ -28,10 +28,12 @@ pub fn run(a: ReplayArgs) -> anyhow::Result<()> {
         .map_err(|e| e.as_flag(crate::parse::flag_of))?;
     if let Some(dir) = &a.plots {
         let models = match &controller {
-            ReplayController::Models(d) => Some(d.as_path()),
-            ReplayController::Vehicle(_) => None,
+            ReplayController::Models(d) => {
+                anfis_study::logpipeline::read_rate_models(d, &log.rates)?
+            }
+            ReplayController::Vehicle(_) => Default::default(),
         };
-        let figure = anfis_study::logpipeline::replay_plot(&log.rates, a.from, models)?;
+        let figure = anfis_study::logpipeline::replay_plot(&log.rates, a.from, &models);
         anfis_study::report::write_figures(dir, vec![("replay".into(), figure)], a.plots_format)?;
     }
     if a.json {
