@@ -293,19 +293,13 @@ pub fn report(
     let plots = crate::report::render_all(figures, format)?;
     let json =
         serde_json::to_string_pretty(o).map_err(|e| anfis::Error::Numeric(e.to_string()))? + "\n";
-    let dir = out_dir.join("plots");
-    anfis::io::output_dir(&dir)?;
-    let html = crate::report::html::page("anfis: rate loops from a flight log", &md, &plots);
-    let mut set: Vec<(PathBuf, &[u8])> = plots
-        .iter()
-        .map(|(name, bytes)| (dir.join(name), &bytes[..]))
-        .collect();
-    set.extend([
-        (out_dir.join("report.md"), md.as_bytes()),
-        (out_dir.join("report.html"), html.as_bytes()),
-        (out_dir.join("report.json"), json.as_bytes()),
-    ]);
-    Ok(anfis::io::atomic::write_set(&set)?)
+    let report = crate::report::Report {
+        html: crate::report::html::page("anfis: rate loops from a flight log", &md, &plots),
+        markdown: md,
+        json,
+        plots,
+    };
+    Ok(crate::report::write(out_dir, &report)?)
 }
 
 /// The trained model of each axis of `rates` in `dir` (`rate_<axis>.json`), read once for

@@ -267,8 +267,9 @@ impl Figure {
 
     fn title(&self) -> &str {
         match self {
-            Figure::Panels { title, .. } | Figure::Map { title, .. } => title,
-            Figure::Surface { title, .. } => title,
+            Figure::Panels { title, .. }
+            | Figure::Map { title, .. }
+            | Figure::Surface { title, .. } => title,
         }
     }
 

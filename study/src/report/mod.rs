@@ -198,12 +198,17 @@ pub fn write_figures(
 ) -> crate::Result<Vec<PathBuf>> {
     let files = render_all(figures, format)?;
     anfis::io::output_dir(dir)?;
-    let set: Vec<(PathBuf, &[u8])> = files
-        .iter()
-        .map(|(name, bytes)| (dir.join(name), &bytes[..]))
-        .collect();
+    let set = in_dir(dir, &files);
     anfis::io::atomic::write_set(&set)?;
     Ok(set.into_iter().map(|(p, _)| p).collect())
+}
+
+/// Rendered files (name, bytes) as paths in `dir`, for one atomic write set.
+fn in_dir<'a>(dir: &Path, files: &'a [(String, Vec<u8>)]) -> Vec<(PathBuf, &'a [u8])> {
+    files
+        .iter()
+        .map(|(name, bytes)| (dir.join(name), &bytes[..]))
+        .collect()
 }
 
 /// The Markdown's plot links (written `](plots/NAME.svg)`) pointed at `format`'s files.
@@ -233,16 +238,12 @@ pub fn with_format(markdown: &str, format: ImageFormat) -> String {
     out
 }
 
-/// Writes the report into `out_dir` (`report.md`, `report.json`, `plots/`), all files
-/// replaced together.
+/// Writes the report into `out_dir` (`report.md`, `report.html`, `report.json`,
+/// `plots/`), all files replaced together: the pipeline's and the log pipeline's.
 pub fn write(out_dir: &Path, r: &Report) -> anfis::Result<()> {
     let plots = out_dir.join("plots");
-    std::fs::create_dir_all(&plots).map_err(|e| anfis::Error::io(&plots, e))?;
-    let mut set: Vec<(PathBuf, &[u8])> = r
-        .plots
-        .iter()
-        .map(|(name, bytes)| (plots.join(name), &bytes[..]))
-        .collect();
+    anfis::io::output_dir(&plots)?;
+    let mut set = in_dir(&plots, &r.plots);
     set.push((out_dir.join("report.md"), r.markdown.as_bytes()));
     set.push((out_dir.join("report.html"), r.html.as_bytes()));
     set.push((out_dir.join("report.json"), r.json.as_bytes()));

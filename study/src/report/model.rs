@@ -100,12 +100,6 @@ pub fn plotmf(name: &str, initial: Option<&Fis>, fis: &Fis, units: Option<[&str;
     }
 }
 
-/// The grid `gensurf` evaluates by default ([`anfis::fis::gensurf`]) as (xs, ys, z), or
-/// `None` for fewer than two inputs.
-pub fn gensurf_grid(fis: &Fis, n: usize) -> Option<(Vec<f64>, Vec<f64>, Vec<f64>)> {
-    anfis::fis::gensurf(fis, n).map(|s| (s.xs, s.ys, s.z))
-}
-
 /// `anfis train --plots`: `<name>-mfs` (before and after), `<name>-training` (the error
 /// per epoch, the saved epoch marked), and `gensurf`'s views of the trained system —
 /// `<name>-surface` and `<name>-surface3d` for two or more inputs, `<name>-surface` as
@@ -137,7 +131,7 @@ fn training_figures(name: &str, t: &Trained) -> Vec<(String, Figure)> {
 pub fn surfaces(name: &str, fis: &Fis) -> Vec<(String, Figure)> {
     let mut out = Vec::new();
     let output = &fis.output().name;
-    if let Some((xs, ys, z)) = gensurf_grid(fis, GRID) {
+    if let Some(surface) = anfis::fis::gensurf(fis, GRID) {
         let others = if fis.n_inputs() > 2 {
             ", other inputs at their ranges' midpoints"
         } else {
@@ -145,30 +139,8 @@ pub fn surfaces(name: &str, fis: &Fis) -> Vec<(String, Figure)> {
         };
         let (e, d) = (&fis.inputs[0].name, &fis.inputs[1].name);
         let title = format!("{name}: output surface {output}({e}, {d}){others}");
-        let grid = |xs: Vec<f64>, ys: Vec<f64>, z: Vec<f64>| Grid {
-            x_label: e.clone(),
-            y_label: d.clone(),
-            z_label: output.clone(),
-            xs,
-            ys,
-            z,
-            mask: None,
-        };
-        let coarse = every_other(&xs, &ys, &z);
-        out.push((
-            format!("{name}-surface3d"),
-            Figure::Surface {
-                title: title.clone(),
-                grid: grid(coarse.0, coarse.1, coarse.2),
-            },
-        ));
-        out.push((
-            format!("{name}-surface"),
-            Figure::Map {
-                title,
-                grid: grid(xs, ys, z),
-            },
-        ));
+        let labels = [e.clone(), d.clone(), output.clone()];
+        out.extend(views(name, title, labels, surface, None));
     } else if fis.n_inputs() == 1 {
         let r = fis.inputs[0].range;
         let mut ev = Evaluator::new(fis);
@@ -193,6 +165,62 @@ pub fn surfaces(name: &str, fis: &Fis) -> Vec<(String, Figure)> {
         ));
     }
     out
+}
+
+/// The two views of a surface, `NAME-surface` (heat map with contours, the full grid)
+/// and `NAME-surface3d` (gensurf's 3-D view on every other point), under one title;
+/// `labels` are the x, y and value axes' names. With `mask` (a flag per grid point and
+/// what it marks), the heat map hatches those cells and the 3-D view outlines them.
+pub fn views(
+    name: &str,
+    title: String,
+    labels: [String; 3],
+    s: anfis::fis::Surface,
+    mask: Option<(Vec<bool>, &str)>,
+) -> [(String, Figure); 2] {
+    let [x_label, y_label, z_label] = labels;
+    let (cx, cy, cz) = every_other(&s.xs, &s.ys, &s.z);
+    let (coarse_mask, full_mask) = match mask {
+        Some((m, what)) => (
+            Some((every_other(&s.xs, &s.ys, &m).2, format!("outlined: {what}"))),
+            Some((m, format!("hatched: {what}"))),
+        ),
+        None => (None, None),
+    };
+    let coarse = Grid {
+        x_label: x_label.clone(),
+        y_label: y_label.clone(),
+        z_label: z_label.clone(),
+        xs: cx,
+        ys: cy,
+        z: cz,
+        mask: coarse_mask,
+    };
+    let full = Grid {
+        x_label,
+        y_label,
+        z_label,
+        xs: s.xs,
+        ys: s.ys,
+        z: s.z,
+        mask: full_mask,
+    };
+    [
+        (
+            format!("{name}-surface"),
+            Figure::Map {
+                title: title.clone(),
+                grid: full,
+            },
+        ),
+        (
+            format!("{name}-surface3d"),
+            Figure::Surface {
+                title,
+                grid: coarse,
+            },
+        ),
+    ]
 }
 
 /// Every other point of a grid's axes and of its values (nx × ny, y slowest): the
@@ -273,7 +301,7 @@ mod tests {
     #[test]
     fn gensurf_holds_other_inputs_at_their_midpoints() {
         let fis = three_inputs();
-        let (xs, ys, z) = gensurf_grid(&fis, 5).unwrap();
+        let anfis::fis::Surface { xs, ys, z } = anfis::fis::gensurf(&fis, 5).unwrap();
         assert_eq!(xs, [0.0, 0.25, 0.5, 0.75, 1.0]);
         assert_eq!(ys, [-2.0, -1.0, 0.0, 1.0, 2.0]);
         // w at the midpoint of [10, 30]: u = x + 2y + 60.5.
@@ -289,8 +317,8 @@ mod tests {
         }
         let mut one = fis.clone();
         one.inputs.truncate(1);
-        assert!(gensurf_grid(&one, 5).is_none());
-        assert!(gensurf_grid(&fis, 1).is_none());
+        assert!(anfis::fis::gensurf(&one, 5).is_none());
+        assert!(anfis::fis::gensurf(&fis, 1).is_none());
     }
 
     #[test]

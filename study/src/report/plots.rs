@@ -10,7 +10,7 @@ use anfis::quad::{idx, Flight};
 
 use super::model::{labelled, units};
 use crate::pipeline::Outcome;
-use crate::plot::{Figure, Grid, Panel, Series};
+use crate::plot::{Figure, Panel, Series};
 
 /// Degrees per radian.
 const DEG: f64 = 180.0 / std::f64::consts::PI;
@@ -235,11 +235,12 @@ fn surface(out: &mut Vec<(String, Figure)>, name: &str, fis: &Fis) {
         return;
     }
     let n = 41;
-    let Some((xs, ys, z)) = super::model::gensurf_grid(fis, n) else {
+    let Some(surface) = anfis::fis::gensurf(fis, n) else {
         return;
     };
     // The wrong-slope points by the report's one rule (crate::surface).
     let mut slopes = crate::surface::Slopes::new(fis, n);
+    let (xs, ys) = (&surface.xs, &surface.ys);
     let wrong: Vec<bool> = ys
         .iter()
         .flat_map(|&y| xs.iter().map(move |&x| [x, y]))
@@ -249,37 +250,19 @@ fn surface(out: &mut Vec<(String, Figure)>, name: &str, fis: &Fis) {
         })
         .collect();
     let title = format!("{name}: control surface {}(e, de)", fis.output().name);
-    let grid = |xs: Vec<f64>, ys: Vec<f64>, z: Vec<f64>, mask: Vec<bool>, how: &str| Grid {
-        x_label: labelled(&fis.inputs[0].name, units(name).map(|u| u[0])),
-        y_label: labelled(&fis.inputs[1].name, units(name).map(|u| u[1])),
-        z_label: labelled(&fis.output().name, units(name).map(|u| u[2])),
-        xs,
-        ys,
-        z,
-        mask: Some((mask, format!("{how}: wrong slope, ∂U/∂e < 0 or ∂U/∂ė < 0"))),
-    };
-    // gensurf's view on a coarser mesh (every other point: 21 × 21).
-    let (cx, cy, cz) = super::model::every_other(&xs, &ys, &z);
-    let coarse = grid(
-        cx,
-        cy,
-        cz,
-        super::model::every_other(&xs, &ys, &wrong).2,
-        "outlined",
-    );
-    out.push((
-        format!("{name}-surface"),
-        Figure::Map {
-            title: title.clone(),
-            grid: grid(xs, ys, z, wrong, "hatched"),
-        },
-    ));
-    out.push((
-        format!("{name}-surface3d"),
-        Figure::Surface {
-            title,
-            grid: coarse,
-        },
+    let unit = |k: usize| units(name).map(|u| u[k]);
+    let labels = [
+        labelled(&fis.inputs[0].name, unit(0)),
+        labelled(&fis.inputs[1].name, unit(1)),
+        labelled(&fis.output().name, unit(2)),
+    ];
+    let what = "wrong slope, ∂U/∂e < 0 or ∂U/∂ė < 0";
+    out.extend(super::model::views(
+        name,
+        title,
+        labels,
+        surface,
+        Some((wrong, what)),
     ));
 }
 
