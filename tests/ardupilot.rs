@@ -8,8 +8,8 @@
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
-use anfis::control::{DerivativeFilter, FilterInit};
 use anfis::fis::Evaluator;
+use anfis_flight::control::{DerivativeFilter, FilterInit};
 
 use crate::support::{
     anfis, check_golden_files, hex_triples, root, run_with_input, stated_bound, tmpdir,
@@ -132,12 +132,11 @@ fn ardupilot_backend_matches_golden_builds_with_its_flags_and_flies_like_the_cor
         FilterInit::Error
     };
     let (tmax_rp, tmax_y) =
-        anfis_study::firmware::autopilot::full_scale_torques(&anfis::quad::Plant::default());
+        anfis_firmware::autopilot::full_scale_torques(&anfis_flight::quad::Plant::default());
     let mut worst = 0.0f64;
     for axis in 0..3 {
         let fis =
-            anfis_study::firmware::axis_model(&m, &model(), Some(anfis::Axis::ATTITUDE[axis]))
-                .unwrap();
+            anfis_firmware::axis_model(&m, &model(), Some(anfis::Axis::ATTITUDE[axis])).unwrap();
         let mut ev = Evaluator::new(&fis);
         let eval_text = std::fs::read_to_string(
             out.join(format!("anfis_{}.cpp", ["roll", "pitch", "yaw"][axis])),

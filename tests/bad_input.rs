@@ -8,6 +8,7 @@ use std::path::{Path, PathBuf};
 
 use crate::support::*;
 
+mod round_three;
 mod round_two;
 
 /// One case: files to create (relative to its directory), the arguments (`@` is the
@@ -761,6 +762,7 @@ fn cases() -> Vec<Case> {
 fn every_bad_input_exits_2_naming_it_and_touches_nothing() {
     let mut cases = cases();
     cases.extend(round_two::cases());
+    cases.extend(round_three::cases());
     assert!(cases.len() >= 80, "only {} cases", cases.len());
     let mut failures = Vec::new();
     for (k, c) in cases.iter().enumerate() {

@@ -92,13 +92,13 @@ fn ardupilot_log_reads_and_its_pid_replay_is_measured() {
 /// Least squares of u on [e, i, dw, 1] from `train` (the core's linear baseline), its R²
 /// on `check`.
 fn linear_r2(train: &Path, check: &Path) -> f64 {
-    use anfis::job::logdata::{linear_eval, linear_fit};
+    use anfis_flight::logdata::{linear_eval, linear_fit};
     let theta = linear_fit(&anfis::train::Dataset::read(train).unwrap()).unwrap();
     let te = anfis::train::Dataset::read(check).unwrap();
     let pred: Vec<f64> = (0..te.rows())
         .map(|j| linear_eval(&theta, te.row(j)))
         .collect();
-    anfis::flightlog::rate::fit(&te.y, &pred, &vec![true; te.rows()]).r2
+    anfis_flight::flightlog::rate::fit(&te.y, &pred, &vec![true; te.rows()]).r2
 }
 
 #[test]
@@ -194,7 +194,7 @@ fn readers_agree_with_pyulog_and_pymavlink() {
         .lines()
         .map(|l| l.split(' ').map(|v| v.parse().unwrap()).collect())
         .collect();
-    let px4 = anfis::flightlog::read(&l).unwrap();
+    let px4 = anfis_flight::flightlog::read(&l).unwrap();
     let t = &px4.topics["vehicle_torque_setpoint"];
     assert_eq!(t.rows() as f64, lines[0][0]);
     let sum: f64 = t.column("xyz[0]").unwrap().iter().sum();
@@ -204,7 +204,7 @@ fn readers_agree_with_pyulog_and_pymavlink() {
         lines[0][1]
     );
     assert_eq!(px4.params["MC_ROLLRATE_P"], lines[0][2]);
-    let df = anfis::flightlog::read(&log("ardupilot/log171.bin")).unwrap();
+    let df = anfis_flight::flightlog::read(&log("ardupilot/log171.bin")).unwrap();
     let rate = &df.topics["RATE"];
     assert_eq!(rate.rows() as f64, lines[1][0]);
     let sum: f64 = rate.column("ROut").unwrap().iter().sum();

@@ -388,15 +388,15 @@ fn compiled_c_matches_the_core_on_golden_vectors() {
     }
 }
 
-/// The generated step `c` of `set` against anfis::control::DerivativeFilter with
+/// The generated step `c` of `set` against anfis_flight::control::DerivativeFilter with
 /// `derivative` and `init` and the core's IntegralState in f64 (as the simulator computes
 /// them) and the core's model.
 fn check_step(
     c: &Path,
     dir: &Path,
     set: &DefaultSet,
-    derivative: anfis::control::Derivative,
-    init: anfis::control::FilterInit,
+    derivative: anfis_flight::control::Derivative,
+    init: anfis_flight::control::FilterInit,
 ) {
     let settings = set.model.filter_settings(Path::new("model")).unwrap();
     let (n, ts) = (settings.n, settings.sample_time);
@@ -404,10 +404,10 @@ fn check_step(
     let fis = &set.fis;
     let mut integral = set
         .integral
-        .map(|i| anfis::control::IntegralState::new(i, ts));
+        .map(|i| anfis_flight::control::IntegralState::new(i, ts));
     let span = fis.output().range[1] - fis.output().range[0];
     let r = fis.inputs[0].range;
-    let mut filt = anfis::control::DerivativeFilter::new(n, ts, derivative, init);
+    let mut filt = anfis_flight::control::DerivativeFilter::new(n, ts, derivative, init);
     let mut input = String::new();
     let mut want = Vec::new();
     for k in 0..400 {
@@ -458,7 +458,7 @@ fn controller_step_matches_the_simulators_filter() {
 
 #[test]
 fn every_discretization_of_the_step_matches_the_simulator() {
-    use anfis::control::{Derivative, FilterInit};
+    use anfis_flight::control::{Derivative, FilterInit};
     let dir = tmpdir("cstep-all");
     // The altitude model: it carries the tuned integral, which every form must keep.
     let path = root().join("datasets/models/altitude.json");

@@ -217,13 +217,13 @@ fn rust_controller_follows_the_filter() {
     let fis = &model.fis;
     let mut integral = set
         .integral
-        .map(|i| anfis::control::IntegralState::new(i, ts));
+        .map(|i| anfis_flight::control::IntegralState::new(i, ts));
     assert!(
         integral.is_some(),
         "the shipped altitude model carries the tuned integral"
     );
     let mut c = altitude_eval::Controller::new();
-    let mut filt = anfis::control::DerivativeFilter::new(
+    let mut filt = anfis_flight::control::DerivativeFilter::new(
         n,
         ts,
         settings.derivative,

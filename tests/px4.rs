@@ -7,8 +7,8 @@
 use std::path::PathBuf;
 use std::process::Command;
 
-use anfis::control::{DerivativeFilter, FilterInit};
 use anfis::fis::Evaluator;
+use anfis_flight::control::{DerivativeFilter, FilterInit};
 
 use crate::support::{
     anfis, check_golden_files, hex_triples, root, run_with_input, stated_bound, tmpdir,
@@ -114,7 +114,7 @@ fn px4_module_matches_golden_builds_strictly_and_flies_like_the_core() {
 
     // Scripted samples at 400 Hz: a body attitude wandering around a fixed setpoint.
     let (tmax_rp, tmax_y) =
-        anfis_study::firmware::autopilot::full_scale_torques(&anfis::quad::Plant::default());
+        anfis_firmware::autopilot::full_scale_torques(&anfis_flight::quad::Plant::default());
     let params = [
         "1",
         "1",
@@ -175,8 +175,7 @@ fn px4_module_matches_golden_builds_strictly_and_flies_like_the_core() {
     let mut worst = 0.0f64;
     for axis in 0..3 {
         let fis =
-            anfis_study::firmware::axis_model(&m, &model(), Some(anfis::Axis::ATTITUDE[axis]))
-                .unwrap();
+            anfis_firmware::axis_model(&m, &model(), Some(anfis::Axis::ATTITUDE[axis])).unwrap();
         let mut ev = Evaluator::new(&fis);
         let eval_text = std::fs::read_to_string(
             out.join(format!("anfis_{}.cpp", ["roll", "pitch", "yaw"][axis])),

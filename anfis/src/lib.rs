@@ -21,21 +21,15 @@
 
 pub mod axis;
 pub mod cluster;
-pub mod control;
-pub mod design;
+pub mod dataset;
 pub mod error;
 pub mod fis;
-pub mod flightlog;
 pub mod format;
-pub mod identify;
 pub mod io;
 pub mod job;
 pub mod label;
-pub mod metrics;
 pub mod optim;
 pub mod par;
-pub mod quad;
-pub mod sweep;
 pub mod train;
 
 pub use axis::Axis;

@@ -2,6 +2,4 @@
 #![allow(clippy::needless_range_loop)]
 
 mod fis;
-mod flightlog;
 mod mamdani;
-mod plant;

@@ -2,15 +2,15 @@
 
 use std::path::PathBuf;
 
-use anfis::control::{Derivative, FilterInit};
 use anfis::format::Format;
 use anfis::train::{Method, Order, Select, TrainOptions};
 use anfis::Axis;
 use anfis_codegen::Lang;
-use anfis_study::firmware::autopilot::Autopilot;
-use anfis_study::firmware::FirmwareRun;
+use anfis_firmware::autopilot::Autopilot;
+use anfis_firmware::FirmwareRun;
+use anfis_flight::control::{Derivative, FilterInit};
+use anfis_plot::ImageFormat;
 use anfis_study::models::ControllerKind;
-use anfis_study::plot::ImageFormat;
 use clap::builder::TypedValueParser as _;
 use clap::{Args, Parser, Subcommand};
 
@@ -489,7 +489,7 @@ pub struct SimulateArgs {
     #[arg(long, allow_negative_numbers = true)]
     pub duration: Option<f64>,
     /// Control period [s].
-    #[arg(long, allow_negative_numbers = true, default_value_t = anfis::quad::sim::THESIS_SAMPLE_TIME)]
+    #[arg(long, allow_negative_numbers = true, default_value_t = anfis_flight::quad::sim::THESIS_SAMPLE_TIME)]
     pub sample_time: f64,
     /// RK4 sub-steps per control period [default: 2; 20 for --derivative continuous, whose
     /// filter (time constant 1/N ≈ 9 ms) needs the finer step].

@@ -49,7 +49,7 @@ fn main() -> ExitCode {
         Ok(()) => ExitCode::SUCCESS,
         Err(err) if out::is_broken_pipe(&err) => ExitCode::SUCCESS,
         Err(err) => {
-            out::note(&format!("anfis: error: {err:#}"));
+            out::note(&parse::render_options(&format!("anfis: error: {err:#}")));
             // Exit 1: it ran to the end and the outcome is negative (a claim not met, a
             // flight lost).
             let negative = err

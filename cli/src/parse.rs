@@ -3,15 +3,65 @@
 
 use std::path::Path;
 
-use anfis::control::{LoopInits, PdSet};
-use anfis::design::LoopChoice;
 use anfis::io::kv::flag_of as kv_flag;
-use anfis::quad::{InitialCondition, Plant, PlantParams};
 use anfis::Result;
+use anfis_flight::control::{LoopInits, PdSet};
+use anfis_flight::design::LoopChoice;
+use anfis_flight::quad::{InitialCondition, Plant, PlantParams};
 
 /// The flag of a library field with the same name: `step_size` → `--step-size`.
 pub fn flag_of(field: &str) -> Option<String> {
     Some(format!("--{}", field.replace('_', "-")))
+}
+
+/// Every long flag of every command (`variant`, `lut-size`, …).
+fn long_flags() -> std::collections::BTreeSet<String> {
+    fn walk(c: &clap::Command, out: &mut std::collections::BTreeSet<String>) {
+        out.extend(
+            c.get_arguments()
+                .filter_map(|a| a.get_long().map(str::to_string)),
+        );
+        for s in c.get_subcommands() {
+            walk(s, out);
+        }
+    }
+    let mut out = std::collections::BTreeSet::new();
+    walk(
+        &<crate::args::Cli as clap::CommandFactory>::command(),
+        &mut out,
+    );
+    out
+}
+
+/// A library's message as the command line says it: the libraries name options by
+/// their fields (`` field `lut_size` ``, `` `variant` ``), and a field that is one of
+/// this binary's flags is spelled as the flag (`--lut-size`, `--variant`). Other
+/// back-quoted text is left as it is.
+pub fn render_options(message: &str) -> String {
+    let flags = long_flags();
+    let mut out = String::with_capacity(message.len());
+    let mut rest = message;
+    while let Some(open) = rest.find('`') {
+        let Some(len) = rest[open + 1..].find('`') else {
+            break;
+        };
+        let name = &rest[open + 1..open + 1 + len];
+        let kebab = name.replace('_', "-");
+        let is_flag = !name.is_empty()
+            && name.bytes().all(|b| b.is_ascii_lowercase() || b == b'_')
+            && flags.contains(&kebab);
+        let before = &rest[..open];
+        if is_flag {
+            out.push_str(before.strip_suffix("field ").unwrap_or(before));
+            out.push_str("--");
+            out.push_str(&kebab);
+        } else {
+            out.push_str(&rest[..open + len + 2]);
+        }
+        rest = &rest[open + len + 2..];
+    }
+    out.push_str(rest);
+    out
 }
 
 /// The plant from `--plant`, or the thesis's.
@@ -39,21 +89,22 @@ pub fn init(text: &str) -> Result<InitialCondition> {
 
 /// `--setpoint`: (z [m], φ, θ, ψ [deg]) → (m, rad).
 pub fn setpoint(text: &str) -> Result<[f64; 4]> {
-    anfis::quad::parse_setpoint(text).map_err(|e| e.as_flag(|f| Some(kv_flag("--setpoint", f))))
+    anfis_flight::quad::parse_setpoint(text)
+        .map_err(|e| e.as_flag(|f| Some(kv_flag("--setpoint", f))))
 }
 
 /// `--perturb`: the airframe the flight sees (default: the nominal one).
-pub fn perturbation(text: Option<&str>) -> Result<anfis::quad::Perturbation> {
+pub fn perturbation(text: Option<&str>) -> Result<anfis_flight::quad::Perturbation> {
     match text {
-        None => Ok(anfis::quad::Perturbation::NONE),
-        Some(t) => anfis::quad::Perturbation::parse(t)
+        None => Ok(anfis_flight::quad::Perturbation::NONE),
+        Some(t) => anfis_flight::quad::Perturbation::parse(t)
             .map_err(|e| e.as_flag(|f| Some(kv_flag("--perturb", f)))),
     }
 }
 
 /// `--spec AXIS:KEY=V,…` values into per-axis design choices.
 pub fn specs(values: &[String]) -> Result<[LoopChoice; 4]> {
-    anfis::design::parse_specs(values).map_err(|e| e.as_flag(|f| Some(kv_flag("--spec", f))))
+    anfis_flight::design::parse_specs(values).map_err(|e| e.as_flag(|f| Some(kv_flag("--spec", f))))
 }
 
 /// `--filter-init`: `error`, `zero` or `z=error,phi=zero,…`.

@@ -10,7 +10,7 @@ use crate::{lut, CodegenError, Lang, LutSizing, Options, Source, Variant};
 type Fis = SystemSpec;
 
 /// How the controller step discretizes the derivative filter N/(1 + N/s), exactly as the
-/// simulator does (anfis::control::filter): ė_k from e_k and the state x_k, then the
+/// simulator does (anfis_flight::control::filter): ė_k from e_k and the state x_k, then the
 /// state advances.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum DerivativeForm {
@@ -54,7 +54,7 @@ pub struct ControllerSpec {
     /// Reset sets x_f = 0 (Simulink's default) instead of x_f = e (bumpless).
     pub zero_init: bool,
     /// Integral action added to the output: u += Ki·s, then s ← clamp(s + Ts·e, ±limit/Ki)
-    /// (as the simulator's `anfis::control::IntegralState`).
+    /// (as the simulator's `anfis_flight::control::IntegralState`).
     pub integral: Option<IntegralSpec>,
 }
 
@@ -315,7 +315,7 @@ fn eval_tables(fis: &Fis) -> Result<EvalTables, CodegenError> {
 fn controller(fis: &Fis, spec: &ControllerSpec) -> Result<EmitController, CodegenError> {
     if fis.n_outputs() != 1 {
         return Err(CodegenError::Option {
-            flag: "--controller".into(),
+            option: "controller".into(),
             message: format!(
                 "the controller step drives one actuator: `{}` has {} outputs",
                 fis.name,
@@ -325,26 +325,26 @@ fn controller(fis: &Fis, spec: &ControllerSpec) -> Result<EmitController, Codege
     }
     if fis.n_inputs() != 2 {
         return Err(CodegenError::Unsupported(format!(
-            "--controller needs a two-input (e, de) model; `{}` has {} inputs",
+            "`controller` needs a two-input (e, de) model; `{}` has {} inputs",
             fis.name,
             fis.n_inputs()
         )));
     }
-    let opt = |flag: &str, m: &str| CodegenError::Option {
-        flag: flag.into(),
+    let opt = |option: &str, m: &str| CodegenError::Option {
+        option: option.into(),
         message: m.into(),
     };
     if !(spec.n.is_finite() && spec.n > 0.0) {
-        return Err(opt("--filter-n", "must be a finite number > 0"));
+        return Err(opt("filter_n", "must be a finite number > 0"));
     }
     if !(spec.sample_time.is_finite() && spec.sample_time > 0.0) {
-        return Err(opt("--sample-time", "must be a finite number > 0"));
+        return Err(opt("sample_time", "must be a finite number > 0"));
     }
     if !(spec.limits[0].is_finite()
         && spec.limits[1].is_finite()
         && spec.limits[0] < spec.limits[1])
     {
-        return Err(opt("--output-limits", "must be finite with lo < hi"));
+        return Err(opt("output_limits", "must be finite with lo < hi"));
     }
     let (n, ts) = (spec.n, spec.sample_time);
     let a = (-n * ts).exp();
@@ -408,9 +408,9 @@ pub fn lut_size(
             let n = fis.n_inputs();
             // 2 points per input is the smallest table: past 20 inputs none fits.
             lut::check_size(fis, &vec![2; n]).map_err(|_| CodegenError::Option {
-                flag: "--variant".into(),
+                option: "variant".into(),
                 message: format!(
-                    "a table over {n} inputs needs at least 2^{n} entries, more than the {} this generator writes: use --variant eval",
+                    "a table over {n} inputs needs at least 2^{n} entries, more than the {} this generator writes: set `variant` to eval",
                     lut::MAX_ENTRIES
                 ),
             })?;

@@ -46,10 +46,11 @@ pub enum CodegenError {
     #[error("{0}")]
     Unsupported(String),
     /// A bad option value.
-    #[error("{flag}: {message}")]
+    #[error("`{option}`: {message}")]
     Option {
-        /// The option.
-        flag: String,
+        /// The option, by its field name (`lut_size`); each front end spells it (the
+        /// CLI as a flag, Python as a keyword).
+        option: String,
         /// What is wrong.
         message: String,
     },
@@ -240,8 +241,8 @@ fn generate_q15(
     q15::check(fis)?;
     if opts.controller.is_some() {
         return Err(CodegenError::Option {
-            flag: "--controller".into(),
-            message: "the q15 variant has no controller step (its inputs are already scaled codes); use --precision f32".into(),
+            option: "controller".into(),
+            message: "the q15 variant has no controller step (its inputs are already scaled codes); set `precision` to f32".into(),
         });
     }
     // The size is chosen as for the f32 table (the Q15 one is then measured on its own).

@@ -61,7 +61,7 @@ pub fn target_of(fis: &Fis, sizing: &LutSizing) -> Option<f64> {
 /// Checks a requested size.
 pub fn check_size(fis: &Fis, size: &[usize]) -> Result<Vec<usize>, CodegenError> {
     let opt = |m: String| CodegenError::Option {
-        flag: "--lut-size".into(),
+        option: "lut_size".into(),
         message: m,
     };
     if size.len() != fis.n_inputs() {
@@ -138,7 +138,7 @@ pub fn size_for_error(
 ) -> Result<Vec<usize>, CodegenError> {
     if targets.iter().any(|t| !(t.is_finite() && *t > 0.0)) {
         return Err(CodegenError::Option {
-            flag: "--lut-error".into(),
+            option: "lut_error".into(),
             message: "must be a finite number > 0".into(),
         });
     }
@@ -170,7 +170,7 @@ pub fn size_for_error(
             return Ok(vec![max_per.max(2); n]);
         }
         return Err(CodegenError::Unsupported(format!(
-            "no table of at most {MAX_ENTRIES} entries reaches --lut-error {}",
+            "no table of at most {MAX_ENTRIES} entries reaches `lut_error` {}",
             targets.iter().copied().fold(f64::INFINITY, f64::min)
         )));
     };

@@ -141,7 +141,7 @@ const C_HEADERS: &[&str] = &[
 pub fn check_name(name: &str) -> Result<(), CodegenError> {
     let bad = |m: &str| {
         Err(CodegenError::Option {
-            flag: "--name".into(),
+            option: "name".into(),
             message: format!("`{name}` {m}"),
         })
     };

@@ -140,7 +140,7 @@ fn check_package(name: &str) -> Result<(), CodegenError> {
         Ok(())
     } else {
         Err(CodegenError::Option {
-            flag: "package".into(),
+            option: "package".into(),
             message: format!("`{name}` is not a Cargo package name"),
         })
     }

@@ -54,7 +54,7 @@ pub fn dequantize(q: i16, lo: f64, hi: f64) -> f64 {
 /// non-zero width (each maps onto the whole code range).
 pub fn check(fis: &SystemSpec) -> Result<(), CodegenError> {
     let opt = |m: String| CodegenError::Option {
-        flag: "--precision".into(),
+        option: "precision".into(),
         message: m,
     };
     if fis.n_inputs() > MAX_INPUTS {

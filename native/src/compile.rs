@@ -4,7 +4,7 @@
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
-use anfis_study::firmware::{set_path, Lang};
+use anfis_firmware::{set_path, Lang};
 
 use crate::error::NativeError;
 

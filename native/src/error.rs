@@ -2,7 +2,7 @@
 
 use std::path::PathBuf;
 
-use anfis_study::firmware::FirmwareError;
+use anfis_firmware::FirmwareError;
 
 /// An error of this crate; [`From`] maps it to the study's [`FirmwareError`] at the
 /// loader's door.

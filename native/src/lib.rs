@@ -6,7 +6,7 @@
 //! (`<set>_ffi_new/_ffi_step/_ffi_free`). The libraries are loaded ([`library`]) only in
 //! a child process ([`host`]); the parent talks to it over pipes ([`proxy`]), so a crash
 //! in generated code ends that run with a report instead of the whole verification.
-//! [`NativeLoader`] is the `anfis_study::firmware::FirmwareLoader` this gives.
+//! [`NativeLoader`] is the `anfis_firmware::FirmwareLoader` this gives.
 //!
 //! The only `unsafe` code of the project is in [`library`]: loading a library and
 //! calling its functions.

@@ -5,7 +5,7 @@ use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
-use anfis_study::firmware::{AxisSteps, FirmwareError, FirmwareLoader, FirmwareRun, Lang};
+use anfis_firmware::{AxisSteps, FirmwareError, FirmwareLoader, FirmwareRun, Lang};
 
 use crate::error::NativeError;
 

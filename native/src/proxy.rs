@@ -5,7 +5,7 @@
 use std::io::{BufReader, BufWriter, Write};
 use std::process::{Child, ChildStdin, ChildStdout, Command, Stdio};
 
-use anfis_study::firmware::{AxisSteps, FirmwareError};
+use anfis_firmware::{AxisSteps, FirmwareError};
 
 use crate::protocol::{read_f32s, write_f32s, RESET, STEP};
 

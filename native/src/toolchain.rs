@@ -71,12 +71,12 @@ pub fn m4f_figures(
     c: &Path,
     ranges: &[[f64; 2]],
     profile: bool,
-) -> Option<anfis_study::firmware::CortexM4f> {
+) -> Option<anfis_firmware::CortexM4f> {
     let size = cortex_m4f_size(c, &std::env::temp_dir())?;
     let run = (profile && crate::cortex_m::available())
         .then(|| crate::cortex_m::profile_m4f(c, ranges).ok())
         .flatten();
-    Some(anfis_study::firmware::CortexM4f {
+    Some(anfis_firmware::CortexM4f {
         flash_bytes: size.flash(),
         ram_bytes: size.ram(),
         text: size.text,

@@ -56,11 +56,11 @@ pub fn to_py(e: anfis::Error) -> PyErr {
     to_py_renamed(e, &[])
 }
 
-/// A study-layer error (the codegen bridge) as a Python exception: the generator's
-/// refusal of a system or request is a `ValueError`.
-pub fn study_to_py(e: anfis_study::Error) -> PyErr {
+/// A firmware-bridge error as a Python exception: the generator's refusal of a system or
+/// request is a `ValueError`.
+pub fn firmware_to_py(e: anfis_firmware::Error) -> PyErr {
     match e {
-        anfis_study::Error::Core(e) => to_py(e),
+        anfis_firmware::Error::Core(e) => to_py(e),
         other => PyValueError::new_err(other.to_string()),
     }
 }

@@ -14,7 +14,7 @@ use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList, PyType};
 
 use crate::describe;
-use crate::errors::{guarded, study_to_py, to_py};
+use crate::errors::{firmware_to_py, guarded, to_py};
 
 /// Rows per evaluation task: below two tasks' worth a batch runs on the calling thread.
 const EVAL_CHUNK: usize = 4096;
@@ -283,8 +283,8 @@ impl PyFis {
         let lut_size = lut_size
             .map(|s| crate::arrays::counts("lut_size", s, self.fis.n_inputs()))
             .transpose()?;
-        let variant = anfis_study::firmware::variant_of(variant, precision, lut_size, lut_error)
-            .map_err(to_py)?;
+        let variant =
+            anfis_firmware::variant_of(variant, precision, lut_size, lut_error).map_err(to_py)?;
         let src = self.source();
         let label = PathBuf::from(&src.file);
         let opts = Options {
@@ -297,11 +297,11 @@ impl PyFis {
         let fis = &self.fis;
         let (generated, paths) = py.detach(|| {
             guarded(|| {
-                anfis_study::firmware::generate_with_source(&label, &src, fis, &opts, &out_dir)
-                    .map_err(study_to_py)
+                anfis_firmware::generate_with_source(&label, &src, fis, &opts, &out_dir)
+                    .map_err(firmware_to_py)
             })
         })?;
-        let s = anfis_study::firmware::CodegenSummary::new(&opts, &generated, paths);
+        let s = anfis_firmware::CodegenSummary::new(&opts, &generated, paths);
         let text = serde_json::to_string(&s)
             .map_err(|e| pyo3::exceptions::PyRuntimeError::new_err(e.to_string()))?;
         py.import("json")?.call_method1("loads", (text,))

@@ -238,8 +238,8 @@ pub fn read(py: Python<'_>, path: PathBuf, axis: Option<&str>) -> PyResult<PyFis
         .transpose()?;
     let (model, fis, bytes) = guarded(|| {
         let model = anfis::format::read_model(&path).map_err(to_py)?;
-        let fis = anfis_study::firmware::axis_model(&model, &path, axis)
-            .map_err(crate::errors::study_to_py)?;
+        let fis = anfis_firmware::axis_model(&model, &path, axis)
+            .map_err(crate::errors::firmware_to_py)?;
         let bytes = anfis::io::read_bytes(&path).map_err(to_py)?;
         Ok((model, fis, bytes))
     })?;

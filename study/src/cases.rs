@@ -5,7 +5,7 @@ use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use serde::Serialize;
 
-use anfis::quad::InitialCondition;
+use anfis_flight::quad::InitialCondition;
 
 /// A named initial condition.
 #[derive(Debug, Clone, PartialEq, Serialize)]

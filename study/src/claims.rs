@@ -5,8 +5,8 @@
 
 use std::collections::BTreeMap;
 
-use anfis::metrics::FlightMetrics;
-use anfis::quad::THESIS_DURATION;
+use anfis_flight::metrics::FlightMetrics;
+use anfis_flight::quad::THESIS_DURATION;
 use serde::Serialize;
 
 use crate::cases::THESIS_CASE1;

@@ -9,9 +9,9 @@
 //! Every controller is built for the nominal airframe (its feed-forward m·g is the
 //! nominal one) and flies whatever airframe the flight has.
 
-use anfis::control::{Filtering, PdController, PdSet};
-use anfis::metrics::{flight_metrics, FlightMetrics};
-use anfis::quad::{simulate, Controller, Flight, Plant, SimConfig, THESIS_DURATION};
+use anfis_flight::control::{Filtering, PdController, PdSet};
+use anfis_flight::metrics::{flight_metrics, FlightMetrics};
+use anfis_flight::quad::{simulate, Controller, Flight, Plant, SimConfig, THESIS_DURATION};
 use serde::Serialize;
 
 use crate::criteria::{settle_band, MAX_SATURATED_S, SETTLE_BY_S};
@@ -49,7 +49,7 @@ impl Contender<'_> {
 pub struct FlightOutcome {
     /// Summed ITAE (of the rows flown).
     pub itae: f64,
-    /// The flight was lost ([`anfis::quad::loss`]).
+    /// The flight was lost ([`anfis_flight::quad::loss`]).
     pub lost: bool,
     /// 20 s without being lost, every axis inside its 2 % band from 10 s on, PWM at a
     /// limit at most 0.5 s.
@@ -78,13 +78,13 @@ pub fn fly_set_flight(
     let m: FlightMetrics = flight_metrics(&flight, f.setpoint, cfg.sample_time);
     let lost = flight.lost.is_some();
     let cols = [
-        anfis::quad::idx::Z,
-        anfis::quad::idx::PHI,
-        anfis::quad::idx::THETA,
-        anfis::quad::idx::PSI,
+        anfis_flight::quad::idx::Z,
+        anfis_flight::quad::idx::PHI,
+        anfis_flight::quad::idx::THETA,
+        anfis_flight::quad::idx::PSI,
     ];
     let settled = (0..4).all(|k| {
-        let e = |r: &anfis::quad::Row| (f.setpoint[k] - r.state[cols[k]]).abs();
+        let e = |r: &anfis_flight::quad::Row| (f.setpoint[k] - r.state[cols[k]]).abs();
         let e0 = flight.rows.first().map_or(0.0, e);
         let band = settle_band(k, e0, m.axes()[k].max_abs_error);
         flight

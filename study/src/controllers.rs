@@ -1,11 +1,11 @@
 //! Controllers the study flies besides the core's PD: the ANFIS models (thesis chapter
 //! "Advanced Stabilization Controller") and generated firmware behind [`AxisSteps`].
 
-use anfis::control::{ErrorSignals, FilterSettings, Integral, IntegralState};
 use anfis::fis::{Evaluator, Fis};
-use anfis::quad::{Actuation, Command, Controller, Measurement};
+use anfis_flight::control::{ErrorSignals, FilterSettings, Integral, IntegralState};
+use anfis_flight::quad::{Actuation, Command, Controller, Measurement};
 
-use crate::firmware::AxisSteps;
+use anfis_firmware::AxisSteps;
 
 /// The ANFIS controller in the loop: the altitude model gives U₁ from (e_z, ė_z); the
 /// attitude model gives U₂, U₃, U₄ from each angle's (e, ė) — the thesis shares one
@@ -37,7 +37,7 @@ impl<'a> AnfisController<'a> {
         AnfisController {
             models,
             evaluators: models.map(Evaluator::new),
-            signals: filter.signals(setpoint),
+            signals: anfis_flight::control::ErrorSignals::of(&filter, setpoint),
             feed_forward,
             z_integral: None,
         }

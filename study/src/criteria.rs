@@ -14,7 +14,7 @@ pub const BAND_FLOOR: [f64; 4] = [
 /// The settling band of axis k (z, φ, θ, ψ) [m or rad]: 2 % of the larger of the
 /// initial error and the largest error of the flight, at least [`BAND_FLOOR`].
 pub fn settle_band(k: usize, initial_error: f64, max_error: f64) -> f64 {
-    (0.02 * initial_error.max(max_error)).max(BAND_FLOOR[k])
+    anfis_flight::metrics::band(initial_error.max(max_error), BAND_FLOOR[k])
 }
 
 /// When every axis must be inside its band [s], and stay there.

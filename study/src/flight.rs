@@ -3,9 +3,9 @@
 
 use std::collections::BTreeMap;
 
-use anfis::metrics::{flight_metrics, FlightMetrics};
-use anfis::quad::InitialCondition;
-use anfis::quad::{idx, simulate, Controller, Flight, Plant, SimConfig};
+use anfis_flight::metrics::{flight_metrics, FlightMetrics};
+use anfis_flight::quad::InitialCondition;
+use anfis_flight::quad::{idx, simulate, Controller, Flight, Plant, SimConfig};
 use serde::Serialize;
 
 use crate::cases::Case;
@@ -21,7 +21,7 @@ pub struct CaseRun {
 
 impl CaseRun {
     /// Why and when the flight was lost, if it was.
-    pub fn lost(&self) -> Option<&anfis::quad::Loss> {
+    pub fn lost(&self) -> Option<&anfis_flight::quad::Loss> {
         self.flight.lost.as_ref()
     }
 }

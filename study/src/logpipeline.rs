@@ -8,17 +8,17 @@ use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
 use anfis::fis::Fis;
-use anfis::flightlog::rate::{fit, Fit, RateAxis, RateLog, Segment};
-use anfis::job::logdata::{
-    collect_loaded, linear_eval, linear_fit, load, rate_model_outputs, read_rate_model,
-    replay_loaded, LogCollect, LogManifest, ReplayController,
-};
 use anfis::job::TrainJob;
 use anfis::train::{CheckedTrain, Dataset, TrainSpec};
 use anfis_codegen::{Lang, Options, Variant};
+use anfis_flight::flightlog::rate::{fit, Fit, RateAxis, RateLog, Segment};
+use anfis_flight::logdata::{
+    collect_loaded, linear_eval, linear_fit, load, rate_file, rate_model, rate_model_outputs,
+    rate_stem, read_rate_model, replay_loaded, LogCollect, LogManifest, ReplayController,
+};
 use serde::{Deserialize, Serialize};
 
-use crate::plot::{Figure, ImageFormat, Panel, Series};
+use anfis_plot::{Figure, ImageFormat, Panel, Series};
 
 /// The `log` section.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -119,7 +119,7 @@ pub struct LogOutcome {
     pub manifest: LogManifest,
     /// Per axis.
     pub axes: BTreeMap<String, AxisResult>,
-    /// The generated C files.
+    /// The generated C files, relative to the output directory.
     pub generated: Vec<PathBuf>,
     /// The log's rate loops, for the plot (not in report.json).
     #[serde(skip)]
@@ -159,15 +159,15 @@ pub fn run_log(
     let mut generated = Vec::new();
     for ax in &axes {
         let name = ax.name();
-        let data = data_dir.join(format!("rate_{name}.train.csv"));
-        let out = models.join(format!("rate_{name}.json"));
+        let data = data_dir.join(rate_file(name, ".train"));
+        let out = models.join(rate_model(name));
         let t = anfis::job::train::run(
             &TrainJob {
                 data: &data,
                 validation: None,
                 init_model: None,
                 spec: cfg.train.clone(),
-                name: format!("rate_{name}"),
+                name: rate_stem(name),
                 out: &out,
             },
             &mut |_| {},
@@ -179,16 +179,21 @@ pub fn run_log(
         let opts = Options {
             lang: Lang::C,
             variant: Variant::Eval,
-            name: format!("rate_{name}"),
+            name: rate_stem(name),
             controller: None,
         };
-        let (_, files) = crate::firmware::generate_fis_to(
+        let (_, files) = anfis_firmware::generate_fis_to(
             &out,
             &t.result.fis,
             &opts,
             &out_dir.join("generated"),
         )?;
-        generated.extend(files);
+        // Relative to the output directory: no machine's path in report.json.
+        generated.extend(
+            files
+                .iter()
+                .map(|f| f.strip_prefix(out_dir).unwrap_or(f).to_path_buf()),
+        );
         trained.insert(name, t);
     }
     let vehicle = replay_loaded(
@@ -204,8 +209,8 @@ pub fn run_log(
     let mut results = BTreeMap::new();
     for ax in &axes {
         let name = ax.name();
-        let train = Dataset::read(&data_dir.join(format!("rate_{name}.train.csv")))?;
-        let check = Dataset::read(&data_dir.join(format!("rate_{name}.check.csv")))?;
+        let train = Dataset::read(&data_dir.join(rate_file(name, ".train")))?;
+        let check = Dataset::read(&data_dir.join(rate_file(name, ".check")))?;
         let theta = linear_fit(&train)?;
         let pred: Vec<f64> = rows_of(&check).map(|x| linear_eval(&theta, x)).collect();
         let t = &trained[name];
@@ -254,6 +259,25 @@ pub fn report(
         cfg.split * 100.0,
         (1.0 - cfg.split) * 100.0
     );
+    let wins: Vec<&str> = o
+        .axes
+        .iter()
+        .filter(|(_, r)| r.anfis.r2 >= r.linear.r2)
+        .map(|(a, _)| a.as_str())
+        .collect();
+    let vehicle: Vec<f64> = o.axes.values().map(|r| r.vehicle.r2).collect();
+    let lo = vehicle.iter().copied().fold(f64::INFINITY, f64::min);
+    let hi = vehicle.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+    md += &format!(
+        "## Verdict\n\nOn the held-out part, ANFIS matches or beats the linear fit on {} of {} axes{}. The vehicle's own PID, replayed with the log's gains, reaches R² {:.4}–{:.4} (a high R² validates the import). Dropped before training: {} samples with NaN or infinite values, {} controller outputs with no matching rate sample.\n\n## Held-out fit\n\n",
+        wins.len(),
+        o.axes.len(),
+        if wins.is_empty() { String::new() } else { format!(" ({})", wins.join(", ")) },
+        lo,
+        hi,
+        m.nonfinite_rows,
+        m.unmatched_rows
+    );
     md += "| axis | held-out rows | vehicle's own PID R² | ANFIS R² | linear fit R² | ANFIS RMSE | linear RMSE | ANFIS ≥ linear |\n|---|---|---|---|---|---|---|---|\n";
     for (axis, r) in &o.axes {
         md += &format!(
@@ -281,7 +305,7 @@ pub fn report(
     // (e, i), dw at its range's midpoint.
     md += "\n## The trained models\n\n";
     for (axis, fis) in &models {
-        let name = format!("rate_{}", axis.name());
+        let name = rate_stem(axis.name());
         figures.push((
             format!("{name}-mfs"),
             crate::report::model::plotmf(&name, None, fis, None),

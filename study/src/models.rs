@@ -4,10 +4,10 @@
 
 use std::path::{Path, PathBuf};
 
-use anfis::control::{FilterSettings, Integral};
 use anfis::fis::Fis;
 use anfis::format::model::Model;
 use anfis::{Axis, Error};
+use anfis_flight::control::{FilterSettings, Integral};
 
 /// The shipped models' file names.
 pub const SHIPPED: [&str; 2] = ["altitude.json", "attitude.json"];

@@ -6,25 +6,25 @@
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
-use anfis::control::PdSet;
-use anfis::design::{design, DesignReport, LoopChoice};
 use anfis::fis::Fis;
 use anfis::job::{TrainJob, Trained};
-use anfis::sweep::{collect, write_outputs, Sweep, SweepConfig};
 use anfis::train::{CheckedTrain, TrainSpec};
 use anfis::{Axis, Error};
 use anfis_codegen::{LutSizing, Options, Variant};
+use anfis_flight::control::PdSet;
+use anfis_flight::design::{design, DesignReport, LoopChoice};
+use anfis_flight::sweep::{collect, write_outputs, Sweep, SweepConfig};
 use serde::{Deserialize, Serialize};
 
 use crate::cases::RandomSet;
-use crate::firmware::{
-    axis_model, controller_spec_for, generate_fis_to, FirmwareLoader, FirmwareRun, Lang, LOOP_SETS,
-};
 use crate::models::{ControllerModels, IMITATION, SHIPPED};
 use crate::tune::{
     tune_anfis, tune_pd, write_anfis, write_pd, CheckedTune, TuneConfig, TunedAnfis, TunedPd,
 };
 use crate::verify::{verify, VerifyConfig, VerifyReport};
+use anfis_firmware::{
+    axis_model, controller_spec_for, generate_fis_to, FirmwareLoader, FirmwareRun, Lang, LOOP_SETS,
+};
 
 /// Verification settings.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -122,7 +122,7 @@ pub const LUT_ERROR_FRACTION: f64 = 0.005;
 pub const LUT_MAX_PER_INPUT: usize = 129;
 
 /// The models the pipeline trains, by name; each from the sweep's dataset
-/// ([`anfis::sweep::manifest::DATASETS`]) and written under [`SHIPPED`] or [`IMITATION`]
+/// ([`anfis_flight::sweep::manifest::DATASETS`]) and written under [`SHIPPED`] or [`IMITATION`]
 /// in the same order.
 pub const MODELS: [&str; 2] = ["altitude", "attitude"];
 
@@ -163,7 +163,7 @@ pub struct Outcome {
     /// Stage wall times.
     pub stages: Vec<Stage>,
     /// The sweep's counts.
-    pub collected: anfis::sweep::run::Summary,
+    pub collected: anfis_flight::sweep::run::Summary,
     /// Both models.
     pub trained: Vec<TrainedModel>,
     /// The generated sets.
@@ -173,7 +173,7 @@ pub struct Outcome {
     /// The thesis PD's design figures on the sweep's plant.
     pub design: DesignReport,
     /// The open-loop experiment under both readings: (stage length [s], flight).
-    pub open_loop: Vec<(f64, anfis::quad::Flight)>,
+    pub open_loop: Vec<(f64, anfis_flight::quad::Flight)>,
     /// The tuning runs, when tuning ran.
     pub tuning: Option<Tuning>,
 }
@@ -249,7 +249,7 @@ pub fn run(
         let pd = tune_pd(
             tc,
             &sweep.plant,
-            &imitation.filter.filtering(),
+            &anfis_flight::control::Filtering::from(&imitation.filter),
             None,
             &mut |_| {},
         )?;
@@ -288,7 +288,7 @@ pub fn run(
         generated: &gen_dir,
         random: cfg.random.clone(),
         firmware: FirmwareRun::ALL.to_vec(),
-        thesis_pd: anfis::control::Filtering::THESIS,
+        thesis_pd: anfis_flight::control::Filtering::THESIS,
         imitation: imitation.as_ref(),
         tuned_pd: tuning.as_ref().map(|t| t.pd.gains),
         robust: crate::verify::RobustSpec::default(),
@@ -334,7 +334,7 @@ fn tuned_detail(who: &str, run: &crate::tune::TuneRun) -> String {
 pub fn collect_stage(
     cfg: &CheckedPipeline,
     data_dir: &Path,
-) -> crate::Result<anfis::sweep::run::Summary> {
+) -> crate::Result<anfis_flight::sweep::run::Summary> {
     let threads = std::thread::available_parallelism().map_or(1, |n| n.get());
     let collected = collect(&cfg.sweep, threads, &|| {})?;
     write_outputs(data_dir, &cfg.sweep, &collected)?;
@@ -352,7 +352,7 @@ pub fn train_stage(
 ) -> crate::Result<TrainedModel> {
     std::fs::create_dir_all(models_dir).map_err(|e| Error::io(models_dir, e))?;
     let name = MODELS[k];
-    let data = data_dir.join(anfis::sweep::manifest::DATASETS[k]);
+    let data = data_dir.join(anfis_flight::sweep::manifest::DATASETS[k]);
     let out = models_dir.join(names[k]);
     let job = TrainJob {
         data: &data,
@@ -427,8 +427,9 @@ pub fn generate_all(models_dir: &Path, gen_dir: &Path) -> crate::Result<Vec<Gene
         .filter(|g| g.lang == Lang::Rust)
         .map(|g| g.name.clone())
         .collect();
-    let files = anfis_codegen::package::rust_crate("anfis-generated", &modules)
-        .map_err(|why| crate::Error::codegen(&gen_dir.join("rust"), why))?;
+    let files = anfis_codegen::package::rust_crate("anfis-generated", &modules).map_err(|why| {
+        crate::Error::from(anfis_firmware::Error::codegen(&gen_dir.join("rust"), why))
+    })?;
     let crate_dir = gen_dir.join("rust");
     std::fs::create_dir_all(crate_dir.join("src")).map_err(|e| Error::io(&crate_dir, e))?;
     let set: Vec<(PathBuf, &[u8])> = files

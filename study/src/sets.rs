@@ -4,7 +4,7 @@
 //! perturbed plant. Different seeds give disjoint sets (the tuning set's seed is mixed
 //! with [`TUNE_SALT`], the robustness set's with [`ROBUST_SALT`]).
 
-use anfis::quad::{InitialCondition, Perturbation, PerturbationRanges};
+use anfis_flight::quad::{InitialCondition, Perturbation, PerturbationRanges};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use serde::{Deserialize, Serialize};
@@ -197,7 +197,7 @@ impl SetSpec {
                             mass,
                             inertia: [inertia; 3],
                             thrust_coeff,
-                            motor_time_constant: if lag < anfis::quad::perturb::MIN_LAG_S {
+                            motor_time_constant: if lag < anfis_flight::quad::perturb::MIN_LAG_S {
                                 0.0
                             } else {
                                 lag

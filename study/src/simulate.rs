@@ -2,11 +2,11 @@
 //! generator, a PD (sampled, or the continuous-time reference) or the ANFIS models, from
 //! an initial condition to a setpoint, and what `--json` prints of it.
 
-use anfis::control::{ContinuousPd, Filtering, PdController, PdSet};
-use anfis::metrics::{flight_metrics, FlightMetrics};
-use anfis::quad::openloop::SignalGenerator;
-use anfis::quad::sim::simulate_continuous;
-use anfis::quad::{simulate, Flight, InitialCondition, Perturbation, Plant, SimConfig};
+use anfis_flight::control::{ContinuousPd, Filtering, PdController, PdSet};
+use anfis_flight::metrics::{flight_metrics, FlightMetrics};
+use anfis_flight::quad::openloop::SignalGenerator;
+use anfis_flight::quad::sim::simulate_continuous;
+use anfis_flight::quad::{simulate, Flight, InitialCondition, Perturbation, Plant, SimConfig};
 use serde::Serialize;
 
 use crate::models::ControllerModels;
@@ -38,7 +38,7 @@ pub enum Pilot {
         /// The models.
         models: Box<ControllerModels>,
         /// Their filter in this flight.
-        filter: anfis::control::FilterSettings,
+        filter: anfis_flight::control::FilterSettings,
     },
 }
 
@@ -116,7 +116,7 @@ pub struct SimulateReport {
     /// Rows logged.
     pub rows: usize,
     /// `{"t", "reason"}` of a lost flight.
-    pub lost: Option<anfis::quad::Loss>,
+    pub lost: Option<anfis_flight::quad::Loss>,
 }
 
 impl SimulateReport {

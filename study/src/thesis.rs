@@ -9,12 +9,12 @@
 
 use std::collections::BTreeMap;
 
-use anfis::control::{Derivative, FilterInit, Filtering, LoopInits, PdController, PdSet};
-use anfis::design::{design, LoopChoice};
-use anfis::identify::Bifilar;
-use anfis::metrics::FlightMetrics;
-use anfis::quad::openloop::{SignalGenerator, THESIS_STAGE_LENGTH};
-use anfis::quad::{idx, simulate, Flight, Plant, PlantParams, SimConfig};
+use anfis_flight::control::{Derivative, FilterInit, Filtering, LoopInits, PdController, PdSet};
+use anfis_flight::design::{design, LoopChoice};
+use anfis_flight::identify::Bifilar;
+use anfis_flight::metrics::FlightMetrics;
+use anfis_flight::quad::openloop::{SignalGenerator, THESIS_STAGE_LENGTH};
+use anfis_flight::quad::{idx, simulate, Flight, Plant, PlantParams, SimConfig};
 use serde::Serialize;
 
 use crate::cases::{thesis_cases, Case};
@@ -99,7 +99,7 @@ impl Table {
 
 const DEG: f64 = 180.0 / std::f64::consts::PI;
 
-fn at(f: &Flight, t: f64) -> &[f64; anfis::quad::NX] {
+fn at(f: &Flight, t: f64) -> &[f64; anfis_flight::quad::NX] {
     let k = f
         .rows
         .iter()
@@ -123,7 +123,7 @@ fn open_loop(plant: &Plant, stage: f64) -> anfis::Result<Flight> {
         hover_rpm: plant.hover_rpm(),
         stage_length: stage,
     };
-    simulate(plant, &cfg, &[0.0; anfis::quad::NX], &mut g)
+    simulate(plant, &cfg, &[0.0; anfis_flight::quad::NX], &mut g)
 }
 
 /// The open-loop flights of both readings: (stage length, flight).

@@ -86,7 +86,7 @@ fn every_family_through_both_runtimes() {
                 name: format!("fam_{}", kind.name()),
                 controller: None,
             };
-            let g = anfis_study::firmware::generate(&fis, &src, &opts).unwrap();
+            let g = anfis_firmware::generate(&fis, &src, &opts).unwrap();
             assert!(
                 g.max_abs_error <= 2e-6,
                 "{kind:?} {lang:?}: {}",

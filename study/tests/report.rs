@@ -5,11 +5,11 @@
 
 use std::path::Path;
 
-use anfis::control::ErrorSignals;
 use anfis::fis::Fis;
-use anfis_study::firmware::{AxisSteps, FirmwareError, FirmwareLoader, FirmwareRun, Kind};
+use anfis_firmware::{AxisSteps, FirmwareError, FirmwareLoader, FirmwareRun, Kind};
+use anfis_flight::control::ErrorSignals;
+use anfis_plot::ImageFormat;
 use anfis_study::pipeline::{run, PipelineConfig};
-use anfis_study::plot::ImageFormat;
 use anfis_study::report::{markdown, render};
 
 use crate::{golden, root, tmpdir};
@@ -65,7 +65,7 @@ impl FirmwareLoader for CoreFirmware {
         let f = alt.filter_settings(Path::new("altitude.json")).unwrap();
         Ok(Box::new(CoreSteps {
             fis: [alt.fis, att.fis],
-            signals: f.signals([0.0; 4]),
+            signals: anfis_flight::control::ErrorSignals::of(&f, [0.0; 4]),
             primed: false,
         }))
     }

@@ -27,14 +27,9 @@ pub(super) fn cases() -> Vec<Case> {
     let mut v = Vec::new();
     let export = "export --model @/m.EXT --format json --out @/out.json";
     // 1. Two MFs of one variable with one name: a rule naming it would bind to either.
-    let tipper = text("tests/data/tipper.fis");
     for (name, file, ext, want) in [
-        (
-            "dup names: .fis MF",
-            leak(tipper.replacen("'excellent'", "'poor'", 1)),
-            "fis",
-            "names must be unique",
-        ),
+        // (.fis MFs of one name are legal — rules refer to them by index — and read:
+        // round_three's `duplicate_mf_names_read_from_fis_as_rules_by_index`.)
         (
             "dup names: FLL term",
             leak(fll_with("term: good", "term: poor")),

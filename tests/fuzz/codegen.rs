@@ -438,7 +438,7 @@ fn fuzz_codegen_under_sanitizers() {
                     name: name.clone(),
                     controller: None,
                 };
-                match anfis_study::firmware::bridge::generate(&fis, &source(), &opts) {
+                match anfis_firmware::bridge::generate(&fis, &source(), &opts) {
                     Ok(g) => made.push((lang, variant, name, g)),
                     // A model codegen cannot represent (an output beyond f32) is refused
                     // with a message; that is a valid answer, counted below.

@@ -5,7 +5,7 @@
 
 use std::path::Path;
 
-use anfis::flightlog::{dataflash, ulog, FlightLog};
+use anfis_flight::flightlog::{dataflash, ulog, FlightLog};
 
 use super::{check_short, iterations, run_seeds};
 use crate::support::root;

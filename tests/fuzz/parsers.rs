@@ -235,7 +235,7 @@ fn check_config_refusal(path: &Path, msg: &str) -> Result<(), String> {
 #[test]
 fn fuzz_plant_file() {
     config_target("plant", 0x91A, 600_000, "plant.json", |p| {
-        match anfis::quad::PlantParams::from_file(p) {
+        match anfis_flight::quad::PlantParams::from_file(p) {
             Ok(_) => Ok(()),
             Err(e) => check_refusal(p, &e.to_string()),
         }
@@ -244,12 +244,8 @@ fn fuzz_plant_file() {
 
 #[test]
 fn fuzz_sweep_config() {
-    config_target(
-        "sweep",
-        0x5EE9,
-        480_000,
-        "sweep.json",
-        |p| match anfis::sweep::SweepConfig::load(p) {
+    config_target("sweep", 0x5EE9, 480_000, "sweep.json", |p| {
+        match anfis_flight::sweep::SweepConfig::load(p) {
             Ok(s) => {
                 if s.flights == 0 {
                     return Err("accepted a sweep of no flights".into());
@@ -257,8 +253,8 @@ fn fuzz_sweep_config() {
                 Ok(())
             }
             Err(e) => check_config_refusal(p, &e.to_string()),
-        },
-    );
+        }
+    });
 }
 
 #[test]
@@ -273,7 +269,7 @@ fn fuzz_pipeline_config() {
 
 #[test]
 fn fuzz_tune_config() {
-    let plant = anfis::quad::Plant::default();
+    let plant = anfis_flight::quad::Plant::default();
     config_target(
         "tune",
         0x7E,

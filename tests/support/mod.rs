@@ -152,7 +152,7 @@ pub struct DefaultSet {
     /// The system it evaluates: the model, or the attitude model as its axis flies it.
     pub fis: Fis,
     /// The integral its controller step adds, if any.
-    pub integral: Option<anfis::control::Integral>,
+    pub integral: Option<anfis_flight::control::Integral>,
 }
 
 /// The default set named by a generated file's stem.

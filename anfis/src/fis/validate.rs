@@ -102,23 +102,25 @@ fn repeated<'a>(names: impl Iterator<Item = &'a str>) -> Option<(usize, usize, &
     None
 }
 
-/// Data columns are matched to inputs, and eval's columns named after outputs, by name;
-/// text rules (FLL, FCL) name MFs: a repeated name would resolve silently to one of them
-/// (MATLAB's `fis` objects refuse repeated variable and MF names too).
+/// `Err` naming the later of two equal names in `names` (`at` gives its place).
+fn unique(what: &str, at: &dyn Fn(usize) -> String, names: Vec<&str>) -> Result<()> {
+    match repeated(names.into_iter()) {
+        Some((j, k, n)) => Err(Error::at(
+            at(j),
+            format!(
+                "`{}` is also the name of {what} {}: names must be unique",
+                clip(n),
+                k + 1
+            ),
+        )),
+        None => Ok(()),
+    }
+}
+
+/// Data columns are matched to inputs, and eval's columns named after outputs, by name:
+/// a repeated variable name would resolve silently to one of them. (MF names: see
+/// [`Fis::check_unique_mf_names`].)
 fn check_names(f: &Fis) -> Result<()> {
-    let unique = |what: &str, at: &dyn Fn(usize) -> String, names: Vec<&str>| -> Result<()> {
-        match repeated(names.into_iter()) {
-            Some((j, k, n)) => Err(Error::at(
-                at(j),
-                format!(
-                    "`{}` is also the name of {what} {}: names must be unique",
-                    clip(n),
-                    k + 1
-                ),
-            )),
-            None => Ok(()),
-        }
-    };
     let input_at = |j: usize| format!("input {} name", j + 1);
     unique(
         "input",
@@ -131,25 +133,36 @@ fn check_names(f: &Fis) -> Result<()> {
         &output_at,
         f.outputs.iter().map(|o| o.name.as_str()).collect(),
     )?;
-    for (i, inp) in f.inputs.iter().enumerate() {
-        let at = |j: usize| format!("input {} MF {} name", i + 1, j + 1);
-        let what = format!("input {} MF", i + 1);
-        unique(
-            &what,
-            &at,
-            inp.mfs.iter().map(|m| m.name.as_str()).collect(),
-        )?;
-    }
-    for (o, out) in f.outputs.iter().enumerate() {
-        let at = |j: usize| format!("output {} MF {} name", o + 1, j + 1);
-        let what = format!("output {} MF", o + 1);
-        unique(
-            &what,
-            &at,
-            out.mfs.iter().map(|m| m.name.as_str()).collect(),
-        )?;
-    }
     Ok(())
+}
+
+impl Fis {
+    /// Checks that no variable has two MFs of one name. Not an invariant of a system:
+    /// `.fis` and model JSON rules refer to MFs by index, so MATLAB ships files with
+    /// repeated MF names (`juggler.fis`); but FLL and FCL rules name MFs, so their readers
+    /// and writers require this.
+    pub fn check_unique_mf_names(&self) -> Result<()> {
+        let f = self;
+        for (i, inp) in f.inputs.iter().enumerate() {
+            let at = |j: usize| format!("input {} MF {} name", i + 1, j + 1);
+            let what = format!("input {} MF", i + 1);
+            unique(
+                &what,
+                &at,
+                inp.mfs.iter().map(|m| m.name.as_str()).collect(),
+            )?;
+        }
+        for (o, out) in f.outputs.iter().enumerate() {
+            let at = |j: usize| format!("output {} MF {} name", o + 1, j + 1);
+            let what = format!("output {} MF", o + 1);
+            unique(
+                &what,
+                &at,
+                out.mfs.iter().map(|m| m.name.as_str()).collect(),
+            )?;
+        }
+        Ok(())
+    }
 }
 
 fn finite_range(at: &str, r: [f64; 2]) -> Result<()> {

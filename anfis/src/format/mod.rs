@@ -4,6 +4,7 @@
 //! ([`fcl`], read). [`terms`] owns, for all of them, MATLAB's spellings of types, methods
 //! and MF families and the mapping of text rules to MATLAB's indices.
 
+pub mod controller;
 pub mod fcl;
 pub mod fis_text;
 pub mod fll;

@@ -31,12 +31,12 @@ use super::terms::{
     agg_name, and_name, defuzz_name, imp_name, make_consequent, make_mf, or_name, parse_methods,
     type_name,
 };
-use crate::control::{FilterInit, FilterSettings};
 use crate::error::{clip, Error, Result};
 use crate::fis::{
     AggMethod, Connective, Fis, ImpMethod, Input, InputMf, Output, OutputMf, Rule,
     DEFAULT_SAMPLE_POINTS,
 };
+use crate::format::controller::{FilterInit, FilterSettings};
 
 /// The format tag.
 pub const FORMAT: &str = "anfis-model";

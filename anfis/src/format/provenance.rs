@@ -5,9 +5,9 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::control::{FilterSettings, Integral};
 use crate::error::Result;
 use crate::fis::Fis;
+use crate::format::controller::{FilterSettings, Integral};
 use crate::train::{EpochRecord, Select, TrainOptions};
 
 /// A data file a model was trained or validated on.

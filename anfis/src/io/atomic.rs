@@ -76,6 +76,68 @@ pub fn output_dir(dir: &Path) -> Result<()> {
     std::fs::create_dir_all(dir).map_err(|e| Error::io(dir, e))
 }
 
+/// An output directory built in a temporary sibling (`.NAME.tmp-PID-N`) and moved into
+/// place only when the command succeeds: a command that fails, or is interrupted (the
+/// sibling is registered as a temporary), leaves the directory as it found it. On
+/// [`Staging::commit`] each entry of the stage replaces the entry of that name in the
+/// directory (a directory entry as a whole); other entries there are kept.
+#[derive(Debug)]
+pub struct Staging {
+    dir: PathBuf,
+    stage: PathBuf,
+    done: bool,
+}
+
+impl Staging {
+    /// Checks `dir` ([`check_output_dir`]) and creates its stage.
+    pub fn new(dir: &Path) -> Result<Staging> {
+        check_output_dir(dir)?;
+        let stage = temp_path(dir);
+        std::fs::create_dir_all(&stage).map_err(|e| Error::io(&stage, e))?;
+        register(&stage);
+        Ok(Staging {
+            dir: dir.to_path_buf(),
+            stage,
+            done: false,
+        })
+    }
+
+    /// Where the command writes.
+    pub fn path(&self) -> &Path {
+        &self.stage
+    }
+
+    /// Moves every entry of the stage into the directory, then removes the stage.
+    pub fn commit(mut self) -> Result<()> {
+        output_dir(&self.dir)?;
+        let entries = std::fs::read_dir(&self.stage).map_err(|e| Error::io(&self.stage, e))?;
+        for entry in entries {
+            let entry = entry.map_err(|e| Error::io(&self.stage, e))?;
+            let dest = self.dir.join(entry.file_name());
+            match std::fs::symlink_metadata(&dest) {
+                Ok(m) if m.is_dir() => std::fs::remove_dir_all(&dest),
+                Ok(_) => std::fs::remove_file(&dest),
+                Err(_) => Ok(()),
+            }
+            .map_err(|e| Error::io(&dest, e))?;
+            std::fs::rename(entry.path(), &dest).map_err(|e| Error::io(&dest, e))?;
+        }
+        std::fs::remove_dir(&self.stage).map_err(|e| Error::io(&self.stage, e))?;
+        release(&self.stage);
+        self.done = true;
+        Ok(())
+    }
+}
+
+impl Drop for Staging {
+    fn drop(&mut self) {
+        if !self.done {
+            let _ = std::fs::remove_dir_all(&self.stage);
+            release(&self.stage);
+        }
+    }
+}
+
 /// Where a write goes.
 enum Target {
     /// A regular file (or none yet) at this path: replace it by rename.
@@ -116,7 +178,11 @@ fn temp_path(path: &Path) -> PathBuf {
         .file_name()
         .map(|n| n.to_string_lossy().into_owned())
         .unwrap_or_else(|| "out".into());
-    let tmp = format!(".{name}.tmp-{}", std::process::id());
+    // Unique per call, not only per process: threads (Python's codegen from a pool, the
+    // pipeline's stages) writing beside the same file must not share a temporary.
+    static NEXT: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64::new(0);
+    let n = NEXT.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+    let tmp = format!(".{name}.tmp-{}-{n}", std::process::id());
     match path.parent() {
         Some(dir) if !dir.as_os_str().is_empty() => dir.join(tmp),
         _ => PathBuf::from(tmp),

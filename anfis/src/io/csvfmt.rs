@@ -49,7 +49,7 @@ pub fn read_table(path: &Path) -> Result<Table> {
 
 /// Reads only the header row of a CSV file (the column names).
 pub fn read_header(path: &Path) -> Result<Vec<String>> {
-    let file = std::fs::File::open(path).map_err(|e| Error::io(path, e))?;
+    let file = crate::io::open_input(path)?;
     let mut rdr = csv::ReaderBuilder::new()
         .has_headers(true)
         .trim(csv::Trim::All)

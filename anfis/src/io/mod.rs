@@ -24,7 +24,7 @@ pub const MAX_FILE_BYTES: u64 = 1 << 30;
 
 /// Reads a whole input file as bytes, at most [`MAX_FILE_BYTES`].
 pub fn read_bytes(path: &Path) -> Result<Vec<u8>> {
-    let file = std::fs::File::open(path).map_err(|e| Error::io(path, e))?;
+    let file = open_input(path)?;
     if file.metadata().is_ok_and(|m| m.is_dir()) {
         // An I/O error, so that a config naming a directory reports the field that names it.
         return Err(Error::io(
@@ -61,6 +61,21 @@ pub fn read_text(path: &Path) -> Result<String> {
         let line = e.as_bytes()[..at].iter().filter(|&&b| b == b'\n').count() + 1;
         Error::file(path, Some(line), "is not UTF-8 text")
     })
+}
+
+/// Opens an input file for reading. A FIFO, socket or device is refused before it is
+/// opened — opening a FIFO nobody writes would wait forever — so every input is a
+/// regular file (or a directory, which the reader refuses in its own words).
+pub fn open_input(path: &Path) -> Result<std::fs::File> {
+    match std::fs::metadata(path) {
+        Ok(m) if !m.is_file() && !m.is_dir() => Err(Error::file(
+            path,
+            None,
+            "is not a regular file (a FIFO, socket or device); anfis reads its inputs from files",
+        )),
+        Err(e) => Err(Error::io(path, e)),
+        Ok(_) => std::fs::File::open(path).map_err(|e| Error::io(path, e)),
+    }
 }
 
 /// The SHA-256 of `bytes` as lowercase hex: what manifests, provenance records and

@@ -23,7 +23,9 @@ pub struct Evaluated {
 /// row whose output is not a finite number (the consequents overflow there).
 pub fn eval_csv(fis: &Fis, input: &Path) -> Result<Evaluated> {
     let table = read_table(input)?;
-    let names: Vec<&str> = fis.inputs.iter().map(|i| i.name.as_str()).collect();
+    // Headers are trimmed when read: names are matched trimmed too, so an input named
+    // ` a` in a .fis file still finds the column `a`.
+    let names: Vec<&str> = fis.inputs.iter().map(|i| i.name.trim()).collect();
     let mut index = std::collections::HashMap::with_capacity(table.cols());
     for (k, h) in table.header.iter().enumerate() {
         index.insert(h.as_str(), k);

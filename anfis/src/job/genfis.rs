@@ -86,7 +86,7 @@ pub fn build(data: &Dataset, method: &GenfisMethod) -> Result<Fis> {
                 return Err(Error::at(
                     "mfs",
                     format!(
-                        "a grid of {mfs:?} MFs has more than {} rules: use --method subclust or fcm for many inputs",
+                        "a grid of {mfs:?} MFs has more than {} rules: set `method` to subclust or fcm for many inputs",
                         crate::train::spec::MAX_GRID_RULES
                     ),
                 ));
@@ -113,6 +113,7 @@ pub fn run(job: &GenfisJob) -> Result<(Fis, GenfisSummary)> {
             "is a directory, expected a model file path",
         ));
     }
+    crate::label::check_label("name", &job.name)?;
     let data = Dataset::read(job.data)?;
     let mut fis = build(&data, &job.method).map_err(|e| match e {
         e @ Error::Input { .. } => e,

@@ -6,7 +6,6 @@
 
 pub mod eval;
 pub mod genfis;
-pub mod logdata;
 pub mod train;
 
 pub use eval::{eval_csv, Evaluated};

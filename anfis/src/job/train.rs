@@ -4,10 +4,10 @@
 
 use std::path::Path;
 
+use crate::dataset::Manifest;
 use crate::error::{Error, Result};
 use crate::fis::Fis;
 use crate::format::model::{to_json, DataRef, Provenance};
-use crate::sweep::Manifest;
 use crate::train::{genfis1, train, CheckedTrain, Dataset, EpochRecord, TrainOptions, TrainResult};
 
 /// What to train and where to write it.
@@ -146,6 +146,9 @@ pub fn provenance(
 
 /// Runs `job`; `progress` sees every epoch.
 pub fn run(job: &TrainJob, progress: &mut dyn FnMut(&EpochRecord)) -> Result<Trained> {
+    // Checked when given, by the rule every reader applies, so no model is written that
+    // `eval` or `export` would then refuse.
+    crate::label::check_label("name", &job.name)?;
     if job.out.is_dir() {
         return Err(Error::file(
             job.out,
@@ -179,21 +182,29 @@ pub fn run(job: &TrainJob, progress: &mut dyn FnMut(&EpochRecord)) -> Result<Tra
             ),
         ));
     }
-    let init = match job.init_model {
-        Some(p) => crate::format::read_fis(p)?,
+    let (init, data, validation) = match job.init_model {
+        Some(p) => {
+            let init = crate::format::read_fis(p)?;
+            let names: Vec<&str> = init.inputs.iter().map(|i| i.name.as_str()).collect();
+            let system = p.display().to_string();
+            let data = data.bound_to(job.data, &names, &system)?;
+            let validation = match (validation, job.validation) {
+                (Some(v), Some(vp)) => Some(v.bound_to(vp, &names, &system)?),
+                (v, _) => v,
+            };
+            (init, data, validation)
+        }
         None => {
-            genfis1(&data, &spec.mfs, &spec.kinds, spec.order).map_err(|e| e.in_file(job.data))?
+            let init = genfis1(&data, &spec.mfs, &spec.kinds, spec.order)
+                .map_err(|e| e.in_file(job.data))?;
+            (init, data, validation)
         }
     };
-    let manifest = Manifest::beside(job.data)?;
-    if let Some(m) = &manifest {
-        m.check_file(
-            job.data,
-            &file_name(job.data),
-            &crate::io::read_bytes(job.data)?,
-        )?;
+    let manifest = checked_manifest(job.data)?;
+    if let Some(v) = job.validation {
+        checked_manifest(v)?;
     }
-    let controller = manifest.as_ref().and_then(|m| m.filter_settings());
+    let controller = manifest.as_ref().and_then(|m| m.controller);
     let loops = manifest.map_or_else(Vec::new, |m| m.loops_of(&file_name(job.data)));
     let (mut result, init) = fit(&data, validation.as_ref(), Some(init), spec, progress).map_err(|e| match e {
         // A numerical failure here comes from the data: say which file, and what to look at.
@@ -224,4 +235,14 @@ pub fn run(job: &TrainJob, progress: &mut dyn FnMut(&EpochRecord)) -> Result<Tra
         initial: init,
         provenance,
     })
+}
+
+/// The manifest beside a dataset file, when there is one, checked to describe the file's
+/// bytes (an edited or truncated CSV of a collection is refused, whatever its kind).
+fn checked_manifest(data: &Path) -> Result<Option<Manifest>> {
+    let manifest = Manifest::beside(data)?;
+    if let Some(m) = &manifest {
+        m.check_file(data, &file_name(data), &crate::io::read_bytes(data)?)?;
+    }
+    Ok(manifest)
 }

@@ -79,7 +79,7 @@ pub fn train(
         (Select::Validation, false) => {
             return Err(Error::at(
                 "select",
-                "validation selection needs --validation data",
+                "validation selection needs `validation` data",
             ))
         }
         (Select::Auto, true) => Select::Validation,

@@ -72,6 +72,52 @@ impl Dataset {
         Dataset::from_table(path, crate::io::csvfmt::read_table(path)?)
     }
 
+    /// The same data with its input columns in the order `names` gives — columns bound
+    /// by name, as `eval` binds them, never by position. An error (naming `path` and the
+    /// system `system`) when a name has no column or the counts differ.
+    pub fn bound_to(self, path: &Path, names: &[&str], system: &str) -> Result<Dataset> {
+        if self
+            .names
+            .iter()
+            .map(String::as_str)
+            .eq(names.iter().copied())
+        {
+            return Ok(self);
+        }
+        let picks: Option<Vec<usize>> = names
+            .iter()
+            .map(|n| self.names.iter().position(|h| h == n))
+            .collect();
+        let picks = match picks {
+            Some(p) if p.len() == self.n_inputs => p,
+            _ => {
+                return Err(Error::file(
+                    path,
+                    Some(1),
+                    format!(
+                        "has input columns {} — the system `{}` reads its inputs by name ({})",
+                        crate::error::clip(&self.names.join(", ")),
+                        crate::error::clip(system),
+                        crate::error::clip(&names.join(", "))
+                    ),
+                ))
+            }
+        };
+        if picks.iter().enumerate().all(|(k, &p)| k == p) {
+            return Ok(self);
+        }
+        let x = self
+            .x
+            .chunks_exact(self.n_inputs)
+            .flat_map(|r| picks.iter().map(move |&k| r[k]))
+            .collect();
+        Ok(Dataset {
+            names: picks.iter().map(|&k| self.names[k].clone()).collect(),
+            x,
+            ..self
+        })
+    }
+
     /// Number of rows.
     pub fn rows(&self) -> usize {
         self.y.len()

@@ -2,8 +2,8 @@
 
 use anfis::Error;
 use anfis_codegen::{Lang, Options, Variant};
-use anfis_study::firmware::autopilot::{write_autopilot, Autopilot};
-use anfis_study::firmware::{
+use anfis_firmware::autopilot::{write_autopilot, Autopilot};
+use anfis_firmware::{
     axis_model, controller_with, default_name, generate_fis_to, variant_of, CodegenSummary,
     ControllerOverrides, TargetSummary,
 };
@@ -109,7 +109,7 @@ fn target(
         &a.model,
         model,
         variant.clone(),
-        &anfis::quad::Plant::default(),
+        &anfis_flight::quad::Plant::default(),
         &a.out_dir,
     )?;
     if a.json {

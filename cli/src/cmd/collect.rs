@@ -1,8 +1,8 @@
 //! `anfis collect`.
 
-use anfis::flightlog::rate::{RateAxis, Segment};
-use anfis::job::logdata::{collect_log, LogCollect};
-use anfis::sweep::{collect, write_outputs, SweepConfig};
+use anfis_flight::flightlog::rate::{RateAxis, Segment};
+use anfis_flight::logdata::{collect_log, LogCollect};
+use anfis_flight::sweep::{collect, write_outputs, SweepConfig};
 
 use crate::args::CollectArgs;
 use crate::progress;
@@ -26,8 +26,12 @@ fn from_log(a: &CollectArgs, log: &std::path::Path) -> anyhow::Result<()> {
             .iter()
             .map(|(k, v)| format!("{k} {}", v.rows))
             .collect();
+        let dropped = match m.nonfinite_rows {
+            0 => String::new(),
+            n => format!(" ({n} samples with NaN or infinite values dropped)"),
+        };
         crate::out::noteln!(
-            "collect: {} ({}, {}), rate loop at {:.0} Hz, rows per axis: {}; {} files in {}",
+            "collect: {} ({}, {}), rate loop at {:.0} Hz, rows per axis: {}{dropped}; {} files in {}",
             m.log,
             m.autopilot,
             m.firmware.as_deref().unwrap_or("firmware unknown"),

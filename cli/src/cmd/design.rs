@@ -1,6 +1,6 @@
 //! `anfis design`.
 
-use anfis::design::{design, DesignSummary, THESIS_STEP};
+use anfis_flight::design::{design, DesignSummary, THESIS_STEP};
 
 use crate::args::DesignArgs;
 use crate::parse;

@@ -6,7 +6,7 @@ use crate::args::EvalArgs;
 
 pub fn run(a: EvalArgs) -> anyhow::Result<()> {
     let model = super::read_model(&a.model)?;
-    let fis = anfis_study::firmware::axis_model(&model, &a.model, a.axis)?;
+    let fis = anfis_firmware::axis_model(&model, &a.model, a.axis)?;
     let out = anfis::job::eval_csv(&fis, &a.input)?;
     match &a.out {
         Some(p) => anfis::io::write_atomic_with(p, |w| out.write(w))?,

@@ -1,7 +1,7 @@
 //! `anfis identify bifilar`.
 
-use anfis::identify::{Bifilar, BifilarReport};
-use anfis::quad::PlantParams;
+use anfis_flight::identify::{Bifilar, BifilarReport};
+use anfis_flight::quad::PlantParams;
 
 use crate::args::{IdentifyArgs, IdentifyWhat};
 

@@ -1,5 +1,6 @@
 //! `anfis pipeline`.
 
+use anfis::io::atomic::Staging;
 use anfis_study::logpipeline::{self, run_log, LogPipelineConfig};
 use anfis_study::pipeline::{run as run_pipeline, PipelineConfig};
 use anfis_study::report;
@@ -18,12 +19,14 @@ fn screenshot(a: &PipelineArgs) {
 fn from_log(a: &PipelineArgs) -> anyhow::Result<()> {
     let cfg = LogPipelineConfig::load(&a.config)?;
     let quiet = a.quiet;
-    let outcome = run_log(&cfg, &a.out_dir, &mut |line| {
+    let stage = Staging::new(&a.out_dir)?;
+    let outcome = run_log(&cfg, stage.path(), &mut |line| {
         if !quiet {
             crate::out::noteln!("pipeline: {line}");
         }
     })?;
-    logpipeline::report(&outcome, &cfg, &a.out_dir, a.plots_format)?;
+    logpipeline::report(&outcome, &cfg, stage.path(), a.plots_format)?;
+    stage.commit()?;
     screenshot(a);
     if !quiet {
         crate::out::noteln!(
@@ -40,14 +43,19 @@ pub fn run(a: PipelineArgs) -> anyhow::Result<()> {
     }
     // Everything is checked before the first stage writes.
     let cfg = PipelineConfig::load(&a.config)?;
-    let mut loader = super::host::loader(a.out_dir.join(".build"))?;
+    // Everything is written into a stage and moved into --out-dir only at the end: a
+    // failing run leaves the directory as it found it.
+    let stage = Staging::new(&a.out_dir)?;
+    let mut loader = super::host::loader(stage.path().join(".build"))?;
     let quiet = a.quiet;
-    let outcome = run_pipeline(&cfg, &a.out_dir, &mut loader, &mut |s, detail| {
+    let outcome = run_pipeline(&cfg, stage.path(), &mut loader, &mut |s, detail| {
         if !quiet {
             crate::out::noteln!("pipeline: {:<9} {:>7.2} s  {detail}", s.name, s.seconds);
         }
     })?;
-    report::write(&a.out_dir, &report::render(&outcome, a.plots_format)?)?;
+    report::write(stage.path(), &report::render(&outcome, a.plots_format)?)?;
+    drop(loader);
+    stage.commit()?;
     screenshot(&a);
     if !a.quiet {
         crate::out::noteln!(

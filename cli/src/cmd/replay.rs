@@ -1,8 +1,8 @@
 //! `anfis replay`.
 
-use anfis::flightlog::rate::RateAxis;
-use anfis::flightlog::Autopilot;
-use anfis::job::logdata::{replay_keeping_log, ReplayController};
+use anfis_flight::flightlog::rate::RateAxis;
+use anfis_flight::flightlog::Autopilot;
+use anfis_flight::logdata::{replay_keeping_log, ReplayController};
 
 use crate::args::ReplayArgs;
 

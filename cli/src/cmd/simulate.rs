@@ -2,10 +2,10 @@
 
 use std::io::Write;
 
-use anfis::control::{Filtering, LoopInits};
-use anfis::quad::openloop::THESIS_STAGE_LENGTH;
-use anfis::quad::{Flight, SimConfig, THESIS_DURATION};
 use anfis::Error;
+use anfis_flight::control::{Filtering, LoopInits};
+use anfis_flight::quad::openloop::THESIS_STAGE_LENGTH;
+use anfis_flight::quad::{Flight, SimConfig, THESIS_DURATION};
 use anfis_study::models::ControllerModels;
 use anfis_study::simulate::{fly, Pilot, SimulateReport, SimulateSpec};
 
@@ -109,20 +109,20 @@ fn spec(a: &SimulateArgs) -> anyhow::Result<SimulateSpec> {
         substeps: a.substeps.unwrap_or(if continuous {
             CONTINUOUS_SUBSTEPS
         } else {
-            anfis::quad::sim::DEFAULT_SUBSTEPS
+            anfis_flight::quad::sim::DEFAULT_SUBSTEPS
         }),
         duration,
         z_setpoint: Some(setpoint[0]),
     };
     sim.check().map_err(|e| e.as_flag(parse::flag_of))?;
     let step = (setpoint[0] - init.z).abs();
-    if step > anfis::quad::loss::MAX_ALTITUDE_ERROR_M {
+    if step > anfis_flight::quad::loss::MAX_ALTITUDE_ERROR_M {
         return Err(Error::flag(
             "--setpoint z",
             format!(
                 "{} m from --init z: a flight that far off its setpoint is lost from the start (at most {} m)",
                 anfis::error::num(step),
-                anfis::quad::loss::MAX_ALTITUDE_ERROR_M
+                anfis_flight::quad::loss::MAX_ALTITUDE_ERROR_M
             ),
         )
         .into());

@@ -1,7 +1,7 @@
 //! `anfis verify`.
 
-use anfis::control::{Filtering, LoopInits};
 use anfis::Error;
+use anfis_flight::control::{Filtering, LoopInits};
 use anfis_study::verify::{VerifyReport, VerifyRequest};
 use anfis_study::VerificationFailed;
 

@@ -42,8 +42,8 @@ fn sets(o: &Outcome) -> String {
         p.noise_z_m[1], p.noise_angle_rad[1],
         e.airframes, e.flights / e.airframes.max(1), e.flights,
         crate::criteria::SETTLE_BY_S, crate::criteria::MAX_SATURATED_S,
-        anfis::quad::loss::MAX_ALTITUDE_ERROR_M, anfis::quad::loss::MAX_TILT_DEG,
-        anfis::quad::loss::MAX_TILT_S,
+        anfis_flight::quad::loss::MAX_ALTITUDE_ERROR_M, anfis_flight::quad::loss::MAX_TILT_DEG,
+        anfis_flight::quad::loss::MAX_TILT_S,
     )
 }
 

@@ -2,13 +2,13 @@
 
 use std::fmt::Write as _;
 
-use anfis::design::THESIS_STEP;
-use anfis::metrics::FlightMetrics;
+use anfis_flight::design::THESIS_STEP;
+use anfis_flight::metrics::FlightMetrics;
 
 use crate::cases::THESIS_CASE1;
-use crate::firmware::Lang;
 use crate::flight::total_itae;
 use crate::pipeline::Outcome;
+use anfis_firmware::Lang;
 
 use super::fmt::{num, opt_secs, secs, short, yes};
 
@@ -53,10 +53,10 @@ pub fn timings(o: &Outcome) -> String {
 pub fn render(o: &Outcome, with_timings: bool) -> String {
     let v = &o.verification;
     let mut md = String::from("# anfis pipeline report\n\n");
-    md.push_str("One run of `anfis pipeline`: collect → train → codegen → verify. Every figure here is also in `report.json`.\n\n");
-    if with_timings {
-        md.push_str(&timings(o));
-    }
+    md.push_str("One run of `anfis pipeline`: collect → train → tune → codegen → verify. Every figure here is also in `report.json`. The verdict first, then the controllers compared, then the thesis claim by claim; stage timings last.\n");
+    md.push_str(&verdict(&crate::verdict::Verdict::of(v)));
+    md.push_str(&headline(v));
+    md.push_str(&super::compared::render(o));
 
     let c = &v.claims;
     md.push_str("\n## The thesis's headline claims, measured\n\n");
@@ -163,9 +163,7 @@ pub fn render(o: &Outcome, with_timings: bool) -> String {
         );
     }
 
-    md.push_str(&super::compared::render(o));
-
-    md.push_str("## Thesis cases (setpoint 0, 20 s, Ts 0.01 s)\n\n");
+    md.push_str("\n## Thesis cases (setpoint 0, 20 s, Ts 0.01 s)\n\n");
     for case in &v.cases {
         let i = case.init;
         let _ = writeln!(
@@ -285,13 +283,57 @@ pub fn render(o: &Outcome, with_timings: bool) -> String {
             let _ = writeln!(md, "* {f}");
         }
     }
-    md.push_str(&verdict(&crate::verdict::Verdict::of(v)));
+    if with_timings {
+        md.push_str("\n## Stage timings\n\n");
+        md.push_str(&timings(o));
+    }
+    md
+}
+
+/// The verdict's table: the shipped ANFIS against the PID tuned the same way, per
+/// flight set — the mean-ITAE ratio and the flights each lost.
+fn headline(v: &crate::verify::VerifyReport) -> String {
+    let g = &v.goal;
+    let mut md = String::from("\n| flight set (held out) | mean ITAE, ANFIS ÷ tuned PID | ANFIS lost | tuned PID lost | ANFIS worst within the PID's |\n|---|---|---|---|---|\n");
+    for (name, ratio, s) in [
+        ("random", g.random_itae_ratio, &g.random),
+        ("robustness", g.robust_itae_ratio, &g.robust),
+        ("envelope", g.envelope_itae_ratio, &g.envelope),
+    ] {
+        let n = |c: Option<usize>| c.map_or_else(|| "—".to_string(), |c| c.to_string());
+        let _ = writeln!(
+            md,
+            "| {name} | {} | {} | {} | {} |",
+            ratio.map_or_else(|| "—".to_string(), |r| format!("{r:.3}")),
+            n(s.anfis_lost),
+            n(s.tuned_pd_lost),
+            if s.worst_within_pid { "yes" } else { "no" }
+        );
+    }
+    let _ = writeln!(
+        md,
+        "\nFlights lost in all, by any controller: {}.",
+        v.lost_flights.len()
+    );
     md
 }
 
 /// The verdict section: every verdict the report holds, and what the exit code says.
 pub fn verdict(v: &crate::verdict::Verdict) -> String {
     let mut md = String::from("\n## Verdict\n\n");
+    let _ = writeln!(
+        md,
+        "{}\n",
+        if v.exit_code == 0
+            && v.claims.all_met()
+            && v.thesis_fidelity.all_met()
+            && v.tuning_goal.all_met()
+        {
+            "Everything this report checks is met."
+        } else {
+            "Not everything this report checks is met; each part below says what is not."
+        }
+    );
     let part = |md: &mut String, name: &str, p: &crate::verdict::Part| {
         let _ = writeln!(
             md,

@@ -14,16 +14,16 @@ pub mod text;
 
 use std::path::{Path, PathBuf};
 
-use anfis::design::{DesignReport, ThesisStep, THESIS_STEP};
-use anfis::sweep::run::Summary;
 use anfis::train::EpochRecord;
+use anfis_flight::design::{DesignReport, ThesisStep, THESIS_STEP};
+use anfis_flight::sweep::run::Summary;
 use serde::Serialize;
 
 use crate::cases::{ThesisCase1, THESIS_CASE1};
 use crate::pipeline::Outcome;
-use crate::plot::{Figure, ImageFormat};
 use crate::surface::{monotonicity, Monotonicity};
 use crate::verify::VerifyReport;
+use anfis_plot::{Figure, ImageFormat};
 
 /// The report's files.
 #[derive(Debug, Clone, PartialEq)]
@@ -161,7 +161,7 @@ pub fn render_all(
         .into_iter()
         .map(|(stem, f)| {
             if file_stem(&stem) != stem {
-                return Err(crate::plot::PlotError {
+                return Err(anfis_plot::PlotError {
                     figure: stem,
                     why: "not a plain file name".into(),
                 }

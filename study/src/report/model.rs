@@ -6,14 +6,14 @@
 use anfis::fis::{Evaluator, Fis};
 use anfis::job::Trained;
 
-use crate::plot::{Figure, Grid, Panel, Series};
+use anfis_plot::{Figure, Grid, Panel, Series};
 
 /// Points per input of the heat map; the 3-D view takes every other one (21 × 21).
 const GRID: usize = 41;
 
 /// The units of (e, ė, U) of the pipeline's two models: the sweep's datasets hold the
 /// altitude loop's error in m, its derivative in m/s and the thrust U1 in N, the attitude
-/// loops' errors in rad, rad/s and the torques U2..U4 in N·m (anfis::sweep::run, the
+/// loops' errors in rad, rad/s and the torques U2..U4 in N·m (anfis_flight::sweep::run, the
 /// thesis's model). Other models' units are not known here.
 pub fn units(model: &str) -> Option<[&'static str; 3]> {
     if model.starts_with("altitude") {

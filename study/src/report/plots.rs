@@ -1,16 +1,16 @@
-//! The report's figures, as data for [`crate::plot`]: each thesis case's states and motor
+//! The report's figures, as data for [`anfis_plot`]: each thesis case's states and motor
 //! commands, each controller's worst envelope flight, each model's MFs before and after
 //! training (one panel per input, as `plotmf`) and its control surface (a heat map with
 //! contours, and the `gensurf` view).
 
-use anfis::control::PdGains;
-use anfis::design::{root_locus, DesignReport};
 use anfis::fis::Fis;
-use anfis::quad::{idx, Flight};
+use anfis_flight::control::PdGains;
+use anfis_flight::design::{root_locus, DesignReport};
+use anfis_flight::quad::{idx, Flight};
 
 use super::model::{labelled, units};
 use crate::pipeline::Outcome;
-use crate::plot::{Figure, Panel, Series};
+use anfis_plot::{Figure, Panel, Series};
 
 /// Degrees per radian.
 const DEG: f64 = 180.0 / std::f64::consts::PI;
@@ -372,7 +372,7 @@ pub fn open_loop(flights: &[(f64, Flight)]) -> Vec<(String, Figure)> {
                     DEG,
                 ),
             ];
-            let name = if *stage == anfis::quad::openloop::THESIS_STAGE_LENGTH {
+            let name = if *stage == anfis_flight::quad::openloop::THESIS_STAGE_LENGTH {
                 "open-loop-2s"
             } else {
                 "open-loop-0.5s"

@@ -3,8 +3,8 @@
 
 use std::fmt::Write as _;
 
-use anfis::design::{DesignReport, LoopReport, THESIS_STEP};
-use anfis::identify::BifilarReport;
+use anfis_flight::design::{DesignReport, LoopReport, THESIS_STEP};
+use anfis_flight::identify::BifilarReport;
 
 use crate::flight::total_itae;
 use crate::simulate::SimulateReport;

@@ -8,11 +8,11 @@
 //! [`Monotone::coordinates`] (ln p, ln q and its nine offsets). Every point decodes to a system with ∂U/∂e ≥ 0 and
 //! ∂U/∂ė ≥ 0 on its whole input box, valid for JSON/.fis export, codegen and eval.
 
-use anfis::control::Integral;
 use anfis::fis::Fis;
 use anfis::format::model::{AxisGains, AxisScale};
-use anfis::quad::loss::{MAX_ALTITUDE_ERROR_M, MAX_TILT_DEG};
-use anfis::quad::{Controller, Plant};
+use anfis_flight::control::Integral;
+use anfis_flight::quad::loss::{MAX_ALTITUDE_ERROR_M, MAX_TILT_DEG};
+use anfis_flight::quad::{Controller, Plant};
 
 use super::config::CheckedTune;
 use super::monotone::{Monotone, COORDINATES, MFS};
@@ -27,7 +27,7 @@ struct AnfisCandidate {
     /// z, φ, θ, ψ as they fly.
     models: [Fis; 4],
     ki: Option<Integral>,
-    filter: anfis::control::FilterSettings,
+    filter: anfis_flight::control::FilterSettings,
 }
 
 impl Candidate for AnfisCandidate {
@@ -189,10 +189,10 @@ impl Candidate for anfis::Result<AnfisCandidate> {
 struct Nan;
 
 impl Controller for Nan {
-    fn reset(&mut self, _m: &anfis::quad::Measurement) {}
-    fn step(&mut self, _m: &anfis::quad::Measurement) -> anfis::quad::Command {
-        anfis::quad::Command {
-            actuation: anfis::quad::Actuation::Forces([f64::NAN; 4]),
+    fn reset(&mut self, _m: &anfis_flight::quad::Measurement) {}
+    fn step(&mut self, _m: &anfis_flight::quad::Measurement) -> anfis_flight::quad::Command {
+        anfis_flight::quad::Command {
+            actuation: anfis_flight::quad::Actuation::Forces([f64::NAN; 4]),
             e: [0.0; 4],
             de: [0.0; 4],
         }

@@ -3,9 +3,9 @@
 //! of validation, the start of the PID and the optimizer's settings of each stage,
 //! checked into [`CheckedTune`] before a flight is flown.
 
-use anfis::control::{Integral, PdSet};
-use anfis::quad::{Plant, SimConfig};
-use anfis::sweep::config::VariantSpec;
+use anfis_flight::control::{Integral, PdSet};
+use anfis_flight::quad::{Plant, SimConfig};
+use anfis_flight::sweep::config::VariantSpec;
 use serde::{Deserialize, Serialize};
 
 use crate::sets::{SetFlight, SetSpec, TUNE_SALT, VALIDATION_SALT};
@@ -13,7 +13,7 @@ use crate::sets::{SetFlight, SetSpec, TUNE_SALT, VALIDATION_SALT};
 /// The cost of one flight, and of a set of them.
 ///
 /// One flight: Σ_axes wₐ·ITAEₐ + w_u·effort + w_sat·(time at a PWM limit), plus
-/// `lost_penalty` when it was lost ([`anfis::quad::loss`]). A set: the mean over its
+/// `lost_penalty` when it was lost ([`anfis_flight::quad::loss`]). A set: the mean over its
 /// flights plus `cvar_weight` × the mean of its worst `cvar_fraction` (CVaR): a tuner
 /// that lets a few flights go badly pays for them twice.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]

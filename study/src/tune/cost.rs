@@ -1,10 +1,10 @@
-//! The cost of one flight (all terms from `anfis::metrics`, errors against its setpoint):
+//! The cost of one flight (all terms from `anfis_flight::metrics`, errors against its setpoint):
 //! Σ_axes wₐ·ITAEₐ + w_u·effort + w_sat·(time at a PWM limit) + (a fixed penalty when it
-//! was lost, [`anfis::quad::loss`]); and of a set: the mean plus a weighted CVaR, the mean
+//! was lost, [`anfis_flight::quad::loss`]); and of a set: the mean plus a weighted CVaR, the mean
 //! of its worst flights ([`CostSpec`]).
 
-use anfis::metrics::{control_effort, flight_metrics};
-use anfis::quad::{simulate, Controller, Plant, SimConfig};
+use anfis_flight::metrics::{control_effort, flight_metrics};
+use anfis_flight::quad::{simulate, Controller, Plant, SimConfig};
 
 use super::config::CostSpec;
 use crate::sets::SetFlight;

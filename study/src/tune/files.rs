@@ -2,9 +2,9 @@
 //! own, plus the integral action and the tuning record) or the PID's gains file, each
 //! with `tune-<controller>.json`, the run and the configuration it ran.
 
-use anfis::control::Integral;
 use anfis::fis::Fis;
 use anfis::format::model::{AxisGains, Model};
+use anfis_flight::control::Integral;
 use serde::{Deserialize, Serialize};
 
 use super::anfis::TunedAnfis;

@@ -1,8 +1,8 @@
 //! The PID's search space: the natural logarithms of Kp, Kd of each loop and Ki of the z
 //! loop, from the configuration's start gains.
 
-use anfis::control::{Filtering, Integral, PdController, PdGains, PdSet};
-use anfis::quad::{Controller, Plant};
+use anfis_flight::control::{Filtering, Integral, PdController, PdGains, PdSet};
+use anfis_flight::quad::{Controller, Plant};
 
 use super::config::CheckedTune;
 use super::rounds::{run_rounds, Stage, TuneRun};

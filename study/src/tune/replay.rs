@@ -5,8 +5,8 @@
 //! (same seeds, same start), this is how a test shows that committed models are what a
 //! committed configuration produces without repeating a long tuning run.
 
-use anfis::control::{Filtering, PdSet};
-use anfis::quad::{Controller, Plant};
+use anfis_flight::control::{Filtering, PdSet};
+use anfis_flight::quad::{Controller, Plant};
 
 use super::config::CheckedTune;
 use super::cost::set_cost;

@@ -6,7 +6,7 @@
 use std::time::Instant;
 
 use anfis::optim::Cmaes;
-use anfis::quad::{Controller, Plant, SimConfig};
+use anfis_flight::quad::{Controller, Plant, SimConfig};
 use serde::{Deserialize, Serialize};
 
 use super::config::{CostSpec, SearchSpec};

@@ -3,15 +3,15 @@
 
 use std::path::Path;
 
-use anfis::control::{Filtering, PdSet};
-use anfis::quad::{SimConfig, THESIS_DURATION};
-use anfis::sweep::Sweep;
+use anfis_flight::control::{Filtering, PdSet};
+use anfis_flight::quad::{SimConfig, THESIS_DURATION};
+use anfis_flight::sweep::Sweep;
 use serde::Serialize;
 
 use crate::cases::RandomSet;
-use crate::firmware::FirmwareRun;
 use crate::models::ControllerModels;
 use crate::sets::SetSpec;
+use anfis_firmware::FirmwareRun;
 
 /// What to verify.
 pub struct VerifyConfig<'a> {

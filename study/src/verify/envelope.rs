@@ -6,8 +6,8 @@
 
 use std::collections::BTreeMap;
 
-use anfis::control::PdSet;
-use anfis::quad::Flight;
+use anfis_flight::control::PdSet;
+use anfis_flight::quad::Flight;
 use serde::Serialize;
 
 use super::config::{filterings, sim_config, VerifyConfig};

@@ -2,8 +2,8 @@
 //! tuned PID, the imitation and the shipped ANFIS models; the sweep's best fixed-gain PD
 //! joins where the random set has found it).
 
-use anfis::control::{Filtering, PdSet};
-use anfis::quad::SimConfig;
+use anfis_flight::control::{Filtering, PdSet};
+use anfis_flight::quad::SimConfig;
 
 use super::config::{filterings, VerifyConfig};
 use crate::contenders::Contender;
@@ -28,7 +28,7 @@ pub(super) fn contenders<'a>(
                 gains: g,
                 filtering: Filtering {
                     sample_time: sim.sample_time,
-                    ..cfg.models.filter.filtering()
+                    ..anfis_flight::control::Filtering::from(&cfg.models.filter)
                 },
             },
         ));

@@ -15,7 +15,7 @@ pub mod robust;
 use std::collections::BTreeMap;
 use std::path::Path;
 
-use anfis::control::{Filtering, PdController, PdSet};
+use anfis_flight::control::{Filtering, PdController, PdSet};
 use serde::Serialize;
 
 pub use config::{RobustSpec, VerifyConfig};
@@ -27,10 +27,10 @@ pub use robust::RobustReport;
 use crate::cases::{thesis_cases, RandomSet};
 use crate::claims::Claims;
 use crate::controllers::StepController;
-use crate::firmware::{FirmwareLoader, FirmwareRun};
 use crate::flight::{deviation, fly, CaseReport, CaseRun};
 use crate::models::ControllerModels;
 use crate::thesis::{FidelityRow, Reading};
+use anfis_firmware::{FirmwareLoader, FirmwareRun};
 use config::{filterings, sim_config};
 use lineup::contenders;
 
@@ -65,7 +65,7 @@ impl VerifyRequest<'_> {
             ));
         }
         let models = ControllerModels::load(self.models)?;
-        let sweep = anfis::sweep::SweepConfig::load(self.sweep)?;
+        let sweep = anfis_flight::sweep::SweepConfig::load(self.sweep)?;
         let imitation = ControllerModels::load_imitation(self.models)?;
         let tuned_path = self.models.join(crate::models::TUNED_PD);
         let tuned_pd = if tuned_path.is_file() {
@@ -94,7 +94,7 @@ impl VerifyRequest<'_> {
 }
 
 /// An axis of a run whose error grew beyond where it started (see
-/// [`anfis::metrics::excursions`]).
+/// [`anfis_flight::metrics::excursions`]).
 #[derive(Debug, Clone, Serialize)]
 pub struct ExcursionRecord {
     /// Case.
@@ -212,7 +212,10 @@ pub fn verify(cfg: &VerifyConfig, loader: &mut dyn FirmwareLoader) -> anfis::Res
             }
         }
         for (run, steps) in firmware.iter_mut() {
-            let mut c = StepController::new(steps.as_mut(), f.signals([0.0; 4]));
+            let mut c = StepController::new(
+                steps.as_mut(),
+                anfis_flight::control::ErrorSignals::of(&f, [0.0; 4]),
+            );
             let flown = fly(plant, &sim, &case, &mut c)?;
             record(run.name(), flown, c.fault());
         }
@@ -253,7 +256,7 @@ pub fn verify(cfg: &VerifyConfig, loader: &mut dyn FirmwareLoader) -> anfis::Res
     let mut excursions = Vec::new();
     for (case, runs) in cases.iter().zip(&flights) {
         for (name, run) in runs {
-            for x in anfis::metrics::excursions(&run.flight, [0.0; 4]) {
+            for x in anfis_flight::metrics::excursions(&run.flight, [0.0; 4]) {
                 excursions.push(ExcursionRecord {
                     case: case.name.clone(),
                     run: name.clone(),

@@ -3,7 +3,7 @@
 
 use std::collections::BTreeMap;
 
-use anfis::control::PdSet;
+use anfis_flight::control::PdSet;
 use serde::Serialize;
 
 use super::config::{filterings, sim_config, VerifyConfig};
@@ -76,7 +76,7 @@ pub(super) fn random_set(
             name: c.name,
             init: c.init,
             setpoint: [0.0; 4],
-            perturbation: anfis::quad::Perturbation::NONE,
+            perturbation: anfis_flight::quad::Perturbation::NONE,
         })
         .collect();
     let refs: Vec<&Contender> = named.iter().map(|(_, c)| c).collect();

@@ -3,7 +3,7 @@
 
 use std::collections::BTreeMap;
 
-use anfis::control::PdSet;
+use anfis_flight::control::PdSet;
 use serde::Serialize;
 
 use super::config::{filterings, sim_config, VerifyConfig};

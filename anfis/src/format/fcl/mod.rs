@@ -88,5 +88,7 @@ pub fn parse(path: &Path, text: &str) -> Result<(Fis, Vec<String>)> {
     }
     .check()
     .map_err(|e| e.in_file(path))?;
+    // Rules here name MFs: a repeated name would have bound to the first of them.
+    fis.check_unique_mf_names().map_err(|e| e.in_file(path))?;
     Ok((fis, out.warnings))
 }

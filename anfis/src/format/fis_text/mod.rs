@@ -82,7 +82,14 @@ pub fn parse_with_warnings(path: &Path, text: &str) -> Result<(Fis, Vec<String>)
         } => Error::file(path, None, format!("{f}: {message}")),
         other => other,
     })?;
-    Ok((fis, sys.warnings))
+    let mut warnings = sys.warnings;
+    if let Err(e) = fis.check_unique_mf_names() {
+        // Legal here: .fis rules refer to MFs by index (MATLAB ships such files).
+        warnings.push(format!(
+            "{e}; .fis rules refer to MFs by index, so this reads, but FLL and FCL, whose rules name MFs, cannot hold it"
+        ));
+    }
+    Ok((fis, warnings))
 }
 
 /// Writes a system as .fis text that MATLAB's `readfis` (and Octave's fuzzy-logic-toolkit)

@@ -22,6 +22,14 @@ fn identifier(n: &str) -> bool {
 /// FLL cannot hold as MATLAB means it, is refused naming it.
 pub(super) fn to_text(fis: &Fis) -> Result<String> {
     fis.validate()?;
+    // FLL rules name MFs (a .fis file's rules use indices, so it may repeat a name).
+    fis.check_unique_mf_names().map_err(|e| match e {
+        Error::Input { origin, message } => Error::Input {
+            origin,
+            message: format!("{message} in FLL, whose rules name MFs"),
+        },
+        other => other,
+    })?;
     for (at, n) in fis.labels() {
         if !identifier(n) {
             return Err(Error::at(at, format!("`{}` is not a name FLL can hold (letters, digits, `_` and `.`, not starting with a digit, not a rule keyword)", clip(n))));

@@ -1,0 +1,5 @@
+//! Integration tests of the flight side: one binary, a module per area.
+#![allow(clippy::needless_range_loop)]
+
+mod flightlog;
+mod plant;
