@@ -74,7 +74,7 @@ def test_bad_evaluation_and_codegen(repo, tmp_path):
         fis.evalfis(np.array([["1", "2"]]))
     with pytest.raises(ValueError, match="lang: `go`"):
         fis.codegen(tmp_path / "g", lang="go")
-    with pytest.raises(ValueError, match="lut_size: only applies to --variant lut"):
+    with pytest.raises(ValueError, match="lut_size: only applies when `variant` is lut"):
         fis.codegen(tmp_path / "g", lut_size=9)
     with pytest.raises(ValueError, match="precision"):
         fis.codegen(tmp_path / "g", precision="q15")

@@ -44,3 +44,20 @@ def test_one_core_gives_the_same_bits(repo, tmp_path, sinc):
     subprocess.run([sys.executable, "-c", script], check=True)
     fis = anfis.train(big, np.tile(y, 20), mfs=3, epochs=3)
     assert np.array_equal(np.load(tmp_path / "one.npy"), fis.evalfis(big))
+
+
+def test_codegen_from_many_threads_into_one_directory(repo, tmp_path):
+    # Each call writes through temporaries of its own (they once shared one name per
+    # process, so concurrent calls collided); every set is whole afterwards.
+    fis = anfis.read(repo / "datasets/models/altitude-imitation.json")
+    jobs = [("c" if k % 2 else "rust", f"alt{k}") for k in range(16)]
+    many, alone = tmp_path / "many", tmp_path / "alone"
+    with concurrent.futures.ThreadPoolExecutor(max_workers=8) as pool:
+        results = list(pool.map(lambda j: fis.codegen(many, lang=j[0], name=j[1]), jobs))
+    for (lang, name), summary in zip(jobs, results):
+        assert summary["name"] == name
+        one = fis.codegen(alone, lang=lang, name=name)
+        for f in one["files"]:
+            rel = os.path.relpath(f, alone)
+            assert (many / rel).read_bytes() == (alone / rel).read_bytes(), rel
+    assert not [p for p in many.rglob("*") if ".tmp-" in p.name]
