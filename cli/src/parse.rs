@@ -34,10 +34,17 @@ fn long_flags() -> std::collections::BTreeSet<String> {
 }
 
 /// A library's message as the command line says it: the libraries name options by
-/// their fields (`` field `lut_size` ``, `` `variant` ``), and a field that is one of
-/// this binary's flags is spelled as the flag (`--lut-size`, `--variant`). Other
-/// back-quoted text is left as it is.
+/// their fields (`` field `lut_size` ``, `` `variant` ``), and in an error about the
+/// command line a field that is one of this binary's flags is spelled as the flag
+/// (`--lut-size`, `--variant`). Other back-quoted text, and errors in files, are left
+/// as they are.
 pub fn render_options(message: &str) -> String {
+    // Only an error about the command line (an unanchored field, or a flag) speaks in
+    // flags; one in a file names that file's fields, which stay as they are.
+    let body = message.strip_prefix("anfis: error: ").unwrap_or(message);
+    if !(body.starts_with("field `") || body.starts_with("--") || body.starts_with('`')) {
+        return message.to_string();
+    }
     let flags = long_flags();
     let mut out = String::with_capacity(message.len());
     let mut rest = message;

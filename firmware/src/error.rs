@@ -12,13 +12,24 @@ pub enum Error {
     /// The code generator refused a model or a request.
     // `why` is not a `#[source]`: the message already holds it, and a source would make
     // an error chain print it twice.
-    #[error("{}: {why}", path.display())]
+    #[error("{}", codegen_text(path, why))]
     Codegen {
         /// The model file.
         path: PathBuf,
         /// Why.
         why: anfis_codegen::CodegenError,
     },
+}
+
+/// A refusal of an option leads with the option (each front end spells it as its own),
+/// any other with the model file.
+fn codegen_text(path: &Path, why: &anfis_codegen::CodegenError) -> String {
+    match why {
+        anfis_codegen::CodegenError::Option { option, message } => {
+            format!("`{option}` ({}): {message}", path.display())
+        }
+        other => format!("{}: {other}", path.display()),
+    }
 }
 
 /// Shorthand result type.

@@ -70,10 +70,12 @@ pub fn axis_model(model: &Model, path: &Path, axis: Option<Axis>) -> Result<anfi
             ),
         )
         .into()),
-        (Some(_), None) => Err(anfis::Error::field(
-            path,
-            "provenance.axis_gains",
-            "tuning gave each attitude loop its own gains; choose the loop with `axis` (phi, theta or psi)",
+        (Some(_), None) => Err(anfis::Error::at(
+            "axis",
+            format!(
+                "{}: tuning gave each attitude loop its own gains (provenance.axis_gains); choose the loop: phi, theta or psi",
+                path.display()
+            ),
         )
         .into()),
         (Some(_), Some((_, None))) => Err(anfis::Error::at(

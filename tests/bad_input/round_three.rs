@@ -255,14 +255,8 @@ pub(super) fn cases() -> Vec<Case> {
     // 4. An initial model read by name: a CSV without its inputs' names is refused.
     v.push(Case {
         name: "train --init-model on columns it does not name".into(),
-        files: vec![
-            ("d.csv".into(), b"p,q,y\n0,0,0\n1,1,2\n".to_vec()),
-            (
-                "m.fis".into(),
-                std::fs::read(root().join("tests/data/mixed.fis")).unwrap(),
-            ),
-        ],
-        args: "train --data @/d.csv --init-model @/m.fis --epochs 1 --out @/out.json"
+        files: vec![("d.csv".into(), b"p,q,y\n0,0,0\n1,1,2\n".to_vec())],
+        args: "train --data @/d.csv --init-model %/datasets/models/altitude-imitation.json --epochs 1 --out @/out.json"
             .split_whitespace()
             .map(str::to_string)
             .collect(),

@@ -185,6 +185,7 @@ pub fn run(job: &TrainJob, progress: &mut dyn FnMut(&EpochRecord)) -> Result<Tra
     let (init, data, validation) = match job.init_model {
         Some(p) => {
             let init = crate::format::read_fis(p)?;
+            crate::train::check_trainable(&init)?;
             let names: Vec<&str> = init.inputs.iter().map(|i| i.name.as_str()).collect();
             let system = p.display().to_string();
             let data = data.bound_to(job.data, &names, &system)?;

@@ -22,6 +22,13 @@ use crate::error::{Error, Result};
 use crate::io::csvfmt::Table;
 use std::path::Path;
 
+/// Whether MATLAB's `anfis` can train `fis` (a single-output Sugeno system with prod AND
+/// and wtaver defuzzification, its rules a valid layout); an error in the field
+/// `init_model` says why not. Checked before the data is bound to the system's inputs.
+pub fn check_trainable(fis: &crate::fis::Fis) -> Result<()> {
+    forward::layout(fis).map(|_| ())
+}
+
 /// Training or validation data: inputs row-major, one target per row.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Dataset {
