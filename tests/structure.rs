@@ -455,3 +455,77 @@ fn the_core_holds_no_flight_module() {
         );
     }
 }
+
+/// Library source before its unit tests, comment lines dropped.
+fn library_code(f: &Path) -> String {
+    let text = std::fs::read_to_string(f).unwrap();
+    text.split("#[cfg(test)]")
+        .next()
+        .unwrap_or("")
+        .lines()
+        .filter(|l| !l.trim_start().starts_with("//"))
+        .collect::<Vec<_>>()
+        .join("\n")
+}
+
+#[test]
+fn libraries_speak_in_fields_not_flags() {
+    // The arguments handed to other programs (Chromium, cargo, the ARM compiler) are
+    // their flags, not ours.
+    let external = ["study/src/report/browser.rs"];
+    let mut found = Vec::new();
+    for krate in [
+        "anfis/src",
+        "codegen/src",
+        "flight/src",
+        "firmware/src",
+        "plot/src",
+        "study/src",
+    ] {
+        for f in rust_files(&root().join(krate)) {
+            if external.iter().any(|e| f.ends_with(e)) {
+                continue;
+            }
+            for (k, line) in library_code(&f).lines().enumerate() {
+                let in_string = line.split('"').skip(1).step_by(2);
+                if in_string.into_iter().any(|s| {
+                    s.match_indices("--").any(|(i, _)| {
+                        s[i + 2..].starts_with(|c: char| c.is_ascii_lowercase())
+                            && !s[..i].ends_with(|c: char| c.is_ascii_alphanumeric())
+                    })
+                }) {
+                    found.push(format!("{}:{}: {}", f.display(), k + 1, line.trim()));
+                }
+            }
+        }
+    }
+    assert!(
+        found.is_empty(),
+        "library strings naming a --flag:\n{}",
+        found.join("\n")
+    );
+}
+
+#[test]
+fn shared_file_names_are_spelled_once() {
+    for name in ["\"manifest.json\"", "\"pd-tuned.json\""] {
+        let mut at = Vec::new();
+        for krate in [
+            "anfis/src",
+            "codegen/src",
+            "flight/src",
+            "firmware/src",
+            "plot/src",
+            "study/src",
+            "native/src",
+            "python/src",
+        ] {
+            for f in rust_files(&root().join(krate)) {
+                if library_code(&f).contains(name) {
+                    at.push(f.display().to_string());
+                }
+            }
+        }
+        assert_eq!(at.len(), 1, "{name} spelled in {at:?}");
+    }
+}
