@@ -16,6 +16,7 @@
 
 use std::path::Path;
 
+use anfis_flight::control::Filtering;
 use anfis_flight::quad::Plant;
 use anfis_study::models::{ControllerModels, IMITATION};
 use anfis_study::pipeline::{collect_stage, generate_all, train_stage, PipelineConfig};
@@ -188,13 +189,7 @@ fn the_shipped_controllers_are_what_tune_json_makes_of_the_imitation_models() {
         let cost = match controller {
             "pd" => {
                 let gains = anfis::io::json::read(&models_dir.join("pd-tuned.json")).unwrap();
-                replay_pd(
-                    &recorded,
-                    &plant,
-                    &gains,
-                    &anfis_flight::control::Filtering::from(&shipped.filter),
-                )
-                .unwrap()
+                replay_pd(&recorded, &plant, &gains, &Filtering::from(&shipped.filter)).unwrap()
             }
             _ => replay_anfis(&recorded, &plant, &shipped).unwrap(),
         };

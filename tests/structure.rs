@@ -274,26 +274,26 @@ fn the_cycle_finder_finds_a_cycle() {
     assert!(refs.contains(&vec!["fis".to_string()]));
 }
 
-/// `cargo metadata` of the workspace, resolved.
-fn metadata() -> serde_json::Value {
+/// What `cargo ARGS` prints in the workspace (offline: the build has fetched everything).
+fn cargo(args: &[&str]) -> Vec<u8> {
     let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
     let out = std::process::Command::new(cargo)
-        .args([
-            "metadata",
-            "--format-version",
-            "1",
-            "--offline",
-            "--no-deps",
-        ])
+        .args(args)
+        .arg("--offline")
         .current_dir(root())
         .output()
-        .expect("cargo metadata runs");
+        .expect("cargo runs");
     assert!(
         out.status.success(),
-        "{}",
+        "cargo {args:?}: {}",
         String::from_utf8_lossy(&out.stderr)
     );
-    serde_json::from_slice(&out.stdout).unwrap()
+    out.stdout
+}
+
+/// `cargo metadata` of the workspace's own packages.
+fn metadata() -> serde_json::Value {
+    serde_json::from_slice(&cargo(&["metadata", "--format-version", "1", "--no-deps"])).unwrap()
 }
 
 /// Each workspace crate's normal (non-dev, non-build) dependencies inside the workspace.
@@ -330,27 +330,8 @@ fn workspace_deps(m: &serde_json::Value) -> BTreeMap<String, BTreeSet<String>> {
 /// Every package `name` depends on through normal dependencies, for this host
 /// (`cargo tree`, which resolves only the host's platform-specific dependencies).
 fn normal_closure(name: &str) -> BTreeSet<String> {
-    let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
-    let out = std::process::Command::new(cargo)
-        .args([
-            "tree",
-            "--offline",
-            "-p",
-            name,
-            "-e",
-            "normal",
-            "--prefix",
-            "none",
-        ])
-        .current_dir(root())
-        .output()
-        .expect("cargo tree runs");
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    String::from_utf8_lossy(&out.stdout)
+    let out = cargo(&["tree", "-p", name, "-e", "normal", "--prefix", "none"]);
+    String::from_utf8_lossy(&out)
         .lines()
         .skip(1)
         .filter_map(|l| l.split_whitespace().next().map(str::to_string))
@@ -456,16 +437,12 @@ fn the_core_holds_no_flight_module() {
     }
 }
 
-/// Library source before its unit tests, comment lines dropped.
-fn library_code(f: &Path) -> String {
-    let text = std::fs::read_to_string(f).unwrap();
-    text.split("#[cfg(test)]")
-        .next()
-        .unwrap_or("")
-        .lines()
-        .filter(|l| !l.trim_start().starts_with("//"))
-        .collect::<Vec<_>>()
-        .join("\n")
+/// The library crates: every one but the binary, the Python binding and the native host
+/// (whose strings are other programs' arguments).
+fn libraries() -> impl Iterator<Item = &'static str> {
+    CRATES
+        .into_iter()
+        .filter(|k| !["cli/src", "python/src", "native/src"].contains(k))
 }
 
 #[test]
@@ -474,19 +451,12 @@ fn libraries_speak_in_fields_not_flags() {
     // their flags, not ours.
     let external = ["study/src/report/browser.rs"];
     let mut found = Vec::new();
-    for krate in [
-        "anfis/src",
-        "codegen/src",
-        "flight/src",
-        "firmware/src",
-        "plot/src",
-        "study/src",
-    ] {
+    for krate in libraries() {
         for f in rust_files(&root().join(krate)) {
             if external.iter().any(|e| f.ends_with(e)) {
                 continue;
             }
-            for (k, line) in library_code(&f).lines().enumerate() {
+            for (k, line) in code(&f).lines().enumerate() {
                 let in_string = line.split('"').skip(1).step_by(2);
                 if in_string.into_iter().any(|s| {
                     s.match_indices("--").any(|(i, _)| {
@@ -510,18 +480,10 @@ fn libraries_speak_in_fields_not_flags() {
 fn shared_file_names_are_spelled_once() {
     for name in ["\"manifest.json\"", "\"pd-tuned.json\""] {
         let mut at = Vec::new();
-        for krate in [
-            "anfis/src",
-            "codegen/src",
-            "flight/src",
-            "firmware/src",
-            "plot/src",
-            "study/src",
-            "native/src",
-            "python/src",
-        ] {
+        // Every crate but the binary, whose tests and messages may name the files.
+        for krate in CRATES.into_iter().filter(|k| *k != "cli/src") {
             for f in rust_files(&root().join(krate)) {
-                if library_code(&f).contains(name) {
+                if code(&f).contains(name) {
                     at.push(f.display().to_string());
                 }
             }

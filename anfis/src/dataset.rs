@@ -155,9 +155,13 @@ pub fn write(
 impl Manifest {
     /// Reads a manifest; errors name the file and the field.
     pub fn read(path: &Path) -> Result<Manifest> {
-        let text = crate::io::read_text(path)?;
-        crate::io::json::check_unique_keys(path, &text)?;
-        let v: serde_json::Value = serde_json::from_str(&text)
+        Manifest::parse(path, &crate::io::read_text(path)?)
+    }
+
+    /// A manifest's text (read from `path`).
+    fn parse(path: &Path, text: &str) -> Result<Manifest> {
+        crate::io::json::check_unique_keys(path, text)?;
+        let v: serde_json::Value = serde_json::from_str(text)
             .map_err(|e| Error::file(path, Some(e.line()), e.to_string()))?;
         let format = v.get("format").and_then(|f| f.as_str());
         if format.is_some_and(|f| EARLIER.contains(&f)) {
@@ -181,7 +185,7 @@ impl Manifest {
                 format!("this build reads manifest version {VERSION}; run `anfis collect` again"),
             ));
         }
-        let m: Manifest = crate::io::json::from_str(path, &text)?;
+        let m: Manifest = crate::io::json::from_str(path, text)?;
         if let Some(c) = &m.controller {
             c.check()
                 .map_err(|e| e.within("controller").in_file(path))?;
@@ -205,7 +209,7 @@ impl Manifest {
         if !ours {
             return Ok(None);
         }
-        Manifest::read(&path).map(Some)
+        Manifest::parse(&path, &text).map(Some)
     }
 
     /// Checks that the dataset file `file` (its bytes `bytes`, at `path`) is the one this

@@ -67,8 +67,8 @@ pub enum Error {
         /// The operating-system error.
         error: std::io::Error,
     },
-    /// A simulated flight was lost (see [`crate::quad::loss`]): when and why, as text —
-    /// the flight itself carries the typed [`crate::quad::Loss`].
+    /// A simulated flight was lost (`anfis_flight::quad::loss`): when and why, as text —
+    /// the flight itself carries the typed `Loss`.
     #[error("flight {0}")]
     Lost(String),
     /// A numerical routine failed where it should not (a bug or a degenerate problem).

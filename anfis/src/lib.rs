@@ -1,17 +1,18 @@
 //! # anfis
 //!
-//! From flight data to neuro-fuzzy controllers: the thesis's quadcopter and PD loops
-//! ([`quad`], [`control`], [`design`]), the flight sweep that makes training data
-//! ([`sweep`]), Sugeno fuzzy inference and MATLAB-compatible ANFIS training ([`fis`],
-//! [`train`]) and the file formats ([`io`]).
+//! The fuzzy-logic core of anfis: Sugeno and Mamdani systems and MATLAB's `evalfis`
+//! ([`fis`]), MATLAB-compatible ANFIS training and genfis ([`train`], [`cluster`]), the
+//! file formats ([`format`]), datasets' manifests ([`dataset`]) and checked I/O ([`io`]).
+//! No quadcopter, flight log or plot: those are `anfis-flight`'s and `anfis-plot`'s.
 //!
 //! Every input a user can give is checked once, at the boundary, into a type whose
 //! invariants the rest of the code relies on; failures are [`Error::Input`] values that
 //! name the file and the place.
 //!
 //! The core knows nothing of the command line, of code generation or of loading
-//! generated code: those live in `anfis-codegen`, `anfis-study`, `anfis-native` and the
-//! `anfis` binary, which all depend on this crate and never the other way round.
+//! generated code: the generator (`anfis-codegen`) knows nothing of this crate either;
+//! `anfis-flight`, `anfis-firmware`, `anfis-study`, `anfis-native` and the `anfis` binary
+//! depend on it, never the other way round.
 
 #![forbid(unsafe_code)]
 #![warn(missing_docs)]

@@ -6,6 +6,7 @@
 
 use std::path::Path;
 
+use anfis_flight::control::Filtering;
 use anfis_flight::quad::Plant;
 use anfis_study::models::ControllerModels;
 use anfis_study::tune::{tune_anfis, tune_pd, CheckedTune, TuneConfig};
@@ -33,28 +34,14 @@ fn tuning(c: &mut Criterion) {
     g.sample_size(10);
 
     let pd = config(&plant, 1, 1);
-    let flights = tune_pd(
-        &pd,
-        &plant,
-        &anfis_flight::control::Filtering::from(&models.filter),
-        None,
-        &mut |_| {},
-    )
-    .unwrap()
-    .run
-    .flights_flown;
+    let filtering = Filtering::from(&models.filter);
+    let flights = tune_pd(&pd, &plant, &filtering, None, &mut |_| {})
+        .unwrap()
+        .run
+        .flights_flown;
     g.throughput(Throughput::Elements(flights as u64));
     g.bench_function("pd_16_flights", |b| {
-        b.iter(|| {
-            tune_pd(
-                &pd,
-                &plant,
-                &anfis_flight::control::Filtering::from(&models.filter),
-                None,
-                &mut |_| {},
-            )
-            .unwrap()
-        })
+        b.iter(|| tune_pd(&pd, &plant, &filtering, None, &mut |_| {}).unwrap())
     });
 
     let anfis = config(&plant, 1, 1);

@@ -37,7 +37,7 @@ impl<'a> AnfisController<'a> {
         AnfisController {
             models,
             evaluators: models.map(Evaluator::new),
-            signals: anfis_flight::control::ErrorSignals::of(&filter, setpoint),
+            signals: ErrorSignals::of(&filter, setpoint),
             feed_forward,
             z_integral: None,
         }

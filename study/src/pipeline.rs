@@ -11,7 +11,7 @@ use anfis::job::{TrainJob, Trained};
 use anfis::train::{CheckedTrain, TrainSpec};
 use anfis::{Axis, Error};
 use anfis_codegen::{LutSizing, Options, Variant};
-use anfis_flight::control::PdSet;
+use anfis_flight::control::{Filtering, PdSet};
 use anfis_flight::design::{design, DesignReport, LoopChoice};
 use anfis_flight::sweep::{collect, write_outputs, Sweep, SweepConfig};
 use serde::{Deserialize, Serialize};
@@ -249,7 +249,7 @@ pub fn run(
         let pd = tune_pd(
             tc,
             &sweep.plant,
-            &anfis_flight::control::Filtering::from(&imitation.filter),
+            &Filtering::from(&imitation.filter),
             None,
             &mut |_| {},
         )?;

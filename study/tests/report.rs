@@ -65,7 +65,7 @@ impl FirmwareLoader for CoreFirmware {
         let f = alt.filter_settings(Path::new("altitude.json")).unwrap();
         Ok(Box::new(CoreSteps {
             fis: [alt.fis, att.fis],
-            signals: anfis_flight::control::ErrorSignals::of(&f, [0.0; 4]),
+            signals: ErrorSignals::of(&f, [0.0; 4]),
             primed: false,
         }))
     }

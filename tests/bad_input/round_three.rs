@@ -79,9 +79,8 @@ fn ulog_offset(log: &[u8], topic: &str, field: &str) -> usize {
     panic!("no field {field} in {topic}")
 }
 
-/// A PX4 log whose first `n` samples of `topic`.`field` (an f32) hold `v`.
-fn ulog_with_samples(log: &[u8], topic: &str, field: &str, n: usize, v: f32) -> Vec<u8> {
-    let off = ulog_offset(log, topic, field);
+/// The data messages (payload ranges) of `topic`'s first instance (multi id 0).
+fn ulog_data(log: &[u8], topic: &str) -> Vec<std::ops::Range<usize>> {
     let msgs = ulog_messages(log);
     let id = msgs
         .iter()
@@ -90,10 +89,19 @@ fn ulog_with_samples(log: &[u8], topic: &str, field: &str, n: usize, v: f32) -> 
         })
         .map(|(_, _, r)| [log[r.start + 1], log[r.start + 2]])
         .expect("subscribed");
+    msgs.into_iter()
+        .filter(|(_, k, r)| *k == b'D' && log[r.start..r.start + 2] == id)
+        .map(|(_, _, r)| r)
+        .collect()
+}
+
+/// A PX4 log whose first `n` samples of `topic`.`field` (an f32) hold `v`.
+fn ulog_with_samples(log: &[u8], topic: &str, field: &str, n: usize, v: f32) -> Vec<u8> {
+    let off = ulog_offset(log, topic, field);
     let mut b = log.to_vec();
     let mut done = 0;
-    for (_, k, r) in msgs {
-        if k == b'D' && log[r.start..r.start + 2] == id && done < n {
+    for r in ulog_data(log, topic) {
+        if done < n {
             let at = r.start + 2 + off;
             b[at..at + 4].copy_from_slice(&v.to_le_bytes());
             done += 1;
@@ -179,36 +187,70 @@ pub(super) fn cases() -> Vec<Case> {
     let collect = "collect --from-log @/l.EXT --loop rate --out-dir @/outdir";
     let replay = "replay --log @/l.EXT --loop rate --controller AP";
     // 1. Parameters outside their domain: named, exit 2 (was a panic in f64::clamp).
-    for (param, value, want) in [
-        ("MC_RR_INT_LIM", -1.0f32, "must be a finite number >= 0"),
-        ("MC_PR_INT_LIM", f32::NAN, "must be a finite number"),
-        ("MC_YR_INT_LIM", f32::INFINITY, "must be a finite number"),
-        ("MC_ROLLRATE_P", f32::NAN, "must be a finite number"),
-    ] {
-        let bytes = ulog_with_param(&px4, param, value);
+    let patched: Vec<(&str, &str, &str, f32, &str)> = vec![
+        (
+            "ulg",
+            "px4",
+            "MC_RR_INT_LIM",
+            -1.0,
+            "must be a finite number >= 0",
+        ),
+        (
+            "ulg",
+            "px4",
+            "MC_PR_INT_LIM",
+            f32::NAN,
+            "must be a finite number",
+        ),
+        (
+            "ulg",
+            "px4",
+            "MC_YR_INT_LIM",
+            f32::INFINITY,
+            "must be a finite number",
+        ),
+        (
+            "ulg",
+            "px4",
+            "MC_ROLLRATE_P",
+            f32::NAN,
+            "must be a finite number",
+        ),
+        (
+            "bin",
+            "ardupilot",
+            "RATE_RLL_IMAX",
+            -1.0,
+            "must be a finite number >= 0",
+        ),
+        (
+            "bin",
+            "ardupilot",
+            "RATE_PIT_IMAX",
+            f32::NAN,
+            "must be a finite number",
+        ),
+        (
+            "bin",
+            "ardupilot",
+            "RATE_YAW_IMAX",
+            -0.5,
+            "must be a finite number >= 0",
+        ),
+    ];
+    for (ext, autopilot, param, value, want) in patched {
+        let bytes = match ext {
+            "ulg" => ulog_with_param(&px4, param, value),
+            _ => dataflash_with_param(&ap, param, value),
+        };
+        let file = format!("l.{ext}");
         for args in [collect, replay] {
             v.push(bin_case(
-                &format!("ulog param {param}={value} ({})", &args[..7]),
-                "l.ulg",
+                &format!("{autopilot} param {param}={value} ({})", &args[..7]),
+                &file,
                 bytes.clone(),
-                &args.replace("EXT", "ulg").replace("AP", "px4"),
-                &["l.ulg", param, want],
-            ));
-        }
-    }
-    for (param, value, want) in [
-        ("RATE_RLL_IMAX", -1.0f32, "must be a finite number >= 0"),
-        ("RATE_PIT_IMAX", f32::NAN, "must be a finite number"),
-        ("RATE_YAW_IMAX", -0.5, "must be a finite number >= 0"),
-    ] {
-        let bytes = dataflash_with_param(&ap, param, value);
-        for args in [collect, replay] {
-            v.push(bin_case(
-                &format!("dataflash param {param}={value} ({})", &args[..7]),
-                "l.bin",
-                bytes.clone(),
-                &args.replace("EXT", "bin").replace("AP", "ardupilot"),
-                &["l.bin", param, want],
+                &args.replace("EXT", ext).replace("AP", autopilot),
+                &[&file, param, want],
             ));
         }
     }
@@ -489,17 +531,7 @@ fn a_failing_pipeline_leaves_its_output_directory_as_it_found_it() {
     let dir = tmpdir("pipeline-stage");
     let px4 = std::fs::read(shared_log("px4/sitl_px4_events.ulg")).unwrap();
     // Every roll output non-finite: collect writes the other axes, training roll fails.
-    let n = {
-        let msgs = ulog_messages(&px4);
-        let id = msgs
-            .iter()
-            .find(|(_, k, r)| *k == b'A' && &px4[r.start + 3..r.end] == b"vehicle_torque_setpoint")
-            .map(|(_, _, r)| [px4[r.start + 1], px4[r.start + 2]])
-            .unwrap();
-        msgs.iter()
-            .filter(|(_, k, r)| *k == b'D' && px4[r.start..r.start + 2] == id)
-            .count()
-    };
+    let n = ulog_data(&px4, "vehicle_torque_setpoint").len();
     let bad = ulog_with_samples(&px4, "vehicle_torque_setpoint", "xyz", n, f32::NAN);
     std::fs::write(dir.join("l.ulg"), bad).unwrap();
     std::fs::write(

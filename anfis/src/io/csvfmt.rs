@@ -47,6 +47,29 @@ pub fn read_table(path: &Path) -> Result<Table> {
     parse_table(path, &text)
 }
 
+/// The column of each of `names` in `header`, bound by name — never by position — with
+/// names trimmed as headers are read (an input named ` a` finds the column `a`), in
+/// time linear in the header; `Err` holds the names no column has.
+pub fn columns_named<'a>(
+    header: &[String],
+    names: &[&'a str],
+) -> std::result::Result<Vec<usize>, Vec<&'a str>> {
+    let index: std::collections::HashMap<&str, usize> = header
+        .iter()
+        .enumerate()
+        .map(|(k, h)| (h.as_str(), k))
+        .collect();
+    let missing: Vec<&str> = names
+        .iter()
+        .map(|n| n.trim())
+        .filter(|n| !index.contains_key(n))
+        .collect();
+    if !missing.is_empty() {
+        return Err(missing);
+    }
+    Ok(names.iter().map(|n| index[n.trim()]).collect())
+}
+
 /// Reads only the header row of a CSV file (the column names).
 pub fn read_header(path: &Path) -> Result<Vec<String>> {
     let file = crate::io::open_input(path)?;

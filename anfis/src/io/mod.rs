@@ -25,16 +25,6 @@ pub const MAX_FILE_BYTES: u64 = 1 << 30;
 /// Reads a whole input file as bytes, at most [`MAX_FILE_BYTES`].
 pub fn read_bytes(path: &Path) -> Result<Vec<u8>> {
     let file = open_input(path)?;
-    if file.metadata().is_ok_and(|m| m.is_dir()) {
-        // An I/O error, so that a config naming a directory reports the field that names it.
-        return Err(Error::io(
-            path,
-            std::io::Error::new(
-                std::io::ErrorKind::IsADirectory,
-                "is a directory, not a file",
-            ),
-        ));
-    }
     let mut bytes = Vec::new();
     file.take(MAX_FILE_BYTES + 1)
         .read_to_end(&mut bytes)
@@ -63,12 +53,19 @@ pub fn read_text(path: &Path) -> Result<String> {
     })
 }
 
-/// Opens an input file for reading. A FIFO, socket or device is refused before it is
-/// opened — opening a FIFO nobody writes would wait forever — so every input is a
-/// regular file (or a directory, which the reader refuses in its own words).
+/// Opens an input file for reading; anything but a regular file is refused before it is
+/// opened — opening a FIFO nobody writes would wait forever.
 pub fn open_input(path: &Path) -> Result<std::fs::File> {
     match std::fs::metadata(path) {
-        Ok(m) if !m.is_file() && !m.is_dir() => Err(Error::file(
+        // An I/O error, so that a config naming a directory reports the field that names it.
+        Ok(m) if m.is_dir() => Err(Error::io(
+            path,
+            std::io::Error::new(
+                std::io::ErrorKind::IsADirectory,
+                "is a directory, not a file",
+            ),
+        )),
+        Ok(m) if !m.is_file() => Err(Error::file(
             path,
             None,
             "is not a regular file (a FIFO, socket or device); anfis reads its inputs from files",

@@ -8,7 +8,7 @@ use std::path::Path;
 
 use crate::error::{clip, Error, Result};
 use crate::fis::{Evaluator, Fis};
-use crate::io::csvfmt::{header_line, read_table, write_row};
+use crate::io::csvfmt::{columns_named, header_line, read_table, write_row};
 
 /// The outputs of a system on a table's rows.
 #[derive(Debug, Clone, PartialEq)]
@@ -23,20 +23,9 @@ pub struct Evaluated {
 /// row whose output is not a finite number (the consequents overflow there).
 pub fn eval_csv(fis: &Fis, input: &Path) -> Result<Evaluated> {
     let table = read_table(input)?;
-    // Headers are trimmed when read: names are matched trimmed too, so an input named
-    // ` a` in a .fis file still finds the column `a`.
     let names: Vec<&str> = fis.inputs.iter().map(|i| i.name.trim()).collect();
-    let mut index = std::collections::HashMap::with_capacity(table.cols());
-    for (k, h) in table.header.iter().enumerate() {
-        index.insert(h.as_str(), k);
-    }
-    let missing: Vec<&str> = names
-        .iter()
-        .filter(|n| !index.contains_key(*n))
-        .copied()
-        .collect();
-    if !missing.is_empty() {
-        return Err(Error::file(
+    let picks = columns_named(&table.header, &names).map_err(|missing| {
+        Error::file(
             input,
             Some(1),
             format!(
@@ -46,9 +35,8 @@ pub fn eval_csv(fis: &Fis, input: &Path) -> Result<Evaluated> {
                 clip(&names.join(", ")),
                 clip(&table.header.join(", "))
             ),
-        ));
-    }
-    let picks: Vec<usize> = names.iter().map(|n| index[n]).collect();
+        )
+    })?;
     let cols = table.cols();
     let x: Vec<f64> = (0..table.rows())
         .flat_map(|r| picks.iter().map(move |&c| r * cols + c))

@@ -156,8 +156,11 @@ pub fn run(job: &TrainJob, progress: &mut dyn FnMut(&EpochRecord)) -> Result<Tra
             "is a directory, expected a model file path",
         ));
     }
-    let data = Dataset::read(job.data)?;
-    let validation = job.validation.map(Dataset::read).transpose()?;
+    let (data, manifest) = read_checked(job.data)?;
+    let validation = job
+        .validation
+        .map(|v| read_checked(v).map(|(d, _)| d))
+        .transpose()?;
     if let (Some(v), Some(p)) = (&validation, job.validation) {
         if v.n_inputs != data.n_inputs {
             return Err(Error::file(
@@ -201,10 +204,6 @@ pub fn run(job: &TrainJob, progress: &mut dyn FnMut(&EpochRecord)) -> Result<Tra
             (init, data, validation)
         }
     };
-    let manifest = checked_manifest(job.data)?;
-    if let Some(v) = job.validation {
-        checked_manifest(v)?;
-    }
     let controller = manifest.as_ref().and_then(|m| m.controller);
     let loops = manifest.map_or_else(Vec::new, |m| m.loops_of(&file_name(job.data)));
     let (mut result, init) = fit(&data, validation.as_ref(), Some(init), spec, progress).map_err(|e| match e {
@@ -238,12 +237,15 @@ pub fn run(job: &TrainJob, progress: &mut dyn FnMut(&EpochRecord)) -> Result<Tra
     })
 }
 
-/// The manifest beside a dataset file, when there is one, checked to describe the file's
-/// bytes (an edited or truncated CSV of a collection is refused, whatever its kind).
-fn checked_manifest(data: &Path) -> Result<Option<Manifest>> {
-    let manifest = Manifest::beside(data)?;
+/// A dataset file, read once, and the manifest beside it when there is one, checked to
+/// describe the file's bytes (an edited or truncated CSV of a collection is refused,
+/// whatever its kind).
+fn read_checked(path: &Path) -> Result<(Dataset, Option<Manifest>)> {
+    let text = crate::io::read_text(path)?;
+    let data = Dataset::from_table(path, crate::io::csvfmt::parse_table(path, &text)?)?;
+    let manifest = Manifest::beside(path)?;
     if let Some(m) = &manifest {
-        m.check_file(data, &file_name(data), &crate::io::read_bytes(data)?)?;
+        m.check_file(path, &file_name(path), text.as_bytes())?;
     }
-    Ok(manifest)
+    Ok((data, manifest))
 }

@@ -83,20 +83,8 @@ impl Dataset {
     /// by name, as `eval` binds them, never by position. An error (naming `path` and the
     /// system `system`) when a name has no column or the counts differ.
     pub fn bound_to(self, path: &Path, names: &[&str], system: &str) -> Result<Dataset> {
-        if self
-            .names
-            .iter()
-            .map(String::as_str)
-            .eq(names.iter().copied())
-        {
-            return Ok(self);
-        }
-        let picks: Option<Vec<usize>> = names
-            .iter()
-            .map(|n| self.names.iter().position(|h| h == n))
-            .collect();
-        let picks = match picks {
-            Some(p) if p.len() == self.n_inputs => p,
+        let picks = match crate::io::csvfmt::columns_named(&self.names, names) {
+            Ok(p) if p.len() == self.n_inputs => p,
             _ => {
                 return Err(Error::file(
                     path,

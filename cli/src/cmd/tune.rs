@@ -40,9 +40,9 @@ pub fn run(a: TuneArgs) -> anyhow::Result<()> {
         }
         (TuneKind::Pd, m) => {
             // The PID computes ė as the models' data did, or as the thesis's Simulink PD.
-            let filtering = m.as_ref().map_or(Filtering::THESIS, |m| {
-                anfis_flight::control::Filtering::from(&m.filter)
-            });
+            let filtering = m
+                .as_ref()
+                .map_or(Filtering::THESIS, |m| Filtering::from(&m.filter));
             let t = tune::tune_pd(&cfg, &plant, &filtering, a.budget_s, &mut report)?;
             let files = tune::write_pd(&a.out_dir, &t, &cfg)?;
             (t.run, files)

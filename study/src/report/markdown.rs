@@ -295,12 +295,12 @@ pub fn render(o: &Outcome, with_timings: bool) -> String {
 fn headline(v: &crate::verify::VerifyReport) -> String {
     let g = &v.goal;
     let mut md = String::from("\n| flight set (held out) | mean ITAE, ANFIS ÷ tuned PID | ANFIS lost | tuned PID lost | ANFIS worst within the PID's |\n|---|---|---|---|---|\n");
+    let n = |c: Option<usize>| c.map_or_else(|| "—".to_string(), |c| c.to_string());
     for (name, ratio, s) in [
         ("random", g.random_itae_ratio, &g.random),
         ("robustness", g.robust_itae_ratio, &g.robust),
         ("envelope", g.envelope_itae_ratio, &g.envelope),
     ] {
-        let n = |c: Option<usize>| c.map_or_else(|| "—".to_string(), |c| c.to_string());
         let _ = writeln!(
             md,
             "| {name} | {} | {} | {} | {} |",

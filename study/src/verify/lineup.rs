@@ -28,7 +28,7 @@ pub(super) fn contenders<'a>(
                 gains: g,
                 filtering: Filtering {
                     sample_time: sim.sample_time,
-                    ..anfis_flight::control::Filtering::from(&cfg.models.filter)
+                    ..Filtering::from(&cfg.models.filter)
                 },
             },
         ));

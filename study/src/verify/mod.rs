@@ -15,7 +15,7 @@ pub mod robust;
 use std::collections::BTreeMap;
 use std::path::Path;
 
-use anfis_flight::control::{Filtering, PdController, PdSet};
+use anfis_flight::control::{ErrorSignals, Filtering, PdController, PdSet};
 use serde::Serialize;
 
 pub use config::{RobustSpec, VerifyConfig};
@@ -212,10 +212,7 @@ pub fn verify(cfg: &VerifyConfig, loader: &mut dyn FirmwareLoader) -> anfis::Res
             }
         }
         for (run, steps) in firmware.iter_mut() {
-            let mut c = StepController::new(
-                steps.as_mut(),
-                anfis_flight::control::ErrorSignals::of(&f, [0.0; 4]),
-            );
+            let mut c = StepController::new(steps.as_mut(), ErrorSignals::of(&f, [0.0; 4]));
             let flown = fly(plant, &sim, &case, &mut c)?;
             record(run.name(), flown, c.fault());
         }
