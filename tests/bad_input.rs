@@ -308,7 +308,13 @@ fn cases() -> Vec<Case> {
         } else {
             csv
         };
-        v.push(case(name, &[("d.csv", csv)], train, &[want]));
+        // Constant inputs cannot be gridded; `auto` fits them with one rule instead.
+        let cmd = if name.contains("constant") {
+            "train --data @/d.csv --out @/out.json --quiet --structure grid"
+        } else {
+            train
+        };
+        v.push(case(name, &[("d.csv", csv)], cmd, &[want]));
     }
     v.push(case(
         "train: no such file",

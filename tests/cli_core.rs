@@ -147,6 +147,10 @@ fn train_json_and_determinism() {
         s(&c),
         "--epochs",
         "12",
+        // MATLAB's sinc example: its grid of 5 MFs asked for (225 rows are too few for
+        // `auto` to keep it).
+        "--structure",
+        "grid",
         "--out",
         s(&m1),
         "--json",
@@ -178,6 +182,10 @@ fn train_json_and_determinism() {
         s(&c),
         "--epochs",
         "12",
+        // MATLAB's sinc example: its grid of 5 MFs asked for (225 rows are too few for
+        // `auto` to keep it).
+        "--structure",
+        "grid",
         "--out",
         s(&m2),
         "--quiet",
@@ -357,7 +365,17 @@ fn bad_data_exits_2_without_a_model() {
         let p = dir.join(name);
         std::fs::write(&p, text).unwrap();
         let out = dir.join(format!("{name}.json"));
-        let o = anfis(&["train", "--data", s(&p), "--out", s(&out), "--quiet"]);
+        // A constant column cannot be gridded; `auto` trains a structure that can.
+        let o = anfis(&[
+            "train",
+            "--data",
+            s(&p),
+            "--out",
+            s(&out),
+            "--quiet",
+            "--structure",
+            "grid",
+        ]);
         assert_eq!(o.status.code(), Some(2), "{name}");
         let e = err(&o);
         assert!(e.contains(name) && e.contains(needle), "{name}: {e}");

@@ -91,12 +91,12 @@ fn ardupilot_log_reads_and_its_pid_replay_is_measured() {
 
 /// Least squares of u on [e, i, dw, 1] from `train` (the core's linear baseline), its R²
 /// on `check`.
-fn linear_r2(train: &Path, check: &Path) -> f64 {
-    use anfis_flight::logdata::{linear_eval, linear_fit};
-    let theta = linear_fit(&anfis::train::Dataset::read(train).unwrap()).unwrap();
+pub(crate) fn linear_r2(train: &Path, check: &Path) -> f64 {
+    use anfis::train::linear;
+    let theta = linear::fit(&anfis::train::Dataset::read(train).unwrap()).unwrap();
     let te = anfis::train::Dataset::read(check).unwrap();
     let pred: Vec<f64> = (0..te.rows())
-        .map(|j| linear_eval(&theta, te.row(j)))
+        .map(|j| linear::eval(&theta, te.row(j)))
         .collect();
     anfis_flight::flightlog::rate::fit(&te.y, &pred, &vec![true; te.rows()]).r2
 }

@@ -21,6 +21,7 @@ mod px4;
 mod python;
 mod q15;
 mod structure;
+mod structure_auto;
 mod support;
 mod thesis;
 mod tune;

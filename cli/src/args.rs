@@ -3,7 +3,7 @@
 use std::path::PathBuf;
 
 use anfis::format::Format;
-use anfis::train::{Method, Order, Select, TrainOptions};
+use anfis::train::{Method, Order, Select, Structure, TrainOptions};
 use anfis::Axis;
 use anfis_codegen::Lang;
 use anfis_firmware::autopilot::Autopilot;
@@ -290,14 +290,23 @@ pub struct TrainArgs {
     /// Validation (checking) data CSV with the same columns.
     #[arg(long)]
     pub validation: Option<PathBuf>,
-    /// MFs per input: one count for all, or one per input (`7,6`) [default: 5, as MATLAB's genfis1].
+    /// The initial structure: `auto` keeps MATLAB's grid of 5 MFs for at most 2 inputs with 10 rows per unknown, else picks one rule, a grid of 2-5 MFs or a subtractive clustering by held-out error (--validation, else 5-fold cross-validation) and the ridge; `grid`, `subclust`, `fcm` as asked. --mfs alone means a grid.
+    #[arg(long, value_parser = choice(&Structure::ALL), default_value = "auto")]
+    pub structure: Structure,
+    /// MFs per input of a grid: one count for all, or one per input (`7,6`) [default: 5, as MATLAB's genfis1].
     #[arg(long)]
     pub mfs: Option<String>,
     /// MF family for all inputs or per input (`gbell`, `gauss`, `gauss2`, `tri`, `trap`, `dsig`, `psig`, `pi`; `mf` suffix optional) [default: gbellmf].
     #[arg(long)]
     pub mf_type: Option<String>,
-    /// Start from this system (JSON or .fis) instead of the genfis1 grid partition.
-    #[arg(long, conflicts_with_all = ["mfs", "mf_type"])]
+    /// Cluster radius in (0, 1] for --structure subclust [default: 0.5, as MATLAB's genfis2].
+    #[arg(long, allow_negative_numbers = true)]
+    pub radius: Option<f64>,
+    /// Clusters for --structure fcm (required there).
+    #[arg(long)]
+    pub clusters: Option<usize>,
+    /// Start from this system (JSON or .fis) instead of building one.
+    #[arg(long, conflicts_with_all = ["mfs", "mf_type", "radius", "clusters"])]
     pub init_model: Option<PathBuf>,
     /// Consequent order.
     #[arg(long, value_parser = choice(&Order::ALL), default_value = "linear")]

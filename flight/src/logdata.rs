@@ -389,34 +389,3 @@ pub fn replay_loaded(
         axes: out,
     })
 }
-
-/// Rows [x₁ … xₙ 1] of a dataset, for the linear baseline.
-struct Affine<'a>(&'a anfis::train::Dataset);
-
-impl anfis::train::lse::Regressors for Affine<'_> {
-    fn cols(&self) -> usize {
-        self.0.n_inputs + 1
-    }
-
-    fn fill(&self, rows: std::ops::Range<usize>, at: &mut faer::Mat<f64>) {
-        let n = self.0.n_inputs;
-        for (jj, j) in rows.enumerate() {
-            let x = self.0.row(j);
-            for i in 0..n {
-                at[(i, jj)] = x[i];
-            }
-            at[(n, jj)] = 1.0;
-        }
-    }
-}
-
-/// The least-squares affine fit of `data`'s target on its inputs, [θ₁ … θₙ c] — the
-/// linear baseline a trained model is compared with on the same columns.
-pub fn linear_fit(data: &anfis::train::Dataset) -> Result<Vec<f64>> {
-    anfis::train::lse::ridge_solve_chunked(&Affine(data), &data.y, 0.0)
-}
-
-/// The affine model `theta` at `x`.
-pub fn linear_eval(theta: &[f64], x: &[f64]) -> f64 {
-    x.iter().zip(theta).map(|(a, b)| a * b).sum::<f64>() + theta.last().copied().unwrap_or(0.0)
-}

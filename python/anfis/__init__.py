@@ -54,8 +54,11 @@ def train(
     X: Any,
     y: Any,
     *,
-    mfs: Union[int, Sequence[int]] = _D["mfs"],
+    structure: str = _D["structure"],
+    mfs: Optional[Union[int, Sequence[int]]] = _D["mfs"],
     mf_type: Union[str, Sequence[str]] = _D["mf_type"],
+    radius: Optional[float] = _D["radius"],
+    clusters: Optional[int] = _D["clusters"],
     epochs: int = _D["epochs"],
     validation: Optional[Tuple[Any, Any]] = None,
     step_size: float = _D["step_size"],
@@ -70,15 +73,23 @@ def train(
 ) -> Fis:
     """Trains a Sugeno ANFIS on ``X`` (n, d) and ``y`` (n,), as ``anfis train`` does.
 
-    Starts from MATLAB's ``genfis1`` grid (``mfs`` MFs of family ``mf_type`` per input:
-    one value for all inputs or one per input; ``order`` ``"linear"`` or ``"constant"``
-    consequents), or from ``init``. Each epoch solves the consequents by least squares
+    The initial structure is ``structure``'s: ``"auto"`` (the default) keeps MATLAB's
+    ``genfis1`` grid of 5 MFs per input for at most two inputs with ten rows per
+    consequent unknown, and otherwise picks one rule (linear regression), a grid of 2–5
+    MFs or a subtractive clustering, then the ridge, by held-out error (``validation``
+    when given, else 5-fold contiguous cross-validation, whose best epoch count is kept);
+    ``"grid"`` is ``genfis1`` with ``mfs`` MFs of family ``mf_type`` per input (one value
+    for all inputs or one per input; ``mfs`` given alone means a grid), ``"subclust"``
+    ``genfis2`` with ``radius`` (0.5), ``"fcm"`` ``genfis3`` with ``clusters``; ``order``
+    ``"linear"`` or ``"constant"`` consequents. Or training starts from ``init``. Each epoch solves the consequents by least squares
     (``ridge`` 1e-6 is MATLAB's RLS) and steps the premise parameters by gradient descent
     with MATLAB's step-size rule (``step_size``, ``step_decrease``, ``step_increase``).
     With ``validation=(Xv, yv)`` the epoch of least validation error is returned, as
     MATLAB does with checking data; else the epoch of least training error. Every
     default is ``anfis train``'s (``anfis.DEFAULTS``). The result's ``training`` holds
-    the errors per epoch, the best epoch and the step sizes.
+    the errors per epoch, the best epoch and the step sizes, ``structure`` (what was
+    trained and why) and ``linear`` (its RMSE beside a linear fit's on the same held-out
+    rows). A ``UserWarning`` says when the model does worse than that line.
 
     Raises ``ValueError`` for bad shapes, dtypes, non-finite values or options.
     """
@@ -94,9 +105,12 @@ def train(
         names=_names(X, d),
         target=target if isinstance(target, str) and target else "output",
         name=name,
+        structure=structure,
         mfs=mfs,
         mf_type=_per_input(mf_type),
         order=order,
+        radius=radius,
+        clusters=clusters,
         epochs=epochs,
         error_goal=error_goal,
         step_size=step_size,

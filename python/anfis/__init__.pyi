@@ -9,9 +9,12 @@ import numpy.typing as npt
 __version__: str
 
 class _Defaults(TypedDict):
-    mfs: int
+    structure: str
+    mfs: Optional[int]
     mf_type: str
     order: str
+    radius: Optional[float]
+    clusters: Optional[int]
     epochs: int
     error_goal: float
     step_size: float
@@ -47,6 +50,8 @@ class Training(TypedDict):
     best_train_rmse: float
     best_validation_rmse: Optional[float]
     selected_by: str
+    structure: Dict[str, Any]
+    linear: Dict[str, Any]
 
 _Path = Union[str, PathLike]
 
@@ -86,8 +91,11 @@ def train(
     X: npt.ArrayLike,
     y: npt.ArrayLike,
     *,
-    mfs: Union[int, Sequence[int]] = 5,
+    structure: str = "auto",
+    mfs: Optional[Union[int, Sequence[int]]] = None,
     mf_type: Union[str, Sequence[str]] = "gbellmf",
+    radius: Optional[float] = None,
+    clusters: Optional[int] = None,
     epochs: int = 10,
     validation: Optional[Tuple[npt.ArrayLike, npt.ArrayLike]] = None,
     step_size: float = 0.01,
@@ -107,8 +115,11 @@ class ANFISRegressor:
     training_: Optional[Training]
     def __init__(
         self,
-        mfs: Union[int, Sequence[int]] = 5,
+        structure: str = "auto",
+        mfs: Optional[Union[int, Sequence[int]]] = None,
         mf_type: Union[str, Sequence[str]] = "gbellmf",
+        radius: Optional[float] = None,
+        clusters: Optional[int] = None,
         epochs: int = 10,
         step_size: float = 0.01,
         step_decrease: float = 0.9,

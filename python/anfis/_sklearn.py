@@ -21,9 +21,11 @@ __all__ = ["ANFISRegressor"]
 class ANFISRegressor(RegressorMixin, BaseEstimator):
     """A Sugeno ANFIS regressor trained by MATLAB's hybrid rule (``anfis.train``).
 
-    Parameters are ``anfis.train``'s, with its defaults (``anfis.DEFAULTS``). A grid
-    partition has ``mfs ** n_features`` rules: past three or four features use fewer
-    MFs, or start from clustering with the CLI (``anfis genfis``) and pass ``init``.
+    Parameters are ``anfis.train``'s, with its defaults (``anfis.DEFAULTS``): the
+    structure ``"auto"`` keeps MATLAB's grid of 5 MFs per input where it is sound (at
+    most two features, ten rows per consequent unknown) and otherwise chooses one rule
+    (linear regression), a smaller grid or a subtractive clustering by held-out error,
+    so any number of features trains. ``mfs`` given means a grid of them.
 
     Attributes: ``fis_`` (the trained ``anfis.Fis``), ``n_features_in_``,
     ``feature_names_in_`` (for DataFrames), ``training_`` (``fis_.training``).
@@ -38,8 +40,11 @@ class ANFISRegressor(RegressorMixin, BaseEstimator):
 
     def __init__(
         self,
+        structure=_D["structure"],
         mfs=_D["mfs"],
         mf_type=_D["mf_type"],
+        radius=_D["radius"],
+        clusters=_D["clusters"],
         epochs=_D["epochs"],
         step_size=_D["step_size"],
         step_decrease=_D["step_decrease"],
@@ -50,8 +55,11 @@ class ANFISRegressor(RegressorMixin, BaseEstimator):
         method=_D["method"],
         init=None,
     ):
+        self.structure = structure
         self.mfs = mfs
         self.mf_type = mf_type
+        self.radius = radius
+        self.clusters = clusters
         self.epochs = epochs
         self.step_size = step_size
         self.step_decrease = step_decrease
@@ -70,8 +78,11 @@ class ANFISRegressor(RegressorMixin, BaseEstimator):
         self.fis_ = train(
             X,
             y,
+            structure=self.structure,
             mfs=self.mfs,
             mf_type=self.mf_type,
+            radius=self.radius,
+            clusters=self.clusters,
             epochs=self.epochs,
             validation=validation,
             step_size=self.step_size,

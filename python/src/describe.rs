@@ -176,3 +176,9 @@ pub fn summary(fis: &Fis) -> String {
         fis.rules.len()
     )
 }
+
+/// A record's JSON (`serde_json::to_string`) as the Python object `json.loads` makes of it.
+pub fn json_value(py: Python<'_>, json: serde_json::Result<String>) -> PyResult<Bound<'_, PyAny>> {
+    let text = json.map_err(|e| pyo3::exceptions::PyValueError::new_err(e.to_string()))?;
+    py.import("json")?.call_method1("loads", (text,))
+}

@@ -7,6 +7,7 @@ use std::sync::Mutex;
 
 use anfis::fis::{Evaluator, Fis};
 use anfis::format::model::Provenance;
+use anfis::train::{Choice, LinearCheck};
 use anfis_codegen::{Options, Source};
 use numpy::ndarray::Array2;
 use numpy::{IntoPyArray, PyUntypedArrayMethods};
@@ -37,6 +38,9 @@ pub struct PyFis {
     pub(crate) provenance: Option<Provenance>,
     /// The file last read or written (name and SHA-256), for generated headers.
     pub(crate) source: Mutex<Option<Source>>,
+    /// For a system `anfis.train` returned: the structure trained and why, and the
+    /// comparison with a linear fit (the provenance keeps them only when held out).
+    pub(crate) fit: Option<(Option<Choice>, LinearCheck)>,
 }
 
 impl PyFis {
@@ -45,6 +49,20 @@ impl PyFis {
             fis,
             provenance,
             source: Mutex::new(source),
+            fit: None,
+        }
+    }
+
+    /// A system `anfis.train` returned, with what its training decided.
+    pub(crate) fn trained(
+        fis: Fis,
+        provenance: Provenance,
+        choice: Option<Choice>,
+        linear: LinearCheck,
+    ) -> Self {
+        PyFis {
+            fit: Some((choice, linear)),
+            ..PyFis::new(fis, Some(provenance), None)
         }
     }
 
@@ -83,6 +101,10 @@ impl PyFis {
         }
     }
 }
+
+/// What a pickled system holds: its model JSON and, for one `anfis.train` returned, the
+/// JSON of what its training decided.
+type Pickled = (String, Option<String>);
 
 /// The text of `fis` in the format `path`'s extension names.
 fn text_for(path: &Path, fis: &Fis, provenance: Option<&Provenance>) -> anfis::Result<String> {
@@ -163,13 +185,32 @@ impl PyFis {
 
     /// How the system was trained (`None` for one made elsewhere): per-epoch
     /// `train_rmse`, `validation_rmse`, `step_size`, and `best_epoch`, `best_train_rmse`,
-    /// `best_validation_rmse`, `selected_by`.
+    /// `best_validation_rmse`, `selected_by`; `structure` (what was trained and why, as
+    /// `anfis train --json` says) and `linear` (its RMSE beside a linear fit's, and where
+    /// both were measured) when known.
     #[getter]
     fn training<'py>(&self, py: Python<'py>) -> PyResult<Option<Bound<'py, PyDict>>> {
-        self.provenance
-            .as_ref()
-            .map(|p| describe::training(py, p))
-            .transpose()
+        let Some(p) = self.provenance.as_ref() else {
+            return Ok(None);
+        };
+        let d = describe::training(py, p)?;
+        let (choice, linear) = match &self.fit {
+            Some((c, l)) => (c.as_ref(), Some(l)),
+            None => (p.structure.as_ref(), p.linear.as_ref()),
+        };
+        if let Some(c) = choice {
+            d.set_item(
+                "structure",
+                describe::json_value(py, serde_json::to_string(c))?,
+            )?;
+        }
+        if let Some(l) = linear {
+            d.set_item(
+                "linear",
+                describe::json_value(py, serde_json::to_string(l))?,
+            )?;
+        }
+        Ok(Some(d))
     }
 
     /// MATLAB `evalfis`: `X` of shape (n, d) (or one row of d values), any real dtype;
@@ -307,18 +348,34 @@ impl PyFis {
         py.import("json")?.call_method1("loads", (text,))
     }
 
-    /// Rebuilds a system from its model JSON (what pickling stores).
+    /// Rebuilds a system from its model JSON and, for one `anfis.train` returned, the
+    /// JSON of what its training decided (what pickling stores).
     #[classmethod]
-    fn _from_json(_cls: &Bound<'_, PyType>, text: &str) -> PyResult<PyFis> {
+    #[pyo3(signature = (text, fit = None))]
+    fn _from_json(_cls: &Bound<'_, PyType>, text: &str, fit: Option<&str>) -> PyResult<PyFis> {
         guarded(|| {
             let m = anfis::format::model::parse(Path::new("<pickle>"), text).map_err(to_py)?;
-            Ok(PyFis::new(m.fis, m.provenance, None))
+            let fit = fit
+                .map(serde_json::from_str::<(Option<Choice>, LinearCheck)>)
+                .transpose()
+                .map_err(|e| pyo3::exceptions::PyValueError::new_err(format!("<pickle>: {e}")))?;
+            Ok(PyFis {
+                fit,
+                ..PyFis::new(m.fis, m.provenance, None)
+            })
         })
     }
 
-    fn __reduce__<'py>(slf: &Bound<'py, Self>) -> PyResult<(Bound<'py, PyAny>, (String,))> {
+    fn __reduce__<'py>(slf: &Bound<'py, Self>) -> PyResult<(Bound<'py, PyAny>, Pickled)> {
         let f = slf.get_type().getattr("_from_json")?;
-        Ok((f, (slf.get().json(),)))
+        let me = slf.get();
+        let fit = me
+            .fit
+            .as_ref()
+            .map(serde_json::to_string)
+            .transpose()
+            .map_err(|e| pyo3::exceptions::PyValueError::new_err(e.to_string()))?;
+        Ok((f, (me.json(), fit)))
     }
 
     fn __repr__(&self) -> String {

@@ -4,7 +4,7 @@
 use std::path::PathBuf;
 
 use anfis::format::model::DataRef;
-use anfis::train::{Dataset, Method, Order, PerInput, TrainOptions, TrainSpec};
+use anfis::train::{Dataset, Method, Order, PerInput, Structure, TrainOptions, TrainSpec};
 use numpy::PyUntypedArrayMethods;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
@@ -26,10 +26,14 @@ pub fn defaults<'py>(py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
     let s = TrainSpec::default();
     let o = &s.options;
     let d = PyDict::new(py);
+    d.set_item("structure", name_of(&Structure::ALL, s.structure))?;
     match &s.mfs {
-        PerInput::All(m) => d.set_item("mfs", m)?,
-        PerInput::Each(v) => d.set_item("mfs", v.clone())?,
+        Some(PerInput::All(m)) => d.set_item("mfs", m)?,
+        Some(PerInput::Each(v)) => d.set_item("mfs", v.clone())?,
+        None => d.set_item("mfs", py.None())?,
     }
+    d.set_item("radius", s.radius)?;
+    d.set_item("clusters", s.clusters)?;
     match &s.mf_type {
         PerInput::All(m) => d.set_item("mf_type", m)?,
         PerInput::Each(v) => d.set_item("mf_type", v.clone())?,
@@ -135,7 +139,7 @@ fn data_ref(d: &Dataset) -> DataRef {
 /// The core of `anfis.train` (the Python wrapper supplies the defaults and names).
 #[pyfunction]
 #[allow(clippy::too_many_arguments)]
-#[pyo3(signature = (x, y, *, names, target, name, mfs, mf_type, order, epochs, error_goal, step_size, step_decrease, step_increase, method, ridge, validation, init))]
+#[pyo3(signature = (x, y, *, names, target, name, structure, mfs, mf_type, order, radius, clusters, epochs, error_goal, step_size, step_decrease, step_increase, method, ridge, validation, init))]
 pub fn _train<'py>(
     py: Python<'py>,
     x: &Bound<'py, PyAny>,
@@ -143,9 +147,12 @@ pub fn _train<'py>(
     names: Vec<String>,
     target: String,
     name: String,
+    structure: &str,
     mfs: &Bound<'py, PyAny>,
     mf_type: Vec<String>,
     order: &str,
+    radius: Option<f64>,
+    clusters: Option<i64>,
     epochs: i64,
     error_goal: f64,
     step_size: f64,
@@ -185,11 +192,19 @@ pub fn _train<'py>(
         }
         None => None,
     };
-    let mfs = counts("mfs", mfs, 1)?;
+    let mfs = if mfs.is_none() {
+        None
+    } else {
+        Some(PerInput::Each(counts("mfs", mfs, 1)?))
+    };
     let spec = TrainSpec {
-        mfs: PerInput::Each(mfs),
+        structure: parse_name("structure", &Structure::ALL, structure).map_err(err)?,
+        mfs,
         mf_type: PerInput::Each(mf_type),
         order: parse_name("order", &Order::ALL, order).map_err(err)?,
+        radius,
+        // A negative count is out of range as 0 is: the core says what the range is.
+        clusters: clusters.map(|k| usize::try_from(k).unwrap_or(0)),
         options: TrainOptions {
             // A negative count is out of range as 0 is: the core says what the range is.
             epochs: usize::try_from(epochs).unwrap_or(0),
@@ -209,21 +224,37 @@ pub fn _train<'py>(
     .map_err(err)?;
     let start = init.as_ref().map(|f| f.fis.clone());
     let init_name = init.as_ref().map(|f| f.source_name());
-    let (result, initial) = py.detach(|| {
+    let fitted = py.detach(|| {
         guarded(|| anfis::job::fit(&data, val.as_ref(), start, &checked, &mut |_| {}).map_err(err))
     })?;
-    let mut fis = result.fis.clone();
+    let mut fis = fitted.result.fis.clone();
     fis.name = name;
     fis.validate().map_err(err)?;
     let provenance = anfis::job::provenance(
         data_ref(&data),
         val.as_ref().map(data_ref),
         init_name,
-        &initial,
-        &checked.opts,
-        &result,
+        &fitted,
     );
-    Ok(PyFis::new(fis, Some(provenance), None))
+    if fitted.linear.worse() {
+        warn(py, &fitted.linear.warning())?;
+    }
+    Ok(PyFis::trained(
+        fis,
+        provenance,
+        fitted.choice,
+        fitted.linear,
+    ))
+}
+
+/// A `UserWarning` with `text`.
+fn warn(py: Python<'_>, text: &str) -> PyResult<()> {
+    PyErr::warn(
+        py,
+        &py.get_type::<pyo3::exceptions::PyUserWarning>(),
+        &std::ffi::CString::new(text).unwrap_or_default(),
+        1,
+    )
 }
 
 /// `anfis.read(path, axis=None)`: a `.fis`, model `.json`, `.fll` or `.fcl` file (by
@@ -244,12 +275,7 @@ pub fn read(py: Python<'_>, path: PathBuf, axis: Option<&str>) -> PyResult<PyFis
         Ok((model, fis, bytes))
     })?;
     for w in &model.warnings {
-        PyErr::warn(
-            py,
-            &py.get_type::<pyo3::exceptions::PyUserWarning>(),
-            &std::ffi::CString::new(format!("{}: {w}", path.display())).unwrap_or_default(),
-            1,
-        )?;
+        warn(py, &format!("{}: {w}", path.display()))?;
     }
     let provenance = if axis.is_some() {
         None

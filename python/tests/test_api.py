@@ -20,7 +20,8 @@ def test_train_defaults_are_the_cores(cli):
     # The CLI prints the same defaults in its help (one owner: the core).
     help_text = subprocess.run([cli, "train", "--help"], capture_output=True, text=True).stdout
     assert "[default: 10]" in help_text and anfis.DEFAULTS["epochs"] == 10
-    assert anfis.DEFAULTS["mfs"] == 5 and anfis.DEFAULTS["mf_type"] == "gbellmf"
+    assert anfis.DEFAULTS["structure"] == "auto" and "[default: auto]" in help_text
+    assert anfis.DEFAULTS["mfs"] is None and anfis.DEFAULTS["mf_type"] == "gbellmf"
     assert anfis.DEFAULTS["step_decrease"] == 0.9 and anfis.DEFAULTS["step_increase"] == 1.1
 
 

@@ -59,9 +59,12 @@ def test_bad_data(sinc):
         anfis.train(x, y, validation=(np.zeros((5, 3)), np.zeros(5)))
     with pytest.raises(ValueError, match="has no rows"):
         anfis.train(np.zeros((0, 2)), np.zeros(0))
-    # A constant column: genfis1 cannot grid it.
-    with pytest.raises(ValueError):
-        anfis.train(np.column_stack([x[:, 0], np.ones(600)]), y)
+    # A constant column: genfis1 cannot grid it (the message names the column); auto
+    # leaves the grid for a structure that can.
+    const = np.column_stack([x[:, 0], np.ones(600)])
+    with pytest.raises(ValueError, match="input2"):
+        anfis.train(const, y, structure="grid")
+    assert anfis.train(const, y).training["structure"]["chosen"]["structure"] != "grid"
 
 
 def test_bad_evaluation_and_codegen(repo, tmp_path):

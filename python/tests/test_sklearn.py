@@ -12,22 +12,35 @@ from sklearn.utils.estimator_checks import parametrize_with_checks  # noqa: E402
 import anfis  # noqa: E402
 from anfis import ANFISRegressor  # noqa: E402
 
-# The checks this estimator fails, and why (scikit-learn's own data, not ours).
-EXPECTED_FAILURES = {
-    # These checks fit scikit-learn's 10-feature sets: a grid partition of 10 inputs
-    # has 2^10 rules and 11,264 consequent unknowns, more than training solves (2,000);
-    # fit raises ValueError saying so. Users with many features start from clustering
-    # (`anfis genfis`) and pass `init`.
-    "check_regressors_train": "10 features: the grid partition exceeds 2,000 unknowns",
-    "check_regressor_data_not_an_array": "10 features: as check_regressors_train",
-    "check_regressors_int": "10 features: as check_regressors_train",
-    "check_dtype_object": "10 features: as check_regressors_train",
-}
 
-
-@parametrize_with_checks([ANFISRegressor(mfs=2, epochs=2)], expected_failed_checks=lambda est: EXPECTED_FAILURES)
+# Every check, with the default structure ("auto"), and no expected failures: many
+# features, one sample, ints, object dtype, lists and DataFrames all train.
+@parametrize_with_checks([ANFISRegressor()])
 def test_scikit_learn_checks(estimator, check):
     check(estimator)
+
+
+def test_check_estimator_passes_with_defaults():
+    from sklearn.utils.estimator_checks import check_estimator
+
+    results = check_estimator(ANFISRegressor(), on_fail=None)
+    failed = [r["check_name"] for r in results if r["status"] == "failed"]
+    assert failed == [] and len(results) > 40
+
+
+def test_structure_options_round_trip_through_clone():
+    from sklearn.base import clone
+
+    est = ANFISRegressor(structure="subclust", radius=0.4, epochs=3)
+    twin = clone(est)
+    assert twin.get_params() == est.get_params()
+    assert twin.get_params()["structure"] == "subclust" and twin.get_params()["radius"] == 0.4
+    rng = np.random.default_rng(5)
+    X = rng.uniform(-1, 1, (200, 3))
+    y = np.sin(2 * X[:, 0]) + X[:, 1] * X[:, 2]
+    assert twin.fit(X, y).training_["structure"]["chosen"]["structure"] == "subclust"
+    twin.set_params(structure="fcm", radius=None, clusters=3)
+    assert twin.fit(X, y).training_["structure"]["chosen"]["clusters"] == 3
 
 
 def test_fit_predict_score_params():

@@ -13,8 +13,8 @@ use anfis::train::{CheckedTrain, Dataset, TrainSpec};
 use anfis_codegen::{Lang, Options, Variant};
 use anfis_flight::flightlog::rate::{fit, Fit, RateAxis, RateLog, Segment};
 use anfis_flight::logdata::{
-    collect_loaded, linear_eval, linear_fit, load, rate_file, rate_model, rate_model_outputs,
-    rate_stem, read_rate_model, replay_loaded, LogCollect, LogManifest, ReplayController,
+    collect_loaded, load, rate_file, rate_model, rate_model_outputs, rate_stem, read_rate_model,
+    replay_loaded, LogCollect, LogManifest, ReplayController,
 };
 use serde::{Deserialize, Serialize};
 
@@ -211,8 +211,10 @@ pub fn run_log(
         let name = ax.name();
         let train = Dataset::read(&data_dir.join(rate_file(name, ".train")))?;
         let check = Dataset::read(&data_dir.join(rate_file(name, ".check")))?;
-        let theta = linear_fit(&train)?;
-        let pred: Vec<f64> = rows_of(&check).map(|x| linear_eval(&theta, x)).collect();
+        let theta = anfis::train::linear::fit(&train)?;
+        let pred: Vec<f64> = rows_of(&check)
+            .map(|x| anfis::train::linear::eval(&theta, x))
+            .collect();
         let t = &trained[name];
         results.insert(
             name.to_string(),

@@ -59,6 +59,14 @@ pub struct Provenance {
     pub best_validation_rmse: Option<f64>,
     /// What selected it.
     pub selected_by: Select,
+    /// The structure a search chose, with every candidate and why (absent when the
+    /// structure was asked for, or `auto` kept MATLAB's grid).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub structure: Option<crate::train::Choice>,
+    /// The trained system's held-out RMSE beside a linear fit's, when the model did worse
+    /// than the line on held-out rows (validation data or a search's folds).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub linear: Option<crate::train::LinearCheck>,
     /// Integral action added to this model's output by closed-loop tuning (U = model +
     /// Ki·∫e); the controller in the loop and the generated step apply it.
     #[serde(default, skip_serializing_if = "Option::is_none")]

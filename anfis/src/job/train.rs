@@ -8,7 +8,11 @@ use crate::dataset::Manifest;
 use crate::error::{Error, Result};
 use crate::fis::Fis;
 use crate::format::model::{to_json, DataRef, Provenance};
-use crate::train::{genfis1, train, CheckedTrain, Dataset, EpochRecord, TrainOptions, TrainResult};
+use crate::train::structure::{decide, Choice};
+use crate::train::{
+    linear, train, CheckedTrain, Dataset, EpochRecord, HeldOut, LinearCheck, TrainOptions,
+    TrainResult,
+};
 
 /// What to train and where to write it.
 #[derive(Debug, Clone)]
@@ -34,8 +38,41 @@ pub struct Trained {
     pub result: TrainResult,
     /// The system training started from.
     pub initial: Fis,
+    /// The structure trained and why (`None` when training started from a given system).
+    pub structure: Option<Choice>,
+    /// The trained system beside a linear fit.
+    pub linear: LinearCheck,
     /// What was written into the model file.
     pub provenance: Provenance,
+}
+
+/// What training starts from: the initial system, the options it is trained with (a
+/// structure search sets the ridge and the epochs) and the record of the choice.
+#[derive(Debug, Clone)]
+pub struct Start {
+    /// The initial system.
+    pub init: Fis,
+    /// The options.
+    pub opts: TrainOptions,
+    /// The structure's record (`None` for a given system).
+    pub choice: Option<Choice>,
+    /// The (fit, held-out) pairs a cross-validated search compared on.
+    pub folds: Vec<(Dataset, Dataset)>,
+}
+
+/// Trained data in memory: what [`fit`] returns.
+#[derive(Debug, Clone)]
+pub struct Fitted {
+    /// The outcome.
+    pub result: TrainResult,
+    /// The system training started from.
+    pub initial: Fis,
+    /// The options it was trained with.
+    pub opts: TrainOptions,
+    /// The structure's record.
+    pub choice: Option<Choice>,
+    /// The trained system beside a linear fit.
+    pub linear: LinearCheck,
 }
 
 /// What `anfis train --json` prints.
@@ -51,6 +88,11 @@ pub struct TrainSummary<'a> {
     pub best_validation_rmse: Option<f64>,
     /// Where the model was written.
     pub model: &'a Path,
+    /// The structure trained and why (absent when training started from a given system).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub structure: Option<&'a Choice>,
+    /// The trained system's held-out RMSE beside a linear fit's.
+    pub linear: &'a LinearCheck,
 }
 
 impl Trained {
@@ -63,6 +105,8 @@ impl Trained {
             best_train_rmse: r.best_train_rmse,
             best_validation_rmse: r.best_validation_rmse,
             model: out,
+            structure: self.structure.as_ref(),
+            linear: &self.linear,
         }
     }
 }
@@ -83,8 +127,52 @@ fn data_ref(path: &Path, rows: usize) -> Result<DataRef> {
     })
 }
 
-/// Trains on data in memory, from `init` or, without one, from genfis1's grid of `spec`;
-/// returns the outcome and the system training started from. What [`run`] and the Python
+/// What training on `data` starts from: `init` when given, else the structure `spec`
+/// asks for (chosen from the data under `auto`, see [`crate::train::structure`]).
+pub fn start(
+    data: &Dataset,
+    validation: Option<&Dataset>,
+    init: Option<Fis>,
+    spec: &CheckedTrain,
+) -> Result<Start> {
+    Ok(match init {
+        Some(init) => Start {
+            init,
+            opts: spec.opts.clone(),
+            choice: None,
+            folds: Vec::new(),
+        },
+        None => {
+            let d = decide(data, validation, spec)?;
+            Start {
+                init: d.init,
+                opts: d.opts,
+                choice: Some(d.choice),
+                folds: d.folds,
+            }
+        }
+    })
+}
+
+/// Trains from `start` on `data` and measures the result against a linear fit.
+pub fn fit_from(
+    start: Start,
+    data: &Dataset,
+    validation: Option<&Dataset>,
+    progress: &mut dyn FnMut(&EpochRecord),
+) -> Result<Fitted> {
+    let result = train(start.init.clone(), data, validation, &start.opts, progress)?;
+    let linear = linear_check(data, validation, &result, &start)?;
+    Ok(Fitted {
+        result,
+        initial: start.init,
+        opts: start.opts,
+        choice: start.choice,
+        linear,
+    })
+}
+
+/// Trains on data in memory ([`start`] then [`fit_from`]): what [`run`] and the Python
 /// package's `train` both execute.
 pub fn fit(
     data: &Dataset,
@@ -92,26 +180,59 @@ pub fn fit(
     init: Option<Fis>,
     spec: &CheckedTrain,
     progress: &mut dyn FnMut(&EpochRecord),
-) -> Result<(TrainResult, Fis)> {
-    let init = match init {
-        Some(f) => f,
-        None => genfis1(data, &spec.mfs, &spec.kinds, spec.order)?,
-    };
-    let result = train(init.clone(), data, validation, &spec.opts, progress)?;
-    Ok((result, init))
+) -> Result<Fitted> {
+    fit_from(
+        start(data, validation, init, spec)?,
+        data,
+        validation,
+        progress,
+    )
 }
 
-/// The provenance of a training run on `data` (and `validation`) from `init`, started
-/// from the model file `init_model` when there was one; no controller, no loops (those
-/// come from a sweep's manifest, which only [`run`] reads).
+/// The trained system beside a linear fit on the same rows: on the validation data when
+/// given; else in the search's folds (the chosen structure's pooled held-out error);
+/// else on the training data.
+fn linear_check(
+    data: &Dataset,
+    validation: Option<&Dataset>,
+    result: &TrainResult,
+    start: &Start,
+) -> Result<LinearCheck> {
+    let searched = start.choice.as_ref().and_then(|c| c.chosen.held_out_rmse);
+    Ok(match (validation, result.best_validation_rmse, searched) {
+        (Some(v), Some(rmse), _) => LinearCheck {
+            on: HeldOut::Validation,
+            folds: None,
+            rmse,
+            linear_rmse: (linear::sse(&linear::fit(data)?, v) / v.rows() as f64).sqrt(),
+        },
+        (None, _, Some(rmse)) if !start.folds.is_empty() => LinearCheck {
+            on: HeldOut::CrossValidation,
+            folds: Some(start.folds.len()),
+            rmse,
+            linear_rmse: linear::held_out_rmse(&start.folds)?,
+        },
+        _ => LinearCheck {
+            on: HeldOut::Training,
+            folds: None,
+            rmse: result.best_train_rmse,
+            linear_rmse: (linear::sse(&linear::fit(data)?, data) / data.rows() as f64).sqrt(),
+        },
+    })
+}
+
+/// The provenance of a training run on `data` (and `validation`), started from the
+/// model file `init_model` when there was one; no controller, no loops (those come from
+/// a sweep's manifest, which only [`run`] reads). A structure search's record, and the
+/// linear comparison when the model lost it on held-out rows, are kept with it.
 pub fn provenance(
     data: DataRef,
     validation: Option<DataRef>,
     init_model: Option<String>,
-    init: &Fis,
-    opts: &TrainOptions,
-    result: &TrainResult,
+    fitted: &Fitted,
 ) -> Provenance {
+    let init = &fitted.initial;
+    let result = &fitted.result;
     Provenance {
         tool: "anfis".into(),
         version: crate::VERSION.into(),
@@ -132,12 +253,16 @@ pub fn provenance(
                     .to_string()
             })
             .collect(),
-        options: opts.clone(),
+        options: fitted.opts.clone(),
         epochs: result.epochs.clone(),
         best_epoch: result.best_epoch,
         best_train_rmse: result.best_train_rmse,
         best_validation_rmse: result.best_validation_rmse,
         selected_by: result.selected_by,
+        structure: fitted.choice.clone().filter(Choice::searched),
+        // Held-out evidence only: a comparison on the training rows is shown, not kept.
+        linear: (fitted.linear.worse() && fitted.linear.on != HeldOut::Training)
+            .then_some(fitted.linear),
         integral: None,
         axis_gains: None,
         tuning: None,
@@ -174,17 +299,6 @@ pub fn run(job: &TrainJob, progress: &mut dyn FnMut(&EpochRecord)) -> Result<Tra
         }
     }
     let spec = &job.spec;
-    if spec.mfs.len() != data.n_inputs && job.init_model.is_none() {
-        return Err(Error::at(
-            "mfs",
-            format!(
-                "gives {} counts for the {} inputs of {}",
-                spec.mfs.len(),
-                data.n_inputs,
-                job.data.display()
-            ),
-        ));
-    }
     let (init, data, validation) = match job.init_model {
         Some(p) => {
             let init = crate::format::read_fis(p)?;
@@ -196,17 +310,14 @@ pub fn run(job: &TrainJob, progress: &mut dyn FnMut(&EpochRecord)) -> Result<Tra
                 (Some(v), Some(vp)) => Some(v.bound_to(vp, &names, &system)?),
                 (v, _) => v,
             };
-            (init, data, validation)
+            (Some(init), data, validation)
         }
-        None => {
-            let init = genfis1(&data, &spec.mfs, &spec.kinds, spec.order)
-                .map_err(|e| e.in_file(job.data))?;
-            (init, data, validation)
-        }
+        None => (None, data, validation),
     };
+    let start = start(&data, validation.as_ref(), init, spec).map_err(|e| e.in_file(job.data))?;
     let controller = manifest.as_ref().and_then(|m| m.controller);
     let loops = manifest.map_or_else(Vec::new, |m| m.loops_of(&file_name(job.data)));
-    let (mut result, init) = fit(&data, validation.as_ref(), Some(init), spec, progress).map_err(|e| match e {
+    let mut fitted = fit_from(start, &data, validation.as_ref(), progress).map_err(|e| match e {
         // A numerical failure here comes from the data: say which file, and what to look at.
         Error::Numeric(m) => Error::file(
             job.data,
@@ -215,7 +326,7 @@ pub fn run(job: &TrainJob, progress: &mut dyn FnMut(&EpochRecord)) -> Result<Tra
         ),
         other => other,
     })?;
-    result.fis.name = job.name.clone();
+    fitted.result.fis.name = job.name.clone();
     let mut provenance = provenance(
         data_ref(job.data, data.rows())?,
         match (job.validation, &validation) {
@@ -223,16 +334,19 @@ pub fn run(job: &TrainJob, progress: &mut dyn FnMut(&EpochRecord)) -> Result<Tra
             _ => None,
         },
         job.init_model.map(file_name),
-        &init,
-        &spec.opts,
-        &result,
+        &fitted,
     );
     provenance.controller = controller;
     provenance.loops = loops;
-    crate::io::write_atomic(job.out, to_json(&result.fis, Some(&provenance)).as_bytes())?;
+    crate::io::write_atomic(
+        job.out,
+        to_json(&fitted.result.fis, Some(&provenance)).as_bytes(),
+    )?;
     Ok(Trained {
-        result,
-        initial: init,
+        result: fitted.result,
+        initial: fitted.initial,
+        structure: fitted.choice,
+        linear: fitted.linear,
         provenance,
     })
 }

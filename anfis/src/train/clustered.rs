@@ -198,3 +198,55 @@ pub fn genfis3(data: &Dataset, opts: &FcmOptions) -> Result<Fis> {
     let ranges: Vec<[f64; 2]> = (0..d).map(range).collect();
     from_clusters(data, &f.centers, &sigmas, &ranges, range(d))
 }
+
+/// One rule: a `gaussmf` per input centred on its range with σ a thousand times the range
+/// (1 for a constant input), so every row — and every row within hundreds of ranges of
+/// the data — fires the rule alike and the normalized strength is
+/// exactly 1 — the system's output is its consequent, and training's least-squares pass
+/// makes a linear one linear regression (a constant one the mean). Consequents start at 0.
+pub fn one_rule(data: &Dataset, order: super::Order) -> Result<Fis> {
+    let d = data.n_inputs;
+    let span = |v: &[f64]| {
+        let lo = v.iter().copied().fold(f64::INFINITY, f64::min);
+        let hi = v.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+        [lo, hi]
+    };
+    let inputs = (0..d)
+        .map(|i| {
+            let [lo, hi] = span(&data.column(i));
+            let sigma = if hi > lo { 1e3 * (hi - lo) } else { 1.0 };
+            Input {
+                name: data.names[i].clone(),
+                range: [lo, hi],
+                mfs: vec![InputMf {
+                    name: format!("in{}mf1", i + 1),
+                    mf: Mf::new(MfKind::Gauss, &[sigma, 0.5 * (lo + hi)]),
+                }],
+            }
+        })
+        .collect();
+    Fis::new(
+        "anfis".into(),
+        inputs,
+        Output {
+            name: data.target.clone(),
+            range: span(&data.y),
+            mfs: vec![OutputMf {
+                name: "out1mf1".into(),
+                consequent: match order {
+                    super::Order::First => Consequent::Linear(vec![0.0; d + 1]),
+                    super::Order::Zero => Consequent::Constant(0.0),
+                },
+            }],
+        },
+        vec![Rule {
+            antecedent: vec![1; d],
+            consequents: vec![1],
+            weight: 1.0,
+            connective: Connective::And,
+        }],
+        AndMethod::Prod,
+        OrMethod::ProbOr,
+        Defuzz::WtAver,
+    )
+}

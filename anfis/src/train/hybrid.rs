@@ -8,7 +8,8 @@
 //! 3. the system is remembered when its RMSE is strictly below the best so far (the
 //!    earliest epoch wins ties), separately for training and validation;
 //! 4. stop if the best training RMSE ≤ the error goal;
-//! 5. premises move p ← p − η·g/‖g‖₂, g = ∂(Σe²)/∂p over all rows (skipped when ‖g‖ = 0);
+//! 5. premises move p ← p − η·g/‖g‖₂, g = ∂(Σe²)/∂p over all rows (skipped when ‖g‖ = 0;
+//!    a one-rule system's premise gradient is exactly 0 and taken as such);
 //! 6. η is recorded as this epoch's step size, then updated: ×decrease when the last
 //!    five errors zig-zag (down, up, down, up) and ≥ 4 epochs passed since the last
 //!    decrease; otherwise ×increase when they fell four times in a row and ≥ 4 epochs
@@ -116,8 +117,15 @@ pub fn train(
         if opts.method == Method::Hybrid {
             solve_consequents(&mut fis, &lay, data, &fw, opts.ridge)?;
         }
-        let (trn, grad, cgrad) =
+        let (trn, mut grad, cgrad) =
             error_and_gradient(&fis, &lay, data, &fw, opts.method == Method::Backprop);
+        if lay.ante.len() == 1 {
+            // One rule's normalized strength is 1 wherever it fires: the output does not
+            // depend on the premise, whose gradient is then roundoff — which the
+            // normalized step would turn into a full step of η in a random direction.
+            grad.iter_mut()
+                .for_each(|g| g.iter_mut().for_each(|v| *v = 0.0));
+        }
         if !trn.is_finite() {
             return Err(Error::Numeric(format!(
                 "training RMSE became non-finite at epoch {}",

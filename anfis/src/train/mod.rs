@@ -7,16 +7,20 @@ mod forward;
 pub mod genfis;
 mod gradient;
 pub mod hybrid;
+pub mod linear;
 pub mod lse;
 pub mod options;
 pub mod spec;
+pub mod structure;
 
-pub use clustered::{genfis2, genfis3};
+pub use clustered::{genfis2, genfis3, one_rule};
 pub use genfis::{genfis1, Order};
 pub use gradient::sse_gradient;
 pub use hybrid::train;
+pub use linear::{HeldOut, LinearCheck};
 pub use options::{EpochRecord, Method, Select, TrainOptions, TrainResult, MAX_UNKNOWNS};
-pub use spec::{CheckedTrain, PerInput, TrainSpec};
+pub use spec::{CheckedTrain, PerInput, Plan, Structure, TrainSpec};
+pub use structure::Choice;
 
 use crate::error::{Error, Result};
 use crate::io::csvfmt::Table;
@@ -111,6 +115,21 @@ impl Dataset {
             x,
             ..self
         })
+    }
+
+    /// The rows `keep` accepts, in order.
+    pub fn select(&self, keep: impl Fn(usize) -> bool) -> Dataset {
+        let picked: Vec<usize> = (0..self.rows()).filter(|&j| keep(j)).collect();
+        Dataset {
+            n_inputs: self.n_inputs,
+            names: self.names.clone(),
+            target: self.target.clone(),
+            x: picked
+                .iter()
+                .flat_map(|&j| self.row(j).iter().copied())
+                .collect(),
+            y: picked.iter().map(|&j| self.y[j]).collect(),
+        }
     }
 
     /// Number of rows.

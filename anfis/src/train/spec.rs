@@ -14,6 +14,48 @@ use crate::fis::MfKind;
 /// keeps the product of the MF counts from being sized at all before that is said.
 pub const MAX_GRID_RULES: usize = 100_000;
 
+/// How the initial system is built.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "lowercase")]
+pub enum Structure {
+    /// Chosen from the data (the default; see [`super::structure`]).
+    #[default]
+    Auto,
+    /// MATLAB's `genfis1` grid partition.
+    Grid,
+    /// MATLAB's `genfis2` subtractive clustering.
+    Subclust,
+    /// MATLAB's `genfis3` fuzzy c-means.
+    Fcm,
+}
+
+impl Structure {
+    /// Every structure, with its name.
+    pub const ALL: [(Structure, &'static str); 4] = [
+        (Structure::Auto, "auto"),
+        (Structure::Grid, "grid"),
+        (Structure::Subclust, "subclust"),
+        (Structure::Fcm, "fcm"),
+    ];
+}
+
+/// MATLAB genfis1's MFs per input, which `auto` keeps where sound.
+pub const MATLAB_MFS: usize = 5;
+/// A checked structure request.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Plan {
+    /// `auto`.
+    Auto,
+    /// A grid of these MF counts per input.
+    Grid(Vec<usize>),
+    /// Subtractive clustering of this radius for every column.
+    Subclust(f64),
+    /// Fuzzy c-means of this many clusters.
+    Fcm(usize),
+    /// Training starts from a given system.
+    Given,
+}
+
 /// One value for every input, or one per input.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(untagged)]
@@ -67,28 +109,40 @@ impl<T: Clone> PerInput<T> {
 }
 
 /// The training request: the initial structure and the options. As JSON it is one flat
-/// object (`pipeline.json`'s `train`): `mfs`, `mf_type`, `order` beside the fields of
-/// [`TrainOptions`], each optional (MATLAB's defaults), an unknown one refused.
+/// object (`pipeline.json`'s `train`): `structure`, `mfs`, `mf_type`, `order`, `radius`,
+/// `clusters` beside the fields of [`TrainOptions`], each optional (MATLAB's defaults,
+/// the structure chosen from the data), an unknown one refused.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct TrainSpec {
-    /// MFs per input (2–64).
-    pub mfs: PerInput<usize>,
+    /// How the initial system is built (`auto` unless given; `mfs` given alone means a
+    /// grid of them).
+    pub structure: Structure,
+    /// MFs per input (2–64), for a grid.
+    pub mfs: Option<PerInput<usize>>,
     /// MF family per input (`gbellmf` or `gbell`, …).
     pub mf_type: PerInput<String>,
     /// Consequent order (`linear` or `constant`).
     pub order: Order,
+    /// Cluster radius in (0, 1] (subclust; MATLAB's default 0.5).
+    pub radius: Option<f64>,
+    /// Clusters (fcm; required there).
+    pub clusters: Option<usize>,
     /// The options ([`TrainOptions::MATLAB`] unless given).
     #[serde(flatten)]
     pub options: TrainOptions,
 }
 
 impl Default for TrainSpec {
-    /// MATLAB's `anfis` defaults with `genfis1`'s: 5 gbellmf per input, linear consequents.
+    /// MATLAB's `anfis` options and `genfis1`'s gbellmf and linear consequents; the
+    /// structure `auto` (MATLAB's 5 MFs per input where that grid is sound).
     fn default() -> Self {
         TrainSpec {
-            mfs: PerInput::All(5),
+            structure: Structure::Auto,
+            mfs: None,
             mf_type: PerInput::All(MfKind::GBell.name().into()),
             order: Order::First,
+            radius: None,
+            clusters: None,
             options: TrainOptions::MATLAB,
         }
     }
@@ -96,10 +150,14 @@ impl Default for TrainSpec {
 
 /// The structure part of a `train` object.
 #[derive(Deserialize)]
-struct Structure {
+#[serde(deny_unknown_fields)]
+struct Shape {
+    structure: Option<Structure>,
     mfs: Option<PerInput<usize>>,
     mf_type: Option<PerInput<String>>,
     order: Option<Order>,
+    radius: Option<f64>,
+    clusters: Option<usize>,
 }
 
 impl<'de> Deserialize<'de> for TrainSpec {
@@ -109,12 +167,12 @@ impl<'de> Deserialize<'de> for TrainSpec {
         use serde::de::Error as _;
         let mut given = serde_json::Map::<String, serde_json::Value>::deserialize(d)?;
         let mut structure = serde_json::Map::new();
-        for k in ["mfs", "mf_type", "order"] {
+        for k in ["structure", "mfs", "mf_type", "order", "radius", "clusters"] {
             if let Some(v) = given.remove(k) {
                 structure.insert(k.to_string(), v);
             }
         }
-        let s: Structure = serde_json::from_value(structure.into()).map_err(D::Error::custom)?;
+        let s: Shape = serde_json::from_value(structure.into()).map_err(D::Error::custom)?;
         let mut options = match serde_json::to_value(TrainOptions::MATLAB) {
             Ok(serde_json::Value::Object(m)) => m,
             _ => return Err(D::Error::custom("the training defaults do not serialize")),
@@ -122,9 +180,12 @@ impl<'de> Deserialize<'de> for TrainSpec {
         options.extend(given);
         let d0 = TrainSpec::default();
         Ok(TrainSpec {
-            mfs: s.mfs.unwrap_or(d0.mfs),
+            structure: s.structure.unwrap_or(d0.structure),
+            mfs: s.mfs,
             mf_type: s.mf_type.unwrap_or(d0.mf_type),
             order: s.order.unwrap_or(d0.order),
+            radius: s.radius,
+            clusters: s.clusters,
             options: serde_json::from_value(options.into()).map_err(D::Error::custom)?,
         })
     }
@@ -133,9 +194,9 @@ impl<'de> Deserialize<'de> for TrainSpec {
 /// A checked [`TrainSpec`] for a given number of inputs.
 #[derive(Debug, Clone, PartialEq)]
 pub struct CheckedTrain {
-    /// MFs per input.
-    pub mfs: Vec<usize>,
-    /// Family per input.
+    /// The structure to build (or a given system's).
+    pub plan: Plan,
+    /// Family per input (a grid's).
     pub kinds: Vec<MfKind>,
     /// Consequent order.
     pub order: Order,
@@ -150,7 +211,7 @@ impl TrainSpec {
         let opts = self.options.clone();
         opts.check()?;
         Ok(CheckedTrain {
-            mfs: Vec::new(),
+            plan: Plan::Given,
             kinds: Vec::new(),
             order: self.order,
             opts,
@@ -160,27 +221,7 @@ impl TrainSpec {
     /// Checks everything for a system of `n_inputs` inputs; errors name the field
     /// (`mfs`, `mf_type`, `epochs`, …).
     pub fn check(&self, n_inputs: usize) -> Result<CheckedTrain> {
-        let mfs = self.mfs.expand("mfs", n_inputs)?;
-        if let Some(m) = mfs.iter().find(|m| !(2..=64).contains(*m)) {
-            return Err(Error::at(
-                "mfs",
-                format!("{m}: each count must be between 2 and 64"),
-            ));
-        }
-        let rules = mfs
-            .iter()
-            .try_fold(1usize, |acc, &m| acc.checked_mul(m))
-            .filter(|r| *r <= MAX_GRID_RULES);
-        if rules.is_none() {
-            let product = mfs.iter().map(|&m| m as f64).product::<f64>();
-            return Err(Error::at(
-                "mfs",
-                format!(
-                    "{} rules is more than this tool builds by grid partition ({MAX_GRID_RULES}); start from clustering (anfis genfis) for many inputs",
-                    crate::error::num(product)
-                ),
-            ));
-        }
+        let plan = self.plan(n_inputs)?;
         let kinds = self
             .mf_type
             .expand("mf_type", n_inputs)?
@@ -194,12 +235,86 @@ impl TrainSpec {
         let opts = self.options.clone();
         opts.check()?;
         Ok(CheckedTrain {
-            mfs,
+            plan,
             kinds,
             order: self.order,
             opts,
         })
     }
+
+    /// The structure asked for, its own settings checked and the others refused.
+    fn plan(&self, n_inputs: usize) -> Result<Plan> {
+        let only = |field: &str, given: bool, owner: &str| {
+            if given {
+                Err(Error::at(
+                    field,
+                    format!("applies to `structure` {owner} only"),
+                ))
+            } else {
+                Ok(())
+            }
+        };
+        let grid = |mfs: &PerInput<usize>| grid_counts(mfs, n_inputs).map(Plan::Grid);
+        // `mfs` given under auto is a grid asked for: auto chooses only what was not.
+        match self.structure {
+            Structure::Auto | Structure::Grid => {
+                only("radius", self.radius.is_some(), "subclust")?;
+                only("clusters", self.clusters.is_some(), "fcm")?;
+                match (&self.mfs, self.structure) {
+                    (Some(m), _) => grid(m),
+                    (None, Structure::Grid) => grid(&PerInput::All(MATLAB_MFS)),
+                    (None, _) => Ok(Plan::Auto),
+                }
+            }
+            Structure::Subclust => {
+                only("mfs", self.mfs.is_some(), "grid")?;
+                only("clusters", self.clusters.is_some(), "fcm")?;
+                let r = self.radius.unwrap_or(0.5);
+                if !(r > 0.0 && r <= 1.0) {
+                    return Err(Error::at("radius", format!("must be in (0, 1], got {r}")));
+                }
+                Ok(Plan::Subclust(r))
+            }
+            Structure::Fcm => {
+                only("mfs", self.mfs.is_some(), "grid")?;
+                only("radius", self.radius.is_some(), "subclust")?;
+                match self.clusters {
+                    Some(k) if k >= 2 => Ok(Plan::Fcm(k)),
+                    Some(k) => Err(Error::at(
+                        "clusters",
+                        format!("must be at least 2, got {k}"),
+                    )),
+                    None => Err(Error::at("clusters", "is required for `structure` fcm")),
+                }
+            }
+        }
+    }
+}
+
+/// A grid's counts for `n` inputs, each 2–64, their product at most [`MAX_GRID_RULES`].
+fn grid_counts(mfs: &PerInput<usize>, n: usize) -> Result<Vec<usize>> {
+    let mfs = mfs.expand("mfs", n)?;
+    if let Some(m) = mfs.iter().find(|m| !(2..=64).contains(*m)) {
+        return Err(Error::at(
+            "mfs",
+            format!("{m}: each count must be between 2 and 64"),
+        ));
+    }
+    let rules = mfs
+        .iter()
+        .try_fold(1usize, |acc, &m| acc.checked_mul(m))
+        .filter(|r| *r <= MAX_GRID_RULES);
+    if rules.is_none() {
+        let product = mfs.iter().map(|&m| m as f64).product::<f64>();
+        return Err(Error::at(
+            "mfs",
+            format!(
+                "{} rules is more than this tool builds by grid partition ({MAX_GRID_RULES}); leave `structure` auto, or use subclust or fcm, for many inputs",
+                crate::error::num(product)
+            ),
+        ));
+    }
+    Ok(mfs)
 }
 
 #[cfg(test)]
@@ -209,7 +324,7 @@ mod tests {
     #[test]
     fn defaults_are_matlabs_and_check() {
         let c = TrainSpec::default().check(2).unwrap();
-        assert_eq!(c.mfs, [5, 5]);
+        assert_eq!(c.plan, Plan::Auto);
         assert_eq!(c.kinds, [MfKind::GBell; 2]);
         assert_eq!(c.opts, TrainOptions::MATLAB);
     }
@@ -219,7 +334,7 @@ mod tests {
         let s: TrainSpec =
             serde_json::from_str(r#"{"mfs": [7, 6], "mf_type": "gauss", "epochs": 3}"#).unwrap();
         let c = s.check(2).unwrap();
-        assert_eq!(c.mfs, [7, 6]);
+        assert_eq!(c.plan, Plan::Grid(vec![7, 6]));
         assert_eq!(c.kinds, [MfKind::Gauss; 2]);
         assert!(serde_json::from_str::<TrainSpec>(r#"{"mfss": 5}"#).is_err());
         let e = s.check(3).unwrap_err().to_string();

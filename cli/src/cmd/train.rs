@@ -25,12 +25,15 @@ pub(super) fn default_name(out: &Path) -> String {
 fn spec(a: &TrainArgs) -> anfis::Result<TrainSpec> {
     let d = TrainSpec::default();
     Ok(TrainSpec {
+        structure: a.structure,
         mfs: match &a.mfs {
-            Some(t) => {
-                PerInput::parse("mfs", t, |s| s.parse().ok()).map_err(|e| e.as_flag(flag_of))?
-            }
-            None => d.mfs,
+            Some(t) => Some(
+                PerInput::parse("mfs", t, |s| s.parse().ok()).map_err(|e| e.as_flag(flag_of))?,
+            ),
+            None => None,
         },
+        radius: a.radius,
+        clusters: a.clusters,
         mf_type: match &a.mf_type {
             Some(t) => PerInput::parse("mf_type", t, |s| Some(s.to_string()))
                 .map_err(|e| e.as_flag(flag_of))?,
@@ -83,6 +86,14 @@ pub fn run(a: TrainArgs) -> anyhow::Result<()> {
     })
     .map_err(|e| e.as_flag(flag_of))?;
     pb.finish_and_clear();
+    if let Some(c) = &trained.structure {
+        if !a.quiet && !a.json {
+            crate::out::note(&c.line());
+        }
+    }
+    if trained.linear.worse() {
+        crate::out::noteln!("warning: {}", trained.linear.warning());
+    }
     if let Some(dir) = &a.plots {
         let figures = anfis_study::report::model::training(&job.name, &trained);
         anfis_study::report::write_figures(dir, figures, a.plots_format)?;
