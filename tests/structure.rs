@@ -12,11 +12,12 @@ use std::path::{Path, PathBuf};
 
 use crate::support::{files_under, root};
 
-const CRATES: [&str; 9] = [
+const CRATES: [&str; 10] = [
     "anfis/src",
     "codegen/src",
     "flight/src",
     "firmware/src",
+    "tune/src",
     "plot/src",
     "study/src",
     "native/src",
@@ -389,6 +390,7 @@ fn the_core_and_the_python_module_carry_no_flight_plots_or_report() {
         "anfis-firmware",
         "anfis-plot",
         "anfis-study",
+        "anfis-tune",
         "anfis-native",
         "anfis-codegen",
         "plotters",
@@ -414,9 +416,22 @@ fn the_core_and_the_python_module_carry_no_flight_plots_or_report() {
         );
     }
     assert!(
-        python.contains("anfis-firmware"),
+        python.contains("anfis-firmware") && python.contains("anfis-tune"),
         "the closure is read at all"
     );
+    // Tuning, which Python users run (and distribute), carries no study, report or CLI.
+    let tune = normal_closure("anfis-tune");
+    for absent in [
+        "anfis-study",
+        "anfis-plot",
+        "anfis-native",
+        "plotters",
+        "pulldown-cmark",
+        "clap",
+        "libloading",
+    ] {
+        assert!(!tune.contains(absent), "anfis-tune depends on {absent}");
+    }
 }
 
 #[test]

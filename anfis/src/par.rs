@@ -21,9 +21,20 @@ pub fn map_chunks<T: Send>(
     chunk: usize,
     f: impl Fn(usize, Range<usize>) -> T + Sync,
 ) -> Vec<T> {
+    map_chunks_on(threads(), n, chunk, f)
+}
+
+/// [`map_chunks`] on at most `threads` threads (1: on the calling thread), for a caller
+/// that was given its share of the machine (a worker of a distributed run).
+pub fn map_chunks_on<T: Send>(
+    threads: usize,
+    n: usize,
+    chunk: usize,
+    f: impl Fn(usize, Range<usize>) -> T + Sync,
+) -> Vec<T> {
     let count = n.div_ceil(chunk.max(1));
     let range = |k: usize| k * chunk..((k + 1) * chunk).min(n);
-    let workers = threads().min(count);
+    let workers = threads.min(count);
     if workers <= 1 {
         return (0..count).map(|k| f(k, range(k))).collect();
     }

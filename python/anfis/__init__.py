@@ -15,7 +15,9 @@ IEC 61131-7 FCL), and generate C99 or ``no_std`` Rust firmware sources.
 >>> bool(np.sqrt(np.mean((fis.evalfis(X) - y) ** 2)) < 0.1)
 True
 
-``anfis.ANFISRegressor`` is the scikit-learn estimator (needs scikit-learn).
+``anfis.ANFISRegressor`` is the scikit-learn estimator (needs scikit-learn);
+``anfis.tune`` is ``anfis tune``'s closed-loop tuning, its flights flown here or by any
+executor (``anfis.ray_executor()`` for a Ray cluster).
 """
 
 from __future__ import annotations
@@ -26,8 +28,18 @@ import numpy as np
 
 from . import _anfis
 from ._anfis import DEFAULTS, Fis, __version__, read
+from ._tune import ray_executor, tune
 
-__all__ = ["ANFISRegressor", "DEFAULTS", "Fis", "read", "train", "__version__"]
+__all__ = [
+    "ANFISRegressor",
+    "DEFAULTS",
+    "Fis",
+    "ray_executor",
+    "read",
+    "train",
+    "tune",
+    "__version__",
+]
 
 _D = DEFAULTS
 

@@ -3,13 +3,15 @@
 //! message comes from `anfis`, `anfis-codegen` and the study's codegen bridge; this crate
 //! converts values and errors, releases the GIL around heavy work and keeps panics from
 //! crossing into the interpreter. The Python package `anfis` (`python/anfis/`) re-exports
-//! it and adds `train`'s keyword defaults and the scikit-learn estimator.
+//! it and adds `train`'s keyword defaults, the scikit-learn estimator, `tune` and the Ray
+//! executor.
 
 mod arrays;
 mod describe;
 mod errors;
 mod fis;
 mod train;
+mod tune;
 
 use pyo3::prelude::*;
 
@@ -25,6 +27,8 @@ fn _anfis(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<fis::PyFis>()?;
     m.add_function(wrap_pyfunction!(train::_train, m)?)?;
     m.add_function(wrap_pyfunction!(train::read, m)?)?;
+    m.add_function(wrap_pyfunction!(tune::_tune, m)?)?;
+    m.add_function(wrap_pyfunction!(tune::_tune_batch, m)?)?;
     m.add_function(wrap_pyfunction!(_panic, m)?)?;
     m.add("DEFAULTS", train::defaults(m.py())?)?;
     m.add("__version__", anfis::VERSION)?;

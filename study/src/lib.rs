@@ -14,23 +14,21 @@
 #![forbid(unsafe_code)]
 #![warn(missing_docs)]
 
-pub mod cases;
 pub mod claims;
 pub mod contenders;
-pub mod controllers;
 pub mod criteria;
 pub mod error;
 pub mod flight;
 pub mod logpipeline;
-pub mod models;
 pub mod pipeline;
 pub mod report;
-pub mod sets;
 pub mod simulate;
-pub mod surface;
 pub mod thesis;
-pub mod tune;
 pub mod verdict;
 pub mod verify;
+
+// Tuning and what it flies are their own crate, which the Python package uses without
+// the study; these are the study's names for them.
+pub use anfis_tune::{cases, controllers, models, sets, surface, tune};
 
 pub use error::{Error, Result, VerificationFailed};

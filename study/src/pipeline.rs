@@ -251,12 +251,13 @@ pub fn run(
             &sweep.plant,
             &Filtering::from(&imitation.filter),
             None,
+            None,
             &mut |_| {},
         )?;
         write_pd(&models_dir, &pd, tc)?;
         finish("tune-pd", t, tuned_detail("PID", &pd.run), &mut stages);
         let t = Instant::now();
-        let an = tune_anfis(tc, &sweep.plant, &imitation, None, &mut |_| {})?;
+        let an = tune_anfis(tc, &sweep.plant, &imitation, None, None, &mut |_| {})?;
         write_anfis(&models_dir, SHIPPED, &imitation, &an, tc)?;
         finish("tune-anfis", t, tuned_detail("ANFIS", &an.run), &mut stages);
         tuning = Some(Tuning {

@@ -51,14 +51,19 @@ impl Format {
 /// Reads a model from JSON (`.json`), MATLAB .fis (`.fis`), IEC 61131-7 FCL (`.fcl`) or
 /// fuzzylite FLL (`.fll`) — by extension, else by content.
 pub fn read_model(path: &Path) -> Result<model::Model> {
+    parse_model(path, &read_text(path)?)
+}
+
+/// [`read_model`] of a file's text already read (`path` chooses the format by its
+/// extension, as there, and names the file in errors).
+pub fn parse_model(path: &Path, text: &str) -> Result<model::Model> {
     let ext = |x: &str| path.extension().is_some_and(|e| e.eq_ignore_ascii_case(x));
     let is_fis = ext("fis");
-    let text = read_text(path)?;
     let start = text.trim_start();
     let other = if ext("fcl") || start.starts_with("FUNCTION_BLOCK") {
-        Some(fcl::parse(path, &text)?)
+        Some(fcl::parse(path, text)?)
     } else if ext("fll") || start.starts_with("Engine:") {
-        Some(fll::parse(path, &text)?)
+        Some(fll::parse(path, text)?)
     } else {
         None
     };
@@ -70,14 +75,14 @@ pub fn read_model(path: &Path) -> Result<model::Model> {
         });
     }
     if is_fis || text.trim_start().starts_with('[') {
-        let (fis, warnings) = fis_text::parse_with_warnings(path, &text)?;
+        let (fis, warnings) = fis_text::parse_with_warnings(path, text)?;
         return Ok(model::Model {
             fis,
             provenance: None,
             warnings,
         });
     }
-    model::parse(path, &text)
+    model::parse(path, text)
 }
 
 /// Convenience: just the system.

@@ -20,10 +20,7 @@ use faer::Mat;
 use super::Dataset;
 use crate::cluster::{fcm, subclust, FcmOptions, SubclustOptions};
 use crate::error::{Error, Result};
-use crate::fis::{
-    AndMethod, Connective, Consequent, Defuzz, Fis, Input, InputMf, Mf, MfKind, OrMethod, Output,
-    OutputMf, Rule,
-};
+use crate::fis::{Connective, Consequent, Fis, Input, InputMf, Mf, MfKind, OutputMf, Rule};
 
 /// [X y] row-major.
 fn joined(data: &Dataset) -> Vec<f64> {
@@ -141,19 +138,7 @@ fn from_clusters(
             connective: Connective::And,
         })
         .collect();
-    Fis::new(
-        "anfis".into(),
-        inputs,
-        Output {
-            name: data.target.clone(),
-            range: out,
-            mfs: out_mfs,
-        },
-        rules,
-        AndMethod::Prod,
-        OrMethod::ProbOr,
-        Defuzz::WtAver,
-    )
+    super::genfis::sugeno(data, inputs, out, out_mfs, rules)
 }
 
 /// MATLAB's `genfis2`: subtractive clustering of [X y] with `opts` (radii and bounds per
@@ -225,28 +210,19 @@ pub fn one_rule(data: &Dataset, order: super::Order) -> Result<Fis> {
             }
         })
         .collect();
-    Fis::new(
-        "anfis".into(),
-        inputs,
-        Output {
-            name: data.target.clone(),
-            range: span(&data.y),
-            mfs: vec![OutputMf {
-                name: "out1mf1".into(),
-                consequent: match order {
-                    super::Order::First => Consequent::Linear(vec![0.0; d + 1]),
-                    super::Order::Zero => Consequent::Constant(0.0),
-                },
-            }],
-        },
-        vec![Rule {
-            antecedent: vec![1; d],
-            consequents: vec![1],
-            weight: 1.0,
-            connective: Connective::And,
-        }],
-        AndMethod::Prod,
-        OrMethod::ProbOr,
-        Defuzz::WtAver,
-    )
+    let consequent = match order {
+        super::Order::First => Consequent::Linear(vec![0.0; d + 1]),
+        super::Order::Zero => Consequent::Constant(0.0),
+    };
+    let rule = Rule {
+        antecedent: vec![1; d],
+        consequents: vec![1],
+        weight: 1.0,
+        connective: Connective::And,
+    };
+    let out = OutputMf {
+        name: "out1mf1".into(),
+        consequent,
+    };
+    super::genfis::sugeno(data, inputs, span(&data.y), vec![out], vec![rule])
 }

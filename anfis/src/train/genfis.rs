@@ -139,13 +139,25 @@ pub fn genfis1(data: &Dataset, mfs: &[usize], kinds: &[MfKind], order: Order) ->
             },
         })
         .collect();
+    sugeno(data, inputs, [ylo, yhi], out_mfs, rules)
+}
+
+/// An initial system as MATLAB's genfis functions make it: Sugeno with product AND,
+/// probabilistic OR and the weighted average, its output named after `data`'s target.
+pub(super) fn sugeno(
+    data: &Dataset,
+    inputs: Vec<Input>,
+    range: [f64; 2],
+    mfs: Vec<OutputMf>,
+    rules: Vec<Rule>,
+) -> Result<Fis> {
     Fis::new(
         "anfis".into(),
         inputs,
         Output {
             name: data.target.clone(),
-            range: [ylo, yhi],
-            mfs: out_mfs,
+            range,
+            mfs,
         },
         rules,
         AndMethod::Prod,

@@ -1,9 +1,7 @@
-//! `anfis tune`.
+//! `anfis tune`: flags → a [`TuneJob`] → its run, with a progress bar.
 
-use anfis_flight::control::Filtering;
 use anfis_flight::quad::Plant;
-use anfis_study::models::{ControllerKind as TuneKind, ControllerModels, SHIPPED};
-use anfis_study::tune::{self, TuneConfig};
+use anfis_study::tune::{self, TuneJob};
 
 use crate::args::TuneArgs;
 use crate::progress;
@@ -12,47 +10,28 @@ pub fn run(a: TuneArgs) -> anyhow::Result<()> {
     if a.budget_s.is_some_and(|b| !(b.is_finite() && b > 0.0)) {
         return Err(anfis::Error::flag("--budget-s", "must be a number of seconds > 0").into());
     }
-    let plant = Plant::default();
-    let cfg = TuneConfig::load(&a.config, &plant)?;
-    let models = match (a.controller, ControllerModels::load(&a.models)) {
-        (_, Ok(m)) => Some(m),
-        (TuneKind::Pd, Err(_)) => None,
-        (TuneKind::Anfis, Err(e)) => return Err(e.into()),
+    let job = TuneJob {
+        controller: a.controller,
+        config: &a.config,
+        models: &a.models,
+        out_dir: &a.out_dir,
+        plant: Plant::default(),
+        budget_s: a.budget_s,
     };
+    let loaded = job.load()?;
     // The bar's length grows when an extra round runs.
-    let generations = match a.controller {
-        TuneKind::Anfis => {
-            cfg.raw.anfis_scale_search.generations + cfg.raw.anfis_search.generations
-        }
-        TuneKind::Pd => 2 * cfg.raw.pd_search.generations,
-    };
+    let generations = job.planned_generations(&loaded.cfg);
     let pb = progress::bar(generations as u64, a.quiet || a.json, "tune");
     let mut report = |p: &tune::Progress| {
         pb.set_length(p.generations as u64);
         pb.set_position(p.generation as u64);
         pb.set_message(format!("best cost {:.4} σ {:.3}", p.best, p.sigma));
     };
-    let (run, files) = match (a.controller, &models) {
-        (TuneKind::Anfis, Some(m)) => {
-            let t = tune::tune_anfis(&cfg, &plant, m, a.budget_s, &mut report)?;
-            let files = tune::write_anfis(&a.out_dir, SHIPPED, m, &t, &cfg)?;
-            (t.run, files)
-        }
-        (TuneKind::Pd, m) => {
-            // The PID computes ė as the models' data did, or as the thesis's Simulink PD.
-            let filtering = m
-                .as_ref()
-                .map_or(Filtering::THESIS, |m| Filtering::from(&m.filter));
-            let t = tune::tune_pd(&cfg, &plant, &filtering, a.budget_s, &mut report)?;
-            let files = tune::write_pd(&a.out_dir, &t, &cfg)?;
-            (t.run, files)
-        }
-        (TuneKind::Anfis, None) => unreachable!("loaded above"),
-    };
+    let outcome = job.run(&loaded, None, &mut report)?;
     pb.finish_and_clear();
+    let run = &outcome.run;
     if a.json {
-        let s = tune::TuneSummary::new(&run, files);
-        crate::out::outln!("{}", serde_json::to_string_pretty(&s)?);
+        crate::out::outln!("{}", serde_json::to_string_pretty(&outcome.summary())?);
     } else if !a.quiet {
         let lost = run.rounds.last().map_or(0, |r| r.validation_lost);
         crate::out::noteln!(
@@ -62,7 +41,7 @@ pub fn run(a: TuneArgs) -> anyhow::Result<()> {
             run.stop,
             run.start_cost,
             run.best_cost,
-            cfg.set.len(),
+            outcome.start_flights,
             run.set.len(),
             run.rounds.last().map_or(0, |r| r.validation_flights),
             a.out_dir.display()

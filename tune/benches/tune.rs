@@ -8,8 +8,8 @@ use std::path::Path;
 
 use anfis_flight::control::Filtering;
 use anfis_flight::quad::Plant;
-use anfis_study::models::ControllerModels;
-use anfis_study::tune::{tune_anfis, tune_pd, CheckedTune, TuneConfig};
+use anfis_tune::models::ControllerModels;
+use anfis_tune::tune::{tune_anfis, tune_pd, CheckedTune, TuneConfig};
 use criterion::{criterion_group, criterion_main, Criterion, Throughput};
 
 fn config(plant: &Plant, pd: usize, scale: usize) -> CheckedTune {
@@ -35,23 +35,23 @@ fn tuning(c: &mut Criterion) {
 
     let pd = config(&plant, 1, 1);
     let filtering = Filtering::from(&models.filter);
-    let flights = tune_pd(&pd, &plant, &filtering, None, &mut |_| {})
+    let flights = tune_pd(&pd, &plant, &filtering, None, None, &mut |_| {})
         .unwrap()
         .run
         .flights_flown;
     g.throughput(Throughput::Elements(flights as u64));
     g.bench_function("pd_16_flights", |b| {
-        b.iter(|| tune_pd(&pd, &plant, &filtering, None, &mut |_| {}).unwrap())
+        b.iter(|| tune_pd(&pd, &plant, &filtering, None, None, &mut |_| {}).unwrap())
     });
 
     let anfis = config(&plant, 1, 1);
-    let flights = tune_anfis(&anfis, &plant, &models, None, &mut |_| {})
+    let flights = tune_anfis(&anfis, &plant, &models, None, None, &mut |_| {})
         .unwrap()
         .run
         .flights_flown;
     g.throughput(Throughput::Elements(flights as u64));
     g.bench_function("anfis_16_flights", |b| {
-        b.iter(|| tune_anfis(&anfis, &plant, &models, None, &mut |_| {}).unwrap())
+        b.iter(|| tune_anfis(&anfis, &plant, &models, None, None, &mut |_| {}).unwrap())
     });
     g.finish();
 }

@@ -18,7 +18,8 @@ use super::config::CheckedTune;
 use super::monotone::{Monotone, COORDINATES, MFS};
 use super::pd::start_ki;
 use super::rounds::{run_rounds, Stage, TuneRun};
-use super::search::{Arena, Candidate, Progress};
+use super::search::{Arena, Candidate, Progress, Space};
+use super::task::Executor;
 use crate::controllers::AnfisController;
 use crate::models::ControllerModels;
 use crate::sets::SetFlight;
@@ -115,11 +116,14 @@ impl<'a> Surface<'a> {
     }
 }
 
-/// The ANFIS point (see the module's doc).
-struct AnfisSpace<'a> {
+/// The ANFIS models' search space (see the module's doc).
+pub struct AnfisSpace<'a> {
     surfaces: [Surface<'a>; 2],
     levels: [f64; 2],
     with_ki: bool,
+    cfg: &'a CheckedTune,
+    plant: &'a Plant,
+    filter: anfis_flight::control::FilterSettings,
 }
 
 /// A decoded point.
@@ -130,12 +134,47 @@ struct Decoded {
     ki: Option<Integral>,
 }
 
-impl AnfisSpace<'_> {
+impl<'a> AnfisSpace<'a> {
+    /// The space of `models` under `cfg` on `plant`: both models' monotone starts and
+    /// their hover levels.
+    pub fn new(
+        cfg: &'a CheckedTune,
+        plant: &'a Plant,
+        models: &'a ControllerModels,
+    ) -> anfis::Result<AnfisSpace<'a>> {
+        let surfaces = [
+            Surface::new(&models.altitude.fis, MAX_ALTITUDE_ERROR_M)?,
+            Surface::new(&models.attitude.fis, MAX_TILT_DEG.to_radians())?,
+        ];
+        let attitude_level = models
+            .attitude
+            .provenance
+            .as_ref()
+            .and_then(|p| p.axis_gains)
+            .map(|g| g.level);
+        let levels = [
+            surfaces[0].fis(None)?.eval(&[0.0, 0.0]),
+            match attitude_level {
+                Some(l) => l,
+                None => surfaces[1].fis(None)?.eval(&[0.0, 0.0]),
+            },
+        ];
+        Ok(AnfisSpace {
+            surfaces,
+            levels,
+            with_ki: cfg.raw.z_integral_limit > 0.0,
+            cfg,
+            plant,
+            filter: models.filter,
+        })
+    }
+
     fn globals(&self) -> usize {
         GLOBALS + self.with_ki as usize
     }
 
-    fn decode(&self, x: &[f64], cfg: &CheckedTune, plant: &Plant) -> anfis::Result<Decoded> {
+    fn decode(&self, x: &[f64]) -> anfis::Result<Decoded> {
+        let (cfg, plant) = (self.cfg, self.plant);
         let g = self.globals();
         let (da, dt) = if x.len() > g {
             (
@@ -172,6 +211,20 @@ impl AnfisSpace<'_> {
             gains,
             ki,
         })
+    }
+}
+
+impl Space for AnfisSpace<'_> {
+    fn candidate(&self, x: &[f64]) -> Box<dyn Candidate + '_> {
+        let c = self.decode(x).and_then(|d| {
+            let [p, t, y] = d.gains.apply(&d.attitude)?;
+            Ok(AnfisCandidate {
+                models: [d.altitude, p, t, y],
+                ki: d.ki,
+                filter: self.filter,
+            })
+        });
+        Box::new(c)
     }
 }
 
@@ -234,53 +287,25 @@ fn start_point(models: &ControllerModels, with_ki: bool) -> anfis::Result<Vec<f6
 
 /// Tunes the ANFIS models on `plant` in rounds ([`super::rounds`]): first the input and
 /// output gains of both monotone models (and U₁'s integral gain), then those together
-/// with every free parameter of both surfaces.
+/// with every free parameter of both surfaces; the flights flown by `executor` (this
+/// process's threads when `None`).
 pub fn tune_anfis(
     cfg: &CheckedTune,
     plant: &Plant,
     models: &ControllerModels,
     budget_s: Option<f64>,
+    executor: Option<&dyn Executor>,
     progress: &mut dyn FnMut(&Progress),
 ) -> anfis::Result<TunedAnfis> {
-    let with_ki = cfg.raw.z_integral_limit > 0.0;
-    let surfaces = [
-        Surface::new(&models.altitude.fis, MAX_ALTITUDE_ERROR_M)?,
-        Surface::new(&models.attitude.fis, MAX_TILT_DEG.to_radians())?,
-    ];
-    let attitude_level = models
-        .attitude
-        .provenance
-        .as_ref()
-        .and_then(|p| p.axis_gains)
-        .map(|g| g.level);
-    let levels = [
-        surfaces[0].fis(None)?.eval(&[0.0, 0.0]),
-        match attitude_level {
-            Some(l) => l,
-            None => surfaces[1].fis(None)?.eval(&[0.0, 0.0]),
-        },
-    ];
-    let space = AnfisSpace {
-        surfaces,
-        levels,
-        with_ki,
-    };
-    let x0 = start_point(models, with_ki)?;
+    let space = AnfisSpace::new(cfg, plant, models)?;
+    let x0 = start_point(models, space.with_ki)?;
     let sim = cfg.sim(models.filter.sample_time);
-    let filter = models.filter;
-    let prepare = |x: &[f64]| -> anfis::Result<AnfisCandidate> {
-        let d = space.decode(x, cfg, plant)?;
-        let [p, t, y] = d.gains.apply(&d.attitude)?;
-        Ok(AnfisCandidate {
-            models: [d.altitude, p, t, y],
-            ki: d.ki,
-            filter,
-        })
-    };
     let arena = Arena {
         plant,
         sim: &sim,
         cost: &cfg.raw.cost,
+        space: &space,
+        executor,
     };
     let g = space.globals();
     let stages = [
@@ -295,8 +320,8 @@ pub fn tune_anfis(
             dims: g + 2 * COORDINATES,
         },
     ];
-    let run = run_rounds(cfg, &arena, &stages, x0, prepare, budget_s, progress)?;
-    let d = space.decode(&run.best, cfg, plant)?;
+    let run = run_rounds(cfg, &arena, &stages, x0, budget_s, progress)?;
+    let d = space.decode(&run.best)?;
     Ok(TunedAnfis {
         altitude: d.altitude,
         attitude: d.attitude,

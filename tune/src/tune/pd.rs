@@ -6,7 +6,8 @@ use anfis_flight::quad::{Controller, Plant};
 
 use super::config::CheckedTune;
 use super::rounds::{run_rounds, Stage, TuneRun};
-use super::search::{Arena, Candidate, Progress};
+use super::search::{Arena, Candidate, Progress, Space};
+use super::task::Executor;
 use crate::sets::SetFlight;
 
 /// A PID ready to fly a set: its gains, the nominal airframe its feed-forward believes,
@@ -74,52 +75,90 @@ pub(super) fn start_ki(kp: f64) -> f64 {
     kp.max(1e-3)
 }
 
+/// The PID's search space: a point's gains from the configuration's start.
+pub struct PdSpace<'a> {
+    start: PdSet,
+    cfg: &'a CheckedTune,
+    plant: &'a Plant,
+    filtering: &'a Filtering,
+}
+
+impl<'a> PdSpace<'a> {
+    /// The space of `cfg`'s PID on `plant` with `filtering`; its start gains must be > 0.
+    pub fn new(
+        cfg: &'a CheckedTune,
+        plant: &'a Plant,
+        filtering: &'a Filtering,
+    ) -> anfis::Result<PdSpace<'a>> {
+        let start = cfg.pd_start;
+        if start.loops().iter().any(|l| l.kp <= 0.0 || l.kd <= 0.0) {
+            return Err(anfis::Error::at(
+                "pd_start",
+                "tuning works on ln Kp and ln Kd: every start gain must be > 0",
+            ));
+        }
+        Ok(PdSpace {
+            start,
+            cfg,
+            plant,
+            filtering,
+        })
+    }
+
+    fn with_ki(&self) -> bool {
+        self.cfg.raw.z_integral_limit > 0.0
+    }
+
+    /// The start point.
+    fn x0(&self) -> Vec<f64> {
+        pd_point(&self.start, self.with_ki(), start_ki(self.start.z.kp))
+    }
+
+    /// The gains of point `x`.
+    fn gains(&self, x: &[f64]) -> PdSet {
+        pd_gains(x, &self.start, |ki| self.cfg.z_integral(self.plant, ki))
+    }
+}
+
+impl Space for PdSpace<'_> {
+    fn candidate(&self, x: &[f64]) -> Box<dyn Candidate + '_> {
+        Box::new(PdCandidate {
+            gains: self.gains(x),
+            plant: self.plant,
+            filtering: self.filtering,
+        })
+    }
+}
+
 /// Tunes the PID on `plant` (the nominal airframe; each flight perturbs it): two rounds
-/// of `pd_search` and the extra ones ([`super::rounds`]), as many as the ANFIS tuner's.
+/// of `pd_search` and the extra ones ([`super::rounds`]), as many as the ANFIS tuner's;
+/// the flights flown by `executor` (this process's threads when `None`).
 pub fn tune_pd(
     cfg: &CheckedTune,
     plant: &Plant,
     filtering: &Filtering,
     budget_s: Option<f64>,
+    executor: Option<&dyn Executor>,
     progress: &mut dyn FnMut(&Progress),
 ) -> anfis::Result<TunedPd> {
-    let with_ki = cfg.raw.z_integral_limit > 0.0;
-    let start = cfg.pd_start;
-    if start.loops().iter().any(|l| l.kp <= 0.0 || l.kd <= 0.0) {
-        return Err(anfis::Error::at(
-            "pd_start",
-            "tuning works on ln Kp and ln Kd: every start gain must be > 0",
-        ));
-    }
-    let x0 = pd_point(&start, with_ki, start_ki(start.z.kp));
+    let space = PdSpace::new(cfg, plant, filtering)?;
+    let x0 = space.x0();
     let sim = cfg.sim(filtering.sample_time);
-    let integral = |ki: f64| cfg.z_integral(plant, ki);
-    let prepare = |x: &[f64]| PdCandidate {
-        gains: pd_gains(x, &start, integral),
-        plant,
-        filtering,
-    };
     let arena = Arena {
         plant,
         sim: &sim,
         cost: &cfg.raw.cost,
+        space: &space,
+        executor,
     };
     let stage = Stage {
         name: "pd",
         search: &cfg.raw.pd_search,
         dims: x0.len(),
     };
-    let run = run_rounds(
-        cfg,
-        &arena,
-        &[stage, stage],
-        x0,
-        prepare,
-        budget_s,
-        progress,
-    )?;
+    let run = run_rounds(cfg, &arena, &[stage, stage], x0, budget_s, progress)?;
     Ok(TunedPd {
-        gains: pd_gains(&run.best, &start, integral),
+        gains: space.gains(&run.best),
         run,
     })
 }

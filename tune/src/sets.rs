@@ -81,7 +81,8 @@ pub struct SetSpec {
 }
 
 /// One flight of a set.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct SetFlight {
     /// `robust-12`, `tune-3`, …
     pub name: String,

@@ -11,12 +11,21 @@ use serde::{Deserialize, Serialize};
 
 use super::config::{CostSpec, SearchSpec};
 use super::cost::{flight_cost, set_cost, FlightCost};
+use super::task::{Executor, Task};
 use crate::sets::SetFlight;
 
 /// A point of the search made ready to fly: it builds its controller for each flight.
 pub trait Candidate: Sync {
     /// The controller for flight `f`.
     fn controller(&self, f: &SetFlight) -> Box<dyn Controller + '_>;
+}
+
+/// A tuner's search space: what a point of the optimizer's coordinates flies as. Built
+/// from the tuning run's inputs alone, so a worker elsewhere builds the same one
+/// ([`super::batch::Context`]).
+pub trait Space: Sync {
+    /// The candidate of point `x`.
+    fn candidate(&self, x: &[f64]) -> Box<dyn Candidate + '_>;
 }
 
 /// What a tuning run reports after each generation.
@@ -42,7 +51,8 @@ pub enum Stop {
     Budget,
 }
 
-/// What the optimizer flies: a set, priced by a cost, at a step.
+/// What the optimizer flies: a set, priced by a cost, at a step, the points of a search
+/// space, flown by an executor (this process's threads when none is given).
 #[derive(Clone, Copy)]
 pub struct Arena<'a> {
     /// The nominal airframe (each flight perturbs it).
@@ -51,37 +61,82 @@ pub struct Arena<'a> {
     pub sim: &'a SimConfig,
     /// The cost of a flight and of a set.
     pub cost: &'a CostSpec,
+    /// What a point flies as.
+    pub space: &'a dyn Space,
+    /// Who flies the tasks (`None`: [`Arena::fly_tasks`] on every core).
+    pub executor: Option<&'a dyn Executor>,
 }
 
 impl Arena<'_> {
-    /// Every candidate flown on every flight of `set` (in parallel, reduced in order):
-    /// `out[p][f]`.
-    pub fn fly_all<P: Candidate>(
+    /// Every point flown on every flight of `set`: `out[p][f]`. One task per (point,
+    /// flight), points outer; whoever flies them, the costs come back in task order.
+    pub fn fly_all(
         &self,
-        candidates: &[P],
+        points: &[Vec<f64>],
         set: &[SetFlight],
     ) -> anfis::Result<Vec<Vec<FlightCost>>> {
-        let nf = set.len();
-        let per = anfis::par::map_chunks(candidates.len() * nf, 1, |k, _| {
-            let (p, f) = (k / nf, k % nf);
-            let mut c = candidates[p].controller(&set[f]);
-            flight_cost(self.cost, self.plant, self.sim, &set[f], c.as_mut())
-        });
-        let mut out: Vec<Vec<FlightCost>> = vec![Vec::with_capacity(nf); candidates.len()];
-        for (k, j) in per.into_iter().enumerate() {
-            out[k / nf].push(j?);
+        let tasks: Vec<Task> = points
+            .iter()
+            .enumerate()
+            .flat_map(|(p, x)| {
+                set.iter().map(move |f| Task {
+                    candidate: p,
+                    point: x.clone(),
+                    flight: f.clone(),
+                })
+            })
+            .collect();
+        let n = tasks.len();
+        let costs = match self.executor {
+            Some(e) => e.run(tasks)?,
+            None => self.fly_tasks(&tasks, anfis::par::threads())?,
+        };
+        if costs.len() != n {
+            return Err(anfis::Error::at(
+                "executor",
+                format!("returned {} costs for {n} tasks", costs.len()),
+            ));
         }
-        Ok(out)
+        Ok(costs
+            .chunks(set.len().max(1))
+            .map(<[FlightCost]>::to_vec)
+            .collect())
     }
 
-    /// The set cost of each candidate on `set`.
-    fn set_costs<P: Candidate>(
-        &self,
-        candidates: &[P],
-        set: &[SetFlight],
-    ) -> anfis::Result<Vec<f64>> {
+    /// The cost of each task, on `threads` threads (the result does not depend on how
+    /// many): each distinct point is made a candidate once, then every task flies on its
+    /// own. What every executor ends in, in this process or another.
+    pub fn fly_tasks(&self, tasks: &[Task], threads: usize) -> anfis::Result<Vec<FlightCost>> {
+        let mut made: Vec<(usize, Box<dyn Candidate + '_>)> = Vec::new();
+        let mut which = Vec::with_capacity(tasks.len());
+        for t in tasks {
+            let k = match made.iter().position(|(c, _)| *c == t.candidate) {
+                Some(k) => k,
+                None => {
+                    made.push((t.candidate, self.space.candidate(&t.point)));
+                    made.len() - 1
+                }
+            };
+            which.push(k);
+        }
+        anfis::par::map_chunks_on(threads, tasks.len(), 1, |k, _| {
+            let t = &tasks[k];
+            let mut c = made[which[k]].1.controller(&t.flight);
+            flight_cost(self.cost, self.plant, self.sim, &t.flight, c.as_mut()).map_err(|e| {
+                anfis::Error::at(
+                    format!("candidate {} flight {}", t.candidate, t.flight.name),
+                    e.to_string(),
+                )
+            })
+        })
+        .into_iter()
+        .collect()
+    }
+
+    /// The set cost of each point on `set`.
+    fn set_costs(&self, points: &[Vec<f64>], set: &[SetFlight]) -> anfis::Result<Vec<f64>> {
         Ok(self
-            .fly_all(candidates, set)?
+            .fly_all(points, set)?
             .iter()
             .map(|fs| set_cost(self.cost, &fs.iter().map(|f| f.cost).collect::<Vec<_>>()))
             .collect())
@@ -106,21 +161,19 @@ pub struct StageRun {
 }
 
 /// Minimizes the set cost of `set` over the coordinates from `x0` (scaled so σ is the
-/// same everywhere): `prepare` turns a point into what its controllers need (once per
-/// point). Candidates × flights run in parallel; the result does not depend on the
-/// thread count. Stops early, between generations, once `deadline` has passed.
-#[allow(clippy::too_many_arguments)]
-pub fn optimize<P: Candidate, F: Fn(&[f64]) -> P>(
+/// same everywhere), the arena's space turning each point into a candidate. Candidates ×
+/// flights are flown by the arena's executor; the result does not depend on the thread
+/// or worker count. Stops early, between generations, once `deadline` has passed.
+pub fn optimize(
     arena: &Arena,
     set: &[SetFlight],
     search: &SearchSpec,
     seed: u64,
     x0: Vec<f64>,
-    prepare: &F,
     deadline: Option<Instant>,
     progress: &mut dyn FnMut(usize, f64, f64),
 ) -> anfis::Result<StageRun> {
-    let start_cost = arena.set_costs(&[prepare(&x0)], set)?[0];
+    let start_cost = arena.set_costs(std::slice::from_ref(&x0), set)?[0];
     let mut es = Cmaes::new(x0.clone(), search.sigma, search.population, seed)?;
     let (mut best, mut best_cost) = (x0, start_cost);
     let mut curve = Vec::with_capacity(search.generations);
@@ -132,8 +185,7 @@ pub fn optimize<P: Candidate, F: Fn(&[f64]) -> P>(
             break;
         }
         let points = es.ask().to_vec();
-        let prepared: Vec<P> = points.iter().map(|x| prepare(x)).collect();
-        let costs = arena.set_costs(&prepared, set)?;
+        let costs = arena.set_costs(&points, set)?;
         flown += points.len() * set.len();
         es.tell(&costs)?;
         if let Some((f, x)) = es.best() {

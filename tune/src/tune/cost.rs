@@ -10,7 +10,8 @@ use super::config::CostSpec;
 use crate::sets::SetFlight;
 
 /// One flown flight's cost, and whether it was lost.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct FlightCost {
     /// Its cost (finite: a flight whose terms overflow costs ten lost flights).
     pub cost: f64,

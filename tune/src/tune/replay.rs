@@ -12,7 +12,7 @@ use super::config::CheckedTune;
 use super::cost::set_cost;
 use super::files::RunFile;
 use super::pd::PdCandidate;
-use super::search::{Arena, Candidate};
+use super::search::{Arena, Candidate, Space};
 use crate::models::ControllerModels;
 use crate::sets::SetFlight;
 
@@ -24,16 +24,36 @@ impl Candidate for Shipped<'_> {
     }
 }
 
+/// A space of one point: the shipped controller, whatever the coordinates.
+struct Fixed<P>(P);
+
+struct Borrowed<'a, P>(&'a P);
+
+impl<P: Candidate> Candidate for Borrowed<'_, P> {
+    fn controller(&self, f: &SetFlight) -> Box<dyn Controller + '_> {
+        self.0.controller(f)
+    }
+}
+
+impl<P: Candidate> Space for Fixed<P> {
+    fn candidate(&self, _x: &[f64]) -> Box<dyn Candidate + '_> {
+        Box::new(Borrowed(&self.0))
+    }
+}
+
 fn replay<P: Candidate>(run: &RunFile, plant: &Plant, dt: f64, c: P) -> anfis::Result<f64> {
     let cfg: CheckedTune = run.config.clone().check(plant)?;
     let set = cfg.set_after(&run.rounds)?;
     let sim = cfg.sim(dt);
+    let space = Fixed(c);
     let arena = Arena {
         plant,
         sim: &sim,
         cost: &cfg.raw.cost,
+        space: &space,
+        executor: None,
     };
-    let costs: Vec<f64> = arena.fly_all(&[c], &set)?[0]
+    let costs: Vec<f64> = arena.fly_all(&[Vec::new()], &set)?[0]
         .iter()
         .map(|f| f.cost)
         .collect();

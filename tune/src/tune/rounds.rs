@@ -13,7 +13,7 @@ use std::time::{Duration, Instant};
 use serde::{Deserialize, Serialize};
 
 use super::config::{CheckedTune, SearchSpec};
-use super::search::{optimize, Arena, Candidate, Progress, Stop};
+use super::search::{optimize, Arena, Progress, Stop};
 use crate::sets::SetFlight;
 
 /// One stage of a tuner: a name, its optimizer and the length of its points (a point of
@@ -89,12 +89,11 @@ fn worst(draw: &[SetFlight], costs: &[super::cost::FlightCost], n: usize) -> Vec
 }
 
 /// Runs the rounds of `stages` (those with no generations are skipped) from `x0`.
-pub fn run_rounds<P: Candidate, F: Fn(&[f64]) -> P>(
+pub fn run_rounds(
     cfg: &CheckedTune,
     arena: &Arena,
     stages: &[Stage],
     x0: Vec<f64>,
-    prepare: F,
     budget_s: Option<f64>,
     progress: &mut dyn FnMut(&Progress),
 ) -> anfis::Result<TuneRun> {
@@ -142,7 +141,6 @@ pub fn run_rounds<P: Candidate, F: Fn(&[f64]) -> P>(
             stage.search,
             cfg.raw.seed.wrapping_add(k as u64),
             x,
-            &prepare,
             deadline,
             &mut |g, best, sigma| {
                 progress(&Progress {
@@ -160,7 +158,7 @@ pub fn run_rounds<P: Candidate, F: Fn(&[f64]) -> P>(
         curve.extend(&run.curve);
         flown += run.flights_flown;
         let draw = &cfg.validation[k];
-        let costs = arena.fly_all(&[prepare(&x)], draw)?.remove(0);
+        let costs = arena.fly_all(std::slice::from_ref(&x), draw)?.remove(0);
         flown += draw.len();
         let plain: Vec<f64> = costs.iter().map(|c| c.cost).collect();
         rounds.push(RoundRecord {
