@@ -20,5 +20,6 @@ pub mod flightlog;
 pub mod identify;
 pub mod logdata;
 pub mod metrics;
+pub mod px4_autotune;
 pub mod quad;
 pub mod sweep;
