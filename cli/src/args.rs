@@ -290,10 +290,10 @@ pub struct TrainArgs {
     /// Validation (checking) data CSV with the same columns.
     #[arg(long)]
     pub validation: Option<PathBuf>,
-    /// The initial structure: `auto` keeps MATLAB's grid of 5 MFs for at most 2 inputs with 10 rows per unknown, else picks one rule, a grid of 2-5 MFs or a subtractive clustering by held-out error (--validation, else 5-fold cross-validation) and the ridge; `grid`, `subclust`, `fcm` as asked. --mfs alone means a grid.
-    #[arg(long, value_parser = choice(&Structure::ALL), default_value = "auto")]
-    pub structure: Structure,
-    /// MFs per input of a grid: one count for all, or one per input (`7,6`) [default: 5, as MATLAB's genfis1].
+    /// The initial structure: `auto` keeps MATLAB's grid of 5 MFs for at most 2 inputs with 10 rows per unknown, else picks one rule, a grid of 2-5 MFs or a subtractive clustering by held-out error (--validation, else 5-fold cross-validation) and the ridge; `grid`, `subclust`, `fcm` as asked. --mfs alone means a grid [default: auto].
+    #[arg(long, value_parser = choice(&Structure::ALL), conflicts_with = "init_model")]
+    pub structure: Option<Structure>,
+    /// MFs per input of a grid (given alone, it asks for a grid): one count for all, or one per input (`7,6`) [a grid's default: 5, as MATLAB's genfis1].
     #[arg(long)]
     pub mfs: Option<String>,
     /// MF family for all inputs or per input (`gbell`, `gauss`, `gauss2`, `tri`, `trap`, `dsig`, `psig`, `pi`; `mf` suffix optional) [default: gbellmf].

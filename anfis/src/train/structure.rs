@@ -34,6 +34,11 @@ pub const ROWS_PER_UNKNOWN: usize = 10;
 /// Folds of the cross-validation when no validation data is given (scikit-learn's
 /// `KFold` default).
 pub const FOLDS: usize = 5;
+/// Most rows the search compares candidates on: past it, every k-th row (evenly spaced,
+/// so contiguous folds stay contiguous in time) — subtractive clustering is quadratic in
+/// the rows, and ≈ 20,000 rows took minutes to search. The chosen structure is then
+/// trained on every row.
+pub const SEARCH_ROWS: usize = 5_000;
 /// How much lower a more complex candidate's held-out RMSE must be to replace a simpler
 /// one: a fixed 1 %, in the spirit of the one-standard-error rule (Hastie, Tibshirani and
 /// Friedman, *The Elements of Statistical Learning*, §7.10) — differences smaller than
@@ -298,8 +303,9 @@ fn auto(data: &Dataset, validation: Option<&Dataset>, spec: &CheckedTrain) -> Re
             folds: Vec::new(),
         });
     }
+    let searched = thin(data);
     let (pairs, held_out) = match validation {
-        Some(v) => (vec![(data.clone(), v.clone())], HeldOut::Validation),
+        Some(v) => (vec![(searched.clone(), thin(v))], HeldOut::Validation),
         None => {
             if data.rows() < 2 {
                 return Err(Error::at(
@@ -308,7 +314,7 @@ fn auto(data: &Dataset, validation: Option<&Dataset>, spec: &CheckedTrain) -> Re
                 ));
             }
             (
-                folds(data, FOLDS.min(data.rows())),
+                folds(&searched, FOLDS.min(data.rows())),
                 HeldOut::CrossValidation,
             )
         }
@@ -382,6 +388,15 @@ fn auto(data: &Dataset, validation: Option<&Dataset>, spec: &CheckedTrain) -> Re
             _ => format!("{}-fold contiguous cross-validation of the training data", pairs.len()),
         }
     );
+    let why = if searched.rows() < data.rows() {
+        format!(
+            "{why}; compared on one row in {} of the {} ({SEARCH_ROWS} at most), the chosen structure trained on all",
+            data.rows().div_ceil(SEARCH_ROWS),
+            data.rows()
+        )
+    } else {
+        why
+    };
     let folds_used = (held_out == HeldOut::CrossValidation).then_some(pairs.len());
     Ok(Decided {
         init,
@@ -417,6 +432,16 @@ fn shapes(n: usize, order: Order) -> Vec<Shape> {
         v.extend(RADII.iter().rev().map(|&r| Shape::Subclust(r)));
     }
     v
+}
+
+/// `data`, or every k-th of its rows when it has more than [`SEARCH_ROWS`].
+fn thin(data: &Dataset) -> Dataset {
+    let k = data.rows().div_ceil(SEARCH_ROWS).max(1);
+    if k == 1 {
+        data.clone()
+    } else {
+        data.select(|j| j % k == 0)
+    }
 }
 
 /// `k` contiguous folds of `data`: (every other row, the fold's rows).
@@ -557,6 +582,19 @@ mod tests {
         let s = decide(&d, None, &spec).unwrap();
         assert_eq!(s.choice.chosen.structure, "one_rule", "{:?}", s.choice);
         assert_eq!(s.init.rules.len(), 1);
+    }
+
+    #[test]
+    fn a_long_series_is_searched_on_a_thinned_copy_and_trained_on_all() {
+        let spec = TrainSpec::default().check(3).unwrap();
+        let d = data(6_000, 3, |r| r[0] * r[1] + r[2]);
+        let s = decide(&d, None, &spec).unwrap();
+        assert!(
+            s.choice.why.contains("one row in 2 of the 6000"),
+            "{}",
+            s.choice.why
+        );
+        assert_eq!(s.folds.iter().map(|(_, h)| h.rows()).sum::<usize>(), 3_000);
     }
 
     #[test]

@@ -25,7 +25,7 @@ pub(super) fn default_name(out: &Path) -> String {
 fn spec(a: &TrainArgs) -> anfis::Result<TrainSpec> {
     let d = TrainSpec::default();
     Ok(TrainSpec {
-        structure: a.structure,
+        structure: a.structure.unwrap_or_default(),
         mfs: match &a.mfs {
             Some(t) => Some(
                 PerInput::parse("mfs", t, |s| s.parse().ok()).map_err(|e| e.as_flag(flag_of))?,
