@@ -67,6 +67,18 @@ def main():
               f"ratio {native[1] / native[2]:.2f}x")
         ray.init(num_cpus=2, include_dashboard=False, log_to_driver=False)
         print(f"Ray {ray.__version__}, {ray.cluster_resources().get('CPU')} CPUs")
+        # Warm-up, untimed: Ray starts its worker processes (each imports anfis) on first
+        # use; that start-up is paid once per cluster, not per tuning run.
+        warm = dict(cfg, flights=2, vertex_flights=0, duration=1.0,
+                    rounds={"validation_flights": 1, "add_worst": 0, "extra": 0})
+        for s in ("pd_search", "anfis_scale_search", "anfis_search"):
+            warm[s] = dict(cfg[s], generations=1)
+        warm_path = os.path.join(d, "warm.json")
+        with open(warm_path, "w") as f:
+            json.dump(warm, f)
+        anfis.tune(warm_path, controller=args.controller, models=models,
+                   out_dir=os.path.join(d, "warm"), executor=anfis.ray_executor(workers=2),
+                   quiet=True)
         ratios = []
         for rep in range(args.repeats):
             times = {}
