@@ -80,20 +80,25 @@ impl PyExecutor {
         anfis::Error::at("executor", message)
     }
 
-    /// The tasks dealt into batches like cards — batch j holds tasks j, j + m, j + 2m, …
-    /// of m batches — so each batch mixes every candidate and no batch is left holding
-    /// the slow ones; [`PyExecutor::run`] puts the costs back in task order.
-    fn batches(&self, tasks: &[Task]) -> Vec<Vec<Task>> {
+    /// The tasks dealt into m batches like cards, each candidate's deal starting one
+    /// batch further on — task k of candidate c goes to batch (k + c) mod m — so each
+    /// batch mixes every candidate and every flight, and no batch is left holding the
+    /// slow ones; with each task, where it went (batch, place), for putting the costs
+    /// back in task order.
+    fn batches(&self, tasks: &[Task]) -> (Vec<Vec<Task>>, Vec<(usize, usize)>) {
         let per = self
             .batch
             .unwrap_or_else(|| tasks.len().div_ceil(self.workers.max(1)))
             .max(1);
         let m = tasks.len().div_ceil(per).max(1);
         let mut out: Vec<Vec<Task>> = (0..m).map(|_| Vec::with_capacity(per)).collect();
+        let mut place = Vec::with_capacity(tasks.len());
         for (k, t) in tasks.iter().enumerate() {
-            out[k % m].push(t.clone());
+            let j = (k + t.candidate) % m;
+            place.push((j, out[j].len()));
+            out[j].push(t.clone());
         }
-        out
+        (out, place)
     }
 }
 
@@ -108,7 +113,7 @@ impl Executor for PyExecutor {
             if let Err(e) = py.check_signals() {
                 return Err(self.fail(e, "interrupted".into()));
             }
-            let batches = self.batches(&tasks);
+            let (batches, place) = self.batches(&tasks);
             let which = |k: usize| {
                 let b = &batches[k];
                 match (b.first(), b.last()) {
@@ -138,7 +143,7 @@ impl Executor for PyExecutor {
                 }
             };
             let m = batches.len();
-            let mut out: Vec<Option<FlightCost>> = vec![None; tasks.len()];
+            let mut back: Vec<Vec<FlightCost>> = Vec::with_capacity(m);
             for (j, r) in iter.enumerate() {
                 let text: String = match r.and_then(|v| v.extract()) {
                     Ok(t) => t,
@@ -154,14 +159,13 @@ impl Executor for PyExecutor {
                         format!("batch {j} came back with {} costs", costs.len()),
                     ));
                 }
-                for (i, c) in costs.into_iter().enumerate() {
-                    out[j + i * m] = Some(c);
-                }
+                back.push(costs);
             }
-            out.into_iter()
+            place
+                .iter()
                 .enumerate()
-                .map(|(k, c)| {
-                    c.ok_or_else(|| {
+                .map(|(k, &(j, i))| {
+                    back.get(j).and_then(|b| b.get(i)).copied().ok_or_else(|| {
                         anfis::Error::at("executor", format!("no cost came back for task {k}"))
                     })
                 })
