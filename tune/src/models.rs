@@ -93,6 +93,13 @@ impl ControllerModels {
         ControllerModels::new(altitude, attitude, paths)
     }
 
+    /// The pair from the texts of its two files (`paths` name them and choose the format).
+    pub fn parse(paths: [PathBuf; 2], texts: [&str; 2]) -> anfis::Result<ControllerModels> {
+        let altitude = anfis::format::parse_model(&paths[0], texts[0])?;
+        let attitude = anfis::format::parse_model(&paths[1], texts[1])?;
+        ControllerModels::new(altitude, attitude, paths)
+    }
+
     /// Checks a pair: two inputs each, the same input names, the same filter settings.
     pub fn new(
         altitude: Model,

@@ -189,22 +189,41 @@ fn build(shape: Shape, data: &Dataset, spec: &CheckedTrain) -> Result<Fis> {
     }
 }
 
-fn tried(shape: Shape, n: usize, fis: Option<&Fis>, ridge: f64) -> Tried {
+/// What a [`Tried`] records of a structure's own settings.
+enum Settings {
+    OneRule,
+    Grid(Vec<usize>),
+    Subclust(f64),
+    Fcm(usize),
+}
+
+impl Settings {
+    fn of(shape: Shape, n: usize) -> Settings {
+        match shape {
+            Shape::OneRule => Settings::OneRule,
+            Shape::Grid(m) => Settings::Grid(vec![m; n]),
+            Shape::Subclust(r) => Settings::Subclust(r),
+        }
+    }
+}
+
+fn tried(settings: Settings, fis: Option<&Fis>, ridge: f64) -> Tried {
     let rules = fis.map_or(0, |f| f.rules.len());
     let per = fis.map_or(0, |f| match f.output().mfs.first().map(|m| &m.consequent) {
         Some(crate::fis::Consequent::Linear(c)) => c.len(),
         _ => 1,
     });
-    let (structure, mfs, radius) = match shape {
-        Shape::OneRule => ("one_rule", None, None),
-        Shape::Grid(m) => ("grid", Some(vec![m; n]), None),
-        Shape::Subclust(r) => ("subclust", None, Some(r)),
+    let (structure, mfs, radius, clusters) = match settings {
+        Settings::OneRule => ("one_rule", None, None, None),
+        Settings::Grid(m) => ("grid", Some(m), None, None),
+        Settings::Subclust(r) => ("subclust", None, Some(r), None),
+        Settings::Fcm(k) => ("fcm", None, None, Some(k)),
     };
     Tried {
         structure: structure.into(),
         mfs,
         radius,
-        clusters: None,
+        clusters,
         rules,
         unknowns: rules * per,
         ridge,
@@ -249,20 +268,17 @@ pub fn decide(
         Plan::Given => Err(Error::at("init_model", "no system was given to start from")),
         Plan::Grid(mfs) => {
             let fis = genfis1(data, mfs, &spec.kinds, spec.order)?;
-            let mut t = tried(Shape::Grid(0), n, Some(&fis), spec.opts.ridge);
-            t.mfs = Some(mfs.clone());
+            let t = tried(Settings::Grid(mfs.clone()), Some(&fis), spec.opts.ridge);
             Ok(asked(fis, Structure::Grid, t))
         }
         Plan::Subclust(r) => {
             let fis = build(Shape::Subclust(*r), data, spec)?;
-            let t = tried(Shape::Subclust(*r), n, Some(&fis), spec.opts.ridge);
+            let t = tried(Settings::Subclust(*r), Some(&fis), spec.opts.ridge);
             Ok(asked(fis, Structure::Subclust, t))
         }
         Plan::Fcm(k) => {
             let fis = genfis3(data, &FcmOptions::matlab(*k))?;
-            let mut t = tried(Shape::OneRule, n, Some(&fis), spec.opts.ridge);
-            t.structure = "fcm".into();
-            t.clusters = Some(*k);
+            let t = tried(Settings::Fcm(*k), Some(&fis), spec.opts.ridge);
             Ok(asked(fis, Structure::Fcm, t))
         }
         Plan::Auto => auto(data, validation, spec),
@@ -281,8 +297,7 @@ fn auto(data: &Dataset, validation: Option<&Dataset>, spec: &CheckedTrain) -> Re
     if matlab_grid_is_sound(data, spec.order) {
         let mfs = vec![MATLAB_MFS; n];
         let fis = genfis1(data, &mfs, &spec.kinds, spec.order)?;
-        let mut chosen = tried(Shape::Grid(MATLAB_MFS), n, Some(&fis), spec.opts.ridge);
-        chosen.mfs = Some(mfs);
+        let chosen = tried(Settings::Grid(mfs), Some(&fis), spec.opts.ridge);
         let why = format!(
             "MATLAB's genfis1 default, kept: {n} input(s) (at most {SOUND_INPUTS}) and {} rows for {} unknowns (at least {ROWS_PER_UNKNOWN} per unknown)",
             data.rows(),
@@ -478,9 +493,11 @@ impl Search<'_> {
         for (fit, held) in self.pairs {
             let init = match build(shape, fit, self.spec) {
                 Ok(f) => f,
-                Err(e) => return skipped(tried(shape, n, None, ridge), e.to_string()),
+                Err(e) => {
+                    return skipped(tried(Settings::of(shape, n), None, ridge), e.to_string())
+                }
             };
-            let t = tried(shape, n, Some(&init), ridge);
+            let t = tried(Settings::of(shape, n), Some(&init), ridge);
             if t.unknowns > self.bound {
                 let why = format!("{} unknowns, more than {}", t.unknowns, self.bound);
                 return skipped(t, why);
@@ -492,7 +509,7 @@ impl Search<'_> {
                     return skipped(
                         record
                             .take()
-                            .unwrap_or_else(|| tried(shape, n, None, ridge)),
+                            .unwrap_or_else(|| tried(Settings::of(shape, n), None, ridge)),
                         e.to_string(),
                     )
                 }
@@ -507,7 +524,7 @@ impl Search<'_> {
             }
             rows += held.rows();
         }
-        let mut t = record.unwrap_or_else(|| tried(shape, n, None, ridge));
+        let mut t = record.unwrap_or_else(|| tried(Settings::of(shape, n), None, ridge));
         let best = sse.iter().enumerate().filter(|(_, s)| s.is_finite()).fold(
             None,
             |b: Option<(usize, f64)>, (k, &s)| match b {

@@ -66,17 +66,16 @@ impl Prepared {
             .map(|(k, _)| *k)
             .ok_or_else(|| anfis::Error::at("controller", "must be anfis or pd"))?;
         let plant = ctx.plant.clone().check()?;
-        let path = std::path::Path::new(&ctx.config.path);
-        let raw: TuneConfig = anfis::io::json::from_str(path, &ctx.config.text)?;
-        let cfg = raw.check(&plant).map_err(|e| e.in_file(path))?;
+        let cfg = TuneConfig::parse(
+            std::path::Path::new(&ctx.config.path),
+            &ctx.config.text,
+            &plant,
+        )?;
         let models = match &ctx.models {
-            Some([a, b]) => {
-                let read = |m: &ModelFile| {
-                    anfis::format::parse_model(std::path::Path::new(&m.path), &m.text)
-                };
-                let paths = [a.path.clone().into(), b.path.clone().into()];
-                Some(ControllerModels::new(read(a)?, read(b)?, paths)?)
-            }
+            Some([a, b]) => Some(ControllerModels::parse(
+                [a.path.clone().into(), b.path.clone().into()],
+                [&a.text, &b.text],
+            )?),
             None => None,
         };
         if kind == ControllerKind::Anfis && models.is_none() {

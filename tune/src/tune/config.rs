@@ -205,7 +205,12 @@ fn check_search(name: &str, s: &SearchSpec, least: usize) -> anfis::Result<()> {
 impl TuneConfig {
     /// Reads and checks a tuning file; errors name the file and the field.
     pub fn load(path: &std::path::Path, plant: &Plant) -> anfis::Result<CheckedTune> {
-        let raw: TuneConfig = anfis::io::json::read(path)?;
+        TuneConfig::parse(path, &anfis::io::read_text(path)?, plant)
+    }
+
+    /// [`TuneConfig::load`] of a file's text already read (`path` names it in errors).
+    pub fn parse(path: &std::path::Path, text: &str, plant: &Plant) -> anfis::Result<CheckedTune> {
+        let raw: TuneConfig = anfis::io::json::from_str(path, text)?;
         raw.check(plant).map_err(|e| e.in_file(path))
     }
 

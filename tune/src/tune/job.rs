@@ -73,20 +73,14 @@ impl TuneJob<'_> {
             ));
         }
         let text = anfis::io::read_text(self.config)?;
-        let raw: TuneConfig = anfis::io::json::from_str(self.config, &text)?;
-        let cfg = raw.check(&self.plant).map_err(|e| e.in_file(self.config))?;
+        let cfg = TuneConfig::parse(self.config, &text, &self.plant)?;
         let paths = SHIPPED.map(|n| self.models.join(n));
         let read = || -> anfis::Result<(ControllerModels, [ModelFile; 2])> {
-            let texts = [
+            let [a, b] = [
                 anfis::io::read_text(&paths[0])?,
                 anfis::io::read_text(&paths[1])?,
             ];
-            let m = ControllerModels::new(
-                anfis::format::parse_model(&paths[0], &texts[0])?,
-                anfis::format::parse_model(&paths[1], &texts[1])?,
-                paths.clone(),
-            )?;
-            let [a, b] = texts;
+            let m = ControllerModels::parse(paths.clone(), [&a, &b])?;
             let file = |p: &Path, text| ModelFile {
                 path: p.display().to_string(),
                 text,
