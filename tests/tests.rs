@@ -25,4 +25,5 @@ mod structure_auto;
 mod support;
 mod thesis;
 mod tune;
+mod vehicle;
 mod verify;

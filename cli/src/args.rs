@@ -418,10 +418,38 @@ pub struct DesignArgs {
 
 /// `anfis identify`.
 #[derive(Debug, Args)]
+#[command(args_conflicts_with_subcommands = true, arg_required_else_help = true)]
 pub struct IdentifyArgs {
-    /// The experiment.
+    /// The experiment (or `--from-log` for a vehicle's rate dynamics).
     #[command(subcommand)]
-    pub what: IdentifyWhat,
+    pub what: Option<IdentifyWhat>,
+    /// A vehicle's rate dynamics from its flight log.
+    #[command(flatten)]
+    pub log: IdentifyLogArgs,
+}
+
+/// `anfis identify --from-log LOG --loop rate`.
+#[derive(Debug, Args)]
+pub struct IdentifyLogArgs {
+    /// A PX4 ULog: identify the vehicle's rate dynamics (per axis, from the normalized
+    /// torque setpoint to the body rate) by closed-loop simulation error.
+    #[arg(long, requires_all = ["loop_", "out"])]
+    pub from_log: Option<PathBuf>,
+    /// The loop identified.
+    #[arg(long = "loop", value_parser = ["rate"], requires = "from_log")]
+    pub loop_: Option<String>,
+    /// Axes, comma-separated (default roll,pitch,yaw).
+    #[arg(long, requires = "from_log")]
+    pub axis: Option<String>,
+    /// Fraction of the airborne segment's rows fitted; the rest is held out.
+    #[arg(long, default_value_t = 0.7, requires = "from_log")]
+    pub split: f64,
+    /// The plant file to write.
+    #[arg(long, requires = "from_log")]
+    pub out: Option<PathBuf>,
+    /// Print the plant file (and the PX4 views) as JSON.
+    #[arg(long, requires = "from_log")]
+    pub json: bool,
 }
 
 /// What to identify.
@@ -588,9 +616,19 @@ pub struct ReplayArgs {
     /// Axes, comma-separated (default roll,pitch,yaw).
     #[arg(long)]
     pub axis: Option<String>,
-    /// Compare only after this fraction of the airborne rows (e.g. 0.7: the held-out part).
-    #[arg(long, default_value_t = 0.0)]
-    pub from: f64,
+    /// Compare only after this fraction of the airborne rows (e.g. 0.7: the held-out part);
+    /// with `--plant`, of the identified segment (default: the plant's split on the log it
+    /// was identified on, 0 on another log).
+    #[arg(long)]
+    pub from: Option<f64>,
+    /// An identified plant (`identify --from-log --loop rate --out`): fly it in closed loop
+    /// under the vehicle's own PID, driven by the logged rate setpoint.
+    #[arg(long)]
+    pub plant: Option<PathBuf>,
+    /// With `--plant`: one row per compared sample and axis (timestamp_us, axis, setpoint,
+    /// logged, replayed).
+    #[arg(long, requires = "plant")]
+    pub out: Option<PathBuf>,
     /// Write logged against replayed output over time (replay.svg or .png) into this directory.
     #[arg(long)]
     pub plots: Option<PathBuf>,

@@ -22,4 +22,5 @@ pub mod logdata;
 pub mod metrics;
 pub mod px4_autotune;
 pub mod quad;
+pub mod ratemodel;
 pub mod sweep;

@@ -274,6 +274,27 @@ pub enum ReplayController {
     Models(PathBuf),
 }
 
+impl ReplayController {
+    /// `px4`, `ardupilot` or a directory of trained models; errors name the field
+    /// `controller`.
+    pub fn parse(text: &str) -> Result<ReplayController> {
+        Ok(match text {
+            "px4" => ReplayController::Vehicle(Autopilot::Px4),
+            "ardupilot" => ReplayController::Vehicle(Autopilot::ArduPilot),
+            dir if Path::new(dir).is_dir() => ReplayController::Models(dir.into()),
+            other => {
+                return Err(Error::at(
+                    "controller",
+                    format!(
+                        "`{}`: expected px4, ardupilot or a directory of rate_<axis>.json models",
+                        anfis::error::clip(other)
+                    ),
+                ))
+            }
+        })
+    }
+}
+
 /// What `anfis replay --json` prints.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct ReplayReport {

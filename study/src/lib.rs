@@ -24,6 +24,7 @@ pub mod pipeline;
 pub mod report;
 pub mod simulate;
 pub mod thesis;
+pub mod vehicle;
 pub mod verdict;
 pub mod verify;
 

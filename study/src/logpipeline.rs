@@ -371,3 +371,20 @@ pub fn replay_plot(rates: &RateLog, from: f64, models: &BTreeMap<RateAxis, Fis>)
         cols: 1,
     }
 }
+
+/// `replay --log`'s summary (the open-loop replay of a controller on a log's inputs).
+pub fn replay_text(r: &anfis_flight::logdata::ReplayReport) -> String {
+    let mut s = format!(
+        "replay of {} by {} (airborne rows after {:.0} %):\n",
+        r.log,
+        r.controller,
+        r.from * 100.0
+    );
+    for (axis, f) in &r.axes {
+        s += &format!(
+            "  {axis:5}  R² {:7.4}  RMSE {:.4e}  max |error| {:.4e}  n {}\n",
+            f.r2, f.rmse, f.max_abs, f.n
+        );
+    }
+    s
+}

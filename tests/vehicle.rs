@@ -1,0 +1,291 @@
+//! A vehicle's own rate dynamics from its log (`identify --from-log --loop rate`), judged
+//! by the closed-loop replay under its own PID (`replay --plant`): on the three real PX4
+//! logs, against references computed here from the log by pyulog, and PX4 autotune's
+//! gains against an independent transcription of `computePidGmvc`.
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+use crate::support::{anfis, python_has, root, tmpdir};
+
+fn log(name: &str) -> PathBuf {
+    root().join("../shared/data/logs/px4").join(name)
+}
+
+fn s(p: &Path) -> &str {
+    p.to_str().unwrap()
+}
+
+const REAL: [&str; 3] = [
+    "battery_brownout.ulg",
+    "gps_interference.ulg",
+    "ekf_failure.ulg",
+];
+
+fn identify(name: &str, split: &str, dir: &Path) -> (PathBuf, serde_json::Value) {
+    let out = dir.join(name.replace(".ulg", ".json"));
+    let o = anfis(&[
+        "identify",
+        "--from-log",
+        s(&log(name)),
+        "--loop",
+        "rate",
+        "--split",
+        split,
+        "--out",
+        s(&out),
+        "--json",
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    let file: serde_json::Value = serde_json::from_slice(&std::fs::read(&out).unwrap()).unwrap();
+    assert_eq!(v, file, "--json prints the plant file");
+    (out, v)
+}
+
+/// The best-lag delayed setpoint's R² on the held-out rows, computed by pyulog from the
+/// log: rows are gyro samples with a torque of the same sample time, the segment the
+/// longest run with landed = 0, the first `split` of its rows fitted.
+fn delayed_reference(name: &str, split: f64, axis: usize) -> f64 {
+    let script = format!(
+        r#"
+import numpy as np
+from pyulog import ULog
+u = ULog({path:?})
+d = {{x.name: x.data for x in u.data_list if x.multi_id == 0}}
+av, tq, sp, ld = d['vehicle_angular_velocity'], d['vehicle_torque_setpoint'], d['vehicle_rates_setpoint'], d['vehicle_land_detected']
+keep = np.isin(av['timestamp_sample'], tq['timestamp_sample'])
+ts = av['timestamp_sample'][keep].astype(float)
+w = av['xyz[{axis}]'][keep].astype(float)
+i = np.searchsorted(ld['timestamp'], ts, side='right') - 1
+air = (i >= 0) & (ld['landed'][np.maximum(i, 0)] == 0)
+best, start, k = (0, 0), None, 0
+for k in range(len(ts) + 1):
+    on = k < len(ts) and air[k] and (start is None or ts[k] - ts[k - 1] <= 2e5)
+    if on and start is None: start = k
+    if not on and start is not None:
+        if k - start > best[1] - best[0]: best = (start, k)
+        start = k if (k < len(ts) and air[k]) else None
+a, b = best
+h = a + int((b - a) * {split})
+spv = sp[{name:?}].astype(float); spt = sp['timestamp'].astype(float)
+y = w[h:b]
+r = max(1 - np.sum((y - np.interp(ts[h:b] - L * 1e6, spt, spv))**2) / np.sum((y - y.mean())**2) for L in np.arange(0, 0.3001, 0.005))
+print(r)
+"#,
+        path = s(&log(name)),
+        name = ["roll", "pitch", "yaw"][axis],
+    );
+    let o = Command::new("python3")
+        .arg("-c")
+        .arg(script)
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    String::from_utf8_lossy(&o.stdout).trim().parse().unwrap()
+}
+
+/// PX4's `computePidGmvc` and the autotune module's rules, transcribed from its
+/// documented formulas (Yamamoto et al. 1998 GMVC; δ = 0, λ = 0.7).
+fn gmvc(arx: &serde_json::Value, sigma: f64) -> [f64; 4] {
+    let g = |k: &str| arx[k].as_f64().unwrap();
+    let (a1, a2, dt) = (g("a1"), g("a2"), g("dt"));
+    let bsum = g("b0") + g("b1") + g("b2");
+    let rho = dt / sigma;
+    let mu = 0.25f64;
+    let p1 =
+        -2.0 * (-rho / (2.0 * mu)).exp() * ((4.0 * mu - 1.0f64).sqrt() * rho / (2.0 * mu)).cos();
+    let p2 = (-rho / mu).exp();
+    let e1 = -a1 + p1 + 1.0;
+    let f0 = -a1 * e1 + a1 - a2 + e1 + p2;
+    let f1 = a1 * e1 - a2 * e1 + a2;
+    let f2 = a2 * e1;
+    let nu = 0.7 + (e1 + 1.0) * bsum;
+    let kc = -(f1 + 2.0 * f2) / nu;
+    let ki = -(f0 + f1 + f2) / (dt * (f1 + 2.0 * f2)) / 5.0;
+    let mut kd = -dt * f2 / (f1 + 2.0 * f2);
+    if kd < 0.0 && kd > -0.001 {
+        kd = 0.0;
+    }
+    [
+        kc,
+        ki,
+        kd,
+        (1.0 / (60f64.to_radians() * kc)).clamp(2.0, 6.5),
+    ]
+}
+
+fn close(a: f64, b: f64, rel: f64) -> bool {
+    (a - b).abs() <= rel * a.abs().max(b.abs()).max(1e-12)
+}
+
+#[test]
+fn the_identified_plant_replays_in_closed_loop_near_what_the_data_allow() {
+    let dir = tmpdir("vehicle-identify");
+    let pyulog = python_has("pyulog, numpy");
+    for name in REAL {
+        let (plant, v) = identify(name, "0.6", &dir);
+        assert_eq!(v["format"], "anfis-rate-plant");
+        assert_eq!(v["sha256"].as_str().unwrap().len(), 64);
+        for (k, axis) in ["roll", "pitch", "yaw"].iter().enumerate() {
+            let a = &v["axes"][axis];
+            let h = &a["held_out"];
+            let (r2, fir, del) = (
+                h["r2"].as_f64().unwrap(),
+                h["r2_fir"].as_f64().unwrap(),
+                h["r2_delayed_setpoint"].as_f64().unwrap(),
+            );
+            assert!(a["model"]["b"].as_f64().unwrap() > 0.0, "{name} {axis}");
+            for p in ["b", "a", "tau", "delay"] {
+                let sd = a["sigma"][p].as_f64().unwrap();
+                assert!(sd.is_finite() && sd >= 0.0, "{name} {axis} σ {p}");
+            }
+            if pyulog {
+                let mine = delayed_reference(name, 0.6, k);
+                assert!(
+                    (mine - del).abs() < 0.02,
+                    "{name} {axis}: delayed reference {del} vs {mine} from pyulog"
+                );
+            }
+            // PX4 autotune's gains are computePidGmvc of the reported ARX estimate.
+            let sigma = if *axis == "yaw" { 0.2 } else { 0.14 };
+            let want = gmvc(&a["arx"], sigma);
+            let got = &a["px4_autotune"];
+            for (f, w) in ["kc", "ki", "kd", "att_p"].iter().zip(want) {
+                let g = got[f].as_f64().unwrap();
+                assert!(
+                    close(g, w, 1e-5) || (g - w).abs() < 1e-12,
+                    "{name} {axis} {f}: {g} vs {w}"
+                );
+            }
+            if *axis == "yaw" {
+                continue; // reported, not held to the ceiling: see the README
+            }
+            assert!(
+                a["at_bound"].as_array().unwrap().is_empty(),
+                "{name} {axis}: {}",
+                a["at_bound"]
+            );
+            assert!(
+                r2 >= fir - 0.05,
+                "{name} {axis}: closed-loop R² {r2} vs FIR ceiling {fir}"
+            );
+            assert!(
+                r2 >= del - 0.01,
+                "{name} {axis}: closed-loop R² {r2} vs delayed setpoint {del}"
+            );
+        }
+        // `replay --plant` on the same log compares the held-out part by default and gives
+        // the figures identify recorded; --out has a row per compared sample and axis.
+        let csv = dir.join("replay.csv");
+        let o = anfis(&[
+            "replay",
+            "--log",
+            s(&log(name)),
+            "--loop",
+            "rate",
+            "--plant",
+            s(&plant),
+            "--controller",
+            "px4",
+            "--out",
+            s(&csv),
+            "--json",
+        ]);
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        let r: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+        assert_eq!(r["from"].as_f64(), Some(0.6));
+        let text = std::fs::read_to_string(&csv).unwrap();
+        let mut lines = text.lines();
+        assert_eq!(
+            lines.next(),
+            Some("timestamp_us,axis,setpoint,logged,replayed")
+        );
+        let body: Vec<&str> = lines.collect();
+        for axis in ["roll", "pitch", "yaw"] {
+            assert_eq!(
+                r["axes"][axis], v["axes"][axis]["held_out"],
+                "{name} {axis}"
+            );
+            let n = body
+                .iter()
+                .filter(|l| l.split(',').nth(1) == Some(axis))
+                .count();
+            assert_eq!(n as u64, r["axes"][axis]["rows"].as_u64().unwrap());
+        }
+    }
+}
+
+#[test]
+fn identify_and_the_plant_file_refuse_bad_input_and_write_nothing() {
+    let dir = tmpdir("vehicle-bad");
+    let out = dir.join("plant.json");
+    let bb = log("battery_brownout.ulg");
+    let ardu = root().join("../shared/data/logs/ardupilot/log171.bin");
+    let cases: Vec<(Vec<&str>, &str)> = vec![
+        (
+            vec![
+                "--from-log",
+                s(&bb),
+                "--loop",
+                "rate",
+                "--split",
+                "1.5",
+                "--out",
+                s(&out),
+            ],
+            "--split",
+        ),
+        (vec!["--from-log", s(&bb), "--loop", "rate"], "--out"),
+        (vec!["--from-log", s(&bb), "--out", s(&out)], "--loop"),
+        (
+            vec!["--from-log", s(&ardu), "--loop", "rate", "--out", s(&out)],
+            "PX4 ULog",
+        ),
+        (
+            vec![
+                "--from-log",
+                s(&bb),
+                "--loop",
+                "rate",
+                "--axis",
+                "spin",
+                "--out",
+                s(&out),
+            ],
+            "--axis",
+        ),
+    ];
+    for (args, says) in cases {
+        let mut all = vec!["identify"];
+        all.extend(args);
+        let o = anfis(&all);
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "{all:?}: {err}");
+        assert!(err.contains(says), "{all:?}: {err}");
+        assert!(!out.exists(), "{all:?} wrote {}", out.display());
+    }
+    // A plant file edited to a non-physical value is refused by replay, naming the field.
+    let (plant, _) = identify("battery_brownout.ulg", "0.7", &dir);
+    let mut v: serde_json::Value = serde_json::from_slice(&std::fs::read(&plant).unwrap()).unwrap();
+    v["axes"]["roll"]["model"]["b"] = serde_json::json!(-3.0);
+    std::fs::write(&plant, serde_json::to_string(&v).unwrap()).unwrap();
+    let csv = dir.join("r.csv");
+    let o = anfis(&[
+        "replay",
+        "--log",
+        s(&bb),
+        "--loop",
+        "rate",
+        "--plant",
+        s(&plant),
+        "--controller",
+        "px4",
+        "--out",
+        s(&csv),
+    ]);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(2), "{err}");
+    assert!(err.contains("axes.roll.model.b"), "{err}");
+    assert!(!csv.exists());
+}
