@@ -289,3 +289,106 @@ fn identify_and_the_plant_file_refuse_bad_input_and_write_nothing() {
     assert!(err.contains("axes.roll.model.b"), "{err}");
     assert!(!csv.exists());
 }
+
+#[test]
+fn tuning_on_the_identified_vehicle_writes_its_controllers_and_judges_every_contender() {
+    let dir = tmpdir("vehicle-tune");
+    let (plant, _) = identify("battery_brownout.ulg", "0.6", &dir);
+    let run = |out: &Path| {
+        let o = anfis(&[
+            "tune",
+            "--plant",
+            s(&plant),
+            "--loop",
+            "rate",
+            "--controller",
+            "anfis",
+            "--axis",
+            "roll,pitch",
+            "--generations",
+            "3",
+            "--out-dir",
+            s(out),
+            "--json",
+        ]);
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        serde_json::from_slice::<serde_json::Value>(&o.stdout).unwrap()
+    };
+    let (a, b) = (dir.join("a"), dir.join("b"));
+    let v = run(&a);
+    run(&b);
+    for f in [
+        "rate-tuned.json",
+        "rate-pd.json",
+        "rate-anfis.json",
+        "rate_roll.json",
+        "rate_pitch.json",
+    ] {
+        let x = std::fs::read(a.join(f)).unwrap();
+        assert_eq!(
+            x,
+            std::fs::read(b.join(f)).unwrap(),
+            "{f}: the same inputs give the same bytes"
+        );
+    }
+    for axis in ["roll", "pitch"] {
+        let t = &v["axes"][axis];
+        let c = &t["comparison"];
+        for who in ["vehicle", "px4_autotune", "pd", "anfis"] {
+            assert!(c[who]["mean_itae"].as_f64().unwrap() > 0.0, "{axis} {who}");
+            assert_eq!(c[who]["flights"], t["judging_flights"], "{axis} {who}");
+        }
+        for who in ["pd", "anfis"] {
+            assert_eq!(c[who]["diverged"], 0, "{axis} {who}");
+        }
+        // The search keeps its best: never worse than where it started (the vehicle's gains).
+        let pd = t["pd_cost"].as_array().unwrap();
+        assert!(pd[1].as_f64() <= pd[0].as_f64(), "{axis}: {pd:?}");
+        let an = t["anfis"]["cost"].as_array().unwrap();
+        assert!(an[1].as_f64() <= an[0].as_f64(), "{axis}: {an:?}");
+        // The ANFIS file is a model the other commands read: zero command at zero error,
+        // more torque for more error (the monotone structure).
+        let csv = dir.join("x.csv");
+        std::fs::write(&csv, "e,de\n0,0\n0.1,0\n0,1\n").unwrap();
+        let o = anfis(&[
+            "eval",
+            "--model",
+            s(&a.join(format!("rate_{axis}.json"))),
+            "--input",
+            s(&csv),
+        ]);
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        let y: Vec<f64> = String::from_utf8_lossy(&o.stdout)
+            .lines()
+            .filter_map(|l| l.trim().parse().ok())
+            .collect();
+        assert_eq!(y.len(), 3, "{:?}", String::from_utf8_lossy(&o.stdout));
+        assert!(
+            y[0].abs() < 1e-9 && y[1] > y[0] && y[2] > y[0],
+            "{axis}: {y:?}"
+        );
+    }
+    // A log other than the one identified on is refused, naming it; nothing written.
+    let other = dir.join("c");
+    let o = anfis(&[
+        "tune",
+        "--plant",
+        s(&plant),
+        "--loop",
+        "rate",
+        "--controller",
+        "pd",
+        "--log",
+        s(&log("gps_interference.ulg")),
+        "--out-dir",
+        s(&other),
+    ]);
+    assert_eq!(
+        o.status.code(),
+        Some(2),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    assert!(String::from_utf8_lossy(&o.stderr).contains("SHA-256"));
+    assert!(!other.exists());
+}

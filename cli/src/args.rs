@@ -96,6 +96,25 @@ pub struct TuneArgs {
     /// No progress bar.
     #[arg(long)]
     pub quiet: bool,
+    /// An identified vehicle (`identify --from-log --loop rate --out`): tune its rate loop
+    /// on flights of that plant instead of the thesis airframe.
+    #[arg(long, requires = "loop_")]
+    pub plant: Option<PathBuf>,
+    /// The loop tuned on `--plant`.
+    #[arg(long = "loop", value_parser = ["rate"], requires = "plant")]
+    pub loop_: Option<String>,
+    /// The log the plant was identified on (default: the path the plant file records).
+    #[arg(long, requires = "plant")]
+    pub log: Option<PathBuf>,
+    /// Axes, comma-separated (default: the plant's).
+    #[arg(long, requires = "plant")]
+    pub axis: Option<String>,
+    /// CMA-ES generations per search (rate loop).
+    #[arg(long, default_value_t = 30, requires = "plant")]
+    pub generations: usize,
+    /// Seed of the flights and the search (rate loop).
+    #[arg(long, default_value_t = 1, requires = "plant")]
+    pub seed: u64,
 }
 
 /// `anfis verify`.

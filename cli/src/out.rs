@@ -14,6 +14,20 @@ pub fn write(text: &str) -> anyhow::Result<()> {
         .map_err(|e| anyhow::Error::new(e).context("writing to standard output"))
 }
 
+/// Prints `value` as pretty JSON when `json`, else `text()`.
+pub fn report<T: serde::Serialize>(
+    json: bool,
+    value: &T,
+    text: impl FnOnce() -> String,
+) -> anyhow::Result<()> {
+    let out = if json {
+        serde_json::to_string_pretty(value)? + "\n"
+    } else {
+        text()
+    };
+    write(&out)
+}
+
 /// Whether `err` is, at its root, a write into a pipe whose reader has gone.
 pub fn is_broken_pipe(err: &anyhow::Error) -> bool {
     let broken = |e: &std::io::Error| e.kind() == std::io::ErrorKind::BrokenPipe;

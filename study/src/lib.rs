@@ -30,6 +30,6 @@ pub mod verify;
 
 // Tuning and what it flies are their own crate, which the Python package uses without
 // the study; these are the study's names for them.
-pub use anfis_tune::{cases, controllers, models, sets, surface, tune};
+pub use anfis_tune::{cases, controllers, models, rate, sets, surface, tune};
 
 pub use error::{Error, Result, VerificationFailed};

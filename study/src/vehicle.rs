@@ -85,3 +85,22 @@ pub fn replay_text(r: &ClosedLoop) -> String {
     }
     s
 }
+
+/// `tune --plant --loop rate`'s summary: per axis, every contender on the held-out
+/// flights.
+pub fn tune_text(r: &crate::rate::job::RateTuned) -> String {
+    let mut s = format!("rate loop tuned on {} (flights of {}):\n", r.plant, r.log);
+    for (name, a) in &r.axes {
+        s += &format!(
+            "  {name}: {} tuning flights, judged on {} held-out ones; tuned PID P {:.4} I {:.4} D {:.5}\n",
+            a.tuning_flights, a.judging_flights, a.pd.p, a.pd.i, a.pd.d
+        );
+        for (who, j) in &a.comparison {
+            s += &format!(
+                "    {who:13} mean ITAE {:.4}  worst {:.4} ({})  effort {:.2e}  saturated {:.1} %  lost {}/{}\n",
+                j.mean_itae, j.worst_itae, j.worst_flight, j.mean_effort, j.saturated * 100.0, j.diverged, j.flights
+            );
+        }
+    }
+    s
+}

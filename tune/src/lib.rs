@@ -18,6 +18,7 @@
 pub mod cases;
 pub mod controllers;
 pub mod models;
+pub mod rate;
 pub mod sets;
 pub mod surface;
 pub mod tune;

@@ -14,14 +14,9 @@ pub fn run(a: DesignArgs) -> anyhow::Result<()> {
         let figures = anfis_study::report::plots::root_loci(&report);
         anfis_study::report::write_figures(dir, figures, a.plots_format)?;
     }
-    if a.json {
-        let s = DesignSummary {
-            report: &report,
-            thesis_step_response: THESIS_STEP,
-        };
-        crate::out::outln!("{}", serde_json::to_string_pretty(&s)?);
-    } else {
-        crate::out::write(&anfis_study::report::text::design(&report))?;
-    }
-    Ok(())
+    let s = DesignSummary {
+        report: &report,
+        thesis_step_response: THESIS_STEP,
+    };
+    crate::out::report(a.json, &s, || anfis_study::report::text::design(&report))
 }

@@ -1,9 +1,8 @@
 //! `anfis identify bifilar` and `anfis identify --from-log LOG --loop rate`.
 
-use anfis_flight::flightlog::rate::RateAxis;
 use anfis_flight::identify::{Bifilar, BifilarReport};
 use anfis_flight::quad::PlantParams;
-use anfis_flight::ratemodel::identify::identify;
+use anfis_flight::ratemodel::identify::identify_file;
 
 use crate::args::{IdentifyArgs, IdentifyLogArgs, IdentifyWhat};
 
@@ -15,13 +14,8 @@ pub fn run(a: IdentifyArgs) -> anyhow::Result<()> {
                 None => Bifilar::thesis(),
             };
             let report = BifilarReport::new(exp, &PlantParams::default());
-            if b.json {
-                crate::out::outln!("{}", serde_json::to_string_pretty(&report)?);
-            } else {
-                let text = anfis_study::report::text::bifilar(&report, b.timings.is_none());
-                crate::out::write(&text)?;
-            }
-            Ok(())
+            let text = || anfis_study::report::text::bifilar(&report, b.timings.is_none());
+            crate::out::report(b.json, &report, text)
         }
         None => from_log(a.log),
     }
@@ -32,18 +26,14 @@ fn from_log(a: IdentifyLogArgs) -> anyhow::Result<()> {
     let (Some(path), Some(out)) = (a.from_log, a.out) else {
         return Err(anfis::Error::flag("--from-log", "needs --loop rate and --out FILE").into());
     };
-    let axes =
-        RateAxis::parse_list(a.axis.as_deref()).map_err(|e| e.as_flag(crate::parse::flag_of))?;
-    let bytes = anfis::io::read_bytes(&path)?;
-    let log = anfis_flight::flightlog::parse(&path, &bytes)?;
-    let plant = identify(&path, &bytes, &log, &axes, a.split)
+    let plant = identify_file(&path, a.axis.as_deref(), a.split)
         .map_err(|e| e.as_flag(crate::parse::flag_of))?;
-    let text = serde_json::to_string_pretty(&plant)? + "\n";
-    anfis::io::write_atomic(&out, text.as_bytes())?;
-    if a.json {
-        crate::out::outln!("{}", text.trim_end());
-    } else {
-        crate::out::write(&anfis_study::vehicle::identify_text(&plant))?;
-    }
+    anfis::io::write_atomic(
+        &out,
+        (serde_json::to_string_pretty(&plant)? + "\n").as_bytes(),
+    )?;
+    crate::out::report(a.json, &plant, || {
+        anfis_study::vehicle::identify_text(&plant)
+    })?;
     Ok(())
 }

@@ -30,11 +30,7 @@ pub fn run(a: ReplayArgs) -> anyhow::Result<()> {
         let figure = anfis_study::logpipeline::replay_plot(&log.rates, from, &models);
         anfis_study::report::write_figures(dir, vec![("replay".into(), figure)], a.plots_format)?;
     }
-    if a.json {
-        crate::out::outln!("{}", serde_json::to_string_pretty(&r)?);
-    } else {
-        crate::out::write(&anfis_study::logpipeline::replay_text(&r))?;
-    }
+    crate::out::report(a.json, &r, || anfis_study::logpipeline::replay_text(&r))?;
     Ok(())
 }
 
@@ -54,10 +50,6 @@ fn closed_loop(a: &ReplayArgs, plant: &std::path::Path, axes: &[RateAxis]) -> an
     if let Some(out) = &a.out {
         anfis::io::write_atomic(out, r.csv().as_bytes())?;
     }
-    if a.json {
-        crate::out::outln!("{}", serde_json::to_string_pretty(&r)?);
-    } else {
-        crate::out::write(&anfis_study::vehicle::replay_text(&r))?;
-    }
+    crate::out::report(a.json, &r, || anfis_study::vehicle::replay_text(&r))?;
     Ok(())
 }

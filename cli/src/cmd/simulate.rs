@@ -148,12 +148,10 @@ pub fn run(a: SimulateArgs) -> anyhow::Result<()> {
         anfis::io::write_atomic_with(out, |w| write_csv(w, &flight))?;
     }
     let report = SimulateReport::new(&flight, spec.setpoint, a.sample_time);
-    if a.json {
-        crate::out::outln!("{}", serde_json::to_string_pretty(&report)?);
-    } else {
-        let flown = flight.rows.last().map_or(0.0, |r| r.t);
-        crate::out::write(&anfis_study::report::text::flight(&report, flown))?;
-    }
+    let flown = flight.rows.last().map_or(0.0, |r| r.t);
+    crate::out::report(a.json, &report, || {
+        anfis_study::report::text::flight(&report, flown)
+    })?;
     match flight.lost {
         Some(l) => Err(Error::Lost(l.to_string()).into()),
         None => Ok(()),

@@ -3,10 +3,15 @@
 use anfis_flight::quad::Plant;
 use anfis_study::tune::{self, TuneJob};
 
+use anfis_study::rate::job::RateTuneJob;
+
 use crate::args::TuneArgs;
 use crate::progress;
 
 pub fn run(a: TuneArgs) -> anyhow::Result<()> {
+    if let Some(plant) = &a.plant {
+        return rate(&a, plant);
+    }
     if a.budget_s.is_some_and(|b| !(b.is_finite() && b > 0.0)) {
         return Err(anfis::Error::flag("--budget-s", "must be a number of seconds > 0").into());
     }
@@ -48,4 +53,20 @@ pub fn run(a: TuneArgs) -> anyhow::Result<()> {
         );
     }
     Ok(())
+}
+
+/// `tune --plant --loop rate`.
+fn rate(a: &TuneArgs, plant: &std::path::Path) -> anyhow::Result<()> {
+    let (log, axes) = (a.log.clone(), a.axis.as_deref());
+    let job = RateTuneJob::new(plant, log, axes, a.controller, a.generations, a.seed)
+        .map_err(|e| e.as_flag(crate::parse::flag_of))?;
+    let r = job.run_into(&a.out_dir)?;
+    let quiet = a.quiet && !a.json;
+    crate::out::report(a.json, &r, || {
+        if quiet {
+            String::new()
+        } else {
+            anfis_study::vehicle::tune_text(&r)
+        }
+    })
 }

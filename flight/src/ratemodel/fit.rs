@@ -46,6 +46,10 @@ pub struct Fitted {
     /// dead time): the data show none, so the model has none of it — a simpler nested
     /// model, not a bound the fit is pinned against.
     pub absent: [bool; 3],
+    /// The covariance of the fit's coordinates (ln b, a, c, ln τ, d), inflated as `sigma`
+    /// is: the parameters are correlated (a longer dead time trades against a larger b),
+    /// so a plant drawn within the uncertainty is drawn from this, not from `sigma` alone.
+    pub covariance: [[f64; 5]; 5],
     /// The fitted rows.
     pub rows: usize,
     /// The autocorrelation inflation n / n_eff applied to the covariance.
@@ -325,14 +329,17 @@ pub fn fit(runs: &Runs) -> Fitted {
     let (h, _) = normal(&j, &r);
     let dof = (r.len().saturating_sub(5)).max(1) as f64;
     let s2 = sse(&r) / dof * infl;
-    let mut var = [f64::INFINITY; 5];
+    let mut cov = [[f64::INFINITY; 5]; 5];
     for d in 0..5 {
         let mut e = [0.0; 5];
         e[d] = 1.0;
         if let Some(col) = solve(h, e) {
-            var[d] = (col[d] * s2).max(0.0);
+            for (r, v) in col.iter().enumerate() {
+                cov[r][d] = v * s2;
+            }
         }
     }
+    let var: [f64; 5] = std::array::from_fn(|d| cov[d][d].max(0.0));
     let m = model_of(&q);
     let sd = var.map(f64::sqrt);
     let near = |d: usize| {
@@ -356,6 +363,7 @@ pub fn fit(runs: &Runs) -> Fitted {
         },
         at_bound,
         absent,
+        covariance: cov,
         rows: runs.rows(),
         inflation: infl,
         iterations,

@@ -60,6 +60,9 @@ pub struct AxisPlant {
     pub model: AxisModel,
     /// One standard deviation of each.
     pub sigma: AxisModel,
+    /// The covariance of (ln b, a, c, ln τ, d), row by row (see
+    /// [`fit::Fitted::covariance`]).
+    pub covariance: Vec<Vec<f64>>,
     /// Parameters pinned at a bound that is not physics (none in a trustworthy fit).
     pub at_bound: Vec<String>,
     /// Parameters the data show none of (fixed at their physical floor).
@@ -285,6 +288,7 @@ pub fn identify(
             AxisPlant {
                 model: f.model,
                 sigma: f.sigma,
+                covariance: f.covariance.iter().map(|r| r.to_vec()).collect(),
                 at_bound: names(&f.at_bound, &["b", "a", "c", "tau", "delay"]),
                 absent: names(&f.absent, &["a", "tau", "delay"]),
                 inflation: f.inflation,
@@ -314,6 +318,14 @@ pub fn identify(
     })
 }
 
+/// [`identify`] of the log at `path`, axes as `roll,pitch,yaw` text (`None`: all).
+pub fn identify_file(path: &Path, axes: Option<&str>, split: f64) -> Result<PlantFile> {
+    let axes = RateAxis::parse_list(axes)?;
+    let bytes = anfis::io::read_bytes(path)?;
+    let log = crate::flightlog::parse(path, &bytes)?;
+    identify(path, &bytes, &log, &axes, split)
+}
+
 impl PlantFile {
     /// Reads and checks a plant file: its format, and every axis's parameters physical
     /// (b > 0, a ≥ 0, τ > 0, 0 ≤ d ≤ 1 s, all finite); errors name the file and field.
@@ -336,6 +348,17 @@ impl PlantFile {
                     path,
                     format!("axes.{}", anfis::error::clip(name)),
                     "expected roll, pitch or yaw",
+                ));
+            }
+            let cov_ok = a.covariance.len() == 5
+                && a.covariance
+                    .iter()
+                    .all(|r| r.len() == 5 && r.iter().all(|v| v.is_finite()));
+            if !cov_ok {
+                return Err(Error::field(
+                    path,
+                    format!("axes.{name}.covariance"),
+                    "must be 5 rows of 5 finite numbers",
                 ));
             }
             let m = &a.model;
