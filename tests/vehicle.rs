@@ -6,7 +6,7 @@
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
-use crate::support::{anfis, python_has, root, tmpdir};
+use crate::support::{anfis, hex_triples, python_has, root, run_with_input, stated_bound, tmpdir};
 
 fn log(name: &str) -> PathBuf {
     root().join("../shared/data/logs/px4").join(name)
@@ -391,4 +391,229 @@ fn tuning_on_the_identified_vehicle_writes_its_controllers_and_judges_every_cont
     );
     assert!(String::from_utf8_lossy(&o.stderr).contains("SHA-256"));
     assert!(!other.exists());
+}
+
+/// The recorded inputs of the held-out part of `name`: per gyro sample (setpoint, rate,
+/// derivative) × 3 axes as f32, and the sample time [µs].
+fn recorded(name: &str) -> Vec<([[f32; 3]; 3], u64)> {
+    use anfis_flight::flightlog::rate::RateAxis;
+    use anfis_flight::ratemodel::{identify::segment, series};
+    let path = log(name);
+    let l = anfis_flight::flightlog::read(&path).unwrap();
+    let axes = [RateAxis::Roll, RateAxis::Pitch, RateAxis::Yaw];
+    let rs = series::extract(&path, &l, &axes).unwrap();
+    let s0 = &rs.axes[0].1;
+    let (_, _, held) = segment(s0, 0.6);
+    let (a, b) = held[0];
+    (a..b.min(a + 600))
+        .map(|k| {
+            let per = |j: usize| {
+                let s = &rs.axes[j].1;
+                [
+                    series::hold(&s.sp_t, &s.sp, s.t[k]) as f32,
+                    s.w[k] as f32,
+                    s.dw[k] as f32,
+                ]
+            };
+            (
+                [per(0), per(1), per(2)],
+                1_000_000 + (s0.t[k] * 1e6).round() as u64,
+            )
+        })
+        .collect()
+}
+
+#[test]
+fn the_px4_rate_module_builds_strictly_and_steps_like_the_core_on_recorded_inputs() {
+    use anfis_flight::ratemodel::closedloop::{Px4Pid, RateInput, RateLaw};
+    use anfis_study::rate::laws::{AnfisLaw, AnfisRate};
+    let dir = tmpdir("vehicle-px4");
+    let (plant, _) = identify("battery_brownout.ulg", "0.6", &dir);
+    let tuned = dir.join("tuned");
+    let o = anfis(&[
+        "tune",
+        "--plant",
+        s(&plant),
+        "--loop",
+        "rate",
+        "--controller",
+        "anfis",
+        "--generations",
+        "3",
+        "--out-dir",
+        s(&tuned),
+        "--quiet",
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    // ANFIS on roll and pitch, the tuned PID on yaw (whose model is poor on this log).
+    let anfis_file = tuned.join("rate-anfis.json");
+    let mut meta: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(&anfis_file).unwrap()).unwrap();
+    meta.as_object_mut().unwrap().remove("yaw");
+    std::fs::write(&anfis_file, serde_json::to_string_pretty(&meta).unwrap()).unwrap();
+    let out = dir.join("anfis_rate_control");
+    let o = anfis(&[
+        "codegen",
+        "--target",
+        "px4",
+        "--loop",
+        "rate",
+        "--model",
+        s(&anfis_file),
+        "--out-dir",
+        s(&out),
+        "--json",
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let yaml = std::fs::read_to_string(out.join("module.yaml")).unwrap();
+    for p in ["ANFR_EN", "ANFR_LIM_RP", "ANFR_R_KI", "ANFR_ILIM_Y"] {
+        assert!(yaml.contains(p), "{p} missing from module.yaml");
+    }
+    let cpp = std::fs::read_to_string(out.join("AnfisRateControl.cpp")).unwrap();
+    assert!(
+        cpp.contains("vehicle_rates_setpoint")
+            && cpp.contains("_vehicle_torque_setpoint_pub.publish")
+    );
+    assert!(cpp.contains("anfis_rate_roll_eval") && !cpp.contains("anfis_rate_yaw_eval"));
+
+    let standin = root().join("tests/support/px4");
+    let exe = dir.join("drive");
+    let mut cc = Command::new("c++");
+    cc.args([
+        "-std=gnu++14",
+        "-Wall",
+        "-Wextra",
+        "-Werror",
+        "-Wdouble-promotion",
+        "-Wfloat-equal",
+        "-Wmissing-declarations",
+        "-O2",
+    ])
+    .arg(format!("-I{}", standin.display()))
+    .arg(format!("-I{}", out.display()))
+    .arg(standin.join("standin_rate.cpp"));
+    for e in std::fs::read_dir(&out).unwrap() {
+        let p = e.unwrap().path();
+        if p.extension().is_some_and(|x| x == "cpp") {
+            cc.arg(p);
+        }
+    }
+    let o = cc
+        .arg("-o")
+        .arg(&exe)
+        .output()
+        .expect("a C++ compiler (c++)");
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+
+    let meta: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(&anfis_file).unwrap()).unwrap();
+    let pid: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(tuned.join("rate-pd.json")).unwrap()).unwrap();
+    let gains = |v: &serde_json::Value| -> anfis_flight::ratemodel::series::AxisGains {
+        serde_json::from_value(v.clone()).unwrap()
+    };
+    let ki_of = |a: &str| meta[a]["ki"].as_f64().unwrap();
+    let yaw = gains(&pid["yaw"]);
+    let params = [
+        "1".to_string(),
+        "1".into(),
+        "1".into(),
+        format!("{:?}", ki_of("roll") as f32),
+        format!("{:?}", ki_of("pitch") as f32),
+        format!("{:?}", yaw.i as f32),
+        format!("{:?}", gains(&meta["roll"]["vehicle"]).int_lim as f32),
+        format!("{:?}", yaw.int_lim as f32),
+    ];
+    let rec = recorded("battery_brownout.ulg");
+    let input: String = rec
+        .iter()
+        .map(|(x, t)| {
+            let f = |j: usize, k: usize| format!("{:?}", x[j][k]);
+            format!(
+                "{} {} {} {} {} {} {} {} {} {t}\n",
+                f(0, 0),
+                f(1, 0),
+                f(2, 0),
+                f(0, 1),
+                f(1, 1),
+                f(2, 1),
+                f(0, 2),
+                f(1, 2),
+                f(2, 2)
+            )
+        })
+        .collect();
+    let got = hex_triples(&run_with_input(Command::new(&exe).args(&params), input));
+    assert_eq!(got.len(), rec.len(), "one torque setpoint per sample");
+
+    // The core: AnfisLaw (the tuner's) on roll and pitch, PX4's PID on yaw, the module's
+    // parameters as f32, dt as the module bounds it.
+    let f32v = |v: f64| v as f32 as f64;
+    let mut worst = 0.0f64;
+    for (axis, name) in ["roll", "pitch", "yaw"].iter().enumerate() {
+        let rate = (*name != "yaw").then(|| {
+            let model = tuned.join(format!("rate_{name}.json"));
+            let fis = anfis::format::model::read(&model).unwrap().fis;
+            let mut vehicle = gains(&meta[*name]["vehicle"]);
+            vehicle.int_lim = f32v(vehicle.int_lim);
+            AnfisRate {
+                fis,
+                ki: f32v(ki_of(name)),
+                vehicle,
+            }
+        });
+        let mut law: Box<dyn RateLaw + '_> = match &rate {
+            Some(r) => Box::new(AnfisLaw::new(r)),
+            None => {
+                let mut g = yaw;
+                g.i = f32v(g.i);
+                g.int_lim = f32v(g.int_lim);
+                Box::new(Px4Pid::new(g))
+            }
+        };
+        let tol = if *name == "yaw" {
+            1e-4
+        } else {
+            let text = std::fs::read_to_string(out.join(format!("anfis_rate_{name}.cpp"))).unwrap();
+            stated_bound(&text) + 1e-4
+        };
+        law.reset(0.0, 0.0);
+        let mut last: Option<u64> = None;
+        for (k, (x, t)) in rec.iter().enumerate() {
+            let dt = last.map_or(0.00125, |l| ((t - l) as f64 * 1e-6).clamp(0.000125, 0.02));
+            last = Some(*t);
+            let [sp, w, dw] = x[axis].map(f64::from);
+            let u = law.step(RateInput { sp, w, dw, dt }).clamp(-1.0, 1.0);
+            let d = (u - got[k][axis] as f64).abs();
+            worst = worst.max(d);
+            assert!(
+                d <= tol,
+                "{name} sample {k}: module {} vs core {u} (tolerance {tol:.2e})",
+                got[k][axis]
+            );
+        }
+    }
+    assert!(worst > 0.0 || rec.is_empty());
+    // A module needs all three axes: without yaw in either file it is refused, nothing written.
+    std::fs::remove_file(tuned.join("rate-pd.json")).unwrap();
+    let none = dir.join("none");
+    let o = anfis(&[
+        "codegen",
+        "--target",
+        "px4",
+        "--loop",
+        "rate",
+        "--model",
+        s(&anfis_file),
+        "--out-dir",
+        s(&none),
+    ]);
+    assert_eq!(
+        o.status.code(),
+        Some(2),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    assert!(String::from_utf8_lossy(&o.stderr).contains("no yaw axis"));
+    assert!(!none.exists());
 }

@@ -178,6 +178,11 @@ pub struct CodegenArgs {
     /// loops: `ardupilot` (an AC_CustomControl backend) or `px4` (an out-of-tree module).
     #[arg(long, value_parser = choice(&Autopilot::ALL))]
     pub target: Option<Autopilot>,
+    /// With `--target px4`: `rate`, a module replacing the rate controller's PID, from a
+    /// tuned rate controller (`--model DIR/rate-anfis.json` of `tune --plant --loop rate`,
+    /// `rate-pd.json` beside it for axes without an ANFIS).
+    #[arg(long = "loop", value_parser = ["rate"], requires = "target")]
+    pub loop_: Option<String>,
     /// Arithmetic of the generated code: f32, or q15 (integer-only fixed point, for cores
     /// without an FPU; lut only, inputs and output as Q15 codes of their ranges).
     #[arg(long, value_parser = ["f32", "q15"], default_value = "f32")]

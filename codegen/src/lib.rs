@@ -24,6 +24,7 @@ pub mod measure;
 pub mod names;
 pub mod package;
 pub mod q15;
+pub mod rate_glue;
 pub mod rt;
 mod rust;
 pub mod spec;

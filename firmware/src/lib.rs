@@ -8,6 +8,7 @@
 pub mod autopilot;
 pub mod bridge;
 pub mod error;
+pub mod rate_module;
 pub mod request;
 pub mod write;
 

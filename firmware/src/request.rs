@@ -297,3 +297,51 @@ pub struct TargetSummary {
     /// `eval` or `lut` (of the evaluators).
     pub variant: &'static str,
 }
+
+impl TargetSummary {
+    /// The summary of `files` written for `target` with evaluators of `variant`.
+    pub fn of(target: &'static str, files: Vec<PathBuf>, variant: &Variant) -> TargetSummary {
+        TargetSummary {
+            target,
+            files,
+            variant: if *variant == Variant::Eval {
+                "eval"
+            } else {
+                "lut"
+            },
+        }
+    }
+}
+
+/// A table size like `33x33` (errors name the field `lut_size`).
+pub fn parse_lut_size(text: &str) -> anfis::Result<Vec<usize>> {
+    text.split('x')
+        .map(|v| {
+            v.trim().parse::<usize>().map_err(|_| {
+                anfis::Error::at(
+                    "lut_size",
+                    format!("`{}` is not like 33x33", anfis::error::clip(text)),
+                )
+            })
+        })
+        .collect()
+}
+
+/// Output limits `LO,HI` (errors name the field `output_limits`).
+pub fn parse_output_limits(text: &str) -> anfis::Result<[f64; 2]> {
+    let v: Vec<f64> = text
+        .split(',')
+        .map(|s| {
+            s.trim().parse::<f64>().map_err(|_| {
+                anfis::Error::at(
+                    "output_limits",
+                    format!("`{}` is not a number", anfis::error::clip(s)),
+                )
+            })
+        })
+        .collect::<anfis::Result<_>>()?;
+    match v[..] {
+        [lo, hi] => Ok([lo, hi]),
+        _ => Err(anfis::Error::at("output_limits", "expected LO,HI")),
+    }
+}

@@ -8,39 +8,12 @@ use anfis_firmware::{
     ControllerOverrides, TargetSummary,
 };
 
+use anfis_firmware::request::{parse_lut_size, parse_output_limits};
+
 use crate::args::CodegenArgs;
 
-/// `--lut-size 33x33`.
-fn lut_size(text: &str) -> anfis::Result<Vec<usize>> {
-    text.split('x')
-        .map(|v| {
-            v.trim().parse::<usize>().map_err(|_| {
-                Error::flag(
-                    "--lut-size",
-                    format!("`{}` is not like 33x33", anfis::error::clip(text)),
-                )
-            })
-        })
-        .collect()
-}
-
-/// `--output-limits LO,HI`.
-fn limits(text: &str) -> anfis::Result<[f64; 2]> {
-    let v: Vec<f64> = text
-        .split(',')
-        .map(|s| {
-            s.trim().parse::<f64>().map_err(|_| {
-                Error::flag(
-                    "--output-limits",
-                    format!("`{}` is not a number", anfis::error::clip(s)),
-                )
-            })
-        })
-        .collect::<anfis::Result<_>>()?;
-    match v[..] {
-        [lo, hi] => Ok([lo, hi]),
-        _ => Err(Error::flag("--output-limits", "expected LO,HI")),
-    }
+fn flag(e: Error) -> Error {
+    e.as_flag(crate::parse::flag_of)
 }
 
 fn overrides(a: &CodegenArgs) -> anyhow::Result<ControllerOverrides> {
@@ -49,13 +22,23 @@ fn overrides(a: &CodegenArgs) -> anyhow::Result<ControllerOverrides> {
         sample_time: a.sample_time,
         derivative: a.derivative,
         feed_forward: a.feed_forward,
-        limits: a.output_limits.as_deref().map(limits).transpose()?,
+        limits: a
+            .output_limits
+            .as_deref()
+            .map(parse_output_limits)
+            .transpose()
+            .map_err(flag)?,
         filter_init: a.filter_init,
     })
 }
 
 fn variant(a: &CodegenArgs) -> anyhow::Result<Variant> {
-    let size = a.lut_size.as_deref().map(lut_size).transpose()?;
+    let size = a
+        .lut_size
+        .as_deref()
+        .map(parse_lut_size)
+        .transpose()
+        .map_err(flag)?;
     Ok(variant_of(
         a.variant.as_deref().unwrap_or("eval"),
         &a.precision,
@@ -112,19 +95,11 @@ fn target(
         &anfis_flight::quad::Plant::default(),
         &a.out_dir,
     )?;
-    if a.json {
-        let s = TargetSummary {
-            target: t.name(),
-            files,
-            variant: if variant == Variant::Eval {
-                "eval"
-            } else {
-                "lut"
-            },
-        };
-        crate::out::outln!("{}", serde_json::to_string_pretty(&s)?);
-    }
-    Ok(())
+    crate::out::report(
+        a.json,
+        &TargetSummary::of(t.name(), files, &variant),
+        String::new,
+    )
 }
 
 /// A table sized by default is capped ([`anfis_codegen::lut::DEFAULT_MAX_ENTRIES`]); with
@@ -145,6 +120,9 @@ fn missed_target(g: &anfis_codegen::Generated) {
 }
 
 pub fn run(a: CodegenArgs) -> anyhow::Result<()> {
+    if a.loop_.is_some() {
+        return rate(&a);
+    }
     let model = super::read_model(&a.model)?;
     if let Some(t) = a.target {
         return target(&a, t, &model);
@@ -164,4 +142,20 @@ pub fn run(a: CodegenArgs) -> anyhow::Result<()> {
         crate::out::outln!("{}", serde_json::to_string_pretty(&s)?);
     }
     Ok(())
+}
+
+/// `codegen --target px4 --loop rate`: a tuned rate controller as a PX4 module.
+fn rate(a: &CodegenArgs) -> anyhow::Result<()> {
+    if a.target != Some(Autopilot::Px4) || a.controller || a.precision == "q15" {
+        let why = "rate: a PX4 module (--target px4) of f32 evaluators; --controller and --precision q15 do not apply";
+        return Err(Error::flag("--loop", why).into());
+    }
+    let variant = variant(a)?;
+    let files =
+        anfis_firmware::rate_module::write_rate_module(&a.model, variant.clone(), &a.out_dir)?;
+    crate::out::report(
+        a.json,
+        &TargetSummary::of("px4", files, &variant),
+        String::new,
+    )
 }

@@ -15,6 +15,10 @@ use serde::Serialize;
 use super::flights::{calibrate, judging_set, tuning_set, Gust};
 use super::laws::{anfis_of, anfis_start, pid_of, AnfisRate, Contender, ANFIS_COORDINATES};
 use super::search::{fly_all, judge, search, Judged, RateSearch};
+use anfis_firmware::rate_module::{
+    RateAnfisAxis, RateAnfisFile, RatePidFile, ANFIS_FILE, PID_FILE,
+};
+
 use crate::models::ControllerKind;
 use crate::tune::config::CostSpec;
 
@@ -271,37 +275,27 @@ pub fn run(job: &RateTuneJob) -> Result<RateTuned> {
 /// integrator limit and output filter).
 pub fn files(r: &RateTuned) -> Result<Vec<(String, Vec<u8>)>> {
     let mut out = vec![("rate-tuned.json".to_string(), pretty(r))];
-    let pd: BTreeMap<&str, AxisGains> = r.axes.iter().map(|(k, a)| (k.as_str(), a.pd)).collect();
-    out.push(("rate-pd.json".into(), pretty(&pd)));
-    let mut meta = BTreeMap::new();
+    let pd: RatePidFile = r.axes.iter().map(|(k, a)| (k.clone(), a.pd)).collect();
+    out.push((PID_FILE.into(), pretty(&pd)));
+    let mut meta = RateAnfisFile::new();
     for (name, a) in &r.axes {
         if let Some(f) = &a.anfis_fis {
             out.push((
                 format!("rate_{name}.json"),
                 anfis::format::model::to_json(&f.fis, None).into_bytes(),
             ));
-            meta.insert(
-                name.as_str(),
-                AnfisFile {
-                    model: format!("rate_{name}.json"),
-                    ki: f.ki,
-                    vehicle: f.vehicle,
-                },
-            );
+            let entry = RateAnfisAxis {
+                model: format!("rate_{name}.json"),
+                ki: f.ki,
+                vehicle: f.vehicle,
+            };
+            meta.insert(name.clone(), entry);
         }
     }
     if !meta.is_empty() {
-        out.push(("rate-anfis.json".into(), pretty(&meta)));
+        out.push((ANFIS_FILE.into(), pretty(&meta)));
     }
     Ok(out)
-}
-
-/// One axis of `rate-anfis.json`.
-#[derive(Debug, Clone, Serialize)]
-struct AnfisFile {
-    model: String,
-    ki: f64,
-    vehicle: AxisGains,
 }
 
 /// Pretty JSON, newline-terminated.

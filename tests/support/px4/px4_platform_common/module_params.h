@@ -1,5 +1,5 @@
 // STAND-IN, NOT PX4 CODE (see tests/support/px4/STANDIN.md). In PX4 the parameter enum is
-// generated from module.yaml; here it lists this module's parameters, and their values
+// generated from module.yaml; here it lists the generated modules' parameters, and their values
 // live in px4_standin_params, which the test driver fills.
 #pragma once
 
@@ -12,6 +12,14 @@ enum class params {
 	ANFIS_TMAX_RP,
 	ANFIS_TMAX_Y,
 	ANFIS_DMODE,
+	ANFR_EN,
+	ANFR_LIM_RP,
+	ANFR_LIM_Y,
+	ANFR_R_KI,
+	ANFR_P_KI,
+	ANFR_Y_KI,
+	ANFR_ILIM_RP,
+	ANFR_ILIM_Y,
 	COUNT
 };
 }
