@@ -617,3 +617,77 @@ fn the_px4_rate_module_builds_strictly_and_steps_like_the_core_on_recorded_input
     assert!(String::from_utf8_lossy(&o.stderr).contains("no yaw axis"));
     assert!(!none.exists());
 }
+
+#[test]
+fn the_vehicle_pipeline_runs_every_stage_and_does_not_trust_what_it_did_not_validate() {
+    let dir = tmpdir("vehicle-pipeline");
+    let out = dir.join("out");
+    let cfg = root().join("datasets/pipeline-vehicle.json");
+    let o = anfis(&[
+        "pipeline",
+        "--config",
+        s(&cfg),
+        "--out-dir",
+        s(&out),
+        "--quiet",
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let r: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(out.join("report.json")).unwrap()).unwrap();
+    for who in ["vehicle", "px4_autotune", "pd", "anfis"] {
+        let c = &r["comparison"][who];
+        for f in ["mean_itae", "worst_itae", "diverged"] {
+            assert!(c[f].is_number(), "comparison.{who}.{f}: {c}");
+        }
+    }
+    // What the closed-loop replay did not confirm is neither compared nor shipped.
+    for (axis, t) in r["trust"].as_object().unwrap() {
+        let h = &r["plant"]["axes"][axis]["held_out"];
+        let (r2, del) = (
+            h["r2"].as_f64().unwrap(),
+            h["r2_delayed_setpoint"].as_f64().unwrap(),
+        );
+        if r2 < del - 0.01 {
+            assert_eq!(t["trusted"], false, "{axis}");
+        }
+        let module = r["module"][axis].as_str().unwrap();
+        assert_eq!(
+            module.contains("ANFIS"),
+            t["trusted"].as_bool().unwrap(),
+            "{axis}: {module}"
+        );
+    }
+    // battery_brownout's yaw model is at its bounds: the module flies the vehicle's yaw PID.
+    assert_eq!(r["trust"]["yaw"]["trusted"], false);
+    let cpp =
+        std::fs::read_to_string(out.join("px4/anfis_rate_control/AnfisRateControl.cpp")).unwrap();
+    assert!(cpp.contains("anfis_rate_roll_eval") && !cpp.contains("anfis_rate_yaw_eval"));
+    let md = std::fs::read_to_string(out.join("report.md")).unwrap();
+    assert!(
+        md.contains("## Verdict") && md.contains("**not** on yaw"),
+        "{md}"
+    );
+    for f in [
+        "report.html",
+        "plant.json",
+        "plots/replay.svg",
+        "plots/steps.svg",
+        "tuned/rate-pd.json",
+    ] {
+        assert!(out.join(f).exists(), "{f}");
+    }
+    // A bad config: exit 2 naming the field, --out-dir left as it was.
+    let bad = dir.join("bad.json");
+    std::fs::write(&bad, r#"{"vehicle": {"log": "x.ulg", "split": 1.5}}"#).unwrap();
+    let o = anfis(&[
+        "pipeline",
+        "--config",
+        s(&bad),
+        "--out-dir",
+        s(&out),
+        "--quiet",
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("vehicle.split"));
+    assert!(out.join("report.json").exists());
+}

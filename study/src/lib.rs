@@ -25,6 +25,8 @@ pub mod report;
 pub mod simulate;
 pub mod thesis;
 pub mod vehicle;
+pub mod vehiclepipeline;
+pub mod vehiclereport;
 pub mod verdict;
 pub mod verify;
 

@@ -388,3 +388,14 @@ pub fn replay_text(r: &anfis_flight::logdata::ReplayReport) -> String {
     }
     s
 }
+
+/// [`run_log`] into `out`, then its [`report`].
+pub fn run_and_report(
+    cfg: &CheckedLogPipeline,
+    out: &Path,
+    format: ImageFormat,
+    progress: &mut dyn FnMut(&str),
+) -> crate::Result<()> {
+    let o = run_log(cfg, out, progress)?;
+    report(&o, cfg, out, format)
+}

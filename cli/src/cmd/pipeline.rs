@@ -1,9 +1,11 @@
 //! `anfis pipeline`.
 
 use anfis::io::atomic::Staging;
-use anfis_study::logpipeline::{self, run_log, LogPipelineConfig};
+use anfis_study::logpipeline::{self, LogPipelineConfig};
 use anfis_study::pipeline::{run as run_pipeline, PipelineConfig};
 use anfis_study::report;
+use anfis_study::vehiclepipeline as vp;
+use anfis_study::vehiclereport;
 
 use crate::args::PipelineArgs;
 
@@ -15,17 +17,19 @@ fn screenshot(a: &PipelineArgs) {
     }
 }
 
-/// The pipeline on a flight log: collect, train per axis, codegen, replay, report.
-fn from_log(a: &PipelineArgs) -> anyhow::Result<()> {
-    let cfg = LogPipelineConfig::load(&a.config)?;
+/// A pipeline run into a stage moved into --out-dir only on success (`run` gets the stage
+/// and a progress callback), then its report's screenshot.
+fn staged(
+    a: &PipelineArgs,
+    run: impl FnOnce(&std::path::Path, &mut dyn FnMut(&str)) -> anyhow::Result<()>,
+) -> anyhow::Result<()> {
     let quiet = a.quiet;
     let stage = Staging::new(&a.out_dir)?;
-    let outcome = run_log(&cfg, stage.path(), &mut |line| {
+    run(stage.path(), &mut |line| {
         if !quiet {
             crate::out::noteln!("pipeline: {line}");
         }
     })?;
-    logpipeline::report(&outcome, &cfg, stage.path(), a.plots_format)?;
     stage.commit()?;
     screenshot(a);
     if !quiet {
@@ -38,30 +42,31 @@ fn from_log(a: &PipelineArgs) -> anyhow::Result<()> {
 }
 
 pub fn run(a: PipelineArgs) -> anyhow::Result<()> {
+    let format = a.plots_format;
     if logpipeline::names_a_log(&a.config)? {
-        return from_log(&a);
+        let cfg = LogPipelineConfig::load(&a.config)?;
+        return staged(&a, |d, p| {
+            Ok(logpipeline::run_and_report(&cfg, d, format, p)?)
+        });
     }
-    // Everything is checked before the first stage writes.
+    if vp::names_a_vehicle(&a.config)? {
+        let cfg = vp::VehiclePipelineConfig::load(&a.config)?;
+        return staged(&a, |d, p| {
+            Ok(vehiclereport::run_and_report(&cfg, d, format, p)?)
+        });
+    }
+    // Everything is checked before the first stage writes, and written into a stage
+    // moved into --out-dir only at the end: a failing run leaves the directory as it was.
     let cfg = PipelineConfig::load(&a.config)?;
-    // Everything is written into a stage and moved into --out-dir only at the end: a
-    // failing run leaves the directory as it found it.
-    let stage = Staging::new(&a.out_dir)?;
-    let mut loader = super::host::loader(stage.path().join(".build"))?;
-    let quiet = a.quiet;
-    let outcome = run_pipeline(&cfg, stage.path(), &mut loader, &mut |s, detail| {
-        if !quiet {
-            crate::out::noteln!("pipeline: {:<9} {:>7.2} s  {detail}", s.name, s.seconds);
-        }
+    let mut outcome = None;
+    staged(&a, |dir, progress| {
+        let mut loader = super::host::loader(dir.join(".build"))?;
+        let o = run_pipeline(&cfg, dir, &mut loader, &mut |s, detail| {
+            progress(&format!("{:<9} {:>7.2} s  {detail}", s.name, s.seconds))
+        })?;
+        report::write(dir, &report::render(&o, a.plots_format)?)?;
+        outcome = Some(o);
+        Ok(())
     })?;
-    report::write(stage.path(), &report::render(&outcome, a.plots_format)?)?;
-    drop(loader);
-    stage.commit()?;
-    screenshot(&a);
-    if !a.quiet {
-        crate::out::noteln!(
-            "pipeline: report in {}",
-            a.out_dir.join("report.md").display()
-        );
-    }
-    super::verify::finish(&outcome.verification)
+    outcome.map_or(Ok(()), |o| super::verify::finish(&o.verification))
 }

@@ -171,6 +171,19 @@ pub fn step_amplitude(s: &AxisSeries, runs: &[Run]) -> f64 {
     v.get(v.len() * 9 / 10).copied().unwrap_or(0.0).max(0.2)
 }
 
+/// A step flight of `amp` rad/s on `model`, with no disturbance seed of its own (0).
+pub fn step_flight(amp: f64, model: AxisModel) -> RateFlight {
+    let (label, sp_t, sp) = step(amp);
+    RateFlight {
+        label,
+        duration: STEP_S[2],
+        sp_t,
+        sp,
+        model,
+        seed: 0,
+    }
+}
+
 fn step(amp: f64) -> (String, Vec<f64>, Vec<f64>) {
     let e = 1e-6;
     (

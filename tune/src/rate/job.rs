@@ -45,6 +45,8 @@ pub struct RateTuneJob {
 pub struct AxisTuned {
     /// The disturbance flown (calibrated).
     pub disturbance: Gust,
+    /// The step amplitude of the sets [rad/s].
+    pub step_amplitude: f64,
     /// Tuning flights.
     pub tuning_flights: usize,
     /// Judging flights.
@@ -103,7 +105,9 @@ fn ranges(s: &AxisSeries, fitted: &[Run]) -> [[f64; 2]; 2] {
     [[-e, e], [-d, d]]
 }
 
-fn px4_gains(p: &AxisPlant) -> Option<AxisGains> {
+/// PX4 autotune's gains flown as PX4 would (the vehicle's FF, limits and filters), when
+/// its estimate gave finite ones.
+pub fn px4_gains(p: &AxisPlant) -> Option<AxisGains> {
     let g = p.px4_autotune?;
     [g.p, g.i, g.d]
         .iter()
@@ -175,6 +179,7 @@ fn axis(
         .map(|((n, _), f)| (n.to_string(), judge(f, &judging)))
         .collect();
     Ok(AxisTuned {
+        step_amplitude: super::flights::step_amplitude(s, &fitted),
         disturbance: gust,
         tuning_flights: tuning.len(),
         judging_flights: judging.len(),

@@ -90,6 +90,33 @@ pub fn fly_one(
     }
 }
 
+/// `c` flown on `f` without disturbance: (time [s], setpoint, filtered rate, torque) per
+/// tick — a step response to show.
+pub fn trace(c: &Contender, f: &RateFlight, g: &GyroPath) -> Vec<[f64; 4]> {
+    let h = 1.0 / g.rate_hz;
+    let n = (f.duration / h).floor() as usize + 1;
+    let rows: Vec<f64> = (0..n).map(|k| k as f64 * h).collect();
+    let mut law = c.law();
+    let drive = Drive {
+        sp_t: &f.sp_t,
+        sp: &f.sp,
+        t: &rows,
+        dist: None,
+    };
+    let out = fly(&f.model, g, law.as_mut(), trimmed(&f.model, f.sp[0]), drive);
+    rows.iter()
+        .zip(out.w.iter().zip(&out.u))
+        .map(|(&t, (&w, &u))| {
+            [
+                t,
+                anfis_flight::ratemodel::series::interp(&f.sp_t, &f.sp, t),
+                w,
+                u,
+            ]
+        })
+        .collect()
+}
+
 /// Every contender of `cs` on every flight of `set`, `out[c][f]`, on `threads` threads in
 /// a fixed order (the same whatever the thread count).
 pub fn fly_all(
