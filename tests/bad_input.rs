@@ -668,6 +668,11 @@ fn cases() -> Vec<Case> {
             "nope.toml",
         ),
         (
+            "simulate: a multirotor airframe as the thesis plant",
+            "simulate --controller pd --plant %/datasets/hummingbird/plant.json --out @/out.csv",
+            "multirotor airframe",
+        ),
+        (
             "verify: random set too large",
             "verify --models %/datasets/models --sweep %/datasets/sweep.json --random 99999999",
             "--random",

@@ -20,6 +20,7 @@ pub mod flightlog;
 pub mod identify;
 pub mod logdata;
 pub mod metrics;
+pub mod multirotor;
 pub mod px4_autotune;
 pub mod quad;
 pub mod ratemodel;

@@ -2,4 +2,5 @@
 #![allow(clippy::needless_range_loop)]
 
 mod flightlog;
+mod multirotor;
 mod plant;

@@ -157,6 +157,13 @@ impl PlantParams {
     /// Reads a plant file (JSON, or TOML when the extension is `.toml`); unknown keys are errors.
     pub fn from_file(path: &Path) -> Result<Plant> {
         let text = anfis::io::read_text(path)?;
+        if crate::multirotor::airframe::is_airframe_text(&text) {
+            return Err(Error::file(
+                path,
+                None,
+                "this is a multirotor airframe (format \"anfis-multirotor\"); a plant file holds the thesis quadcopter's parameters: multirotor airframes are flown through anfis.rotorpy, not yet by the CLI's commands (README, \"Someone else's physics\")",
+            ));
+        }
         let params: PlantParams = if path.extension().is_some_and(|e| e == "toml") {
             toml::from_str(&text).map_err(|e| {
                 let line = e
