@@ -20,6 +20,7 @@ mod octave;
 mod px4;
 mod python;
 mod q15;
+mod rotorpy;
 mod structure;
 mod structure_auto;
 mod support;

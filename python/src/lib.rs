@@ -10,6 +10,7 @@ mod arrays;
 mod describe;
 mod errors;
 mod fis;
+mod loops;
 mod train;
 mod tune;
 
@@ -25,6 +26,7 @@ fn _panic(message: &str) -> PyResult<()> {
 #[pymodule]
 fn _anfis(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<fis::PyFis>()?;
+    m.add_class::<loops::Loops>()?;
     m.add_function(wrap_pyfunction!(train::_train, m)?)?;
     m.add_function(wrap_pyfunction!(train::read, m)?)?;
     m.add_function(wrap_pyfunction!(tune::_tune, m)?)?;

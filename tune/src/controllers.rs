@@ -19,6 +19,14 @@ use anfis_firmware::AxisSteps;
 pub struct AnfisController<'a> {
     models: [&'a Fis; 4],
     evaluators: [Evaluator<'a>; 4],
+    state: AnfisState,
+}
+
+/// What an [`AnfisController`] remembers between ticks — its derivative filters and
+/// integral — apart from the models it borrows: a host that cannot keep the borrow (the
+/// Python binding) keeps this and resumes the controller each tick.
+#[derive(Debug, Clone)]
+pub struct AnfisState {
     signals: ErrorSignals,
     feed_forward: f64,
     z_integral: Option<IntegralState>,
@@ -37,38 +45,54 @@ impl<'a> AnfisController<'a> {
         AnfisController {
             models,
             evaluators: models.map(Evaluator::new),
-            signals: ErrorSignals::of(&filter, setpoint),
-            feed_forward,
-            z_integral: None,
+            state: AnfisState {
+                signals: ErrorSignals::of(&filter, setpoint),
+                feed_forward,
+                z_integral: None,
+            },
         }
     }
 
     /// Adds integral action to U₁ (the tuned structure: U₁ = model(e, ė) + Ki·∫e, as the
     /// tuned PID's z loop), sampled at the filter's rate.
     pub fn with_z_integral(mut self, i: Option<Integral>, sample_time: f64) -> Self {
-        self.z_integral = i.map(|i| IntegralState::new(i, sample_time));
+        self.state.z_integral = i.map(|i| IntegralState::new(i, sample_time));
         self
+    }
+
+    /// The controller of `models` with a state an earlier one left ([`Self::into_state`]).
+    pub fn resume(models: [&'a Fis; 4], state: AnfisState) -> Self {
+        AnfisController {
+            models,
+            evaluators: models.map(Evaluator::new),
+            state,
+        }
+    }
+
+    /// Its state, to [`Self::resume`] later.
+    pub fn into_state(self) -> AnfisState {
+        self.state
     }
 }
 
 impl Controller for AnfisController<'_> {
     fn reset(&mut self, m: &Measurement) {
-        self.signals.reset(m.controlled());
-        if let Some(i) = &mut self.z_integral {
+        self.state.signals.reset(m.controlled());
+        if let Some(i) = &mut self.state.z_integral {
             i.reset();
         }
     }
 
     fn step(&mut self, m: &Measurement) -> Command {
-        let (e, de) = self.signals.step(m.controlled());
-        let integral = self.z_integral.as_mut().map_or(0.0, |i| i.step(e[0]));
+        let (e, de) = self.state.signals.step(m.controlled());
+        let integral = self.state.z_integral.as_mut().map_or(0.0, |i| i.step(e[0]));
         let u: [f64; 4] = std::array::from_fn(|k| {
             let fis = self.models[k];
             let mut x = [e[k], de[k]];
             fis.firmware_inputs(&mut x);
             let mut u = self.evaluators[k].eval(&x);
             if k == 0 {
-                u += self.feed_forward + integral;
+                u += self.state.feed_forward + integral;
             }
             u.clamp(fis.output().range[0], fis.output().range[1])
         });

@@ -127,12 +127,18 @@ impl PdController {
     /// A PD controller holding `setpoint` (z, φ, θ, ψ), its derivatives filtered as `f`
     /// says (each loop with its own N).
     pub fn new(plant: &Plant, gains: &PdSet, f: &Filtering, setpoint: [f64; 4]) -> Self {
+        PdController::for_weight(plant.weight(), gains, f, setpoint)
+    }
+
+    /// The same loops with U₁'s feed-forward `weight` [N] — an airframe that is not a
+    /// thesis [`Plant`] (a multirotor flown in another simulator).
+    pub fn for_weight(weight: f64, gains: &PdSet, f: &Filtering, setpoint: [f64; 4]) -> Self {
         let loops = gains.loops();
         PdController {
             gains: loops,
             signals: ErrorSignals::new(loops.map(|g| g.n), f, setpoint),
             integrals: loops.map(|g| g.integral.map(|i| IntegralState::new(i, f.sample_time))),
-            weight: plant.weight(),
+            weight,
         }
     }
 }

@@ -1,0 +1,170 @@
+"""Our controllers flown in RotorPy's physics over a seeded set, against RotorPy's own SE3
+controller, and the sim-to-sim gap: the same starts flown in our simulator.
+
+Contenders: the ANFIS models flown by their generated C (``generated/c``), the tuned PID
+(``pd-tuned.json``) and ``Se3Peer`` (RotorPy's SE3Control, x-y gains zeroed). Each flight
+starts from a draw of our random set's ranges (z ∈ [−3, 3] m, φ, θ ∈ [−45°, 45°],
+ψ ∈ [−30°, 30°]; numpy's PCG64 with ``--seed``) and regulates to 0; ``--wind`` draws a
+constant wind of up to that speed in a random direction (it acts only through the
+airframe's aerodynamic terms). ITAE = Σ t·|e|·Δt at the controllers' 0.01-s ticks, on z, φ,
+θ, ψ summed, as ``anfis verify`` computes it; a flight is lost as ours are (|z error| > 10 m,
+|φ| or |θ| > 90° for over 0.5 s, anything not finite).
+
+The shipped models are the thesis airframe's, so the default airframe is the thesis
+quadcopter as a multirotor (``datasets/thesis/multirotor.json``, no aerodynamics, as the
+thesis models none). Needs the package with RotorPy (``pip install ./python[rotorpy]``) and
+a release build of the CLI:
+
+    python3 benches/rotorpy_sets.py [--n 20] [--seconds 8] [--rate 200] [--out DIR]
+"""
+import argparse
+import csv
+import importlib.metadata
+import json
+import math
+import os
+import subprocess
+import sys
+import tempfile
+import time
+
+import numpy as np
+from rotorpy.vehicles.multirotor import Multirotor
+
+import anfis.rotorpy as ar
+
+ROOT = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..")
+DEG = math.pi / 180
+
+
+def starts(n, seed):
+    rng = np.random.default_rng(seed)
+    return [dict(z=rng.uniform(-3, 3), phi=rng.uniform(-45, 45) * DEG,
+                 theta=rng.uniform(-45, 45) * DEG, psi=rng.uniform(-30, 30) * DEG)
+            for _ in range(n)]
+
+
+def winds(n, seed, top):
+    rng = np.random.default_rng(seed + 1)
+    out = []
+    for _ in range(n):
+        d = rng.normal(size=3)
+        out.append(d / np.linalg.norm(d) * rng.uniform(0, top))
+    return out
+
+
+def fly_rotorpy(ctrl, params, start, wind, seconds, rate):
+    """(ticks (t, z, φ, θ, ψ) every 0.01 s, lost reason or None)."""
+    dt = 1.0 / rate
+    state = {"x": np.array([0.0, 0.0, start["z"]]), "v": np.zeros(3),
+             "q": ar._quat_zyx(np.array([start["phi"], start["theta"], start["psi"]])),
+             "w": np.zeros(3), "wind": np.array(wind), "rotor_speeds": np.zeros(len(params["rotor_pos"]))}
+    vehicle = Multirotor(params, state, control_abstraction="cmd_ctbm", aero=True)
+    state["rotor_speeds"] = np.clip(ctrl.update(0.0, state, None)["cmd_motor_speeds"],
+                                    params["rotor_speed_min"], params["rotor_speed_max"])
+    every = max(1, int(round(0.01 * rate)))
+    rows, tilted = [], 0.0
+    for k in range(int(round(seconds * rate)) + 1):
+        t = k * dt
+        e = ar.euler_zyx(state["q"])
+        if k % every == 0:
+            rows.append([t, state["x"][2], *e])
+        if not (np.all(np.isfinite(state["x"])) and np.all(np.isfinite(state["q"]))):
+            return np.array(rows), "state not finite"
+        if abs(state["x"][2]) > 10:
+            return np.array(rows), "altitude error beyond 10 m"
+        tilted = tilted + dt if max(abs(e[0]), abs(e[1])) > math.pi / 2 else 0.0
+        if tilted > 0.5:
+            return np.array(rows), "upside down for more than 0.5 s"
+        u = ctrl.update(t, state, None)
+        state = vehicle.step(state, u, dt)
+        state["wind"] = np.array(wind)
+    return np.array(rows), None
+
+
+def itae(rows):
+    t, y = rows[:, 0], rows[:, 1:5]
+    dt = 0.01
+    return float(np.sum(np.arange(len(t))[:, None] * dt * np.abs(y)) * dt)
+
+
+def fly_ours(cli, controller, start, seconds, models, gains):
+    init = (f"z={start['z']},phi={start['phi'] / DEG},theta={start['theta'] / DEG},"
+            f"psi={start['psi'] / DEG}")
+    args = [cli, "simulate", "--json", "--duration", str(seconds), "--substeps", "20",
+            "--perturb", "motor_lag=0.001", f"--init={init}"]
+    args += (["--controller", "anfis", "--models", models] if controller == "anfis"
+             else ["--controller", "pd", "--gains", gains])
+    r = subprocess.run(args, capture_output=True, text=True)
+    if r.returncode != 0:
+        return None
+    m = json.loads(r.stdout)
+    if m.get("lost"):
+        return None
+    return sum(m[k]["itae"] for k in ("z", "phi", "theta", "psi"))
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--cli", default=os.path.join(ROOT, "target", "release", "anfis"))
+    ap.add_argument("--airframe", default=os.path.join(ROOT, "datasets", "thesis", "multirotor.json"))
+    ap.add_argument("--models", default=os.path.join(ROOT, "datasets", "models"))
+    ap.add_argument("--generated", default=os.path.join(ROOT, "generated", "c"))
+    ap.add_argument("--n", type=int, default=20)
+    ap.add_argument("--seed", type=int, default=7)
+    ap.add_argument("--seconds", type=float, default=8.0)
+    ap.add_argument("--rate", type=float, default=200.0)
+    ap.add_argument("--wind", type=float, default=3.0)
+    ap.add_argument("--out", default=None)
+    a = ap.parse_args()
+    params = ar.quad_params(a.airframe)
+    gains = os.path.join(a.models, "pd-tuned.json")
+    cases = starts(a.n, a.seed)
+    ws = winds(a.n, a.seed, a.wind)
+    make = {
+        "anfis (generated C)": lambda: ar.AnfisController(params, models=a.models, generated=a.generated),
+        "tuned PID": lambda: ar.PidController(params, gains=gains, models=a.models),
+        "SE3 (x-y gains 0)": lambda: ar.Se3Peer(params),
+    }
+    ours_of = {"anfis (generated C)": "anfis", "tuned PID": "pd"}
+    table = {}
+    t0 = time.time()
+    for name, new in make.items():
+        per, lost = [], []
+        for k, (s, w) in enumerate(zip(cases, ws)):
+            rows, why = fly_rotorpy(new(), params, s, w, a.seconds, a.rate)
+            if why:
+                lost.append((k, why))
+            else:
+                per.append(itae(rows))
+        mine = []
+        if name in ours_of:
+            for s in cases:
+                v = fly_ours(a.cli, ours_of[name], s, a.seconds, a.models, gains)
+                mine.append(v)
+        table[name] = {"mean_itae": float(np.mean(per)) if per else None,
+                       "worst_itae": float(np.max(per)) if per else None,
+                       "lost": len(lost), "lost_flights": lost,
+                       "ours_mean_itae": (float(np.mean([v for v in mine if v is not None]))
+                                          if any(v is not None for v in mine) else None),
+                       "ours_lost": sum(v is None for v in mine) if mine else None}
+        r = table[name]
+        r["sim_to_sim"] = (r["mean_itae"] / r["ours_mean_itae"]
+                           if r["mean_itae"] and r["ours_mean_itae"] else None)
+    print(f"RotorPy {importlib.metadata.version('rotorpy')}, {os.path.basename(a.airframe)}, "
+          f"{a.n} flights of {a.seconds} s at {a.rate:.0f} Hz, wind up to {a.wind} m/s, aero on "
+          f"({time.time() - t0:.0f} s)")
+    print(f"{'controller':22} {'mean ITAE':>10} {'worst':>8} {'lost':>5} {'ours':>8} {'RotorPy/ours':>13}")
+    for name, r in table.items():
+        f = lambda v: "-" if v is None else f"{v:.3f}"
+        print(f"{name:22} {f(r['mean_itae']):>10} {f(r['worst_itae']):>8} {r['lost']:>5} "
+              f"{f(r['ours_mean_itae']):>8} {f(r['sim_to_sim']):>13}")
+    if a.out:
+        os.makedirs(a.out, exist_ok=True)
+        with open(os.path.join(a.out, "rotorpy_sets.json"), "w") as fh:
+            json.dump({"rotorpy": importlib.metadata.version("rotorpy"), "args": vars(a),
+                       "table": table}, fh, indent=2)
+
+
+if __name__ == "__main__":
+    sys.exit(main())
