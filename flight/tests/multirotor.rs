@@ -4,6 +4,7 @@
 use std::path::{Path, PathBuf};
 
 use anfis_flight::multirotor::{dynamics, euler_zyx, Airframe, AirframeParams, Allocation, State};
+use anfis_flight::quad::twin::rigid_twin;
 use anfis_flight::quad::PlantParams;
 
 fn root() -> PathBuf {
@@ -71,6 +72,7 @@ fn bad_airframes_are_refused_naming_the_field() {
         "rotors",
     );
     refused(|v| v["bogus"] = 1.into(), "bogus");
+    refused(|v| v["rotorpy"]["kp_att"] = 0.0.into(), "rotorpy.kp_att");
     // And the thesis's plant reader says what such a file is.
     let e = PlantParams::from_file(&root().join("datasets/hummingbird/plant.json"))
         .unwrap_err()
@@ -143,4 +145,51 @@ fn hover_holds_and_a_moment_turns_the_way_it_should() {
         calm = dynamics::step(&h, &calm, &cmd, &[5.0, 0.0, 0.0], false, 0.004, 2);
     }
     assert!(calm.v.iter().all(|v| v.abs() < 1e-9));
+}
+
+#[test]
+fn the_hummingbirds_rigid_twin_is_the_committed_one_and_frames_without_one_are_refused() {
+    let h = hummingbird();
+    let twin = rigid_twin(&h).unwrap();
+    let committed =
+        PlantParams::from_file(&root().join("datasets/hummingbird/rigid.json")).unwrap();
+    let c = committed.params();
+    for (name, a, b) in [
+        ("mass", twin.mass, c.mass),
+        ("arm_length", twin.arm_length, c.arm_length),
+        ("ixx", twin.ixx, c.ixx),
+        ("iyy", twin.iyy, c.iyy),
+        ("izz", twin.izz, c.izz),
+        ("thrust_coeff", twin.thrust_coeff, c.thrust_coeff),
+        ("drag_coeff", twin.drag_coeff, c.drag_coeff),
+        ("omega_max_rpm", twin.omega_max_rpm, c.omega_max_rpm),
+        (
+            "motor_time_constant",
+            twin.motor_time_constant,
+            c.motor_time_constant,
+        ),
+    ] {
+        assert!((a - b).abs() <= 1e-12 * b.abs(), "{name}: {a} vs {b}");
+    }
+    // The twin's wrench is the multirotor's: hover at the same speed, and a roll torque
+    // of the thesis's map equals the allocation's.
+    let plant = twin.check().unwrap();
+    assert!((plant.hover_rpm() * 2.0 * std::f64::consts::PI / 60.0 - h.hover_speed()).abs() < 1e-9);
+    // The thesis quadcopter's twin is the thesis plant itself.
+    let t = AirframeParams::from_file(&root().join("datasets/thesis/multirotor.json")).unwrap();
+    let tt = rigid_twin(&t).unwrap();
+    let d = PlantParams::default();
+    assert!(
+        (tt.thrust_coeff - d.thrust_coeff).abs() < 1e-18
+            && (tt.omega_max_rpm - d.omega_max_rpm).abs() < 1e-9
+    );
+    // A + frame has none (its arms are not at (±l, ±l)).
+    let mut v = raw();
+    v["rotors"] = serde_json::json!([
+        {"position": [0.17, 0.0, 0.0], "direction": 1}, {"position": [0.0, 0.17, 0.0], "direction": -1},
+        {"position": [-0.17, 0.0, 0.0], "direction": 1}, {"position": [0.0, -0.17, 0.0], "direction": -1}
+    ]);
+    let plus: AirframeParams = serde_json::from_value(v).unwrap();
+    let e = rigid_twin(&plus.check().unwrap()).unwrap_err().to_string();
+    assert!(e.contains("rotors") && e.contains("twin"), "{e}");
 }

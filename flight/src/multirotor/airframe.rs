@@ -109,6 +109,21 @@ pub struct AirframeParams {
     /// Aerodynamics.
     #[serde(default)]
     pub aero: Aero,
+    /// RotorPy's attitude gains for this airframe (its `quad_params` `kp_att`, `kd_att`,
+    /// which its `SE3Control` reads): carried so that RotorPy's controller flies the
+    /// airframe as RotorPy tuned it. Not used by our controllers.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub rotorpy: Option<RotorPyGains>,
+}
+
+/// RotorPy's attitude gains of an airframe.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RotorPyGains {
+    /// Attitude P gain [1/s²].
+    pub kp_att: f64,
+    /// Attitude D gain [1/s].
+    pub kd_att: f64,
 }
 
 fn default_gravity() -> f64 {
@@ -185,6 +200,10 @@ impl AirframeParams {
             ("aero.k_flap", a.k_flap),
         ] {
             finite_nonneg(n, v)?;
+        }
+        if let Some(g) = self.rotorpy {
+            finite_pos("rotorpy.kp_att", g.kp_att)?;
+            finite_pos("rotorpy.kd_att", g.kd_att)?;
         }
         let i = self.inertia;
         for (n, v) in [

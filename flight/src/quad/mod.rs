@@ -8,6 +8,7 @@ pub mod openloop;
 pub mod params;
 pub mod perturb;
 pub mod sim;
+pub mod twin;
 
 pub use dynamics::{idx, NX};
 pub use init::{check_setpoint, parse_setpoint, InitialCondition};

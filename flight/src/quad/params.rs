@@ -161,7 +161,7 @@ impl PlantParams {
             return Err(Error::file(
                 path,
                 None,
-                "this is a multirotor airframe (format \"anfis-multirotor\"); a plant file holds the thesis quadcopter's parameters: multirotor airframes are flown through anfis.rotorpy, not yet by the CLI's commands (README, \"Someone else's physics\")",
+                "this is a multirotor airframe (format \"anfis-multirotor\"); a plant file holds the thesis quadcopter's parameters — give the airframe's rigid-body twin in that form (datasets/hummingbird/rigid.json is the Hummingbird's), or fly the airframe itself through anfis.rotorpy (README, \"Someone else's physics\")",
             ));
         }
         let params: PlantParams = if path.extension().is_some_and(|e| e == "toml") {
