@@ -18,10 +18,10 @@ use std::path::Path;
 
 use anfis_flight::control::Filtering;
 use anfis_flight::quad::Plant;
-use anfis_study::models::{ControllerModels, IMITATION};
+use anfis_study::models::{ControllerKind, ControllerModels, IMITATION};
 use anfis_study::pipeline::{collect_stage, generate_all, train_stage, PipelineConfig};
 use anfis_study::tune::files::RunFile;
-use anfis_study::tune::{replay_anfis, replay_pd, TuneConfig};
+use anfis_study::tune::{replay_anfis, replay_pd, TuneConfig, TuneJob};
 
 use crate::support::*;
 
@@ -81,15 +81,21 @@ fn copy_into(fresh: &Path, committed: &Path, names: &[String]) {
     }
 }
 
-#[test]
-fn the_sweep_and_training_reproduce_the_datasets_and_imitation_models() {
-    let out = tmpdir("defaults-train");
-    let cfg = PipelineConfig::load(&root().join("datasets/pipeline.json")).unwrap();
+/// `config`'s sweep and training, in a temporary directory; (datasets, models) dirs.
+fn train_into(config: &str, tag: &str) -> (std::path::PathBuf, std::path::PathBuf) {
+    let out = tmpdir(tag);
+    let cfg = PipelineConfig::load(&root().join(config)).unwrap();
     let (data, models) = (out.join("datasets"), out.join("models"));
     collect_stage(&cfg, &data).unwrap();
     for k in 0..2 {
         train_stage(&cfg, &data, &models, IMITATION, k).unwrap();
     }
+    (data, models)
+}
+
+#[test]
+fn the_sweep_and_training_reproduce_the_datasets_and_imitation_models() {
+    let (data, models) = train_into("datasets/pipeline.json", "defaults-train");
     let (data_files, model_files) = (files(&data), files(&models));
     assert_eq!(model_files.len(), 2, "{model_files:?}");
     if crate::support::golden::updating() {
@@ -102,11 +108,25 @@ fn the_sweep_and_training_reproduce_the_datasets_and_imitation_models() {
 }
 
 #[test]
-fn the_shipped_models_generate_the_committed_sources() {
-    let out = tmpdir("defaults-generated");
-    generate_all(&root().join("datasets/models"), &out).unwrap();
+fn the_hummingbirds_sweep_and_training_reproduce_its_imitation_models() {
+    // Its datasets are not committed (4.7 MB that the sweep remakes in a second).
+    let (_, models) = train_into("datasets/hummingbird/pipeline.json", "defaults-train-hb");
+    let model_files = files(&models);
+    let committed = root().join("datasets/hummingbird/models");
+    if crate::support::golden::updating() {
+        copy_into(&models, &committed, &model_files);
+        return;
+    }
+    compare(&models, &committed, &model_files, true);
+}
+
+/// `models` generate `generated` byte for byte, and nothing more is committed there (but
+/// under `other`, another set's directory).
+fn generates(models: &str, generated: &str, tag: &str, other: Option<&str>) {
+    let out = tmpdir(tag);
+    generate_all(&root().join(models), &out).unwrap();
     let names = files(&out);
-    let committed = root().join("generated");
+    let committed = root().join(generated);
     if crate::support::golden::updating() {
         copy_into(&out, &committed, &names);
         return;
@@ -114,19 +134,44 @@ fn the_shipped_models_generate_the_committed_sources() {
     compare(&out, &committed, &names, false);
     // And nothing committed that the models no longer generate.
     let mut old = files(&committed);
-    old.retain(|f| !f.starts_with("rust/target") && !f.ends_with("Cargo.lock"));
+    old.retain(|f| {
+        !f.starts_with("rust/target")
+            && !f.ends_with("Cargo.lock")
+            && other.is_none_or(|o| !f.starts_with(o))
+    });
     let mut new = names.clone();
     new.sort();
     old.sort();
     assert_eq!(
         old, new,
-        "generated/ holds files the shipped models do not generate"
+        "{generated}/ holds files the shipped models do not generate"
+    );
+}
+
+#[test]
+fn the_shipped_models_generate_the_committed_sources() {
+    // The thesis's set; the Hummingbird's lives in its own directory below it.
+    generates(
+        "datasets/models",
+        "generated",
+        "defaults-generated",
+        Some("hummingbird/"),
+    );
+}
+
+#[test]
+fn the_hummingbirds_models_generate_its_committed_sources() {
+    generates(
+        "datasets/hummingbird/models",
+        "generated/hummingbird",
+        "defaults-generated-hb",
+        None,
     );
 }
 
 /// `datasets/tune.json` cut to its first generation (and no extra round).
-fn first_generation(dir: &Path) -> std::path::PathBuf {
-    let text = std::fs::read_to_string(root().join("datasets/tune.json")).unwrap();
+fn first_generation(dir: &Path, tune: &str) -> std::path::PathBuf {
+    let text = std::fs::read_to_string(root().join(tune)).unwrap();
     let mut v: serde_json::Value = serde_json::from_str(&text).unwrap();
     v["pd_search"]["generations"] = 1.into();
     v["anfis_scale_search"]["generations"] = 1.into();
@@ -139,16 +184,40 @@ fn first_generation(dir: &Path) -> std::path::PathBuf {
 
 #[test]
 fn the_shipped_controllers_are_what_tune_json_makes_of_the_imitation_models() {
-    let dir = tmpdir("defaults-tune");
-    let models_dir = root().join("datasets/models");
-    let plant = Plant::default();
-    let full: TuneConfig = anfis::io::json::read(&root().join("datasets/tune.json")).unwrap();
+    tuned_from_imitation(
+        "datasets/models",
+        "datasets/tune.json",
+        None,
+        "defaults-tune",
+    );
+}
+
+#[test]
+fn the_hummingbirds_controllers_are_what_its_tune_json_makes_of_its_imitation_models() {
+    tuned_from_imitation(
+        "datasets/hummingbird/models",
+        "datasets/hummingbird/tune.json",
+        Some("datasets/hummingbird/rigid.json"),
+        "defaults-tune-hb",
+    );
+}
+
+/// `models`' tuned controllers: their records ran `tune` exactly, its first generation
+/// re-run from the imitation models lands where the record starts, and the committed
+/// controllers on the record's last tuning set cost exactly the recorded best.
+fn tuned_from_imitation(models: &str, tune: &str, plant_file: Option<&str>, tag: &str) {
+    let dir = tmpdir(tag);
+    let plant = plant_file.map_or_else(Plant::default, |p| {
+        anfis_flight::quad::PlantParams::from_file(&root().join(p)).unwrap()
+    });
+    let models_dir = root().join(models);
+    let full: TuneConfig = anfis::io::json::read(&root().join(tune)).unwrap();
     let imitation = dir.join("imitation");
     std::fs::create_dir_all(&imitation).unwrap();
     for (from, to) in IMITATION.iter().zip(["altitude.json", "attitude.json"]) {
         std::fs::copy(models_dir.join(from), imitation.join(to)).unwrap();
     }
-    let cut = first_generation(&dir);
+    let cut = first_generation(&dir, tune);
     let shipped = ControllerModels::load(&models_dir).unwrap();
     for controller in ["pd", "anfis"] {
         let recorded = RunFile::load(&models_dir.join(format!("tune-{controller}.json"))).unwrap();
@@ -163,19 +232,22 @@ fn the_shipped_controllers_are_what_tune_json_makes_of_the_imitation_models() {
         );
         // The first generation again, from the imitation models and the same seeds.
         let out = dir.join(controller);
-        let o = anfis(&[
-            "tune",
-            "--controller",
-            controller,
-            "--models",
-            imitation.to_str().unwrap(),
-            "--config",
-            cut.to_str().unwrap(),
-            "--out-dir",
-            out.to_str().unwrap(),
-            "--quiet",
-        ]);
-        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        // The library's job, as `anfis tune` runs it, with this airframe.
+        let kind = ControllerKind::ALL
+            .iter()
+            .find(|(_, n)| *n == controller)
+            .unwrap()
+            .0;
+        let job = TuneJob {
+            controller: kind,
+            config: &cut,
+            models: &imitation,
+            out_dir: &out,
+            plant: plant.clone(),
+            budget_s: None,
+        };
+        let loaded = job.load().unwrap();
+        job.run(&loaded, None, &mut |_| {}).unwrap();
         let again = RunFile::load(&out.join(format!("tune-{controller}.json"))).unwrap();
         assert_eq!(
             again.rounds[0].start_cost, recorded.rounds[0].start_cost,
