@@ -10,10 +10,20 @@ airframe's aerodynamic terms). ITAE = Σ t·|e|·Δt at the controllers' 0.01-s 
 θ, ψ summed, as ``anfis verify`` computes it; a flight is lost as ours are (|z error| > 10 m,
 |φ| or |θ| > 90° for over 0.5 s, anything not finite).
 
-The shipped models are the thesis airframe's, so the default airframe is the thesis
-quadcopter as a multirotor (``datasets/thesis/multirotor.json``, no aerodynamics, as the
-thesis models none). Needs the package with RotorPy (``pip install ./python[rotorpy]``) and
-a release build of the CLI:
+"Ours" flies the airframe's rigid-body twin (``--plant``, thesis plant format) in our
+simulator with the airframe's motor lag: our simulator has no aerodynamics, so the ratio
+measures what RotorPy's aerodynamics and wind do to each controller.
+
+The default airframe is the thesis quadcopter as a multirotor
+(``datasets/thesis/multirotor.json``, no aerodynamics, as the thesis models none) with the
+shipped models; the Hummingbird's:
+
+    python3 benches/rotorpy_sets.py --airframe datasets/hummingbird/plant.json \
+        --plant datasets/hummingbird/rigid.json --models datasets/hummingbird/models \
+        --generated generated/hummingbird/c
+
+Needs the package with RotorPy (``pip install ./python[rotorpy]``) and a release build of
+the CLI:
 
     python3 benches/rotorpy_sets.py [--n 20] [--seconds 8] [--rate 200] [--out DIR]
 """
@@ -88,11 +98,13 @@ def itae(rows):
     return float(np.sum(np.arange(len(t))[:, None] * dt * np.abs(y)) * dt)
 
 
-def fly_ours(cli, controller, start, seconds, models, gains):
+def fly_ours(cli, controller, start, seconds, models, gains, plant, lag):
     init = (f"z={start['z']},phi={start['phi'] / DEG},theta={start['theta'] / DEG},"
             f"psi={start['psi'] / DEG}")
     args = [cli, "simulate", "--json", "--duration", str(seconds), "--substeps", "20",
-            "--perturb", "motor_lag=0.001", f"--init={init}"]
+            "--perturb", f"motor_lag={lag}", f"--init={init}"]
+    if plant:
+        args += ["--plant", plant]
     args += (["--controller", "anfis", "--models", models] if controller == "anfis"
              else ["--controller", "pd", "--gains", gains])
     r = subprocess.run(args, capture_output=True, text=True)
@@ -108,6 +120,9 @@ def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--cli", default=os.path.join(ROOT, "target", "release", "anfis"))
     ap.add_argument("--airframe", default=os.path.join(ROOT, "datasets", "thesis", "multirotor.json"))
+    ap.add_argument("--plant", default=None,
+                    help="the airframe's rigid-body twin for our simulator (thesis plant format; "
+                         "default: the thesis plant)")
     ap.add_argument("--models", default=os.path.join(ROOT, "datasets", "models"))
     ap.add_argument("--generated", default=os.path.join(ROOT, "generated", "c"))
     ap.add_argument("--n", type=int, default=20)
@@ -140,7 +155,8 @@ def main():
         mine = []
         if name in ours_of:
             for s in cases:
-                v = fly_ours(a.cli, ours_of[name], s, a.seconds, a.models, gains)
+                v = fly_ours(a.cli, ours_of[name], s, a.seconds, a.models, gains, a.plant,
+                             params["tau_m"])
                 mine.append(v)
         table[name] = {"mean_itae": float(np.mean(per)) if per else None,
                        "worst_itae": float(np.max(per)) if per else None,

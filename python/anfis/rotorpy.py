@@ -82,6 +82,9 @@ def quad_params(airframe: "os.PathLike[str] | str") -> Dict[str, Any]:
             "rotor_speed_max": float(a["rotor_speed_max"]),
             "motor_noise_std": 0.0,
         }
+        if "rotorpy" in a:  # RotorPy's own attitude gains for the airframe (SE3Control reads them)
+            p["kp_att"] = float(a["rotorpy"]["kp_att"])
+            p["kd_att"] = float(a["rotorpy"]["kd_att"])
     except (KeyError, TypeError) as e:
         raise ValueError(f"{airframe}: missing or malformed field {e}") from None
     return p

@@ -30,7 +30,7 @@ START = {"z": -0.5, "phi": 10 * DEG, "theta": -5 * DEG, "psi": 8 * DEG}
 def test_the_shipped_hummingbird_is_rotorpys():
     ours = ar.quad_params(os.path.join(REPO, "datasets", "hummingbird", "plant.json"))
     for k in ("mass", "Ixx", "Iyy", "Izz", "k_eta", "k_m", "k_d", "k_z", "k_h", "k_flap",
-              "c_Dx", "c_Dy", "c_Dz", "tau_m", "rotor_speed_min", "rotor_speed_max"):
+              "c_Dx", "c_Dy", "c_Dz", "tau_m", "rotor_speed_min", "rotor_speed_max", "kp_att", "kd_att"):
         assert ours[k] == pytest.approx(HUMMINGBIRD[k], rel=1e-12, abs=0), k
     for a, b in zip(ours["rotor_pos"].values(), HUMMINGBIRD["rotor_pos"].values()):
         np.testing.assert_allclose(a, b, atol=1e-12)
@@ -146,3 +146,21 @@ def test_bad_input_raises_value_error():
         ar.AnfisController(THESIS, models=os.path.join(REPO, "no-such-dir"))
     with pytest.raises(ValueError, match="generated"):
         ar.AnfisController(THESIS, models=MODELS, generated=os.path.join(REPO, "no-such-dir"))
+
+
+def test_the_hummingbird_flies_in_rotorpy_with_aero_and_wind():
+    # The Hummingbird's own controllers (designed, trained and tuned on its rigid-body
+    # twin: datasets/hummingbird), flown with RotorPy's aerodynamics and a 3 m/s wind.
+    hb = ar.quad_params(os.path.join(REPO, "datasets", "hummingbird", "plant.json"))
+    models = os.path.join(REPO, "datasets", "hummingbird", "models")
+    start = {"z": 1.0, "phi": -20 * DEG, "theta": 15 * DEG, "psi": 10 * DEG}
+    wind = (2.0, -2.0, 0.5)
+    for ctrl in (ar.AnfisController(hb, models=models,
+                                    generated=os.path.join(REPO, "generated", "hummingbird", "c")),
+                 ar.PidController(hb, gains=os.path.join(models, "pd-tuned.json"), models=models),
+                 ar.Se3Peer(hb)):
+        rows = fly(ctrl, hb, start, 3.0, aero=True, wind=wind)
+        assert np.all(np.isfinite(rows))
+        # Errors at least halved in 3 s, attitude never past 90°.
+        assert abs(rows[-1, 1]) < 0.5 and np.max(np.abs(rows[-1, 2:4])) < 10 * DEG, type(ctrl).__name__
+        assert np.max(np.abs(rows[:, 2:4])) < math.pi / 2
