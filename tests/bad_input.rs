@@ -668,9 +668,19 @@ fn cases() -> Vec<Case> {
             "nope.toml",
         ),
         (
-            "simulate: a multirotor airframe as the thesis plant",
-            "simulate --controller pd --plant %/datasets/hummingbird/plant.json --out @/out.csv",
-            "multirotor airframe",
+            "simulate: wind on the thesis's model, which has no aerodynamics",
+            "simulate --controller pd --perturb wind_x=3 --out @/out.csv",
+            "wind",
+        ),
+        (
+            "tune: a windy tuning set on the thesis's model",
+            "tune --controller pd --config %/datasets/hummingbird/tune.json --models %/datasets/hummingbird/models --out-dir @/tuned",
+            "wind_m_s",
+        ),
+        (
+            "simulate: an identified rate plant as the thesis plant",
+            "simulate --controller pd --plant %/tests/data/rate-plant-format.json --out @/out.csv",
+            "anfis-rate-plant",
         ),
         (
             "verify: random set too large",

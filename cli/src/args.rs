@@ -96,24 +96,26 @@ pub struct TuneArgs {
     /// No progress bar.
     #[arg(long)]
     pub quiet: bool,
-    /// An identified vehicle (`identify --from-log --loop rate --out`): tune its rate loop
-    /// on flights of that plant instead of the thesis airframe.
-    #[arg(long, requires = "loop_")]
+    /// The plant tuned on: with `--loop rate`, an identified vehicle (`identify --from-log
+    /// --loop rate --out`) whose rate loop is tuned; without, a plant or airframe file
+    /// (`simulate --plant`) the thesis's four loops are tuned on instead of the thesis
+    /// airframe.
+    #[arg(long)]
     pub plant: Option<PathBuf>,
     /// The loop tuned on `--plant`.
     #[arg(long = "loop", value_parser = ["rate"], requires = "plant")]
     pub loop_: Option<String>,
     /// The log the plant was identified on (default: the path the plant file records).
-    #[arg(long, requires = "plant")]
+    #[arg(long, requires = "loop_")]
     pub log: Option<PathBuf>,
     /// Axes, comma-separated (default: the plant's).
-    #[arg(long, requires = "plant")]
+    #[arg(long, requires = "loop_")]
     pub axis: Option<String>,
     /// CMA-ES generations per search (rate loop).
-    #[arg(long, default_value_t = 30, requires = "plant")]
+    #[arg(long, default_value_t = 30, requires = "loop_")]
     pub generations: usize,
     /// Seed of the flights and the search (rate loop).
-    #[arg(long, default_value_t = 1, requires = "plant")]
+    #[arg(long, default_value_t = 1, requires = "loop_")]
     pub seed: u64,
 }
 
@@ -561,7 +563,8 @@ pub struct SimulateArgs {
     pub plant: Option<PathBuf>,
     /// The airframe the flight sees, off the plant: KEY=VALUE with mass, inertia, ixx,
     /// iyy, izz, thrust_coeff (factors), motor_lag [s], noise_z [m], noise_angle [rad],
-    /// seed; controllers still believe the plant.
+    /// seed, wind_x, wind_y, wind_z [m/s] (an airframe plant's); unnamed ones keep the
+    /// plant's; controllers still believe the plant.
     #[arg(long)]
     pub perturb: Option<String>,
     /// PD gain file (JSON).

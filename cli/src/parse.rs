@@ -100,13 +100,10 @@ pub fn setpoint(text: &str) -> Result<[f64; 4]> {
         .map_err(|e| e.as_flag(|f| Some(kv_flag("--setpoint", f))))
 }
 
-/// `--perturb`: the airframe the flight sees (default: the nominal one).
-pub fn perturbation(text: Option<&str>) -> Result<anfis_flight::quad::Perturbation> {
-    match text {
-        None => Ok(anfis_flight::quad::Perturbation::NONE),
-        Some(t) => anfis_flight::quad::Perturbation::parse(t)
-            .map_err(|e| e.as_flag(|f| Some(kv_flag("--perturb", f)))),
-    }
+/// `--perturb` on `plant`: the airframe the flight sees (`None`: the plant as it is).
+pub fn perturbation(text: &str, plant: &Plant) -> Result<anfis_flight::quad::Perturbation> {
+    anfis_flight::quad::Perturbation::parse(text, plant.params())
+        .map_err(|e| e.as_flag(|f| Some(kv_flag("--perturb", f))))
 }
 
 /// `--spec AXIS:KEY=V,…` values into per-axis design choices.

@@ -73,11 +73,6 @@ fn bad_airframes_are_refused_naming_the_field() {
     );
     refused(|v| v["bogus"] = 1.into(), "bogus");
     refused(|v| v["rotorpy"]["kp_att"] = 0.0.into(), "rotorpy.kp_att");
-    // And the thesis's plant reader says what such a file is.
-    let e = PlantParams::from_file(&root().join("datasets/hummingbird/plant.json"))
-        .unwrap_err()
-        .to_string();
-    assert!(e.contains("multirotor airframe"), "{e}");
 }
 
 #[test]

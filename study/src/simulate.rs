@@ -46,8 +46,9 @@ pub enum Pilot {
 pub struct SimulateSpec {
     /// The airframe every controller believes (its feed-forward, its design).
     pub plant: Plant,
-    /// The airframe the flight sees: `plant` perturbed (as the robustness set's flights).
-    pub perturbation: Perturbation,
+    /// The airframe the flight sees: `plant` perturbed (as the robustness set's flights),
+    /// or `None` for `plant` itself — its own motor lag, noise and wind.
+    pub perturbation: Option<Perturbation>,
     /// Where the flight starts.
     pub init: InitialCondition,
     /// Setpoint (z [m], φ, θ, ψ [rad]).
@@ -62,16 +63,22 @@ pub struct SimulateSpec {
 /// perturbed airframe, its loss judged against the setpoint's altitude.
 pub fn fly(spec: &SimulateSpec) -> anfis::Result<Flight> {
     let (plant, init) = (&spec.plant, &spec.init.state());
-    let airframe = &spec.perturbation.apply(plant.params())?;
+    let airframe = &match &spec.perturbation {
+        Some(p) => p.apply(plant.params())?,
+        None => plant.clone(),
+    };
     // The signal generator holds no setpoint: only the model's domain judges its flight.
     let z_setpoint = match spec.pilot {
         Pilot::OpenLoop { .. } => None,
         _ => Some(spec.setpoint[0]),
     };
-    let cfg = &spec.perturbation.sim_config(&SimConfig {
-        z_setpoint,
-        ..spec.sim.clone()
-    });
+    let cfg = &anfis_flight::quad::perturb::lag_sim_config(
+        airframe.motor_time_constant,
+        &SimConfig {
+            z_setpoint,
+            ..spec.sim.clone()
+        },
+    );
     match &spec.pilot {
         Pilot::OpenLoop { stage_length } => {
             let mut g = SignalGenerator {

@@ -198,6 +198,8 @@ impl SetSpec {
                             mass,
                             inertia: [inertia; 3],
                             thrust_coeff,
+                            // The box's windy corner: its strongest wind, along x.
+                            wind: [p.wind_m_s[1], 0.0, 0.0],
                             motor_time_constant: if lag < anfis_flight::quad::perturb::MIN_LAG_S {
                                 0.0
                             } else {

@@ -127,9 +127,11 @@ fn spec(a: &SimulateArgs) -> anyhow::Result<SimulateSpec> {
         )
         .into());
     }
+    let plant = parse::plant(a.plant.as_deref())?;
+    let perturb = a.perturb.as_deref().map(|t| parse::perturbation(t, &plant));
     Ok(SimulateSpec {
-        plant: parse::plant(a.plant.as_deref())?,
-        perturbation: parse::perturbation(a.perturb.as_deref())?,
+        perturbation: perturb.transpose()?,
+        plant,
         init,
         setpoint,
         sim,

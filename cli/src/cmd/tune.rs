@@ -1,15 +1,14 @@
 //! `anfis tune`: flags → a [`TuneJob`] → its run, with a progress bar.
 
-use anfis_flight::quad::Plant;
 use anfis_study::tune::{self, TuneJob};
 
 use anfis_study::rate::job::RateTuneJob;
 
 use crate::args::TuneArgs;
-use crate::progress;
+use crate::{parse, progress};
 
 pub fn run(a: TuneArgs) -> anyhow::Result<()> {
-    if let Some(plant) = &a.plant {
+    if let (Some(plant), Some(_)) = (&a.plant, &a.loop_) {
         return rate(&a, plant);
     }
     if a.budget_s.is_some_and(|b| !(b.is_finite() && b > 0.0)) {
@@ -20,7 +19,7 @@ pub fn run(a: TuneArgs) -> anyhow::Result<()> {
         config: &a.config,
         models: &a.models,
         out_dir: &a.out_dir,
-        plant: Plant::default(),
+        plant: parse::plant(a.plant.as_deref())?,
         budget_s: a.budget_s,
     };
     let loaded = job.load()?;

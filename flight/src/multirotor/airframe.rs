@@ -291,6 +291,58 @@ impl Airframe {
     pub fn params(&self) -> &AirframeParams {
         &self.p
     }
+
+    /// The moment arm l of an airframe the thesis's torque map holds for, up to the rotor
+    /// order and the spin sense: four rotors in the plane of the centre of mass at
+    /// (±l, ±l), one per quadrant, the pairs spinning alike on the diagonals, a diagonal
+    /// inertia and motors that run from 0. Why not, naming the field, otherwise.
+    pub fn thesis_arm(&self) -> Result<f64> {
+        let no = |why: &str| Err(Error::at("rotors", format!("no thesis-model twin: {why}")));
+        if self.rotors.len() != 4 {
+            return no("the thesis's model has four rotors");
+        }
+        if self.rotor_speed_min != 0.0 {
+            return Err(Error::at(
+                "rotor_speed_min",
+                "no thesis-model twin: the thesis's motors run from 0 rpm",
+            ));
+        }
+        let i = self.inertia;
+        if i.ixy != 0.0 || i.ixz != 0.0 || i.iyz != 0.0 {
+            return Err(Error::at(
+                "inertia",
+                "no thesis-model twin: the thesis's model has a diagonal inertia",
+            ));
+        }
+        let l = self.rotors[0].position[0].abs();
+        let square = self.rotors.iter().all(|r| {
+            (r.position[0].abs() - l).abs() <= 1e-9 * l
+                && (r.position[1].abs() - l).abs() <= 1e-9 * l
+                && r.position[2] == 0.0
+        });
+        let mut seen: Vec<(bool, bool)> = self
+            .rotors
+            .iter()
+            .map(|r| (r.position[0] > 0.0, r.position[1] > 0.0))
+            .collect();
+        seen.sort();
+        seen.dedup();
+        if !(l > 0.0 && square && seen.len() == 4) {
+            return no("the rotors are not at (±l, ±l, 0), one per quadrant");
+        }
+        // The pairs spinning alike sit on a diagonal: x·y has the same sign for both.
+        let diagonal = self.rotors.iter().all(|a| {
+            self.rotors.iter().all(|b| {
+                a.direction != b.direction
+                    || (a.position[0] * a.position[1]).signum()
+                        == (b.position[0] * b.position[1]).signum()
+            })
+        });
+        if !diagonal {
+            return no("the rotors spinning alike are not on a diagonal");
+        }
+        Ok(l)
+    }
 }
 
 /// Whether the JSON text is a multirotor airframe file (its `format` says so): the

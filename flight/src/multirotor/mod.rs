@@ -14,6 +14,9 @@ pub use airframe::{Airframe, AirframeParams};
 pub use alloc::Allocation;
 pub use dynamics::State;
 
+/// (rad/s) per rpm: the thesis's motor speeds are in rpm, an airframe's in rad/s.
+pub const RAD_S_PER_RPM: f64 = 2.0 * std::f64::consts::PI / 60.0;
+
 /// a × b.
 pub(crate) fn cross(a: &[f64; 3], b: &[f64; 3]) -> [f64; 3] {
     [

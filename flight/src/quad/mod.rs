@@ -1,12 +1,15 @@
 //! The thesis's nonlinear quadcopter: parameters, rigid-body dynamics, mixer, actuators
 //! and the fixed-step simulator. It knows nothing about fuzzy logic or training.
 
+pub mod aero;
 pub mod dynamics;
 pub mod init;
+pub mod interface;
 pub mod loss;
 pub mod openloop;
 pub mod params;
 pub mod perturb;
+pub mod plantfile;
 pub mod sim;
 pub mod twin;
 

@@ -1,10 +1,11 @@
 //! Physical and actuator parameters of the quadcopter, with the thesis's values as defaults.
 
-use std::path::Path;
-
 use serde::{Deserialize, Serialize};
 
 use anfis::error::{Error, Result};
+
+use crate::multirotor::airframe::Inertia;
+use crate::multirotor::{Airframe, AirframeParams, Allocation, RAD_S_PER_RPM};
 
 /// Raw plant parameters as read from a plant file; [`PlantParams::check`] turns them into
 /// a [`Plant`] whose invariants hold.
@@ -41,6 +42,20 @@ pub struct PlantParams {
     pub motor_time_constant: f64,
     /// Sensor noise; zero by default.
     pub noise: NoiseParams,
+    /// The multirotor airframe whose physics flies ([`super::aero`]): its geometry, rotor
+    /// order and aerodynamics, with the fields above for its mass, diagonal inertia,
+    /// rotor coefficients, speed range and motor lag. Absent: the thesis's model flies.
+    /// Reading an airframe file sets it, with its rigid-body twin as the fields above.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub airframe: Option<AirframeParams>,
+    /// Constant wind, world frame [m/s]; it acts through the airframe's aerodynamics, so
+    /// it needs one.
+    #[serde(skip_serializing_if = "is_calm")]
+    pub wind: [f64; 3],
+}
+
+fn is_calm(w: &[f64; 3]) -> bool {
+    w.iter().all(|v| *v == 0.0)
 }
 
 /// Standard deviations of additive Gaussian measurement noise (0 disables).
@@ -71,6 +86,8 @@ impl Default for PlantParams {
             pwm_max: 2000.0,
             motor_time_constant: 0.0,
             noise: NoiseParams::default(),
+            airframe: None,
+            wind: [0.0; 3],
         }
     }
 }
@@ -80,6 +97,8 @@ impl Default for PlantParams {
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Plant {
     p: PlantParams,
+    #[serde(skip)]
+    physics: Option<Physics>,
 }
 
 impl std::ops::Deref for Plant {
@@ -151,37 +170,100 @@ impl PlantParams {
                 ),
             ));
         }
-        Ok(Plant { p: self })
+        if self.wind.iter().any(|v| !v.is_finite()) {
+            return Err(Error::at("wind", "must be three finite numbers [m/s]"));
+        }
+        let physics = match &self.airframe {
+            Some(af) => Some(physics_of(&self, af)?),
+            None if !is_calm(&self.wind) => {
+                return Err(Error::at(
+                    "wind",
+                    "acts through an airframe's aerodynamics: the thesis's model has none (give an airframe)",
+                ))
+            }
+            None => None,
+        };
+        Ok(Plant { p: self, physics })
+    }
+}
+
+/// What an airframe plant flies: the airframe with the plant's coefficients, its
+/// allocation, whether the motors lag, and the wind.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Physics {
+    /// The airframe flown.
+    pub airframe: Airframe,
+    alloc: Allocation,
+    lag: bool,
+    /// Constant wind, world frame [m/s].
+    pub wind: [f64; 3],
+}
+
+impl Physics {
+    /// The airframe's allocation.
+    pub fn alloc(&self) -> &Allocation {
+        &self.alloc
     }
 
-    /// Reads a plant file (JSON, or TOML when the extension is `.toml`); unknown keys are errors.
-    pub fn from_file(path: &Path) -> Result<Plant> {
-        let text = anfis::io::read_text(path)?;
-        if crate::multirotor::airframe::is_airframe_text(&text) {
-            return Err(Error::file(
-                path,
-                None,
-                "this is a multirotor airframe (format \"anfis-multirotor\"); a plant file holds the thesis quadcopter's parameters — give the airframe's rigid-body twin in that form (datasets/hummingbird/rigid.json is the Hummingbird's), or fly the airframe itself through anfis.rotorpy (README, \"Someone else's physics\")",
-            ));
-        }
-        let params: PlantParams = if path.extension().is_some_and(|e| e == "toml") {
-            toml::from_str(&text).map_err(|e| {
-                let line = e
-                    .span()
-                    .map(|s| text[..s.start.min(text.len())].lines().count().max(1));
-                Error::file(path, line, e.message().to_string())
-            })?
-        } else {
-            anfis::io::json::from_str(path, &text)?
-        };
-        params.check().map_err(|e| e.in_file(path))
+    /// Whether the motors lag (else the rotors follow their command at once).
+    pub fn lags(&self) -> bool {
+        self.lag
     }
+}
+
+/// The physics of checked-so-far plant parameters that carry an airframe: refuses one
+/// whose geometry is not the plant's (no rigid twin, or another arm length or gravity).
+fn physics_of(p: &PlantParams, af: &AirframeParams) -> Result<Physics> {
+    let nominal = af.clone().check().map_err(|e| e.within("airframe"))?;
+    let arm = nominal.thesis_arm().map_err(|e| e.within("airframe"))?;
+    let near = |a: f64, b: f64| (a - b).abs() <= 1e-9 * a.abs().max(b.abs());
+    if !near(arm, p.arm_length) || !near(nominal.gravity, p.gravity) {
+        return Err(Error::at(
+            "airframe",
+            format!(
+                "its rotors sit at arm length {} m and gravity {} m/s², the plant's at {} m and {} m/s²",
+                arm, nominal.gravity, p.arm_length, p.gravity
+            ),
+        ));
+    }
+    let c2 = RAD_S_PER_RPM * RAD_S_PER_RPM;
+    let lag = p.motor_time_constant > 0.0;
+    let flown = AirframeParams {
+        mass: p.mass,
+        inertia: Inertia {
+            ixx: p.ixx,
+            iyy: p.iyy,
+            izz: p.izz,
+            ..af.inertia
+        },
+        k_eta: p.thrust_coeff / c2,
+        k_m: p.drag_coeff / c2,
+        rotor_speed_max: p.omega_max_rpm * RAD_S_PER_RPM,
+        // Without lag the rotors are set to their command every period, so τ_m never acts.
+        tau_m: if lag { p.motor_time_constant } else { af.tau_m },
+        ..af.clone()
+    }
+    .check()
+    .map_err(|e| e.within("airframe"))?;
+    let alloc = Allocation::of(&flown)
+        .ok_or_else(|| Error::at("airframe.rotors", "the allocation is singular"))?;
+    Ok(Physics {
+        airframe: flown,
+        alloc,
+        lag,
+        wind: p.wind,
+    })
 }
 
 impl Plant {
     /// The raw parameters.
     pub fn params(&self) -> &PlantParams {
         &self.p
+    }
+
+    /// The airframe physics that flies, when the plant carries an airframe.
+    pub fn physics(&self) -> Option<&Physics> {
+        self.physics.as_ref()
     }
 
     /// Hover speed ω_e = √(mg / (4 C_T)) [rpm] (thesis eq. "we": 6657.5 rpm).

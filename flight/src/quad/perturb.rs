@@ -30,6 +30,14 @@ pub struct PerturbationRanges {
     pub noise_z_m: [f64; 2],
     /// Euler-angle noise σ [rad], uniform in [lo, hi].
     pub noise_angle_rad: [f64; 2],
+    /// A constant horizontal wind [m/s]: speed uniform in [lo, hi], direction uniform
+    /// (issue 31's sets: up to 3 m/s); it acts on an airframe plant's aerodynamics.
+    #[serde(skip_serializing_if = "is_still")]
+    pub wind_m_s: [f64; 2],
+}
+
+fn is_still(r: &[f64; 2]) -> bool {
+    r[1] == 0.0
 }
 
 impl Default for PerturbationRanges {
@@ -43,6 +51,7 @@ impl Default for PerturbationRanges {
             motor_time_constant_s: [0.0, 0.03],
             noise_z_m: [0.0, 0.005],
             noise_angle_rad: [0.0, 1.7e-3],
+            wind_m_s: [0.0, 0.0],
         }
     }
 }
@@ -65,6 +74,13 @@ pub struct Perturbation {
     pub noise_angle: f64,
     /// Noise generator seed.
     pub noise_seed: u64,
+    /// Wind [m/s], world frame, added to the plant's (it needs an airframe).
+    #[serde(default, skip_serializing_if = "is_calm")]
+    pub wind: [f64; 3],
+}
+
+fn is_calm(w: &[f64; 3]) -> bool {
+    w.iter().all(|v| *v == 0.0)
 }
 
 impl PerturbationRanges {
@@ -87,6 +103,7 @@ impl PerturbationRanges {
             ("motor_time_constant_s", self.motor_time_constant_s),
             ("noise_z_m", self.noise_z_m),
             ("noise_angle_rad", self.noise_angle_rad),
+            ("wind_m_s", self.wind_m_s),
         ] {
             if !(lo.is_finite() && hi.is_finite() && 0.0 <= lo && lo <= hi) {
                 return Err(Error::at(
@@ -94,6 +111,12 @@ impl PerturbationRanges {
                     format!("must be [lo, hi] with 0 <= lo <= hi, got [{lo}, {hi}]"),
                 ));
             }
+        }
+        if self.wind_m_s[1] > 30.0 {
+            return Err(Error::at(
+                "wind_m_s",
+                "more than 30 m/s of wind is not hover control",
+            ));
         }
         if self.motor_time_constant_s[1] > 1.0 {
             return Err(Error::at(
@@ -124,6 +147,16 @@ impl PerturbationRanges {
         let tau = within(self.motor_time_constant_s);
         let noise_z = within(self.noise_z_m);
         let noise_angle = within(self.noise_angle_rad);
+        let noise_seed = rng.gen();
+        // Drawn last, and only when there is wind: sets without it draw as before.
+        let wind = if self.wind_m_s[1] > 0.0 {
+            let [lo, hi] = self.wind_m_s;
+            let speed = if hi > lo { rng.gen_range(lo..=hi) } else { lo };
+            let (s, c) = rng.gen_range(0.0..std::f64::consts::TAU).sin_cos();
+            [speed * c, speed * s, 0.0]
+        } else {
+            [0.0; 3]
+        };
         Perturbation {
             mass,
             inertia,
@@ -131,7 +164,8 @@ impl PerturbationRanges {
             motor_time_constant: if tau < MIN_LAG_S { 0.0 } else { tau },
             noise_z,
             noise_angle,
-            noise_seed: rng.gen(),
+            noise_seed,
+            wind,
         }
     }
 }
@@ -146,15 +180,29 @@ impl Perturbation {
         noise_z: 0.0,
         noise_angle: 0.0,
         noise_seed: 0,
+        wind: [0.0; 3],
     };
 
-    /// `KEY=VALUE,…` (`simulate --perturb`): `mass`, `inertia` (all three), `ixx`, `iyy`,
+    /// What [`Perturbation::apply`] turns back into `nominal` itself: factors 1, and the
+    /// plant's own motor lag and noise.
+    pub fn of(nominal: &PlantParams) -> Perturbation {
+        Perturbation {
+            motor_time_constant: nominal.motor_time_constant,
+            noise_z: nominal.noise.z,
+            noise_angle: nominal.noise.angle,
+            noise_seed: nominal.noise.seed,
+            ..Perturbation::NONE
+        }
+    }
+
+    /// `KEY=VALUE,…` (`simulate --perturb`) on `nominal`: `mass`, `inertia` (all three), `ixx`, `iyy`,
     /// `izz`, `thrust_coeff` — factors in (0, 10] on the nominal airframe, the per-axis
     /// inertias applied after `inertia` —, `motor_lag` [s] in [0, 1], `noise_z` [m] and
-    /// `noise_angle` [rad] in [0, 1], `seed` (a whole number) of the noise. Unnamed ones
+    /// `noise_angle` [rad] in [0, 1], `seed` (a whole number) of the noise, `wind_x`, `wind_y`, `wind_z` [m/s] added to
+    /// the plant's wind (an airframe's). Unnamed ones
     /// keep the nominal airframe. Errors name the key.
-    pub fn parse(text: &str) -> Result<Perturbation> {
-        let mut p = Perturbation::NONE;
+    pub fn parse(text: &str, nominal: &PlantParams) -> Result<Perturbation> {
+        let mut p = Perturbation::of(nominal);
         let pairs = anfis::io::kv::parse(text)?;
         let factor = |k: &str, v: f64| -> Result<f64> {
             if v > 0.0 && v <= 10.0 {
@@ -194,9 +242,19 @@ impl Perturbation {
                     p.noise_seed = v as u64
                 }
                 "seed" => return Err(Error::at(k.as_str(), "must be a whole number >= 0")),
+                "wind_x" | "wind_y" | "wind_z" => {
+                    let i = ["wind_x", "wind_y", "wind_z"].iter().position(|a| a == k).unwrap_or(0);
+                    if v.is_nan() || v.abs() > 100.0 {
+                        return Err(Error::at(
+                            k.as_str(),
+                            format!("must be in [-100, 100] m/s, got {}", anfis::error::num(v)),
+                        ));
+                    }
+                    p.wind[i] = v;
+                }
                 _ => return Err(Error::at(
                     k.as_str(),
-                    "unknown key (expected mass, inertia, ixx, iyy, izz, thrust_coeff, motor_lag, noise_z, noise_angle, seed)",
+                    "unknown key (expected mass, inertia, ixx, iyy, izz, thrust_coeff, motor_lag, noise_z, noise_angle, seed, wind_x, wind_y, wind_z)",
                 )),
             }
         }
@@ -223,6 +281,7 @@ impl Perturbation {
                 angle: self.noise_angle,
                 seed: self.noise_seed,
             },
+            wind: std::array::from_fn(|i| nominal.wind[i] + self.wind[i]),
             ..nominal.clone()
         }
         .check()
@@ -231,16 +290,20 @@ impl Perturbation {
     /// `cfg` with enough RK4 sub-steps for this motor lag (step ≤ τ/2, where RK4 is
     /// accurate on the lag's fast mode).
     pub fn sim_config(&self, cfg: &SimConfig) -> SimConfig {
-        let tau = self.motor_time_constant;
-        let need = if tau > 0.0 {
-            (2.0 * cfg.sample_time / tau).ceil() as usize
-        } else {
-            0
-        };
-        SimConfig {
-            substeps: cfg.substeps.max(need),
-            ..cfg.clone()
-        }
+        lag_sim_config(self.motor_time_constant, cfg)
+    }
+}
+
+/// `cfg` with enough RK4 sub-steps for a motor lag `tau` [s] (step ≤ τ/2).
+pub fn lag_sim_config(tau: f64, cfg: &SimConfig) -> SimConfig {
+    let need = if tau > 0.0 {
+        (2.0 * cfg.sample_time / tau).ceil() as usize
+    } else {
+        0
+    };
+    SimConfig {
+        substeps: cfg.substeps.max(need),
+        ..cfg.clone()
     }
 }
 

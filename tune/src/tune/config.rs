@@ -270,6 +270,12 @@ impl TuneConfig {
         use anfis::Error;
         self.check_numbers()?;
         self.set.check().map_err(|e| e.within("set"))?;
+        if self.set.perturbations.wind_m_s[1] > 0.0 && plant.physics().is_none() {
+            return Err(Error::at(
+                "set.perturbations.wind_m_s",
+                "wind acts through an airframe's aerodynamics: the plant has none (tune on an airframe file)",
+            ));
+        }
         let pd_start = self
             .pd_start
             .resolve(plant, 0)
