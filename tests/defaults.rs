@@ -197,7 +197,7 @@ fn the_hummingbirds_controllers_are_what_its_tune_json_makes_of_its_imitation_mo
     tuned_from_imitation(
         "datasets/hummingbird/models",
         "datasets/hummingbird/tune.json",
-        Some("datasets/hummingbird/rigid.json"),
+        Some("datasets/hummingbird/plant.json"),
         "defaults-tune-hb",
     );
 }
