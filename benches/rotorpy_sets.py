@@ -10,9 +10,12 @@ airframe's aerodynamic terms). ITAE = Σ t·|e|·Δt at the controllers' 0.01-s 
 θ, ψ summed, as ``anfis verify`` computes it; a flight is lost as ours are (|z error| > 10 m,
 |φ| or |θ| > 90° for over 0.5 s, anything not finite).
 
-"Ours" flies the airframe's rigid-body twin (``--plant``, thesis plant format) in our
-simulator with the airframe's motor lag: our simulator has no aerodynamics, so the ratio
-measures what RotorPy's aerodynamics and wind do to each controller.
+"Ours" flies the same starts in our simulator on the airframe file itself (``anfis
+simulate --plant AIRFRAME --perturb wind_x=…``: the multirotor's physics with its
+aerodynamics and the same wind), so that ratio checks that the two simulators fly the
+controllers alike. With ``--plant TWIN`` (the airframe's rigid-body twin, thesis plant
+format) a second column flies that twin without aerodynamics or wind: what the
+aerodynamics and the wind do to each controller.
 
 The default airframe is the thesis quadcopter as a multirotor
 (``datasets/thesis/multirotor.json``, no aerodynamics, as the thesis models none) with the
@@ -26,6 +29,9 @@ Needs the package with RotorPy (``pip install ./python[rotorpy]``) and a release
 the CLI:
 
     python3 benches/rotorpy_sets.py [--n 20] [--seconds 8] [--rate 200] [--out DIR]
+
+``--out DIR`` writes ``rotorpy_sets.json`` (the table, every lost flight) and
+``rotorpy_sets.svg`` (per-flight ITAE, and each controller's worst flight).
 """
 import argparse
 import csv
@@ -98,13 +104,15 @@ def itae(rows):
     return float(np.sum(np.arange(len(t))[:, None] * dt * np.abs(y)) * dt)
 
 
-def fly_ours(cli, controller, start, seconds, models, gains, plant, lag):
+def fly_ours(cli, controller, start, seconds, models, gains, plant, wind):
+    """ITAE in our simulator on `plant` (an airframe file or a thesis plant file, with its
+    own motor lag), in `wind` (None: the plant's own, i.e. calm), or None if lost."""
     init = (f"z={start['z']},phi={start['phi'] / DEG},theta={start['theta'] / DEG},"
             f"psi={start['psi'] / DEG}")
     args = [cli, "simulate", "--json", "--duration", str(seconds), "--substeps", "20",
-            "--perturb", f"motor_lag={lag}", f"--init={init}"]
-    if plant:
-        args += ["--plant", plant]
+            f"--init={init}", "--plant", plant]
+    if wind is not None:
+        args += ["--perturb", f"wind_x={wind[0]},wind_y={wind[1]},wind_z={wind[2]}"]
     args += (["--controller", "anfis", "--models", models] if controller == "anfis"
              else ["--controller", "pd", "--gains", gains])
     r = subprocess.run(args, capture_output=True, text=True)
@@ -121,8 +129,8 @@ def main():
     ap.add_argument("--cli", default=os.path.join(ROOT, "target", "release", "anfis"))
     ap.add_argument("--airframe", default=os.path.join(ROOT, "datasets", "thesis", "multirotor.json"))
     ap.add_argument("--plant", default=None,
-                    help="the airframe's rigid-body twin for our simulator (thesis plant format; "
-                         "default: the thesis plant)")
+                    help="also fly our simulator on this rigid-body twin (thesis plant format), "
+                         "without aerodynamics or wind")
     ap.add_argument("--models", default=os.path.join(ROOT, "datasets", "models"))
     ap.add_argument("--generated", default=os.path.join(ROOT, "generated", "c"))
     ap.add_argument("--n", type=int, default=20)
@@ -142,44 +150,81 @@ def main():
         "SE3 (x-y gains 0)": lambda: ar.Se3Peer(params),
     }
     ours_of = {"anfis (generated C)": "anfis", "tuned PID": "pd"}
-    table = {}
+    table, flights = {}, {}
     t0 = time.time()
     for name, new in make.items():
-        per, lost = [], []
+        per, lost, flights[name] = [], [], []
         for k, (s, w) in enumerate(zip(cases, ws)):
             rows, why = fly_rotorpy(new(), params, s, w, a.seconds, a.rate)
+            flights[name].append((rows, None if why else itae(rows)))
             if why:
                 lost.append((k, why))
             else:
                 per.append(itae(rows))
-        mine = []
+        mine, twin = [], []
         if name in ours_of:
-            for s in cases:
-                v = fly_ours(a.cli, ours_of[name], s, a.seconds, a.models, gains, a.plant,
-                             params["tau_m"])
-                mine.append(v)
+            for s, w in zip(cases, ws):
+                mine.append(fly_ours(a.cli, ours_of[name], s, a.seconds, a.models, gains,
+                                     a.airframe, w))
+                if a.plant:
+                    twin.append(fly_ours(a.cli, ours_of[name], s, a.seconds, a.models, gains,
+                                         a.plant, None))
+        mean = lambda vs: (float(np.mean([v for v in vs if v is not None]))
+                           if any(v is not None for v in vs) else None)
         table[name] = {"mean_itae": float(np.mean(per)) if per else None,
                        "worst_itae": float(np.max(per)) if per else None,
                        "lost": len(lost), "lost_flights": lost,
-                       "ours_mean_itae": (float(np.mean([v for v in mine if v is not None]))
-                                          if any(v is not None for v in mine) else None),
-                       "ours_lost": sum(v is None for v in mine) if mine else None}
+                       "ours_mean_itae": mean(mine),
+                       "ours_lost": sum(v is None for v in mine) if mine else None,
+                       "twin_mean_itae": mean(twin),
+                       "twin_lost": sum(v is None for v in twin) if twin else None}
         r = table[name]
         r["sim_to_sim"] = (r["mean_itae"] / r["ours_mean_itae"]
                            if r["mean_itae"] and r["ours_mean_itae"] else None)
+        r["rotorpy_to_twin"] = (r["mean_itae"] / r["twin_mean_itae"]
+                                if r["mean_itae"] and r["twin_mean_itae"] else None)
     print(f"RotorPy {importlib.metadata.version('rotorpy')}, {os.path.basename(a.airframe)}, "
           f"{a.n} flights of {a.seconds} s at {a.rate:.0f} Hz, wind up to {a.wind} m/s, aero on "
           f"({time.time() - t0:.0f} s)")
-    print(f"{'controller':22} {'mean ITAE':>10} {'worst':>8} {'lost':>5} {'ours':>8} {'RotorPy/ours':>13}")
+    print(f"{'controller':22} {'mean ITAE':>10} {'worst':>8} {'lost':>5} {'ours':>8} "
+          f"{'RotorPy/ours':>13} {'twin':>8} {'RotorPy/twin':>13}")
     for name, r in table.items():
         f = lambda v: "-" if v is None else f"{v:.3f}"
         print(f"{name:22} {f(r['mean_itae']):>10} {f(r['worst_itae']):>8} {r['lost']:>5} "
-              f"{f(r['ours_mean_itae']):>8} {f(r['sim_to_sim']):>13}")
+              f"{f(r['ours_mean_itae']):>8} {f(r['sim_to_sim']):>13} "
+              f"{f(r['twin_mean_itae']):>8} {f(r['rotorpy_to_twin']):>13}")
     if a.out:
         os.makedirs(a.out, exist_ok=True)
         with open(os.path.join(a.out, "rotorpy_sets.json"), "w") as fh:
             json.dump({"rotorpy": importlib.metadata.version("rotorpy"), "args": vars(a),
                        "table": table}, fh, indent=2)
+        plot(flights, os.path.join(a.out, "rotorpy_sets.svg"),
+             f"{os.path.basename(a.airframe)} in RotorPy {importlib.metadata.version('rotorpy')}")
+
+
+def plot(flights, path, title):
+    """Per-flight ITAE of every controller, and each one's worst flight (z and tilt)."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    fig, (ax0, ax1, ax2) = plt.subplots(1, 3, figsize=(15, 4.2))
+    for name, runs in flights.items():
+        ax0.plot(range(len(runs)), [v if v is not None else np.nan for _, v in runs], "o-",
+                 label=name, ms=4)
+        k = max(range(len(runs)), key=lambda i: -1 if runs[i][1] is None else runs[i][1])
+        rows = runs[k][0]
+        ax1.plot(rows[:, 0], rows[:, 1], label=f"{name} (flight {k})")
+        ax2.plot(rows[:, 0], np.degrees(np.hypot(rows[:, 2], rows[:, 3])), label=f"{name} (flight {k})")
+    ax0.set(xlabel="flight", ylabel="ITAE (z, φ, θ, ψ summed)", title="per flight (gaps: lost)")
+    ax1.set(xlabel="t [s]", ylabel="z [m]", title="worst flight: altitude")
+    ax2.set(xlabel="t [s]", ylabel="tilt √(φ² + θ²) [°]", title="worst flight: tilt")
+    for ax in (ax0, ax1, ax2):
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=7)
+    fig.suptitle(title)
+    fig.tight_layout()
+    fig.savefig(path)
+    plt.close(fig)
 
 
 if __name__ == "__main__":

@@ -66,20 +66,24 @@ def itae(rows, setpoint):
     return float(np.sum(t[:, None] * np.abs(setpoint - y)) * dt)
 
 
-def ours(controller, seconds):
-    """The same flight in our simulator (`anfis simulate`), the thesis airframe with the
-    multirotor file's 1-ms motor lag, RK4 at 0.5 ms."""
+def ours(controller, seconds, models=MODELS, init="z=-0.5,phi=10,theta=-5,psi=8",
+         plant=None, perturb="motor_lag=0.001"):
+    """The same flight in our simulator (`anfis simulate`), RK4 at 0.5 ms: by default the
+    thesis airframe with the multirotor file's 1-ms motor lag."""
     binary = os.environ.get("ANFIS_BIN")
     if not binary:
         pytest.skip("ANFIS_BIN not set (tests/rotorpy.rs sets it)")
     out = os.path.join(os.environ.get("TMPDIR", "/tmp"), f"anfis-rotorpy-{os.getpid()}-{controller}.csv")
     args = [binary, "simulate", "--duration", str(seconds), "--substeps", "20",
-            "--perturb", "motor_lag=0.001", "--out", out,
-            "--init", "z=-0.5,phi=10,theta=-5,psi=8"]
+            "--out", out, "--init", init]
+    if perturb:
+        args += ["--perturb", perturb]
+    if plant:
+        args += ["--plant", plant]
     if controller == "anfis":
-        args += ["--controller", "anfis", "--models", MODELS]
+        args += ["--controller", "anfis", "--models", models]
     else:
-        args += ["--controller", "pd", "--gains", os.path.join(MODELS, "pd-tuned.json")]
+        args += ["--controller", "pd", "--gains", os.path.join(models, "pd-tuned.json")]
     subprocess.run(args, check=True, capture_output=True)
     with open(out, newline="") as fh:
         rows = [[float(r[k]) for k in ("t", "z", "phi", "theta", "psi")] for r in csv.DictReader(fh)]
@@ -164,3 +168,33 @@ def test_the_hummingbird_flies_in_rotorpy_with_aero_and_wind():
         # Errors at least halved in 3 s, attitude never past 90°.
         assert abs(rows[-1, 1]) < 0.5 and np.max(np.abs(rows[-1, 2:4])) < 10 * DEG, type(ctrl).__name__
         assert np.max(np.abs(rows[:, 2:4])) < math.pi / 2
+
+
+@pytest.mark.parametrize("controller", ["anfis", "pd"])
+def test_the_hummingbird_with_aero_and_wind_flies_alike_in_both_simulators(controller):
+    # Our simulator flying the airframe file itself (`--plant plant.json`: RotorPy's rigid
+    # body, rotor drag, inflow, lift, parasitic drag; the wind through --perturb) against
+    # RotorPy flying the same controllers from the same start in the same wind: the same
+    # physics in both, so they agree to integration error.
+    path = os.path.join(REPO, "datasets", "hummingbird", "plant.json")
+    hb = ar.quad_params(path)
+    models = os.path.join(REPO, "datasets", "hummingbird", "models")
+    if controller == "anfis":
+        ctrl = ar.AnfisController(hb, models=models)
+    else:
+        ctrl = ar.PidController(hb, gains=os.path.join(models, "pd-tuned.json"), models=models)
+    start = {"z": 1.0, "phi": -20 * DEG, "theta": 15 * DEG, "psi": 10 * DEG}
+    wind = (2.0, -2.0, 0.5)
+    theirs = fly(ctrl, hb, start, 2.0, aero=True, wind=wind)
+    mine = ours(controller, 2.0, models=models, init="z=1,phi=-20,theta=15,psi=10", plant=path,
+                perturb="wind_x=2,wind_y=-2,wind_z=0.5")
+    at = theirs[::2][: len(mine)]
+    worst = np.max(np.abs(at[:, 1:] - mine[:, 1:]), axis=0)
+    print(f"{controller}: worst |RotorPy - ours| (z, phi, theta, psi), aero and wind, 2 s = {worst}")
+    # RotorPy integrates with solve_ivp at its default rtol 1e-3; measured here 1.4e-4
+    # (ANFIS) and 2.6e-4 (PID), so the tolerance is its integrator's, 1e-3.
+    assert np.all(worst < 1e-3), f"{controller}: {worst}"
+    # The wind and the aerodynamics act: the rigid twin without them flies elsewhere.
+    rigid = ours(controller, 2.0, models=models, init="z=1,phi=-20,theta=15,psi=10",
+                 plant=os.path.join(REPO, "datasets", "hummingbird", "rigid.json"), perturb=None)
+    assert np.max(np.abs(rigid[:, 1:] - mine[:, 1:])) > 1e-2
