@@ -78,13 +78,15 @@ def fly_rotorpy(ctrl, params, start, wind, seconds, rate):
     vehicle = Multirotor(params, state, control_abstraction="cmd_ctbm", aero=True)
     state["rotor_speeds"] = np.clip(ctrl.update(0.0, state, None)["cmd_motor_speeds"],
                                     params["rotor_speed_min"], params["rotor_speed_max"])
-    every = max(1, int(round(0.01 * rate)))
-    rows, tilted = [], 0.0
+    # A row at each 0.01-s tick as the controllers take it: the first step at or after the
+    # tick (every other step at 200 Hz; at 250 Hz the 4-ms step on or after it).
+    rows, tilted, next_row = [], 0.0, 0.0
     for k in range(int(round(seconds * rate)) + 1):
         t = k * dt
         e = ar.euler_zyx(state["q"])
-        if k % every == 0:
+        if t >= next_row - 1e-9:
             rows.append([t, state["x"][2], *e])
+            next_row += 0.01
         if not (np.all(np.isfinite(state["x"])) and np.all(np.isfinite(state["q"]))):
             return np.array(rows), "state not finite"
         if abs(state["x"][2]) > 10:
