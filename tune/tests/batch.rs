@@ -16,7 +16,12 @@ fn root() -> PathBuf {
 
 /// `datasets/tune.json` cut to a few flights of a few seconds, in a temporary directory.
 fn small_config(tag: &str) -> PathBuf {
-    let text = std::fs::read_to_string(root().join("datasets/tune.json")).unwrap();
+    small_config_of("datasets/tune.json", tag)
+}
+
+/// A tuning file cut to a few flights of a few seconds, in a temporary directory.
+fn small_config_of(source: &str, tag: &str) -> PathBuf {
+    let text = std::fs::read_to_string(root().join(source)).unwrap();
     let mut v: serde_json::Value = serde_json::from_str(&text).unwrap();
     v["flights"] = 3.into();
     v["vertex_flights"] = 2.into();
@@ -141,4 +146,70 @@ fn a_failing_task_is_named_and_nothing_is_written() {
         "{e}"
     );
     assert!(!out.exists());
+}
+
+#[test]
+fn a_worker_flies_an_airframe_plant_with_its_aerodynamics_and_wind() {
+    // The Hummingbird's airframe and its windy tuning set, shipped to a worker as JSON:
+    // the context carries the airframe, and the worker's costs are the driver's, bit for
+    // bit — and not the rigid twin's, so the aerodynamics and the wind did fly.
+    let cfg = small_config_of("datasets/hummingbird/tune.json", "airframe");
+    let out = cfg.with_file_name("out");
+    let models = root().join("datasets/hummingbird/models");
+    let plant_of = |f: &str| {
+        anfis_flight::quad::PlantParams::from_file(&root().join("datasets/hummingbird").join(f))
+            .unwrap()
+    };
+    let job = |plant: Plant| TuneJob {
+        controller: ControllerKind::Pd,
+        config: &cfg,
+        models: &models,
+        out_dir: &out,
+        plant,
+        budget_s: None,
+    };
+    let loaded = job(plant_of("plant.json")).load().unwrap();
+    let json = serde_json::to_string(&loaded.context).unwrap();
+    assert!(json.contains("\"airframe\"") && json.contains("\"k_d\""));
+    assert!(loaded
+        .cfg
+        .set
+        .iter()
+        .any(|f| f.perturbation.wind != [0.0; 3]));
+    let ctx: anfis_tune::tune::Context = serde_json::from_str(&json).unwrap();
+    let tasks: Vec<Task> = loaded
+        .cfg
+        .set
+        .iter()
+        .map(|f| Task {
+            candidate: 0,
+            point: vec![0.0; 9],
+            flight: f.clone(),
+        })
+        .collect();
+    let worker = Prepared::new(&ctx).unwrap().fly(&tasks, 1).unwrap();
+    let driver = Prepared::new(&loaded.context)
+        .unwrap()
+        .fly(&tasks, 2)
+        .unwrap();
+    assert_eq!(worker, driver);
+    // The rigid twin cannot take the windy set; calm, it flies other costs.
+    assert!(job(plant_of("rigid.json")).load().is_err());
+    let calm: Vec<Task> = tasks
+        .iter()
+        .map(|t| {
+            let mut t = t.clone();
+            t.flight.perturbation.wind = [0.0; 3];
+            t
+        })
+        .collect();
+    let mut rigid_ctx = ctx.clone();
+    rigid_ctx.plant = plant_of("rigid.json").params().clone();
+    let mut v: serde_json::Value = serde_json::from_str(&rigid_ctx.config.text).unwrap();
+    v["set"]["perturbations"]["wind_m_s"] = serde_json::json!([0.0, 0.0]);
+    rigid_ctx.config.text = v.to_string();
+    let rigid = Prepared::new(&rigid_ctx).unwrap().fly(&calm, 1).unwrap();
+    let aero_calm = Prepared::new(&ctx).unwrap().fly(&calm, 1).unwrap();
+    assert_ne!(rigid, aero_calm);
+    assert!(worker.iter().all(|c| c.cost.is_finite()));
 }
