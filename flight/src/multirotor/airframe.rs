@@ -268,8 +268,13 @@ impl AirframeParams {
 
     /// Reads an airframe file (JSON; unknown keys are errors).
     pub fn from_file(path: &Path) -> Result<Airframe> {
-        let text = anfis::io::read_text(path)?;
-        let p: AirframeParams = anfis::io::json::from_str(path, &text)?;
+        AirframeParams::from_text(path, &anfis::io::read_text(path)?)
+    }
+
+    /// [`AirframeParams::from_file`] of a file's text already read (`path` names it in
+    /// errors).
+    pub fn from_text(path: &Path, text: &str) -> Result<Airframe> {
+        let p: AirframeParams = anfis::io::json::from_str(path, text)?;
         p.check().map_err(|e| e.in_file(path))
     }
 }
@@ -345,16 +350,9 @@ impl Airframe {
     }
 }
 
-/// Whether the JSON text is a multirotor airframe file (its `format` says so): the
-/// thesis's plant reader uses it to refuse such a file with a message that says what it
-/// is, rather than as a list of unknown keys.
-pub fn is_airframe_text(text: &str) -> bool {
-    serde_json::from_str::<serde_json::Value>(text)
-        .ok()
-        .and_then(|v| {
-            v.get("format")
-                .and_then(|f| f.as_str())
-                .map(|f| f == FORMAT)
-        })
-        .unwrap_or(false)
+/// The `format` a JSON text declares, if it is JSON and declares one: how the plant reader
+/// tells an airframe file (and a rate plant) from the thesis's fields.
+pub fn format_of(text: &str) -> Option<String> {
+    let v: serde_json::Value = serde_json::from_str(text).ok()?;
+    v.get("format")?.as_str().map(str::to_owned)
 }

@@ -35,8 +35,8 @@ fn actuate(plant: &Plant, ph: &Physics, a: &Actuation) -> (Vec<f64>, [f64; 4], [
         Actuation::Forces(u) => *u,
         Actuation::Rpm(w) => {
             let w = w.map(|v| {
-                let p = plant.pwm_for_rpm(if v.is_finite() { v.max(0.0) } else { 0.0 });
-                plant.rpm_for_pwm(p.clamp(plant.pwm_min, plant.pwm_max))
+                let (p, _) = plant.pwm_command(if v.is_finite() { v.max(0.0) } else { 0.0 });
+                plant.rpm_for_pwm(p)
             });
             thrust_torques(plant, &w.map(|v| v * v))
         }
@@ -48,13 +48,8 @@ fn actuate(plant: &Plant, ph: &Physics, a: &Actuation) -> (Vec<f64>, [f64; 4], [
         .iter()
         .enumerate()
         .map(|(k, &s)| {
-            let raw = plant.pwm_for_rpm(s.max(0.0) / RAD_S_PER_RPM);
-            let p = if raw.is_nan() {
-                plant.pwm_min
-            } else {
-                raw.clamp(plant.pwm_min, plant.pwm_max)
-            };
-            sat |= p <= plant.pwm_min || p >= plant.pwm_max;
+            let (p, at_limit) = plant.pwm_command(s.max(0.0) / RAD_S_PER_RPM);
+            sat |= at_limit;
             pwm[k] = p;
             plant.rpm_for_pwm(p) * RAD_S_PER_RPM
         })

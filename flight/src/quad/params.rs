@@ -54,7 +54,8 @@ pub struct PlantParams {
     pub wind: [f64; 3],
 }
 
-fn is_calm(w: &[f64; 3]) -> bool {
+/// No wind: every component 0 (a plant or perturbation without wind writes none).
+pub(crate) fn is_calm(w: &[f64; 3]) -> bool {
     w.iter().all(|v| *v == 0.0)
 }
 
@@ -279,6 +280,18 @@ impl Plant {
     /// PWM [µs] that commands speed ω [rpm], before clamping.
     pub fn pwm_for_rpm(&self, omega: f64) -> f64 {
         self.pwm_min + (self.pwm_max - self.pwm_min) * omega / self.omega_max_rpm
+    }
+
+    /// The PWM [µs] that commands speed ω [rpm], clamped to the limits (a NaN speed
+    /// commands `pwm_min`), and whether it sits at a limit.
+    pub fn pwm_command(&self, omega: f64) -> (f64, bool) {
+        let raw = self.pwm_for_rpm(omega);
+        let p = if raw.is_nan() {
+            self.pwm_min
+        } else {
+            raw.clamp(self.pwm_min, self.pwm_max)
+        };
+        (p, p <= self.pwm_min || p >= self.pwm_max)
     }
 
     /// Motor speed [rpm] for a PWM value already inside the limits.

@@ -75,12 +75,8 @@ pub struct Perturbation {
     /// Noise generator seed.
     pub noise_seed: u64,
     /// Wind [m/s], world frame, added to the plant's (it needs an airframe).
-    #[serde(default, skip_serializing_if = "is_calm")]
+    #[serde(default, skip_serializing_if = "super::params::is_calm")]
     pub wind: [f64; 3],
-}
-
-fn is_calm(w: &[f64; 3]) -> bool {
-    w.iter().all(|v| *v == 0.0)
 }
 
 impl PerturbationRanges {

@@ -15,9 +15,10 @@ impl PlantParams {
     /// Reads a plant file (JSON, or TOML when the extension is `.toml`); unknown keys are errors.
     pub fn from_file(path: &Path) -> Result<Plant> {
         let text = anfis::io::read_text(path)?;
-        if crate::multirotor::airframe::is_airframe_text(&text) {
+        let format = crate::multirotor::airframe::format_of(&text);
+        if format.as_deref() == Some(crate::multirotor::airframe::FORMAT) {
             // An airframe file: its rigid-body twin, with the airframe attached to fly.
-            let af = AirframeParams::from_file(path)?;
+            let af = AirframeParams::from_text(path, &text)?;
             let twin = rigid_twin(&af).map_err(|e| e.in_file(path))?;
             let params = PlantParams {
                 airframe: Some(af.params().clone()),
@@ -25,7 +26,7 @@ impl PlantParams {
             };
             return params.check().map_err(|e| e.in_file(path));
         }
-        if text.contains("\"anfis-rate-plant\"") {
+        if format.as_deref() == Some(crate::ratemodel::identify::FORMAT) {
             return Err(Error::file(
                 path,
                 None,

@@ -22,13 +22,8 @@ fn actuate(plant: &Plant, a: &Actuation) -> ([f64; 4], [f64; 4], bool) {
     let mut cmd = [0.0; 4];
     let mut sat = false;
     for k in 0..4 {
-        let raw = plant.pwm_for_rpm(w[k]);
-        let p = if raw.is_nan() {
-            plant.pwm_min
-        } else {
-            raw.clamp(plant.pwm_min, plant.pwm_max)
-        };
-        sat |= p <= plant.pwm_min || p >= plant.pwm_max;
+        let (p, at_limit) = plant.pwm_command(w[k]);
+        sat |= at_limit;
         pwm[k] = p;
         cmd[k] = plant.rpm_for_pwm(p);
     }
